@@ -1,0 +1,50 @@
+# dem2d: a 2D discrete-element engine for dense granular flows.
+cmake_minimum_required(VERSION 3.25)
+project(dem2d VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(DEM2D_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI)" OFF)
+option(DEM2D_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Every dependency comes from Debian's packages (scripts/install_deps.sh).
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(xsimd REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(doctest REQUIRED)
+if(DEM2D_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Project-wide compile options: portable code (no -march=native), and no FP
+# contraction so that a SIMD lane computes exactly what the scalar code does.
+add_library(dem2d_options INTERFACE)
+target_compile_options(dem2d_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
+  $<$<BOOL:${DEM2D_WARNINGS_AS_ERRORS}>:-Werror>)
+
+execute_process(COMMAND git rev-parse --short HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE DEM2D_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DEM2D_GIT_HASH)
+  set(DEM2D_GIT_HASH "unknown")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(kernels)
+add_subdirectory(drivers)
+
+enable_testing()
+add_subdirectory(tests)
+if(DEM2D_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,11 @@
+# core: grain store, cells, neighbour and contact lists, integrator, parameters. No scene, SIMD or threads.
+add_library(dem2d_core STATIC
+  particle_store.cpp
+  cell_grid.cpp
+  neighbor_list.cpp
+  contact_params.cpp
+  velocity_verlet.cpp
+  observables.cpp
+  stability_guard.cpp)
+target_include_directories(dem2d_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(dem2d_core PUBLIC dem2d_options)

@@ -1,0 +1,78 @@
+// Morton-ordered cell grid: construction, binning by counting sort, neighbour cells.
+#include "cell_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "morton.hpp"
+
+namespace dem2d {
+
+CellGrid::CellGrid(const PeriodicBox& box, double minCellSize, double zMin, double zMax) : box_(box) {
+    if (!(minCellSize > 0)) throw std::invalid_argument("cell size must be positive");
+    const double extentZ = box.periodicZ ? box.lz : std::max(zMax - zMin, minCellSize);
+    zMin_ = box.periodicZ ? 0.0 : zMin;
+    constexpr int c_maxCellsPerSide = 1 << 15;  // Morton codes use 16 bits per axis
+    nx_ = std::clamp(static_cast<int>(std::floor(box.lx / minCellSize)), 1, c_maxCellsPerSide);
+    nz_ = std::clamp(static_cast<int>(std::floor(extentZ / minCellSize)), 1, c_maxCellsPerSide);
+    cellX_ = box.lx / nx_;
+    cellZ_ = extentZ / nz_;
+
+    // rank cells by their Morton code
+    std::vector<std::uint32_t> codes(cellCount());
+    for (int cz = 0; cz < nz_; ++cz)
+        for (int cx = 0; cx < nx_; ++cx)
+            codes[static_cast<std::size_t>(cz) * nx_ + cx] =
+                mortonCode(static_cast<std::uint32_t>(cx), static_cast<std::uint32_t>(cz));
+    cellOfRank_.resize(cellCount());
+    std::iota(cellOfRank_.begin(), cellOfRank_.end(), 0u);
+    std::sort(cellOfRank_.begin(), cellOfRank_.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return codes[a] < codes[b]; });
+    rankOfCell_.resize(cellCount());
+    for (std::size_t r = 0; r < cellCount(); ++r) rankOfCell_[cellOfRank_[r]] = static_cast<std::uint32_t>(r);
+}
+
+std::uint32_t CellGrid::cellRankOf(double x, double z) const {
+    double xw = x, zw = z;
+    box_.wrap(xw, zw);
+    const int cx = std::clamp(static_cast<int>(xw / cellX_), 0, nx_ - 1);
+    const int cz = std::clamp(static_cast<int>((zw - zMin_) / cellZ_), 0, nz_ - 1);
+    return rankOfCell_[static_cast<std::size_t>(cz) * nx_ + cx];
+}
+
+void CellGrid::sortByCell(const ParticleStore& store, std::vector<std::uint32_t>& order,
+                          std::vector<std::uint32_t>& cellStart) const {
+    const std::size_t n = store.size();
+    std::vector<std::uint32_t> rank(n);
+    cellStart.assign(cellCount() + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        rank[i] = cellRankOf(store.x[i], store.z[i]);
+        ++cellStart[rank[i] + 1];
+    }
+    std::partial_sum(cellStart.begin(), cellStart.end(), cellStart.begin());
+    std::vector<std::uint32_t> next(cellStart.begin(), cellStart.end() - 1);
+    order.resize(n);
+    for (std::size_t i = 0; i < n; ++i) order[next[rank[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+int CellGrid::neighbourCells(std::uint32_t rank, std::array<std::uint32_t, 9>& out) const {
+    const std::uint32_t cell = cellOfRank_[rank];
+    const int cx = static_cast<int>(cell % static_cast<std::uint32_t>(nx_));
+    const int cz = static_cast<int>(cell / static_cast<std::uint32_t>(nx_));
+    int count = 0;
+    for (int dz = -1; dz <= 1; ++dz) {
+        int z = cz + dz;
+        if (box_.periodicZ) z = (z + nz_) % nz_;
+        else if (z < 0 || z >= nz_) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+            const int x = (cx + dx + nx_) % nx_;
+            const std::uint32_t r = rankOfCell_[static_cast<std::size_t>(z) * nx_ + x];
+            if (std::find(out.begin(), out.begin() + count, r) == out.begin() + count) out[count++] = r;
+        }
+    }
+    return count;
+}
+
+}  // namespace dem2d

@@ -1,0 +1,44 @@
+// Uniform cell grid over the box, cells numbered in Morton order; bins grains by cell.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "particle_store.hpp"
+#include "periodic_box.hpp"
+
+namespace dem2d {
+
+class CellGrid {
+public:
+    // Cells at least minCellSize wide. When z is not periodic the grid spans the
+    // grains' z range [zMin, zMax].
+    CellGrid(const PeriodicBox& box, double minCellSize, double zMin, double zMax);
+
+    int cellsX() const { return nx_; }
+    int cellsZ() const { return nz_; }
+    std::size_t cellCount() const { return static_cast<std::size_t>(nx_) * nz_; }
+
+    // Rank of the cell holding (x, z) in Morton order (0 .. cellCount-1).
+    std::uint32_t cellRankOf(double x, double z) const;
+
+    // Order of grains sorted by cell rank (stable: ties keep index order), and
+    // the start of each cell's range in that order (cellCount + 1 entries).
+    void sortByCell(const ParticleStore& store, std::vector<std::uint32_t>& order,
+                    std::vector<std::uint32_t>& cellStart) const;
+
+    // The distinct cells (by rank) adjacent to the cell of rank r, itself included,
+    // with periodic wrap; fewer than 9 on small or non-periodic grids.
+    int neighbourCells(std::uint32_t rank, std::array<std::uint32_t, 9>& out) const;
+
+private:
+    PeriodicBox box_;
+    double zMin_ = 0;
+    double cellX_ = 1, cellZ_ = 1;
+    int nx_ = 1, nz_ = 1;
+    std::vector<std::uint32_t> rankOfCell_;  // by cz * nx + cx
+    std::vector<std::uint32_t> cellOfRank_;
+};
+
+}  // namespace dem2d

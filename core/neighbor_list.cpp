@@ -1,0 +1,108 @@
+// Verlet list rebuild: Morton sort, cell search, and transfer of contact history by stable ids.
+#include "neighbor_list.hpp"
+
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+#include <utility>
+
+#include "cell_grid.hpp"
+
+namespace dem2d {
+
+namespace {
+
+std::uint64_t pairKey(std::uint32_t idLow, std::uint32_t idHigh) {
+    return (static_cast<std::uint64_t>(idLow) << 32) | idHigh;
+}
+
+}  // namespace
+
+NeighborList::NeighborList(double skin) : skin_(skin) {
+    if (!(skin > 0)) throw std::invalid_argument("neighbour skin must be positive");
+}
+
+bool NeighborList::needsRebuild(const ParticleStore& store, const PeriodicBox& box) const {
+    const std::size_t n = store.size();
+    if (x0_.size() != n) return true;
+    const double limit2 = 0.25 * skin_ * skin_;
+    for (std::size_t k = 0; k < n; ++k) {
+        double dx = store.x[k] - x0_[k];
+        double dz = store.z[k] - z0_[k];
+        box.minimumImage(dx, dz);
+        if (dx * dx + dz * dz > limit2) return true;
+    }
+    return false;
+}
+
+void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
+    const std::size_t n = store.size();
+
+    // live contacts before the re-sort, keyed by stable ids
+    std::vector<std::pair<std::uint64_t, double>> history;
+    for (std::size_t p = 0; p < pairs_.size(); ++p)
+        if (pairs_.xi[p] != 0.0) history.emplace_back(pairKey(store.id[pairs_.i[p]], store.id[pairs_.j[p]]), pairs_.xi[p]);
+    for (const auto& c : seeded_) history.emplace_back(pairKey(c.idLow, c.idHigh), c.xi);
+    seeded_.clear();
+    std::sort(history.begin(), history.end());
+
+    double maxRadius = 0, zMin = 0, zMax = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        maxRadius = std::max(maxRadius, store.radius[k]);
+        zMin = k == 0 ? store.z[k] : std::min(zMin, store.z[k]);
+        zMax = k == 0 ? store.z[k] : std::max(zMax, store.z[k]);
+    }
+    const double cutoff = 2 * maxRadius + skin_;
+    if (box.lx < 2 * cutoff || (box.periodicZ && box.lz < 2 * cutoff))
+        throw std::invalid_argument("box period is shorter than twice the neighbour cutoff (grain diameter + skin)");
+
+    const CellGrid grid(box, cutoff, zMin, zMax);
+    std::vector<std::uint32_t> order, cellStart;
+    grid.sortByCell(store, order, cellStart);
+    store.permute(order);
+
+    pairs_.i.clear();
+    pairs_.j.clear();
+    std::array<std::uint32_t, 9> cells{};
+    for (std::uint32_t rank = 0; rank < grid.cellCount(); ++rank) {
+        const int cellCount = grid.neighbourCells(rank, cells);
+        for (std::uint32_t a = cellStart[rank]; a < cellStart[rank + 1]; ++a) {
+            for (int c = 0; c < cellCount; ++c) {
+                for (std::uint32_t b = cellStart[cells[c]]; b < cellStart[cells[c] + 1]; ++b) {
+                    if (b <= a) continue;  // each unordered pair once
+                    double dx = store.x[a] - store.x[b];
+                    double dz = store.z[a] - store.z[b];
+                    box.minimumImage(dx, dz);
+                    const double reach = store.radius[a] + store.radius[b] + skin_;
+                    if (dx * dx + dz * dz >= reach * reach) continue;
+                    if (store.invMass[a] == 0 && store.invMass[b] == 0) continue;  // two immovable grains
+                    const bool aFirst = store.id[a] < store.id[b];
+                    pairs_.i.push_back(aFirst ? a : b);
+                    pairs_.j.push_back(aFirst ? b : a);
+                }
+            }
+        }
+    }
+
+    pairs_.xi.assign(pairs_.size(), 0.0);
+    if (!history.empty()) {
+        for (std::size_t p = 0; p < pairs_.size(); ++p) {
+            const std::uint64_t key = pairKey(store.id[pairs_.i[p]], store.id[pairs_.j[p]]);
+            auto it = std::lower_bound(history.begin(), history.end(), std::make_pair(key, -1e300));
+            if (it != history.end() && it->first == key) pairs_.xi[p] = it->second;
+        }
+    }
+
+    x0_.assign(store.x.begin(), store.x.begin() + static_cast<std::ptrdiff_t>(n));
+    z0_.assign(store.z.begin(), store.z.begin() + static_cast<std::ptrdiff_t>(n));
+    ++rebuildCount_;
+}
+
+std::vector<ContactRecord> NeighborList::history(const ParticleStore& store) const {
+    std::vector<ContactRecord> out;
+    for (std::size_t p = 0; p < pairs_.size(); ++p)
+        if (pairs_.xi[p] != 0.0) out.push_back({store.id[pairs_.i[p]], store.id[pairs_.j[p]], pairs_.xi[p]});
+    return out;
+}
+
+}  // namespace dem2d

@@ -1,0 +1,59 @@
+// Verlet half neighbour list with a skin, and the tangential history of each contact.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "aligned_allocator.hpp"
+#include "particle_store.hpp"
+#include "periodic_box.hpp"
+
+namespace dem2d {
+
+// Candidate pairs (each unordered pair once). In every pair the grain at
+// index i has the smaller stable id, so the sign of the tangential spring xi
+// (defined with the normal pointing from j to i) never depends on storage order.
+struct PairList {
+    AlignedVector<std::uint32_t> i, j;
+    AlignedVector<double> xi;  // tangential elastic displacement (reduced, d); 0 = no contact yet
+    std::size_t size() const { return i.size(); }
+};
+
+// A contact's tangential spring keyed by the stable ids of its grains.
+struct ContactRecord {
+    std::uint32_t idLow, idHigh;
+    double xi;
+};
+
+class NeighborList {
+public:
+    explicit NeighborList(double skin);
+
+    double skin() const { return skin_; }
+
+    // True when some grain moved more than half the skin since the last build.
+    bool needsRebuild(const ParticleStore& store, const PeriodicBox& box) const;
+
+    // Sorts the grains by Morton cell, lists every pair closer than the sum of
+    // radii plus the skin, and carries each live contact's xi over by stable ids.
+    void rebuild(ParticleStore& store, const PeriodicBox& box);
+
+    // Contacts to restore at the next rebuild (stable ids, idLow < idHigh), e.g. from a file.
+    void seedHistory(std::vector<ContactRecord> contacts) { seeded_ = std::move(contacts); }
+
+    // Live contacts (xi != 0) by stable ids, in pair-list order.
+    std::vector<ContactRecord> history(const ParticleStore& store) const;
+
+    PairList& pairs() { return pairs_; }
+    const PairList& pairs() const { return pairs_; }
+    std::size_t rebuildCount() const { return rebuildCount_; }
+
+private:
+    double skin_;
+    PairList pairs_;
+    std::vector<ContactRecord> seeded_;
+    AlignedVector<double> x0_, z0_;  // positions at the last build
+    std::size_t rebuildCount_ = 0;
+};
+
+}  // namespace dem2d

@@ -1,0 +1,30 @@
+// Whole-system observables: energies, momenta, packing fraction (reduced units).
+#pragma once
+
+#include "contact_params.hpp"
+#include "neighbor_list.hpp"
+#include "particle_store.hpp"
+#include "periodic_box.hpp"
+
+namespace dem2d {
+
+struct Momentum {
+    double px = 0, pz = 0;  // linear (reduced, m d / t0)
+    double angular = 0;     // about the origin, orbital + spin (reduced, m d^2 / t0)
+};
+
+// Translational plus rotational kinetic energy of the free grains (reduced, P_w d^2).
+double kineticEnergy(const ParticleStore& store);
+
+// Elastic energy stored in the contacts: k_n delta^2 / 2 + k_t xi^2 / 2 (reduced, P_w d^2).
+double elasticEnergy(const ParticleStore& store, const PairList& pairs, const PeriodicBox& box,
+                     const ContactParams& params);
+
+// Momenta of the free grains. The angular part uses unwrapped-looking positions as
+// stored, so it is meaningful only while no grain crosses a periodic boundary.
+Momentum momentum(const ParticleStore& store);
+
+// Total disk area over the box area.
+double packingFraction(const ParticleStore& store, const PeriodicBox& box);
+
+}  // namespace dem2d

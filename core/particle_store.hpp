@@ -1,0 +1,64 @@
+// Structure-of-arrays store of every grain's state (free grains and wall grains).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "aligned_allocator.hpp"
+
+namespace dem2d {
+
+// What a grain is; wall grains are moved by their wall, not by the integrator.
+enum class GrainKind : std::uint8_t { Free = 0, Wall = 1 };
+
+// Data of one grain, used to add grains and in tests; the store itself is SoA.
+struct GrainState {
+    double x = 0, z = 0;    // position (reduced, d)
+    double vx = 0, vz = 0;  // velocity (reduced, d/t0)
+    double omega = 0;       // angular velocity (reduced, 1/t0), counter-clockwise in (x, z)
+    double radius = 0.5;    // (reduced, d)
+    double mass = 1;        // (reduced, m); 0 marks an immovable grain
+    GrainKind kind = GrainKind::Free;
+};
+
+// Every array holds size() live entries followed by padding up to a multiple of
+// c_lanePadding, so that a SIMD loop may read whole batches past the last grain.
+// Padding entries have zero radius and zero inverse mass.
+// Grains keep a stable id: re-ordering (permute) never loses identity.
+struct ParticleStore {
+    // Widest SIMD batch the kernels use: AVX-512 with float lanes.
+    static constexpr std::size_t c_lanePadding = 16;
+
+    AlignedVector<double> x, z, vx, vz, omega;
+    AlignedVector<double> fx, fz, torque;
+    AlignedVector<double> radius, invMass, invInertia;
+    AlignedVector<std::uint32_t> id;
+    AlignedVector<GrainKind> kind;
+
+    std::size_t size() const { return size_; }
+    std::size_t paddedSize() const { return x.size(); }
+
+    // Appends a grain and returns its index; its id is the number of grains
+    // added before it. Moment of inertia of a uniform disk, m D^2 / 8.
+    std::size_t add(const GrainState& grain);
+
+    // Reorders so that new index k holds the grain that was at order[k].
+    void permute(std::span<const std::uint32_t> order);
+
+    // State of the grain at index i.
+    GrainState grain(std::size_t i) const;
+
+    // Index of each stable id (inverse of the id array), valid after any permute.
+    std::size_t indexOfId(std::uint32_t grainId) const { return indexOfId_[grainId]; }
+
+    void clearForces();
+
+private:
+    void resizePadded(std::size_t n);
+
+    std::size_t size_ = 0;
+    AlignedVector<std::uint32_t> indexOfId_;
+};
+
+}  // namespace dem2d

@@ -1,0 +1,52 @@
+// The dem2d command-line program: run a profile, print a resolved profile, list kernels.
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "kernels/kernel_table.hpp"
+#include "profile_loader.hpp"
+#include "run_command.hpp"
+#include "version.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App app{"dem2d: discrete-element simulation of dense 2D granular flows"};
+    app.set_version_flag("--version", std::string(dem2d::c_version) + " (" + dem2d::c_gitHash + ")");
+    app.require_subcommand(1);
+
+    dem2d::RunOptions run;
+    auto* runCommand = app.add_subcommand("run", "Run a profile and write its run directory");
+    runCommand->add_option("profile", run.profilePath, "TOML run profile")->required()->check(CLI::ExistingFile);
+    runCommand->add_option("--set", run.overrides, "Override a profile value: section.key=value (repeatable)");
+    runCommand->add_option("--out", run.outDirectory, "Run directory (default: the profile's output.directory)");
+    runCommand->add_flag("--quiet,-q", run.quiet, "No progress line on stderr");
+
+    std::string profilePath;
+    std::vector<std::string> overrides;
+    auto* profileCommand = app.add_subcommand("profile", "Print a profile with every default filled in");
+    profileCommand->add_option("profile", profilePath, "TOML run profile")->required()->check(CLI::ExistingFile);
+    profileCommand->add_option("--set", overrides, "Override a profile value: section.key=value (repeatable)");
+
+    auto* kernelsCommand = app.add_subcommand("kernels", "List the contact-force kernel variants built in");
+
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (*runCommand) return dem2d::runProfile(run);
+        if (*profileCommand) {
+            std::cout << dem2d::loadProfile(profilePath, overrides).resolvedToml;
+            return 0;
+        }
+        if (*kernelsCommand) {
+            for (const auto& k : dem2d::contactKernels()) fmt::print("{}\n", k.name);
+            return 0;
+        }
+    } catch (const dem2d::ProfileError& e) {
+        fmt::print(stderr, "dem2d: invalid profile:\n{}\n", e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "dem2d: {}\n", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,38 @@
+// The first scene: grains in a doubly periodic box, inserted without overlap, compressed to a
+// target pressure and relaxed.
+#pragma once
+
+#include <functional>
+
+#include "core/particle_store.hpp"
+#include "core/periodic_box.hpp"
+#include "core/random.hpp"
+#include "run_profile.hpp"
+#include "simulation.hpp"
+
+namespace dem2d {
+
+// Random sequential insertion of scene.grains disks (diameters uniform in
+// [diameter_min, diameter_max]) into the scene's box, at rest, with no overlap.
+ParticleStore insertRandomGrains(const PackingSceneSettings& scene, const PeriodicBox& box, Random& random);
+
+struct PreparationReport {
+    double time = 0;            // simulated preparation time (reduced, t0)
+    std::uint64_t steps = 0;
+    double pressure = 0;        // at the end (reduced, P_w)
+    double packingFraction = 0;
+    double kineticEnergyPerGrain = 0;  // (reduced, P_w d^2)
+    bool converged = false;
+};
+
+// Servo-controls the box size (isotropic affine strain rate, at most
+// max_strain_rate) until the pressure is within the tolerance of the target and
+// the kinetic energy per grain is below its threshold, or max_time passes.
+// progress(fractionOfMaxTime) is called now and then.
+PreparationReport compressToPressure(Simulation& sim, double pressure, const PreparationSettings& settings,
+                                     const std::function<void(double)>& progress = {});
+
+// Copies of the store side by side, nx along x and nz along z (box grows to match).
+ParticleStore tilePeriodically(const ParticleStore& store, PeriodicBox& box, int nx, int nz);
+
+}  // namespace dem2d

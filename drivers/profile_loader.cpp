@@ -1,0 +1,306 @@
+// Profile loading: defaults, file and overrides merged as TOML, checked key by key and range by range.
+#include "profile_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "core/contact_params.hpp"
+#include "kernels/kernel_table.hpp"
+
+namespace dem2d {
+
+namespace {
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+            diagonal = up;
+        }
+    }
+    return row[b.size()];
+}
+
+// " (did you mean 'x'?)" for the closest candidate, if close enough.
+std::string didYouMean(const std::string& name, const std::vector<std::string>& candidates) {
+    std::string best;
+    std::size_t bestDistance = std::string::npos;
+    for (const auto& c : candidates) {
+        const std::size_t d = editDistance(name, c);
+        if (d < bestDistance) bestDistance = d, best = c;
+    }
+    const std::size_t tolerated = std::max<std::size_t>(2, name.size() / 3);
+    return bestDistance <= tolerated ? " (did you mean '" + best + "'?)" : "";
+}
+
+std::string typeName(toml::node_type t) {
+    switch (t) {
+        case toml::node_type::string: return "a string";
+        case toml::node_type::integer: return "an integer";
+        case toml::node_type::floating_point: return "a number";
+        case toml::node_type::boolean: return "a boolean";
+        case toml::node_type::table: return "a table";
+        case toml::node_type::array: return "an array";
+        default: return "a date/time";
+    }
+}
+
+// A value is acceptable if its type is the default's, or an integer where a number is expected.
+bool typeCompatible(toml::node_type wanted, toml::node_type given) {
+    return wanted == given || (wanted == toml::node_type::floating_point && given == toml::node_type::integer);
+}
+
+std::string where(const std::string& file, const toml::source_region& region) {
+    return file + ":" + std::to_string(region.begin.line);
+}
+
+class ProfileBuilder {
+public:
+    explicit ProfileBuilder(std::string sourceName) : source_(std::move(sourceName)) {
+        defaults_ = toml::parse(std::string_view(defaultProfileText()), std::string_view("defaults.toml"));
+        resolved_ = defaults_;
+        for (auto&& [section, table] : defaults_)
+            for (auto&& [key, value] : *table.as_table()) location_[std::string(section.str()) + "." + std::string(key.str())] = "defaults";
+    }
+
+    void mergeFile(const std::string& text) {
+        toml::table user;
+        try {
+            user = toml::parse(std::string_view(text), std::string_view(source_));
+        } catch (const toml::parse_error& e) {
+            throw ProfileError(where(source_, e.source()) + ": TOML syntax error: " + std::string(e.description()));
+        }
+        for (auto&& [section, node] : user) {
+            const std::string sectionName(section.str());
+            const toml::table* defaultSection = defaults_[sectionName].as_table();
+            if (!defaultSection) {
+                error(where(source_, section.source()), "unknown section [" + sectionName + "]" +
+                                                            didYouMean(sectionName, sectionNames()));
+                continue;
+            }
+            if (!node.is_table()) {
+                error(where(source_, section.source()), "'" + sectionName + "' must be a table [" + sectionName + "]");
+                continue;
+            }
+            for (auto&& [key, value] : *node.as_table())
+                assign(sectionName, std::string(key.str()), value, where(source_, key.source()));
+        }
+    }
+
+    void applyOverride(const std::string& assignment) {
+        const auto eq = assignment.find('=');
+        const std::string loc = "--set " + assignment;
+        const auto dot = assignment.find('.');
+        if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+            error(loc, "expected section.key=value");
+            return;
+        }
+        const std::string section = assignment.substr(0, dot);
+        const std::string key = assignment.substr(dot + 1, eq - dot - 1);
+        const std::string valueText = assignment.substr(eq + 1);
+        if (!defaults_[section].as_table()) {
+            error(loc, "unknown section [" + section + "]" + didYouMean(section, sectionNames()));
+            return;
+        }
+        toml::table parsed;
+        try {
+            parsed = toml::parse(std::string_view("value = " + valueText));
+        } catch (const toml::parse_error&) {
+            // not TOML: take it as a bare string (paths, names)
+            parsed.insert_or_assign("value", valueText);
+        }
+        assign(section, key, *parsed.get("value"), loc);
+    }
+
+    void error(const std::string& loc, const std::string& message) { errors_.push_back(loc + ": " + message); }
+
+    void throwIfErrors() const {
+        if (errors_.empty()) return;
+        std::string all;
+        for (const auto& e : errors_) all += e + "\n";
+        all.pop_back();
+        throw ProfileError(all);
+    }
+
+    const std::string& location(const std::string& key) const { return location_.at(key); }
+    const toml::table& resolved() const { return resolved_; }
+
+    double number(const std::string& key) const { return *resolved_.at_path(key).value<double>(); }
+    std::int64_t integer(const std::string& key) const { return *resolved_.at_path(key).value<std::int64_t>(); }
+    std::string text(const std::string& key) const { return *resolved_.at_path(key).value<std::string>(); }
+
+    // Records a range violation of key unless ok.
+    void require(bool ok, const std::string& key, const std::string& rule) {
+        if (ok) return;
+        std::ostringstream value;
+        value << resolved_.at_path(key);
+        error(location(key), key + " = " + value.str() + ": " + rule);
+    }
+
+private:
+    std::vector<std::string> sectionNames() const {
+        std::vector<std::string> names;
+        for (auto&& [s, t] : defaults_) names.emplace_back(s.str());
+        return names;
+    }
+
+    void assign(const std::string& section, const std::string& key, const toml::node& value, const std::string& loc) {
+        const toml::table& defaultSection = *defaults_[section].as_table();
+        const toml::node* wanted = defaultSection.get(key);
+        if (!wanted) {
+            std::vector<std::string> keys;
+            for (auto&& [k, v] : defaultSection) keys.emplace_back(k.str());
+            error(loc, "unknown key '" + section + "." + key + "'" + didYouMean(key, keys));
+            return;
+        }
+        if (!typeCompatible(wanted->type(), value.type())) {
+            error(loc, section + "." + key + " must be " + typeName(wanted->type()) + ", not " + typeName(value.type()));
+            return;
+        }
+        auto& target = *resolved_[section].as_table();
+        if (wanted->type() == toml::node_type::floating_point)
+            target.insert_or_assign(key, *value.value<double>());
+        else
+            target.insert_or_assign(key, value);
+        location_[section + "." + key] = loc;
+    }
+
+    std::string source_;
+    toml::table defaults_, resolved_;
+    std::map<std::string, std::string> location_;
+    std::vector<std::string> errors_;
+};
+
+RunProfile toProfile(ProfileBuilder& b) {
+    RunProfile p;
+    p.scene.type = b.text("scene.type");
+    p.scene.grains = b.integer("scene.grains");
+    p.scene.lx = b.number("scene.lx");
+    p.scene.lz = b.number("scene.lz");
+    p.scene.diameterMin = b.number("scene.diameter_min");
+    p.scene.diameterMax = b.number("scene.diameter_max");
+    p.scene.grainMass = b.number("scene.grain_mass");
+    p.scene.pressure = b.number("scene.pressure");
+    p.scene.initialConfiguration = b.text("scene.initial_configuration");
+    p.preparation.maxStrainRate = b.number("preparation.max_strain_rate");
+    p.preparation.pressureTolerance = b.number("preparation.pressure_tolerance");
+    p.preparation.kineticEnergyPerGrain = b.number("preparation.kinetic_energy_per_grain");
+    p.preparation.maxTime = b.number("preparation.max_time");
+    p.contact.kn = b.number("contact.kn");
+    p.contact.ktOverKn = b.number("contact.kt_over_kn");
+    p.contact.restitution = b.number("contact.restitution");
+    p.contact.friction = b.number("contact.friction");
+    p.contact.tangentialDampingRatio = b.number("contact.tangential_damping_ratio");
+    p.numerics.stepsPerCollision = b.number("numerics.n_c");
+    p.numerics.skin = b.number("numerics.skin");
+    p.numerics.kernel = b.text("numerics.kernel");
+    p.numerics.seed = static_cast<std::uint64_t>(b.integer("numerics.seed"));
+    p.runDuration = b.number("run.duration");
+    p.guards.maxOverlapFraction = b.number("guards.max_overlap_fraction");
+    p.guards.maxKineticEnergyPerGrain = b.number("guards.max_kinetic_energy_per_grain");
+    p.guardInterval = b.integer("guards.check_interval");
+    p.output.directory = b.text("output.directory");
+    p.output.thermoInterval = b.integer("output.thermo_interval");
+    return p;
+}
+
+void validate(ProfileBuilder& b, const RunProfile& p) {
+    const auto& s = p.scene;
+    b.require(s.type == "periodic_packing", "scene.type", "unknown scene (available: periodic_packing)");
+    b.require(s.grains >= 1, "scene.grains", "must be at least 1");
+    b.require(s.lx > 0, "scene.lx", "must be positive");
+    b.require(s.lz > 0, "scene.lz", "must be positive");
+    b.require(s.diameterMin > 0, "scene.diameter_min", "must be positive");
+    b.require(s.diameterMax >= s.diameterMin, "scene.diameter_max", "must be at least scene.diameter_min");
+    b.require(s.grainMass > 0, "scene.grain_mass", "must be positive");
+    b.require(s.pressure > 0, "scene.pressure", "must be positive");
+    if (s.initialConfiguration.empty() && s.lx > 0 && s.lz > 0 && s.diameterMin > 0) {
+        // random insertion jams near packing fraction 0.55: ask for at most 0.5
+        const double dMin = s.diameterMin, dMax = std::max(s.diameterMax, dMin);
+        const double meanSquare = (dMax * dMax + dMax * dMin + dMin * dMin) / 3;
+        const double fraction = static_cast<double>(s.grains) * M_PI / 4 * meanSquare / (s.lx * s.lz);
+        b.require(fraction <= 0.5, "scene.grains",
+                  "more grains than fit the box: initial packing fraction " + std::to_string(fraction) +
+                      " exceeds 0.5, the limit of random insertion (enlarge scene.lx / scene.lz)");
+        const double cutoff = 2 * (dMax + p.numerics.skin);
+        b.require(s.lx >= cutoff, "scene.lx", "box period must be at least twice (diameter_max + skin)");
+        b.require(s.lz >= cutoff, "scene.lz", "box period must be at least twice (diameter_max + skin)");
+    }
+
+    const auto& pr = p.preparation;
+    b.require(pr.maxStrainRate > 0, "preparation.max_strain_rate", "must be positive");
+    b.require(pr.pressureTolerance > 0 && pr.pressureTolerance < 1, "preparation.pressure_tolerance", "must be in (0, 1)");
+    b.require(pr.kineticEnergyPerGrain > 0, "preparation.kinetic_energy_per_grain", "must be positive");
+    b.require(pr.maxTime >= 0, "preparation.max_time", "must be non-negative");
+
+    const auto& c = p.contact;
+    b.require(c.kn > 0, "contact.kn", "must be positive");
+    b.require(c.ktOverKn >= 0, "contact.kt_over_kn", "must be non-negative");
+    b.require(c.restitution > 0 && c.restitution <= 1, "contact.restitution", "must be in (0, 1]");
+    b.require(c.friction >= 0, "contact.friction", "must be non-negative");
+    b.require(!(c.friction > 0 && !(c.ktOverKn > 0)), "contact.kt_over_kn",
+              "must be positive when contact.friction > 0 (the tangential spring carries friction)");
+    b.require(c.tangentialDampingRatio >= 0, "contact.tangential_damping_ratio", "must be non-negative");
+
+    const auto& n = p.numerics;
+    b.require(n.skin > 0, "numerics.skin", "must be positive");
+    try {
+        backendByName(n.kernel);
+    } catch (const std::invalid_argument& e) {
+        b.require(false, "numerics.kernel", e.what());
+    }
+    b.require(p.runDuration >= 0, "run.duration", "must be non-negative");
+    b.require(p.guards.maxOverlapFraction > 0, "guards.max_overlap_fraction", "must be positive");
+    b.require(p.guards.maxKineticEnergyPerGrain > 0, "guards.max_kinetic_energy_per_grain", "must be positive");
+    b.require(p.guardInterval >= 1, "guards.check_interval", "must be at least 1");
+    b.require(p.output.thermoInterval >= 1, "output.thermo_interval", "must be at least 1");
+    b.require(!p.output.directory.empty(), "output.directory", "must not be empty");
+
+    // the time-step bound depends on a valid contact law
+    if (c.kn > 0 && c.restitution > 0 && c.restitution <= 1 && c.friction >= 0 && c.ktOverKn >= 0 &&
+        s.grainMass > 0 && c.tangentialDampingRatio >= 0 && !(c.friction > 0 && !(c.ktOverKn > 0))) {
+        const ContactParams params = deriveContactParams(c, s.grainMass);
+        const int minimum = minimumStepsPerCollision(params);
+        b.require(n.stepsPerCollision >= minimum, "numerics.n_c",
+                  "below the stability bound n_c >= " + std::to_string(minimum) +
+                      " for these contact parameters (half the velocity-Verlet critical step)");
+    }
+}
+
+}  // namespace
+
+RunProfile loadProfileFromString(const std::string& text, const std::string& sourceName,
+                                 const std::vector<std::string>& overrides) {
+    ProfileBuilder builder(sourceName);
+    builder.mergeFile(text);
+    for (const auto& o : overrides) builder.applyOverride(o);
+    builder.throwIfErrors();
+    RunProfile profile = toProfile(builder);
+    validate(builder, profile);
+    builder.throwIfErrors();
+    std::ostringstream os;
+    os << "# resolved dem2d profile (from " << sourceName << ", all defaults filled in)\n" << builder.resolved() << "\n";
+    profile.resolvedToml = os.str();
+    profile.source = sourceName;
+    return profile;
+}
+
+RunProfile loadProfile(const std::string& path, const std::vector<std::string>& overrides) {
+    std::ifstream in(path);
+    if (!in) throw ProfileError(path + ": cannot open the profile");
+    std::stringstream text;
+    text << in.rdbuf();
+    return loadProfileFromString(text.str(), path, overrides);
+}
+
+}  // namespace dem2d

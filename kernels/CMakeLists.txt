@@ -1,0 +1,5 @@
+# kernels: the contact law, the reference and fast pair kernels, the kernel table. Uses core.
+add_library(dem2d_kernels STATIC
+  reference_kernel.cpp
+  kernel_table.cpp)
+target_link_libraries(dem2d_kernels PUBLIC dem2d_core)

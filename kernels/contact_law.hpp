@@ -1,0 +1,82 @@
+// The contact law of PHYSICS.md section 3, written once for any value type (double or a SIMD batch).
+#pragma once
+
+#include <cmath>
+
+#include "core/contact_params.hpp"
+#include "variant_axes.hpp"
+
+namespace dem2d {
+
+// Scalar counterparts of the SIMD operations the law uses, found by overload
+// resolution for double and by argument-dependent lookup for SIMD batches.
+inline double select(bool condition, double a, double b) { return condition ? a : b; }
+
+// Relative state of a pair (i, j): separation and velocity of i with respect to j.
+template <class T>
+struct PairState {
+    T dx, dz;          // x_i - x_j, minimum image (reduced, d)
+    T dvx, dvz;        // v_i - v_j (reduced, d/t0)
+    T ri, rj;          // radii (reduced, d)
+    T omegai, omegaj;  // angular velocities (reduced, 1/t0)
+    T invMassSum;      // 1/m_i + 1/m_j (reduced, 1/m)
+};
+
+// Force on i (the force on j is its opposite) and the torque on each grain.
+template <class T>
+struct PairForce {
+    T fx, fz;
+    T torqueI, torqueJ;
+    T overlap;  // delta where touching, else 0 (reduced, d)
+};
+
+// One evaluation of the law. xi is the pair's tangential spring, updated in place
+// (kept while touching, reset to 0 when the contact opens). dt advances xi.
+// Contact point: the middle of the overlap, at lever arms R_i - delta/2 and
+// R_j - delta/2 that add up to the centre distance, so that torques conserve
+// angular momentum exactly.
+template <Friction friction, class T>
+inline PairForce<T> hookeContact(const ContactParams& p, const PairState<T>& s, T& xi, double dt) {
+    using std::abs;
+    using std::max;
+    using std::sqrt;
+    const T zero(0.0);
+    const T dist2 = s.dx * s.dx + s.dz * s.dz;
+    const T sumR = s.ri + s.rj;
+    const auto touching = dist2 < sumR * sumR;
+    const T dist = sqrt(dist2);
+    const T nx = s.dx / dist, nz = s.dz / dist;  // unit normal from j to i
+    const T delta = select(touching, sumR - dist, zero);
+    const T eta = T(p.dampingPrefactor) * sqrt(T(1.0) / s.invMassSum);
+    const T vn = s.dvx * nx + s.dvz * nz;  // > 0 when separating
+
+    // normal force: spring + dashpot, clamped at zero (no attraction)
+    const T fn = select(touching, max(T(p.kn) * delta - eta * vn, zero), zero);
+
+    PairForce<T> out{fn * nx, fn * nz, zero, zero, delta};
+    if constexpr (friction == Friction::Coulomb) {
+        const T half = T(0.5) * delta;
+        const T ai = s.ri - half, aj = s.rj - half;
+        // tangential velocity of i relative to j at the contact point, along t = (-nz, nx)
+        const T vt = s.dvz * nx - s.dvx * nz - (ai * s.omegai + aj * s.omegaj);
+        const T etaT = T(p.tangentialDampingRatio) * eta;
+        const T xiTrial = xi + vt * T(dt);
+        const T ftTrial = -T(p.kt) * xiTrial - etaT * vt;
+        // Coulomb: cap |F_t| at f F_n and rescale the spring to match (Cundall & Strack)
+        const T limit = T(p.friction) * fn;
+        const auto slips = abs(ftTrial) > limit;
+        const T ftCapped = select(ftTrial < zero, -limit, limit);
+        const T ft = select(touching, select(slips, ftCapped, ftTrial), zero);
+        const T xiSlid = -(ftCapped + etaT * vt) / T(p.kt);
+        xi = select(touching, select(slips, xiSlid, xiTrial), zero);
+        out.fx = out.fx - ft * nz;
+        out.fz = out.fz + ft * nx;
+        out.torqueI = -ai * ft;
+        out.torqueJ = -aj * ft;
+    } else {
+        xi = zero;
+    }
+    return out;
+}
+
+}  // namespace dem2d

@@ -1,0 +1,54 @@
+// Scalar reference kernel: one pair at a time, in list order, double precision.
+#include "reference_kernel.hpp"
+
+#include "contact_law.hpp"
+
+namespace dem2d {
+
+template <Friction friction>
+void referenceContactForces(const ContactParams& params, ParticleStore& s, PairList& pairs,
+                            const PeriodicBox& box, double dt, ForceDiagnostics& diag) {
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+        const auto i = pairs.i[p], j = pairs.j[p];
+        PairState<double> pair{};
+        pair.dx = s.x[i] - s.x[j];
+        pair.dz = s.z[i] - s.z[j];
+        box.minimumImage(pair.dx, pair.dz);
+        pair.dvx = s.vx[i] - s.vx[j];
+        pair.dvz = s.vz[i] - s.vz[j];
+        pair.ri = s.radius[i];
+        pair.rj = s.radius[j];
+        pair.omegai = s.omega[i];
+        pair.omegaj = s.omega[j];
+        pair.invMassSum = s.invMass[i] + s.invMass[j];
+
+        const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[p], dt);
+        if (f.overlap <= 0) continue;
+
+        s.fx[i] += f.fx;
+        s.fz[i] += f.fz;
+        s.fx[j] -= f.fx;
+        s.fz[j] -= f.fz;
+        s.torque[i] += f.torqueI;
+        s.torque[j] += f.torqueJ;
+
+        ++diag.contacts;
+        diag.virialXX += pair.dx * f.fx;
+        diag.virialZZ += pair.dz * f.fz;
+        diag.virialXZ += pair.dx * f.fz;
+        diag.virialZX += pair.dz * f.fx;
+        const double overlapFraction = f.overlap / (pair.ri + pair.rj);
+        if (overlapFraction > diag.maxOverlapFraction) {
+            diag.maxOverlapFraction = overlapFraction;
+            diag.maxOverlapIdI = s.id[i];
+            diag.maxOverlapIdJ = s.id[j];
+        }
+    }
+}
+
+template void referenceContactForces<Friction::Off>(const ContactParams&, ParticleStore&, PairList&,
+                                                     const PeriodicBox&, double, ForceDiagnostics&);
+template void referenceContactForces<Friction::Coulomb>(const ContactParams&, ParticleStore&, PairList&,
+                                                         const PeriodicBox&, double, ForceDiagnostics&);
+
+}  // namespace dem2d
