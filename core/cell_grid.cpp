@@ -44,17 +44,24 @@ std::uint32_t CellGrid::cellRankOf(double x, double z) const {
 
 void CellGrid::sortByCell(const ParticleStore& store, std::vector<std::uint32_t>& order,
                           std::vector<std::uint32_t>& cellStart) const {
+    // key (cell rank, stable id): the order depends only on positions and ids,
+    // never on the order the grains were in before
     const std::size_t n = store.size();
-    std::vector<std::uint32_t> rank(n);
+    std::vector<std::uint64_t> keys(n);
     cellStart.assign(cellCount() + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
-        rank[i] = cellRankOf(store.x[i], store.z[i]);
-        ++cellStart[rank[i] + 1];
+        const std::uint32_t rank = cellRankOf(store.x[i], store.z[i]);
+        keys[i] = (static_cast<std::uint64_t>(rank) << 32) | static_cast<std::uint64_t>(i);
+        ++cellStart[rank + 1];
     }
+    std::sort(keys.begin(), keys.end(), [&](std::uint64_t a, std::uint64_t b) {
+        const std::uint32_t rankA = static_cast<std::uint32_t>(a >> 32), rankB = static_cast<std::uint32_t>(b >> 32);
+        if (rankA != rankB) return rankA < rankB;
+        return store.id[a & 0xffffffffu] < store.id[b & 0xffffffffu];
+    });
     std::partial_sum(cellStart.begin(), cellStart.end(), cellStart.begin());
-    std::vector<std::uint32_t> next(cellStart.begin(), cellStart.end() - 1);
     order.resize(n);
-    for (std::size_t i = 0; i < n; ++i) order[next[rank[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(keys[k] & 0xffffffffu);
 }
 
 int CellGrid::neighbourCells(std::uint32_t rank, std::array<std::uint32_t, 9>& out) const {

@@ -23,7 +23,7 @@ public:
     // Rank of the cell holding (x, z) in Morton order (0 .. cellCount-1).
     std::uint32_t cellRankOf(double x, double z) const;
 
-    // Order of grains sorted by cell rank (stable: ties keep index order), and
+    // Order of grains sorted by cell rank, then by stable id within a cell, and
     // the start of each cell's range in that order (cellCount + 1 entries).
     void sortByCell(const ParticleStore& store, std::vector<std::uint32_t>& order,
                     std::vector<std::uint32_t>& cellStart) const;

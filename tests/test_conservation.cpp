@@ -1,0 +1,82 @@
+// Conservation laws: energy of an elastic frictionless gas, linear and angular momentum.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "core/observables.hpp"
+#include "scene_fixtures.hpp"
+
+using namespace dem2d;
+
+TEST_SUITE("physics") {
+    TEST_CASE("e = 1, f = 0: a dense gas conserves energy over 1e5 steps") {
+        // 150 grains at packing fraction 0.45 in a periodic box, speeds ~ 1.
+        // Velocity Verlet is symplectic for the conservative linear spring; its
+        // energy error is bounded, of order (omega dt)^2 times the elastic energy
+        // in the contacts, so n_c = 500 keeps it below 1e-6 of the total (the bound).
+        const ContactParams params = deriveContactParams(test::paperContact(1.0, 0.0), 1.0);
+        const PeriodicBox box{16, 16, true};
+        Simulation sim(test::randomGas(150, box, 7), box, params, test::stepSettings(params, 500));
+        for (std::size_t k = 0; k < sim.store().size(); ++k) sim.store().omega[k] = 0;
+        auto energy = [&] {
+            return kineticEnergy(sim.store()) +
+                   elasticEnergy(sim.store(), sim.neighborList().pairs(), sim.box(), sim.contact());
+        };
+        const double e0 = energy();
+        double worst = 0;
+        std::size_t collisionsSeen = 0;
+        for (int block = 0; block < 100; ++block) {
+            sim.run(1000);
+            collisionsSeen += sim.forces().contacts;
+            worst = std::max(worst, std::abs(energy() / e0 - 1));
+        }
+        CAPTURE(worst);
+        CHECK(collisionsSeen > 10);  // it is a gas that collides, not free flight
+        CHECK(worst < 1e-6);
+    }
+
+    TEST_CASE("linear momentum is conserved to round-off in a periodic frictional gas") {
+        // Each pair adds +F to i and -F to j, so the sum changes only by rounding:
+        // tolerance 1e-12 of the total momentum scale N * m * v.
+        const ContactParams params = deriveContactParams(test::paperContact(0.9, 0.4), 1.0);
+        const PeriodicBox box{16, 16, true};
+        Simulation sim(test::randomGas(150, box, 11), box, params, test::stepSettings(params, 50));
+        const Momentum m0 = momentum(sim.store());
+        sim.run(20000);
+        const Momentum m1 = momentum(sim.store());
+        CHECK(std::abs(m1.px - m0.px) < 1e-12 * 150);
+        CHECK(std::abs(m1.pz - m0.pz) < 1e-12 * 150);
+    }
+
+    TEST_CASE("angular momentum (orbital + spin) is conserved to round-off without walls") {
+        // A frictional cluster far from any periodic boundary: with the contact
+        // point at the middle of the overlap the lever arms add up to the centre
+        // distance, so torques and the moment of the pair force cancel exactly.
+        // Tolerance 1e-11 of the angular momentum scale N m v L.
+        const ContactParams params = deriveContactParams(test::paperContact(0.9, 0.4), 1.0);
+        const PeriodicBox box{200, 200, true};
+        ParticleStore store;
+        Random random(3);
+        for (int row = 0; row < 6; ++row)
+            for (int col = 0; col < 6; ++col) {
+                GrainState g;
+                g.radius = 0.5 * random.uniform(0.8, 1.2);
+                g.x = 100 + 1.25 * col;
+                g.z = 100 + 1.25 * row;
+                g.vx = random.uniform(-1, 1) - 0.1 * (g.x - 103);  // converging
+                g.vz = random.uniform(-1, 1) - 0.1 * (g.z - 103);
+                g.omega = random.uniform(-2, 2);
+                store.add(g);
+            }
+        Simulation sim(std::move(store), box, params, test::stepSettings(params, 50));
+        const Momentum m0 = momentum(sim.store());
+        std::size_t contacts = 0;
+        for (int k = 0; k < 40; ++k) {
+            sim.run(500);
+            contacts += sim.forces().contacts;
+        }
+        const Momentum m1 = momentum(sim.store());
+        CHECK(contacts > 0);
+        CHECK(std::abs(m1.angular - m0.angular) < 1e-11 * 36 * 100);
+    }
+}

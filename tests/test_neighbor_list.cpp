@@ -1,0 +1,129 @@
+// Verlet list against a brute-force O(N^2) search, periodic images included; Morton codes; store identity.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "core/cell_grid.hpp"
+#include "core/morton.hpp"
+#include "core/neighbor_list.hpp"
+#include "scene_fixtures.hpp"
+
+using namespace dem2d;
+
+namespace {
+
+using PairSet = std::set<std::pair<std::uint32_t, std::uint32_t>>;
+
+PairSet bruteForce(const ParticleStore& s, const PeriodicBox& box, double skin) {
+    PairSet out;
+    for (std::size_t a = 0; a < s.size(); ++a)
+        for (std::size_t b = a + 1; b < s.size(); ++b) {
+            double dx = s.x[a] - s.x[b], dz = s.z[a] - s.z[b];
+            box.minimumImage(dx, dz);
+            const double reach = s.radius[a] + s.radius[b] + skin;
+            if (dx * dx + dz * dz < reach * reach) out.insert(std::minmax(s.id[a], s.id[b]));
+        }
+    return out;
+}
+
+PairSet listed(const ParticleStore& s, const PairList& pairs) {
+    PairSet out;
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+        REQUIRE(s.id[pairs.i[p]] < s.id[pairs.j[p]]);  // orientation convention
+        const bool inserted = out.insert({s.id[pairs.i[p]], s.id[pairs.j[p]]}).second;
+        REQUIRE(inserted);  // no pair twice
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_SUITE("unit") {
+    TEST_CASE("Morton codes interleave bits") {
+        CHECK(mortonCode(0, 0) == 0);
+        CHECK(mortonCode(1, 0) == 1);
+        CHECK(mortonCode(0, 1) == 2);
+        CHECK(mortonCode(3, 3) == 15);
+        CHECK(mortonCode(0xffff, 0) == 0x55555555u);
+    }
+
+    TEST_CASE("neighbour list equals brute force on random configurations, periodic images included") {
+        struct Case {
+            double lx, lz;
+            bool periodicZ;
+            std::size_t n;
+            double skin;
+        };
+        // small boxes (2-3 cells a side, where stencil cells repeat), tall, wide, walls-like (z open)
+        const Case cases[] = {{5.0, 5.0, true, 10, 0.3},   {7.3, 6.1, true, 25, 0.5}, {30, 8, true, 150, 0.3},
+                              {9, 40, true, 200, 0.2},      {20, 20, false, 250, 0.3}, {6.5, 30, false, 60, 0.7},
+                              {40, 40, true, 900, 0.3}};
+        for (const auto& c : cases) {
+            for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+                CAPTURE(c.lx);
+                CAPTURE(c.lz);
+                CAPTURE(seed);
+                const PeriodicBox box{c.lx, c.lz, c.periodicZ};
+                ParticleStore store = test::randomGas(c.n, PeriodicBox{c.lx, c.lz, true}, seed);
+                // overlaps allowed too: jitter some grains onto others
+                for (std::size_t k = 0; k + 1 < store.size(); k += 7) store.x[k] = store.x[k + 1] + 0.3;
+                for (std::size_t k = 0; k < store.size(); ++k) box.wrap(store.x[k], store.z[k]);
+                NeighborList list(c.skin);
+                list.rebuild(store, box);
+                CHECK(listed(store, list.pairs()) == bruteForce(store, box, c.skin));
+            }
+        }
+    }
+
+    TEST_CASE("rebuild is triggered by a displacement beyond half the skin, periodic wrap included") {
+        const PeriodicBox box{10, 10, true};
+        ParticleStore store = test::randomGas(30, box, 4);
+        NeighborList list(0.4);
+        list.rebuild(store, box);
+        CHECK_FALSE(list.needsRebuild(store, box));
+        const std::size_t k = 3;
+        store.x[k] += 0.19;
+        CHECK_FALSE(list.needsRebuild(store, box));
+        store.x[k] += 0.02;
+        CHECK(list.needsRebuild(store, box));
+        // a move across the periodic boundary counts by its minimum image
+        store.x[k] -= 0.21;
+        store.x[k] += 10.0;
+        CHECK_FALSE(list.needsRebuild(store, box));
+    }
+
+    TEST_CASE("grains sorted by Morton cell keep their identity") {
+        const PeriodicBox box{20, 20, true};
+        ParticleStore store = test::randomGas(200, box, 8);
+        const ParticleStore original = store;
+        NeighborList list(0.3);
+        list.rebuild(store, box);
+        const CellGrid grid(box, 1.2 + 0.3, 0, 20);
+        std::uint32_t previous = 0;
+        bool reordered = false;
+        for (std::size_t k = 0; k < store.size(); ++k) {
+            const std::size_t was = original.indexOfId(store.id[k]);
+            reordered = reordered || was != k;
+            CHECK(store.x[k] == original.x[was]);
+            CHECK(store.radius[k] == original.radius[was]);
+            CHECK(store.indexOfId(store.id[k]) == k);
+            const std::uint32_t rank = grid.cellRankOf(store.x[k], store.z[k]);
+            CHECK(rank >= previous);  // non-decreasing Morton cell rank
+            previous = rank;
+        }
+        CHECK(reordered);
+    }
+
+    TEST_CASE("store arrays are 64-byte aligned and padded to the widest SIMD width") {
+        ParticleStore store = test::randomGas(37, PeriodicBox{20, 20, true}, 2);
+        CHECK(store.paddedSize() % ParticleStore::c_lanePadding == 0);
+        CHECK(store.paddedSize() >= store.size());
+        CHECK(reinterpret_cast<std::uintptr_t>(store.x.data()) % 64 == 0);
+        CHECK(reinterpret_cast<std::uintptr_t>(store.invMass.data()) % 64 == 0);
+        for (std::size_t k = store.size(); k < store.paddedSize(); ++k) {
+            CHECK(store.radius[k] == 0);
+            CHECK(store.invMass[k] == 0);
+        }
+    }
+}
