@@ -16,6 +16,8 @@ option(DEM2D_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # Every dependency comes from Debian's packages (scripts/install_deps.sh).
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Debian's xsimd exports a link to the target "xtl" without finding it
+find_package(xtl REQUIRED)
 find_package(xsimd REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

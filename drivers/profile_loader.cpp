@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "core/contact_params.hpp"
@@ -58,6 +59,16 @@ std::string typeName(toml::node_type t) {
 // A value is acceptable if its type is the default's, or an integer where a number is expected.
 bool typeCompatible(toml::node_type wanted, toml::node_type given) {
     return wanted == given || (wanted == toml::node_type::floating_point && given == toml::node_type::integer);
+}
+
+// A value as a user would type it: shortest round-trip decimals, quoted strings.
+std::string formatValue(toml::node_view<toml::node> node) {
+    if (node.is_floating_point()) return fmt::format("{}", *node.value<double>());
+    if (node.is_integer()) return fmt::format("{}", *node.value<std::int64_t>());
+    if (node.is_string()) return "'" + *node.value<std::string>() + "'";
+    std::ostringstream os;
+    os << node;
+    return os.str();
 }
 
 std::string where(const std::string& file, const toml::source_region& region) {
@@ -142,9 +153,7 @@ public:
     // Records a range violation of key unless ok.
     void require(bool ok, const std::string& key, const std::string& rule) {
         if (ok) return;
-        std::ostringstream value;
-        value << resolved_.at_path(key);
-        error(location(key), key + " = " + value.str() + ": " + rule);
+        error(location(key), key + " = " + formatValue(resolved_.at_path(key)) + ": " + rule);
     }
 
 private:

@@ -5,7 +5,26 @@ add_executable(dem_tests
   test_binary_collision.cpp
   test_conservation.cpp
   test_contact_history.cpp
-  test_neighbor_list.cpp)
+  test_neighbor_list.cpp
+  test_profile_loader.cpp
+  test_configuration_file.cpp
+  test_extremes.cpp
+  test_reproducibility.cpp)
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 doctest_discover_tests(dem_tests ADD_LABELS 1)
+
+# driver smoke tests: the dem2d program end to end
+add_test(NAME driver.run COMMAND dem2d run ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --quiet
+         --out ${CMAKE_CURRENT_BINARY_DIR}/smoke-run)
+add_test(NAME driver.profile COMMAND dem2d profile ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --set contact.friction=0)
+set_tests_properties(driver.profile PROPERTIES PASS_REGULAR_EXPRESSION "friction = 0")
+add_test(NAME driver.bad-profile COMMAND dem2d profile ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --set contact.kn=-1)
+set_tests_properties(driver.bad-profile PROPERTIES WILL_FAIL TRUE)
+add_test(NAME driver.restart-from-configuration COMMAND dem2d run ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --quiet
+         --set scene.initial_configuration=${CMAKE_CURRENT_BINARY_DIR}/smoke-run/final.config
+         --out ${CMAKE_CURRENT_BINARY_DIR}/smoke-restart)
+set_tests_properties(driver.restart-from-configuration PROPERTIES DEPENDS driver.run)
+set_tests_properties(driver.run driver.profile driver.bad-profile driver.restart-from-configuration
+                     PROPERTIES LABELS driver-smoke)

@@ -112,7 +112,7 @@ TEST_SUITE("physics") {
         CHECK(coarse < 5e-3);  // at n_c >= 100 the error stays below 5e-3 for e = 0.5
     }
 
-    TEST_CASE("the textbook damping formula would miss e; the solved damping ratio does not") {
+    TEST_CASE("the solved damping ratio restores e where the textbook formula misses it") {
         // With the textbook zeta the clamped law gives e = 0.90207 for a target 0.9
         // (independently integrated: Schwager & Poeschel, Granular Matter 2007).
         const double e = 0.9;

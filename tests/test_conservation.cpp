@@ -9,7 +9,7 @@
 using namespace dem2d;
 
 TEST_SUITE("physics") {
-    TEST_CASE("e = 1, f = 0: a dense gas conserves energy over 1e5 steps") {
+    TEST_CASE("an elastic frictionless dense gas conserves energy over 1e5 steps") {
         // 150 grains at packing fraction 0.45 in a periodic box, speeds ~ 1.
         // Velocity Verlet is symplectic for the conservative linear spring; its
         // energy error is bounded, of order (omega dt)^2 times the elastic energy

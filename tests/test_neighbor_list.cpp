@@ -48,7 +48,7 @@ TEST_SUITE("unit") {
         CHECK(mortonCode(0xffff, 0) == 0x55555555u);
     }
 
-    TEST_CASE("neighbour list equals brute force on random configurations, periodic images included") {
+    TEST_CASE("neighbour list equals brute force on random configurations with periodic images") {
         struct Case {
             double lx, lz;
             bool periodicZ;
@@ -76,7 +76,7 @@ TEST_SUITE("unit") {
         }
     }
 
-    TEST_CASE("rebuild is triggered by a displacement beyond half the skin, periodic wrap included") {
+    TEST_CASE("rebuild is triggered by a displacement beyond half the skin across periodic wrap") {
         const PeriodicBox box{10, 10, true};
         ParticleStore store = test::randomGas(30, box, 4);
         NeighborList list(0.4);

@@ -1,0 +1,113 @@
+// Run profiles: defaults, overrides, and a clear message (key, file, line) for each kind of bad input.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "profile_loader.hpp"
+
+using namespace dem2d;
+
+namespace {
+
+// The message of the ProfileError that loading text raises ("" if none).
+std::string errorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
+    try {
+        loadProfileFromString(text, "bad.toml", overrides);
+    } catch (const ProfileError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+    return haystack.find(needle) != std::string::npos;
+}
+
+}  // namespace
+
+TEST_SUITE("unit") {
+    TEST_CASE("an empty profile resolves to the documented defaults") {
+        const RunProfile p = loadProfileFromString("", "empty.toml");
+        CHECK(p.contact.kn == 1e4);
+        CHECK(p.contact.ktOverKn == 0.5);
+        CHECK(p.contact.restitution == 0.9);
+        CHECK(p.contact.friction == 0.4);
+        CHECK(p.numerics.stepsPerCollision == 50);
+        CHECK(p.scene.diameterMin == 0.8);
+        CHECK(p.scene.diameterMax == 1.2);
+        // the printable resolved profile names every key
+        CHECK(contains(p.resolvedToml, "kt_over_kn = 0.5"));
+        CHECK(contains(p.resolvedToml, "max_overlap_fraction"));
+        CHECK(contains(p.resolvedToml, "[preparation]"));
+    }
+
+    TEST_CASE("values come from the file and from --set with integers accepted for numbers") {
+        const RunProfile p = loadProfileFromString("[contact]\nkn = 20000\nfriction = 0.1\n", "x.toml",
+                                                   {"contact.friction=0", "output.directory=runs/elsewhere"});
+        CHECK(p.contact.kn == 2e4);
+        CHECK(p.contact.friction == 0.0);
+        CHECK(p.output.directory == "runs/elsewhere");
+    }
+
+    TEST_CASE("unknown keys and sections are refused with a did-you-mean hint and the line") {
+        const std::string e = errorOf("[contact]\nkn = 1e4\nrestitutoin = 0.5\n");
+        CHECK(contains(e, "bad.toml:3"));
+        CHECK(contains(e, "unknown key 'contact.restitutoin'"));
+        CHECK(contains(e, "did you mean 'restitution'?"));
+        const std::string s = errorOf("[contacts]\nkn = 1e4\n");
+        CHECK(contains(s, "bad.toml:1"));
+        CHECK(contains(s, "unknown section [contacts] (did you mean 'contact'?)"));
+        CHECK(contains(errorOf("", {"numerics.nc=50"}), "--set numerics.nc=50: unknown key 'numerics.nc' (did you mean 'n_c'?)"));
+    }
+
+    TEST_CASE("wrong types are refused with the expected type") {
+        const std::string e = errorOf("[contact]\nkn = \"stiff\"\n");
+        CHECK(contains(e, "bad.toml:2"));
+        CHECK(contains(e, "contact.kn must be a number, not a string"));
+        CHECK(contains(errorOf("[scene]\ngrains = 20.5\n"), "scene.grains must be an integer, not a number"));
+    }
+
+    TEST_CASE("physically invalid values are refused each with its rule") {
+        struct Case {
+            std::string text, expected;
+        };
+        const Case cases[] = {
+            {"[contact]\nkn = 0\n", "bad.toml:2: contact.kn = 0: must be positive"},
+            {"[contact]\nkn = -5.0\n", "bad.toml:2: contact.kn = -5: must be positive"},
+            {"[contact]\nrestitution = 1.5\n", "bad.toml:2: contact.restitution = 1.5: must be in (0, 1]"},
+            {"[contact]\nrestitution = 0\n", "contact.restitution = 0: must be in (0, 1]"},
+            {"[contact]\nfriction = -0.1\n", "bad.toml:2: contact.friction = -0.1: must be non-negative"},
+            {"[numerics]\nn_c = 3\n", "bad.toml:2: numerics.n_c = 3: below the stability bound n_c >= 4"},
+            {"[scene]\ngrains = 100000\n", "bad.toml:2: scene.grains = 100000: more grains than fit the box"},
+            {"[scene]\ndiameter_min = 1.3\n", "scene.diameter_max = 1.2: must be at least scene.diameter_min"},
+            {"[numerics]\nkernel = \"fast\"\n", "bad.toml:2: numerics.kernel = 'fast': unknown kernel backend 'fast'"},
+            {"[scene]\ntype = \"hourglass\"\n", "bad.toml:2: scene.type = 'hourglass': unknown scene"},
+        };
+        for (const auto& c : cases) {
+            CAPTURE(c.text);
+            const std::string e = errorOf(c.text);
+            CAPTURE(e);
+            CHECK(contains(e, c.expected));
+        }
+    }
+
+    TEST_CASE("every problem is reported at once and syntax errors give the line") {
+        const std::string e = errorOf("[contact]\nkn = -1.0\nfriction = -2.0\n");
+        CHECK(contains(e, "bad.toml:2"));
+        CHECK(contains(e, "bad.toml:3"));
+        CHECK(contains(errorOf("[contact]\nkn = = 3\n"), "bad.toml:2: TOML syntax error"));
+        CHECK(contains(errorOf("", {"contact.kn"}), "expected section.key=value"));
+    }
+
+    TEST_CASE("the profiles shipped in profiles/ all load") {
+        int count = 0;
+        for (const auto& entry : std::filesystem::directory_iterator(DEM2D_SOURCE_DIR "/profiles")) {
+            if (entry.path().extension() != ".toml") continue;
+            CAPTURE(entry.path().string());
+            CHECK_NOTHROW(loadProfile(entry.path().string()));
+            ++count;
+        }
+        CHECK(count >= 2);
+    }
+}
