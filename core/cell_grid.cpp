@@ -64,22 +64,28 @@ void CellGrid::sortByCell(const ParticleStore& store, std::vector<std::uint32_t>
     for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(keys[k] & 0xffffffffu);
 }
 
-int CellGrid::neighbourCells(std::uint32_t rank, std::array<std::uint32_t, 9>& out) const {
+void CellGrid::neighbourCells(std::uint32_t rank, std::vector<std::uint32_t>& out) const {
     const std::uint32_t cell = cellOfRank_[rank];
     const int cx = static_cast<int>(cell % static_cast<std::uint32_t>(nx_));
     const int cz = static_cast<int>(cell / static_cast<std::uint32_t>(nx_));
-    int count = 0;
+    out.clear();
+    auto addOnce = [&](std::uint32_t r) {
+        if (std::find(out.begin(), out.end(), r) == out.end()) out.push_back(r);
+    };
     for (int dz = -1; dz <= 1; ++dz) {
         int z = cz + dz;
+        const bool crossesBoundary = z < 0 || z >= nz_;
         if (box_.periodicZ) z = (z + nz_) % nz_;
-        else if (z < 0 || z >= nz_) continue;
+        else if (crossesBoundary) continue;
+        if (crossesBoundary && box_.sheared()) {
+            for (int x = 0; x < nx_; ++x) addOnce(rankOfCell_[static_cast<std::size_t>(z) * nx_ + x]);
+            continue;
+        }
         for (int dx = -1; dx <= 1; ++dx) {
             const int x = (cx + dx + nx_) % nx_;
-            const std::uint32_t r = rankOfCell_[static_cast<std::size_t>(z) * nx_ + x];
-            if (std::find(out.begin(), out.begin() + count, r) == out.begin() + count) out[count++] = r;
+            addOnce(rankOfCell_[static_cast<std::size_t>(z) * nx_ + x]);
         }
     }
-    return count;
 }
 
 }  // namespace dem2d

@@ -1,7 +1,6 @@
 // Uniform cell grid over the box, cells numbered in Morton order; bins grains by cell.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -29,8 +28,10 @@ public:
                     std::vector<std::uint32_t>& cellStart) const;
 
     // The distinct cells (by rank) adjacent to the cell of rank r, itself included,
-    // with periodic wrap; fewer than 9 on small or non-periodic grids.
-    int neighbourCells(std::uint32_t rank, std::array<std::uint32_t, 9>& out) const;
+    // with periodic wrap; fewer than 9 on small or non-periodic grids. Across a
+    // Lees-Edwards boundary the image row is shifted by a varying offset, so the
+    // whole row beyond it is listed.
+    void neighbourCells(std::uint32_t rank, std::vector<std::uint32_t>& out) const;
 
 private:
     PeriodicBox box_;

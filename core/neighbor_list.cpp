@@ -2,7 +2,7 @@
 #include "neighbor_list.hpp"
 
 #include <algorithm>
-#include <array>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -25,11 +25,20 @@ NeighborList::NeighborList(double skin) : skin_(skin) {
 bool NeighborList::needsRebuild(const ParticleStore& store, const PeriodicBox& box) const {
     const std::size_t n = store.size();
     if (x0_.size() != n) return true;
-    const double limit2 = 0.25 * skin_ * skin_;
+    // Under Lees-Edwards shear, displacements are measured from the affine flow
+    // u_x = gammadot (z - lz/2), and two neighbours (at most a cutoff apart in z)
+    // drift apart affinely by at most |offset change| * cutoff / lz: the list stays
+    // valid while 2 max|non-affine displacement| + that drift < skin. The criterion
+    // does not depend on the box height. Without shear it is max|d| < skin / 2.
+    const double offsetChange = box.shearDisplacement - offset0_;
+    const double budget = 0.5 * (skin_ - std::abs(offsetChange) * cutoff_ / box.lz);
+    if (budget <= 0) return true;
+    const double limit2 = budget * budget;
     for (std::size_t k = 0; k < n; ++k) {
         double dx = store.x[k] - x0_[k];
         double dz = store.z[k] - z0_[k];
         box.minimumImage(dx, dz);
+        if (offsetChange != 0) dx -= offsetChange * (z0_[k] + 0.5 * dz - 0.5 * box.lz) / box.lz;
         if (dx * dx + dz * dz > limit2) return true;
     }
     return false;
@@ -53,6 +62,8 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
         zMax = k == 0 ? store.z[k] : std::max(zMax, store.z[k]);
     }
     const double cutoff = 2 * maxRadius + skin_;
+    cutoff_ = cutoff;
+    offset0_ = box.shearDisplacement;
     if (box.lx < 2 * cutoff || (box.periodicZ && box.lz < 2 * cutoff))
         throw std::invalid_argument("box period is shorter than twice the neighbour cutoff (grain diameter + skin)");
 
@@ -63,12 +74,12 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
 
     pairs_.i.clear();
     pairs_.j.clear();
-    std::array<std::uint32_t, 9> cells{};
+    std::vector<std::uint32_t> cells;
     for (std::uint32_t rank = 0; rank < grid.cellCount(); ++rank) {
-        const int cellCount = grid.neighbourCells(rank, cells);
+        grid.neighbourCells(rank, cells);
         for (std::uint32_t a = cellStart[rank]; a < cellStart[rank + 1]; ++a) {
-            for (int c = 0; c < cellCount; ++c) {
-                for (std::uint32_t b = cellStart[cells[c]]; b < cellStart[cells[c] + 1]; ++b) {
+            for (const std::uint32_t c : cells) {
+                for (std::uint32_t b = cellStart[c]; b < cellStart[c + 1]; ++b) {
                     if (b <= a) continue;  // each unordered pair once
                     double dx = store.x[a] - store.x[b];
                     double dz = store.z[a] - store.z[b];

@@ -53,6 +53,8 @@ private:
     PairList pairs_;
     std::vector<ContactRecord> seeded_;
     AlignedVector<double> x0_, z0_;  // positions at the last build
+    double cutoff_ = 0;              // largest pair reach at the last build (reduced, d)
+    double offset0_ = 0;             // Lees-Edwards shear displacement at the last build
     std::size_t rebuildCount_ = 0;
 };
 

@@ -1,4 +1,5 @@
-// Simulation box: periodic along x, optionally periodic along z; minimum-image geometry.
+// Simulation box: periodic along x, optionally periodic along z (plain or Lees-Edwards sheared images);
+// minimum-image geometry.
 #pragma once
 
 #include <cmath>
@@ -9,19 +10,52 @@ struct PeriodicBox {
     double lx = 1;           // period along x (reduced, d)
     double lz = 1;           // period along z when periodicZ (reduced, d)
     bool periodicZ = false;  // true: doubly periodic box; false: z is bounded by walls
+    // Lees-Edwards: the image above (z + lz) is shifted by shearOffset along x and
+    // moves at +shearVelocity = gammadot * lz along x. Both 0 for a plain box.
+    double shearOffset = 0;    // in [0, lx) (reduced, d)
+    double shearVelocity = 0;  // (reduced, d/t0)
+    double shearDisplacement = 0;  // total offset advanced, not wrapped (reduced, d)
 
-    // Minimum-image separation vector (in place).
-    void minimumImage(double& dx, double& dz) const {
+    // Advances the Lees-Edwards images by shearVelocity * dt.
+    void advanceShear(double dt) {
+        shearDisplacement += shearVelocity * dt;
+        shearOffset = shearDisplacement - lx * std::floor(shearDisplacement / lx);
+    }
+
+    // Minimum-image separation vector (in place); returns the index k of the z
+    // image crossed (j taken at z_j + k lz), so that velocities can be corrected
+    // by k * shearVelocity.
+    int minimumImage(double& dx, double& dz) const {
+        int k = 0;
+        if (periodicZ) {
+            k = static_cast<int>(std::nearbyint(dz / lz));
+            dz -= k * lz;
+            dx -= k * shearOffset;
+        }
         dx -= lx * std::nearbyint(dx / lx);
-        if (periodicZ) dz -= lz * std::nearbyint(dz / lz);
+        return k;
     }
 
-    // Brings a position back into [0, lx) x [0, lz).
-    void wrap(double& x, double& z) const {
+    // Brings a position back into [0, lx) x [0, lz); returns the number of z
+    // periods removed (a grain leaving through the top has k = 1).
+    int wrap(double& x, double& z) const {
+        int k = 0;
+        if (periodicZ) {
+            k = static_cast<int>(std::floor(z / lz));
+            z -= k * lz;
+            x -= k * shearOffset;
+        }
         x -= lx * std::floor(x / lx);
-        if (periodicZ) z -= lz * std::floor(z / lz);
+        return k;
     }
 
+    // Same, also shifting the velocity of a grain that crossed a sheared boundary.
+    void wrap(double& x, double& z, double& vx) const {
+        const int k = wrap(x, z);
+        vx -= k * shearVelocity;
+    }
+
+    bool sheared() const { return periodicZ && shearVelocity != 0; }
     double area() const { return lx * lz; }
 };
 

@@ -1,8 +1,11 @@
 // A running simulation: grain store, box, neighbour list and the step pipeline
-// (kick, drift, rebuild when needed, contact forces, kick, guards).
+// (kick, drift, rebuild when needed, contact forces, walls, body forces, kick, guards).
+// A scene attaches only the stages it uses; an absent stage costs nothing.
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <vector>
 
 #include "core/contact_params.hpp"
 #include "core/force_diagnostics.hpp"
@@ -10,7 +13,10 @@
 #include "core/particle_store.hpp"
 #include "core/periodic_box.hpp"
 #include "core/stability_guard.hpp"
+#include "core/velocity_verlet.hpp"
+#include "kernels/body_forces.hpp"
 #include "kernels/kernel_table.hpp"
+#include "kernels/rigid_walls.hpp"
 
 namespace dem2d {
 
@@ -22,6 +28,32 @@ struct StepSettings {
     std::int64_t guardInterval = 50;  // steps between guard checks
 };
 
+// The two walls of a shear cell.
+struct WallPair {
+    RigidWall bottom, top;
+    double gap() const { return top.z - bottom.z; }
+};
+
+// Body-force bands placed relative to the walls: a boundary layer of thickness
+// `layerThickness` above the bottom wall's surface and below the top wall's, and
+// two lines of grains (width `lineWidth`) at mid-gap +- `lineOffset`.
+struct BodyForceBands {
+    double wallSurface = 0.5;     // distance from a wall's centre line to its surface (reduced, d)
+    double layerThickness = 0;    // Delta (reduced, d)
+    double layerForce = 0;        // total z force per layer, toward the middle: (P_b - P_w) L_x (reduced, P_w d)
+    double lineOffset = 0;        // H_m (reduced, d)
+    double lineWidth = 1;         // (reduced, d)
+    double lineForce = 0;         // x force on the lower line, opposite on the upper: (tau_b - tau_m) L_x
+    bool lines = false;
+};
+
+// Cauchy stress of the whole box, tension positive: kinetic (velocities relative
+// to the imposed affine flow) plus contact virial, over the box area (reduced, P_w).
+struct StressTensor {
+    double xx = 0, zz = 0, xz = 0, zx = 0;
+    double pressure() const { return -0.5 * (xx + zz); }
+};
+
 class Simulation {
 public:
     // Builds the neighbour list and the initial forces.
@@ -31,38 +63,57 @@ public:
     void step();
     void run(std::uint64_t steps);
 
+    // Stages a scene may attach.
+    void attachWalls(const WallPair& walls);
+    void setBodyForces(const BodyForceBands& bands);
+    // Lees-Edwards shear rate (the box must be periodic in z); 0 stops the images.
+    void setShearRate(double gammadot);
+
     // Scales the box and every position by (sx, sz) (affine compression or dilation).
     void deformAffinely(double sx, double sz);
 
     ParticleStore& store() { return store_; }
     const ParticleStore& store() const { return store_; }
     const PeriodicBox& box() const { return box_; }
+    PeriodicBox& box() { return box_; }
     NeighborList& neighborList() { return neighbors_; }
     const NeighborList& neighborList() const { return neighbors_; }
     const ContactParams& contact() const { return contact_; }
     const ContactKernel& kernel() const { return *kernel_; }
     const ForceDiagnostics& forces() const { return diagnostics_; }
+    const std::optional<WallPair>& walls() const { return walls_; }
+    std::optional<WallPair>& walls() { return walls_; }
+    const std::optional<BodyForceBands>& bodyForces() const { return bands_; }
+    // Grains loaded by each band at the last step: bottom layer, top layer, lower line, upper line.
+    const std::size_t* bandCounts() const { return bandCounts_; }
+    double shearRate() const { return box_.lz > 0 && box_.periodicZ ? box_.shearVelocity / box_.lz : 0; }
     double dt() const { return settings_.dt; }
     double time() const { return static_cast<double>(steps_) * settings_.dt; }
     std::uint64_t steps() const { return steps_; }
+    void setSteps(std::uint64_t steps) { steps_ = steps; }
 
-    // Pressure (P = trace(sigma)/2) from the last force evaluation: contact virial
-    // plus kinetic part, over the box area (reduced, P_w).
-    double pressure() const;
+    StressTensor stress() const;
+    // P = -trace(sigma)/2 from the last force evaluation (reduced, P_w).
+    double pressure() const { return stress().pressure(); }
 
-    // Recomputes the forces from the current state (after the state was changed from outside).
+    // Recomputes the list and forces from the current state (after the state was changed from outside).
     void refreshForces();
 
 private:
     void computeForces();
+    void kick();
 
     ParticleStore store_;
     PeriodicBox box_;
     ContactParams contact_;
     StepSettings settings_;
     const ContactKernel* kernel_;
+    Rotation rotation_;
     NeighborList neighbors_;
     ForceDiagnostics diagnostics_;
+    std::optional<WallPair> walls_;
+    std::optional<BodyForceBands> bands_;
+    std::size_t bandCounts_[4] = {0, 0, 0, 0};
     std::uint64_t steps_ = 0;
 };
 

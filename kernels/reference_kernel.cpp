@@ -13,8 +13,8 @@ void referenceContactForces(const ContactParams& params, ParticleStore& s, PairL
         PairState<double> pair{};
         pair.dx = s.x[i] - s.x[j];
         pair.dz = s.z[i] - s.z[j];
-        box.minimumImage(pair.dx, pair.dz);
-        pair.dvx = s.vx[i] - s.vx[j];
+        const int image = box.minimumImage(pair.dx, pair.dz);
+        pair.dvx = s.vx[i] - s.vx[j] - image * box.shearVelocity;
         pair.dvz = s.vz[i] - s.vz[j];
         pair.ri = s.radius[i];
         pair.rj = s.radius[j];
