@@ -43,6 +43,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(kernels)
+add_subdirectory(analysis)
 add_subdirectory(drivers)
 
 enable_testing()

@@ -27,6 +27,23 @@ struct ContactRecord {
 
 class NeighborList {
 public:
+    // Everything the list holds, for checkpoints: restoring it continues bitwise.
+    struct State {
+        PairList pairs;
+        AlignedVector<double> x0, z0;
+        double cutoff = 0, offset0 = 0;
+        std::size_t rebuildCount = 0;
+    };
+    State state() const { return {pairs_, x0_, z0_, cutoff_, offset0_, rebuildCount_}; }
+    void restore(State s) {
+        pairs_ = std::move(s.pairs);
+        x0_ = std::move(s.x0);
+        z0_ = std::move(s.z0);
+        cutoff_ = s.cutoff;
+        offset0_ = s.offset0;
+        rebuildCount_ = s.rebuildCount;
+    }
+
     explicit NeighborList(double skin);
 
     double skin() const { return skin_; }

@@ -12,9 +12,16 @@ add_library(dem2d_drivers STATIC
   configuration_file.cpp
   atomic_file.cpp
   progress_meter.cpp
-  run_command.cpp)
+  run_command.cpp
+  run_session.cpp
+  shear_cell_scene.cpp
+  profile_sampling.cpp
+  snapshot_files.cpp
+  lammps_data_file.cpp
+  checkpoint_file.cpp)
 target_include_directories(dem2d_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(dem2d_drivers PUBLIC dem2d_kernels tomlplusplus::tomlplusplus fmt::fmt)
+target_compile_definitions(dem2d_drivers PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(dem2d_drivers PUBLIC dem2d_kernels dem2d_analysis tomlplusplus::tomlplusplus fmt::fmt)
 
 add_executable(dem2d main.cpp)
 target_link_libraries(dem2d PRIVATE dem2d_drivers CLI11::CLI11)

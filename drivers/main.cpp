@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "checkpoint_file.hpp"
 #include "kernels/kernel_table.hpp"
 #include "profile_loader.hpp"
 #include "run_command.hpp"
@@ -21,6 +22,18 @@ int main(int argc, char** argv) {
     runCommand->add_option("--set", run.overrides, "Override a profile value: section.key=value (repeatable)");
     runCommand->add_option("--out", run.outDirectory, "Run directory (default: the profile's output.directory)");
     runCommand->add_flag("--quiet,-q", run.quiet, "No progress line on stderr");
+    runCommand->add_option("--stop-after-step", run.stopAfterStep,
+                           "Pause after this step: write a checkpoint and the outputs, exit 0");
+
+    std::string resumeDirectory;
+    bool resumeQuiet = false;
+    std::uint64_t resumeStop = 0;
+    auto* resumeCommand = app.add_subcommand("resume", "Continue an interrupted run from its checkpoint");
+    resumeCommand->add_option("directory", resumeDirectory, "Run directory holding checkpoint.dem2d")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    resumeCommand->add_flag("--quiet,-q", resumeQuiet, "No progress line on stderr");
+    resumeCommand->add_option("--stop-after-step", resumeStop, "Pause again after this step");
 
     std::string profilePath;
     std::vector<std::string> overrides;
@@ -33,6 +46,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     try {
         if (*runCommand) return dem2d::runProfile(run);
+        if (*resumeCommand) return dem2d::resumeRun(resumeDirectory, resumeQuiet, resumeStop);
         if (*profileCommand) {
             std::cout << dem2d::loadProfile(profilePath, overrides).resolvedToml;
             return 0;
@@ -41,6 +55,9 @@ int main(int argc, char** argv) {
             for (const auto& k : dem2d::contactKernels()) fmt::print("{}\n", k.name);
             return 0;
         }
+    } catch (const dem2d::CheckpointError& e) {
+        fmt::print(stderr, "dem2d: refusing the checkpoint: {}\n(nothing was overwritten)\n", e.what());
+        return 1;
     } catch (const dem2d::ProfileError& e) {
         fmt::print(stderr, "dem2d: invalid profile:\n{}\n", e.what());
         return 1;

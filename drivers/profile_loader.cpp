@@ -214,18 +214,46 @@ RunProfile toProfile(ProfileBuilder& b) {
     p.numerics.skin = b.number("numerics.skin");
     p.numerics.kernel = b.text("numerics.kernel");
     p.numerics.seed = static_cast<std::uint64_t>(b.integer("numerics.seed"));
-    p.runDuration = b.number("run.duration");
+    auto& sc = p.shearCell;
+    sc.lx = b.number("shear_cell.lx");
+    sc.layerThickness = b.number("shear_cell.layer_thickness");
+    sc.hB = b.number("shear_cell.h_b");
+    sc.hM = b.number("shear_cell.h_m");
+    sc.lineWidth = b.number("shear_cell.line_width");
+    sc.fillFraction = b.number("shear_cell.fill_fraction");
+    sc.insertFraction = b.number("shear_cell.insert_fraction");
+    sc.drive = b.text("shear_cell.drive") == "stress" ? ShearDrive::Stress : ShearDrive::Velocity;
+    sc.wallSpeed = b.number("shear_cell.wall_speed");
+    sc.shearStress = b.number("shear_cell.shear_stress");
+    sc.wallMass = b.number("shear_cell.wall_mass");
+    sc.wallDamping = b.number("shear_cell.wall_damping");
+    sc.yieldBulk = b.number("shear_cell.yield_bulk");
+    sc.yieldBand = b.number("shear_cell.yield_band");
+    sc.muC = b.number("shear_cell.mu_c");
+    sc.controllerTime = b.number("shear_cell.controller_time");
+    p.leesEdwards.inertialNumber = b.number("lees_edwards.inertial_number");
+    p.leesEdwards.heightServoRate = b.number("lees_edwards.height_servo_rate");
+    p.measure.transient = b.number("measure.transient");
+    p.measure.duration = b.number("measure.duration");
+    p.measure.sampleInterval = b.integer("measure.sample_interval");
+    p.measure.slabWidth = b.number("measure.slab_width");
+    p.measure.blocks = b.integer("measure.blocks");
     p.guards.maxOverlapFraction = b.number("guards.max_overlap_fraction");
     p.guards.maxKineticEnergyPerGrain = b.number("guards.max_kinetic_energy_per_grain");
     p.guardInterval = b.integer("guards.check_interval");
     p.output.directory = b.text("output.directory");
     p.output.thermoInterval = b.integer("output.thermo_interval");
+    p.output.snapshotInterval = b.integer("output.snapshot_interval");
+    p.output.checkpointInterval = b.integer("output.checkpoint_interval");
+    p.output.lammpsData = *b.resolved().at_path("output.lammps_data").value<bool>();
+    p.output.plots = *b.resolved().at_path("output.plots").value<bool>();
     return p;
 }
 
 void validate(ProfileBuilder& b, const RunProfile& p) {
     const auto& s = p.scene;
-    b.require(s.type == "periodic_packing", "scene.type", "unknown scene (available: periodic_packing)");
+    b.require(s.type == "periodic_packing" || s.type == "shear_cell" || s.type == "lees_edwards", "scene.type",
+              "unknown scene (available: periodic_packing, shear_cell, lees_edwards)");
     b.require(s.grains >= 1, "scene.grains", "must be at least 1");
     b.require(s.lx > 0, "scene.lx", "must be positive");
     b.require(s.lz > 0, "scene.lz", "must be positive");
@@ -233,7 +261,7 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     b.require(s.diameterMax >= s.diameterMin, "scene.diameter_max", "must be at least scene.diameter_min");
     b.require(s.grainMass > 0, "scene.grain_mass", "must be positive");
     b.require(s.pressure > 0, "scene.pressure", "must be positive");
-    if (s.initialConfiguration.empty() && s.lx > 0 && s.lz > 0 && s.diameterMin > 0) {
+    if (s.type != "shear_cell" && s.initialConfiguration.empty() && s.lx > 0 && s.lz > 0 && s.diameterMin > 0) {
         // random insertion jams near packing fraction 0.55: ask for at most 0.5
         const double dMin = s.diameterMin, dMax = std::max(s.diameterMax, dMin);
         const double meanSquare = (dMax * dMax + dMax * dMin + dMin * dMin) / 3;
@@ -268,7 +296,38 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     } catch (const std::invalid_argument& e) {
         b.require(false, "numerics.kernel", e.what());
     }
-    b.require(p.runDuration >= 0, "run.duration", "must be non-negative");
+    const auto& sc = p.shearCell;
+    b.require(sc.lx > 0, "shear_cell.lx", "must be positive");
+    b.require(sc.layerThickness > 0, "shear_cell.layer_thickness", "must be positive");
+    b.require(sc.hB > 0, "shear_cell.h_b", "must be positive");
+    b.require(sc.hM >= 0, "shear_cell.h_m", "must be non-negative");
+    b.require(sc.lineWidth > 0 && (sc.hM == 0 || sc.lineWidth < sc.hM), "shear_cell.line_width",
+              "must be positive and narrower than shear_cell.h_m");
+    b.require(sc.fillFraction > 0.5 && sc.fillFraction < 0.9, "shear_cell.fill_fraction", "must be in (0.5, 0.9)");
+    b.require(sc.insertFraction > 0 && sc.insertFraction <= 0.5, "shear_cell.insert_fraction",
+              "must be in (0, 0.5] (random insertion jams near 0.55)");
+    const std::string drive = b.text("shear_cell.drive");
+    b.require(drive == "velocity" || drive == "stress", "shear_cell.drive", "must be 'velocity' or 'stress'");
+    b.require(sc.wallSpeed >= 0, "shear_cell.wall_speed", "must be non-negative");
+    b.require(sc.wallMass >= 0, "shear_cell.wall_mass", "must be non-negative (0 = mass of the wall's grains)");
+    b.require(sc.wallDamping >= 0, "shear_cell.wall_damping", "must be non-negative");
+    b.require(sc.yieldBulk > 0, "shear_cell.yield_bulk", "must be positive");
+    b.require(sc.yieldBand < sc.yieldBulk * 10 && sc.yieldBand > -10, "shear_cell.yield_band", "must be in (-10, 10 Y_b)");
+    b.require(sc.muC > 0, "shear_cell.mu_c", "must be positive");
+    b.require(sc.controllerTime > 0, "shear_cell.controller_time", "must be positive");
+    if (s.type == "shear_cell")
+        b.require(sc.lx >= 2 * (s.diameterMax + p.numerics.skin), "shear_cell.lx",
+                  "cell period must be at least twice (diameter_max + skin)");
+    b.require(p.leesEdwards.inertialNumber >= 0, "lees_edwards.inertial_number", "must be non-negative");
+    b.require(p.leesEdwards.heightServoRate > 0, "lees_edwards.height_servo_rate", "must be positive");
+    const auto& m = p.measure;
+    b.require(m.transient >= 0, "measure.transient", "must be non-negative");
+    b.require(m.duration >= 0, "measure.duration", "must be non-negative");
+    b.require(m.sampleInterval >= 1, "measure.sample_interval", "must be at least 1");
+    b.require(m.slabWidth > 0, "measure.slab_width", "must be positive");
+    b.require(m.blocks >= 2, "measure.blocks", "must be at least 2 (error bars need blocks)");
+    b.require(p.output.snapshotInterval >= 0, "output.snapshot_interval", "must be non-negative");
+    b.require(p.output.checkpointInterval >= 0, "output.checkpoint_interval", "must be non-negative");
     b.require(p.guards.maxOverlapFraction > 0, "guards.max_overlap_fraction", "must be positive");
     b.require(p.guards.maxKineticEnergyPerGrain > 0, "guards.max_kinetic_energy_per_grain", "must be positive");
     b.require(p.guardInterval >= 1, "guards.check_interval", "must be at least 1");

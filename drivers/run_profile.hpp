@@ -19,6 +19,38 @@ struct PackingSceneSettings {
     std::string initialConfiguration;
 };
 
+enum class ShearDrive { Velocity, Stress };
+
+struct ShearCellSettings {
+    double lx = 0;
+    double layerThickness = 0;  // Delta
+    double hB = 0, hM = 0;      // H_b, H_m
+    double lineWidth = 0;
+    double fillFraction = 0, insertFraction = 0;
+    ShearDrive drive = ShearDrive::Velocity;
+    double wallSpeed = 0;       // V
+    double shearStress = 0;     // stress drive
+    double wallMass = 0;        // 0 = mass of the wall's grains
+    double wallDamping = 0;
+    double yieldBulk = 0, yieldBand = 0;  // targets Y_b, Y_m
+    double muC = 0;
+    double controllerTime = 0;
+    bool hasBand() const { return hM > 0; }
+    double gap() const { return 2 * layerThickness + 2 * (hB + hM); }  // between the wall surfaces
+};
+
+struct LeesEdwardsSettings {
+    double inertialNumber = 0;
+    double heightServoRate = 0;
+};
+
+struct MeasureSettings {
+    double transient = 0, duration = 0;  // (reduced, t0)
+    std::int64_t sampleInterval = 0;
+    double slabWidth = 0;
+    std::int64_t blocks = 0;
+};
+
 struct PreparationSettings {
     double maxStrainRate = 0;
     double pressureTolerance = 0;
@@ -36,6 +68,10 @@ struct NumericsSettings {
 struct OutputSettings {
     std::string directory;
     std::int64_t thermoInterval = 0;
+    std::int64_t snapshotInterval = 0;
+    std::int64_t checkpointInterval = 0;
+    bool lammpsData = true;
+    bool plots = true;
 };
 
 struct RunProfile {
@@ -43,7 +79,9 @@ struct RunProfile {
     PreparationSettings preparation;
     ContactSettings contact;
     NumericsSettings numerics;
-    double runDuration = 0;
+    ShearCellSettings shearCell;
+    LeesEdwardsSettings leesEdwards;
+    MeasureSettings measure;
     GuardLimits guards;
     std::int64_t guardInterval = 0;
     OutputSettings output;

@@ -21,6 +21,26 @@ Simulation::Simulation(ParticleStore store, const PeriodicBox& box, const Contac
     refreshForces();
 }
 
+Simulation::Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
+                       const StepSettings& settings)
+    : store_(std::move(store)),
+      box_(box),
+      contact_(contact),
+      settings_(settings),
+      kernel_(&selectKernel(settings.backend, contact.friction > 0 ? Friction::Coulomb : Friction::Off)),
+      rotation_(contact.friction > 0 ? Rotation::On : Rotation::Off),
+      neighbors_(settings.skin) {}
+
+Simulation Simulation::restored(ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
+                                const StepSettings& settings, SavedState state) {
+    Simulation sim(RestoreTag{}, std::move(store), box, contact, settings);
+    sim.neighbors_.restore(std::move(state.list));
+    sim.diagnostics_ = state.diagnostics;
+    sim.steps_ = state.steps;
+    sim.walls_ = std::move(state.walls);
+    return sim;
+}
+
 void Simulation::attachWalls(const WallPair& walls) {
     if (box_.periodicZ) throw std::invalid_argument("walls need a box that is not periodic along z");
     walls_ = walls;
@@ -56,14 +76,14 @@ void Simulation::computeForces() {
         const BodyForceBands& b = *bands_;
         const double bottomSurface = walls_->bottom.z + b.wallSurface;
         const double topSurface = walls_->top.z - b.wallSurface;
-        bandCounts_[0] = applyBandForce(store_, {bottomSurface, bottomSurface + b.layerThickness, 0, b.layerForce});
-        bandCounts_[1] = applyBandForce(store_, {topSurface - b.layerThickness, topSurface, 0, -b.layerForce});
-        if (b.lines) {
-            const double middle = 0.5 * (walls_->bottom.z + walls_->top.z), w = 0.5 * b.lineWidth;
-            const double low = middle - b.lineOffset, high = middle + b.lineOffset;
-            bandCounts_[2] = applyBandForce(store_, {low - w, low + w, b.lineForce, 0});
-            bandCounts_[3] = applyBandForce(store_, {high - w, high + w, -b.lineForce, 0});
-        }
+        lastBands_[0] = {bottomSurface, bottomSurface + b.layerThickness, 0, b.layerForce};
+        lastBands_[1] = {topSurface - b.layerThickness, topSurface, 0, -b.layerForce};
+        const double middle = 0.5 * (walls_->bottom.z + walls_->top.z), w = 0.5 * b.lineWidth;
+        const double low = middle - b.lineOffset, high = middle + b.lineOffset;
+        lastBands_[2] = {low - w, low + w, b.lines ? b.lineForce : 0, 0};
+        lastBands_[3] = {high - w, high + w, b.lines ? -b.lineForce : 0, 0};
+        const int bandsInUse = b.lines ? 4 : 2;
+        for (int k = 0; k < bandsInUse; ++k) bandCounts_[k] = applyBandForce(store_, lastBands_[k]);
     }
 }
 
@@ -122,8 +142,9 @@ StressTensor Simulation::stress() const {
     s.zx = s.xz;
     s.xx -= diagnostics_.virialXX;
     s.zz -= diagnostics_.virialZZ;
-    s.xz -= diagnostics_.virialXZ;
-    s.zx -= diagnostics_.virialZX;
+    // sigma_ij = -(1/A) sum F_i r_j: sigma_xz is the x traction on a z-facing surface
+    s.xz -= diagnostics_.virialZX;
+    s.zx -= diagnostics_.virialXZ;
     const double area = box_.area();
     s.xx /= area;
     s.zz /= area;

@@ -56,6 +56,18 @@ struct StressTensor {
 
 class Simulation {
 public:
+    // Everything beyond the grain store that the next step depends on, for checkpoints.
+    struct SavedState {
+        NeighborList::State list;
+        ForceDiagnostics diagnostics;
+        std::uint64_t steps = 0;
+        std::optional<WallPair> walls;
+    };
+    // Rebuilds a simulation exactly as saved (no re-sort, no force evaluation), so
+    // that it continues bitwise as the original would have.
+    static Simulation restored(ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
+                               const StepSettings& settings, SavedState state);
+
     // Builds the neighbour list and the initial forces.
     Simulation(ParticleStore store, const PeriodicBox& box, const ContactParams& contact, const StepSettings& settings);
 
@@ -86,11 +98,12 @@ public:
     const std::optional<BodyForceBands>& bodyForces() const { return bands_; }
     // Grains loaded by each band at the last step: bottom layer, top layer, lower line, upper line.
     const std::size_t* bandCounts() const { return bandCounts_; }
+    // The bands as applied at the last step (same order); each grain of band k got total / count.
+    const ForceBand* lastBands() const { return lastBands_; }
     double shearRate() const { return box_.lz > 0 && box_.periodicZ ? box_.shearVelocity / box_.lz : 0; }
     double dt() const { return settings_.dt; }
     double time() const { return static_cast<double>(steps_) * settings_.dt; }
     std::uint64_t steps() const { return steps_; }
-    void setSteps(std::uint64_t steps) { steps_ = steps; }
 
     StressTensor stress() const;
     // P = -trace(sigma)/2 from the last force evaluation (reduced, P_w).
@@ -100,6 +113,9 @@ public:
     void refreshForces();
 
 private:
+    struct RestoreTag {};
+    Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
+               const StepSettings& settings);
     void computeForces();
     void kick();
 
@@ -114,6 +130,7 @@ private:
     std::optional<WallPair> walls_;
     std::optional<BodyForceBands> bands_;
     std::size_t bandCounts_[4] = {0, 0, 0, 0};
+    ForceBand lastBands_[4] = {};
     std::uint64_t steps_ = 0;
 };
 

@@ -26,7 +26,8 @@ lz = 12.0
 [preparation]
 max_time = 15.0
 max_strain_rate = 0.1
-[run]
+[measure]
+transient = 0.0
 duration = 3.0
 [guards]
 check_interval = 1
@@ -83,7 +84,7 @@ TEST_SUITE("physics") {
     TEST_CASE("stiffness k_n / P from 1e2 to 1e7 runs stably") {
         CHECK(runCase("kn-1e2", {"contact.kn=1e2"}).outcome == Outcome::Completed);
         // the stiff case costs sqrt(1e3) more steps per unit time: shorter
-        CHECK(runCase("kn-1e7", {"contact.kn=1e7", "preparation.max_time=3.0", "run.duration=0.5"}).outcome ==
+        CHECK(runCase("kn-1e7", {"contact.kn=1e7", "preparation.max_time=3.0", "measure.duration=0.5"}).outcome ==
               Outcome::Completed);
     }
 
@@ -106,7 +107,7 @@ TEST_SUITE("physics") {
 
     TEST_CASE("steps per collision from 5 to 500 run and below the bound are refused") {
         CHECK(runCase("nc-5", {"numerics.n_c=5"}).outcome == Outcome::Completed);
-        CHECK(runCase("nc-500", {"numerics.n_c=500", "preparation.max_time=5.0", "run.duration=1.0"}).outcome ==
+        CHECK(runCase("nc-500", {"numerics.n_c=500", "preparation.max_time=5.0", "measure.duration=1.0"}).outcome ==
               Outcome::Completed);
         const Result refused = runCase("nc-3", {"numerics.n_c=3"});
         CHECK(refused.outcome == Outcome::Refused);

@@ -17,7 +17,7 @@ std::string finalState(const std::string& name, const std::vector<std::string>& 
     const auto dir = std::filesystem::temp_directory_path() / ("dem2d-test-" + std::to_string(::getpid())) / name;
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "p.toml") << "[scene]\ngrains = 40\nlx = 10.0\nlz = 10.0\n"
-                                     "[preparation]\nmax_time = 5.0\n[run]\nduration = 1.0\n";
+                                     "[preparation]\nmax_time = 5.0\n[measure]\ntransient = 0.0\nduration = 1.0\n";
     RunOptions options;
     options.profilePath = (dir / "p.toml").string();
     options.overrides = overrides;

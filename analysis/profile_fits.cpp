@@ -1,0 +1,169 @@
+// Levenberg-Marquardt with a numerical Jacobian; the sinh bulk-profile fit; crossings.
+#include "profile_fits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace dem2d {
+
+FitResult fitLevenbergMarquardt(const ModelFunction& model, std::span<const double> x, std::span<const double> y,
+                                std::span<const double> sigma, const Eigen::VectorXd& start, int maxIterations) {
+    FitResult result;
+    const Eigen::Index np = start.size();
+    const auto n = static_cast<Eigen::Index>(x.size());
+    result.parameters = start;
+    result.errors = Eigen::VectorXd::Constant(np, std::numeric_limits<double>::quiet_NaN());
+    if (n <= np) {
+        result.message = "too few points (" + std::to_string(n) + ") for " + std::to_string(np) + " parameters";
+        return result;
+    }
+    Eigen::VectorXd weight(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const double s = sigma.empty() ? 0 : sigma[static_cast<std::size_t>(i)];
+        weight[i] = std::isfinite(s) && s > 0 ? 1 / s : 1;
+    }
+    auto residuals = [&](const Eigen::VectorXd& p) {
+        Eigen::VectorXd r(n);
+        for (Eigen::Index i = 0; i < n; ++i)
+            r[i] = (y[static_cast<std::size_t>(i)] - model(p, x[static_cast<std::size_t>(i)])) * weight[i];
+        return r;
+    };
+    auto jacobian = [&](const Eigen::VectorXd& p) {
+        Eigen::MatrixXd j(n, np);
+        for (Eigen::Index k = 0; k < np; ++k) {
+            const double h = 1e-6 * std::max(1.0, std::abs(p[k]));
+            Eigen::VectorXd up = p, down = p;
+            up[k] += h;
+            down[k] -= h;
+            j.col(k) = (residuals(up) - residuals(down)) / (2 * h);
+        }
+        return j;
+    };
+
+    Eigen::VectorXd p = start;
+    Eigen::VectorXd r = residuals(p);
+    double cost = r.squaredNorm();
+    if (!std::isfinite(cost)) {
+        result.message = "model is not finite at the start point";
+        return result;
+    }
+    double lambda = 1e-3;
+    for (int it = 0; it < maxIterations; ++it) {
+        const Eigen::MatrixXd j = jacobian(p);
+        const Eigen::MatrixXd normal = j.transpose() * j;
+        const Eigen::VectorXd gradient = j.transpose() * r;
+        bool improved = false;
+        for (int attempt = 0; attempt < 30 && !improved; ++attempt) {
+            Eigen::MatrixXd damped = normal;
+            damped.diagonal() += lambda * normal.diagonal().cwiseMax(1e-12);
+            // r = y - f, J = dr/dp: the step solves (J^T J + lambda D) dp = -J^T r
+            const Eigen::VectorXd step = damped.ldlt().solve(-gradient);
+            const Eigen::VectorXd candidate = p + step;
+            const Eigen::VectorXd rc = residuals(candidate);
+            const double candidateCost = rc.squaredNorm();
+            if (std::isfinite(candidateCost) && candidateCost < cost) {
+                const double relative = (cost - candidateCost) / std::max(cost, 1e-300);
+                p = candidate;
+                r = rc;
+                cost = candidateCost;
+                lambda = std::max(lambda / 3, 1e-12);
+                improved = true;
+                if (relative < 1e-12 || step.norm() < 1e-12 * (1 + p.norm())) it = maxIterations;
+            } else {
+                lambda *= 4;
+            }
+        }
+        if (!improved) break;  // no descent direction left: at a minimum
+    }
+    result.parameters = p;
+    result.chi2 = cost;
+    result.degreesOfFreedom = static_cast<int>(n - np);
+    const Eigen::MatrixXd j = jacobian(p);
+    const Eigen::MatrixXd normal = j.transpose() * j;
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(normal);
+    if (!lu.isInvertible()) {
+        result.message = "singular normal matrix: parameters not determined by the data";
+        return result;
+    }
+    Eigen::MatrixXd covariance = lu.inverse();
+    const double reduced = cost / result.degreesOfFreedom;
+    if (reduced > 1) covariance *= reduced;
+    result.errors = covariance.diagonal().cwiseSqrt();
+    result.converged = result.parameters.allFinite() && result.errors.allFinite();
+    if (!result.converged) result.message = "fit did not converge to finite values";
+    return result;
+}
+
+SinhProfileFit fitSinhProfile(std::span<const double> z, std::span<const double> u, std::span<const double> uError,
+                              double zLow, double zHigh) {
+    std::vector<double> zs, us, es;
+    for (std::size_t k = 0; k < z.size(); ++k)
+        if (z[k] >= zLow && z[k] <= zHigh && std::isfinite(u[k])) {
+            zs.push_back(z[k]);
+            us.push_back(u[k]);
+            es.push_back(uError.empty() ? 0 : uError[k]);
+        }
+    SinhProfileFit out;
+    out.points = static_cast<int>(zs.size());
+    if (zs.size() < 6) {
+        out.message = "too few profile points in the fit window";
+        return out;
+    }
+    // p = (u0, A, z0, ell); start from a linear profile with ell ~ window size
+    const double half = 0.5 * (zHigh - zLow);
+    const double slope = (us.back() - us.front()) / (zs.back() - zs.front());
+    auto model = [](const Eigen::VectorXd& p, double x) { return p[0] + p[1] * std::sinh((x - p[2]) / p[3]); };
+    FitResult best;
+    double bestChi2 = std::numeric_limits<double>::infinity();
+    for (double ellStart : {0.25 * half, 0.5 * half, half, 2 * half, 8 * half}) {
+        Eigen::VectorXd start(4);
+        start << 0.5 * (us.front() + us.back()), slope * ellStart, 0.5 * (zLow + zHigh), ellStart;
+        const FitResult fit = fitLevenbergMarquardt(model, zs, us, es, start);
+        if (fit.converged && fit.chi2 < bestChi2) {
+            bestChi2 = fit.chi2;
+            best = fit;
+        }
+    }
+    if (!best.converged) {
+        out.message = "sinh fit did not converge";
+        return out;
+    }
+    out.offset = best.parameters[0];
+    out.amplitude = best.parameters[1];
+    out.centre = best.parameters[2];
+    out.ell = std::abs(best.parameters[3]);
+    out.ellError = best.errors[3];
+    out.chi2PerDof = best.chi2 / best.degreesOfFreedom;
+    out.converged = true;
+    return out;
+}
+
+double valueWhereCrossing(std::span<const double> z, std::span<const double> f, std::span<const double> g,
+                          double level, double zStart, double zEnd) {
+    std::vector<std::size_t> order;
+    for (std::size_t k = 0; k < z.size(); ++k)
+        if (z[k] >= std::min(zStart, zEnd) && z[k] <= std::max(zStart, zEnd) && std::isfinite(g[k]) && std::isfinite(f[k]))
+            order.push_back(k);
+    if (zStart > zEnd) std::reverse(order.begin(), order.end());
+    for (std::size_t q = 1; q < order.size(); ++q) {
+        const std::size_t a = order[q - 1], b = order[q];
+        if ((g[a] - level) * (g[b] - level) <= 0 && g[a] != g[b]) {
+            const double t = (level - g[a]) / (g[b] - g[a]);
+            return f[a] + t * (f[b] - f[a]);
+        }
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
+double valueAt(std::span<const double> z, std::span<const double> f, double z0) {
+    for (std::size_t k = 1; k < z.size(); ++k)
+        if (z[k - 1] <= z0 && z0 <= z[k]) {
+            const double t = (z0 - z[k - 1]) / (z[k] - z[k - 1]);
+            return f[k - 1] + t * (f[k] - f[k - 1]);
+        }
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace dem2d

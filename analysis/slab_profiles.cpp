@@ -1,0 +1,196 @@
+// Slab profiles: exact disk areas per slab, kinetic and branch-distributed contact stress, block averages.
+#include "slab_profiles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace dem2d {
+
+double diskAreaBetween(double zc, double r, double a, double b) {
+    // area of the disk below height h: r^2 (t sqrt(1 - t^2) + asin t + pi/2), t = (h - zc)/r
+    auto below = [&](double h) {
+        const double t = std::clamp((h - zc) / r, -1.0, 1.0);
+        return r * r * (t * std::sqrt(1 - t * t) + std::asin(t) + 0.5 * std::numbers::pi);
+    };
+    return below(b) - below(a);
+}
+
+SlabProfiles::SlabProfiles(double zMin, double width, std::size_t count, double lx, std::size_t blocks,
+                           std::size_t samplesPerBlock)
+    : zMin_(zMin), width_(width), count_(count), lx_(lx), blocks_(blocks), samplesPerBlock_(samplesPerBlock),
+      sums_(count * c_fieldCount, 0.0) {
+    if (!(width > 0) || count == 0 || blocks < 2 || samplesPerBlock == 0)
+        throw std::invalid_argument("slab profiles need a positive width, slabs, >= 2 blocks and samples per block");
+}
+
+void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPeriod,
+                             std::span<const ContactSample> contacts, std::span<const BodyForceSample> bodyForces) {
+    if (blocksDone_ >= blocks_) return;  // all blocks complete
+    const double zMax = zMin_ + width_ * static_cast<double>(count_);
+    auto wrapZ = [&](double z) {
+        if (zPeriod > 0) z -= zPeriod * std::floor((z - zMin_) / zPeriod);
+        return z;
+    };
+    auto slabOf = [&](double z) -> long {
+        const double f = std::floor((z - zMin_) / width_);
+        return f < 0 || f >= static_cast<double>(count_) ? -1 : static_cast<long>(f);
+    };
+
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        if (s.kind[k] != GrainKind::Free) continue;
+        const double z = wrapZ(s.z[k] - zOrigin), r = s.radius[k];
+        // area: the disk parts inside each slab it touches (and its periodic image)
+        const double images[3] = {0.0, zPeriod, -zPeriod};
+        for (int im = 0; im < (zPeriod > 0 ? 3 : 1); ++im) {
+            const double zc = z + images[im];
+            if (zc + r < zMin_ || zc - r > zMax) continue;
+            const long first = std::max(0L, slabOf(std::max(zc - r, zMin_)));
+            const long last = slabOf(std::min(zc + r, zMax - 1e-12 * width_));
+            for (long j = first; j >= 0 && j <= last; ++j) {
+                const double a = zMin_ + static_cast<double>(j) * width_;
+                sum(static_cast<std::size_t>(j), c_area) += diskAreaBetween(zc, r, a, a + width_);
+            }
+        }
+        const long slab = slabOf(z);
+        if (slab < 0) continue;
+        const auto j = static_cast<std::size_t>(slab);
+        const double m = s.invMass[k] > 0 ? 1 / s.invMass[k] : 0;
+        sum(j, c_count) += 1;
+        sum(j, c_mass) += m;
+        sum(j, c_momentumX) += m * s.vx[k];
+        sum(j, c_momentumZ) += m * s.vz[k];
+        sum(j, c_kinXX) += m * s.vx[k] * s.vx[k];
+        sum(j, c_kinZZ) += m * s.vz[k] * s.vz[k];
+        sum(j, c_kinXZ) += m * s.vx[k] * s.vz[k];
+    }
+
+    // contact stress distributed along each branch vector, by the length inside each slab
+    for (const ContactSample& c : contacts) {
+        const double zi = wrapZ(c.zi - zOrigin);
+        const double lo = std::min(zi, zi - c.dz), hi = std::max(zi, zi - c.dz);
+        auto deposit = [&](long j, double fraction) {
+            if (zPeriod > 0) j = ((j % static_cast<long>(count_)) + static_cast<long>(count_)) % static_cast<long>(count_);
+            if (j < 0 || j >= static_cast<long>(count_)) return;
+            const auto slab = static_cast<std::size_t>(j);
+            sum(slab, c_contactXX) += fraction * c.fx * c.dx;
+            sum(slab, c_contactZZ) += fraction * c.fz * c.dz;
+            sum(slab, c_contactXZ) += fraction * c.fx * c.dz;  // F_x r_z
+            sum(slab, c_contactZX) += fraction * c.fz * c.dx;
+        };
+        const double span = hi - lo;
+        const long first = static_cast<long>(std::floor((lo - zMin_) / width_));
+        const long last = static_cast<long>(std::floor((hi - zMin_) / width_));
+        if (span < 1e-12 || first == last) {
+            deposit(first, 1.0);
+            continue;
+        }
+        for (long j = first; j <= last; ++j) {
+            const double a = zMin_ + static_cast<double>(j) * width_;
+            const double inside = std::min(hi, a + width_) - std::max(lo, a);
+            if (inside > 0) deposit(j, inside / span);
+        }
+    }
+
+    for (const BodyForceSample& b : bodyForces) {
+        const long slab = slabOf(wrapZ(b.z - zOrigin));
+        if (slab < 0) continue;
+        sum(static_cast<std::size_t>(slab), c_bodyX) += b.fx;
+        sum(static_cast<std::size_t>(slab), c_bodyZ) += b.fz;
+    }
+
+    if (++samplesInBlock_ == samplesPerBlock_) closeBlock();
+}
+
+void SlabProfiles::closeBlock() {
+    for (double& v : sums_) v /= static_cast<double>(samplesPerBlock_);
+    blockMeans_.insert(blockMeans_.end(), sums_.begin(), sums_.end());
+    std::fill(sums_.begin(), sums_.end(), 0.0);
+    samplesInBlock_ = 0;
+    ++blocksDone_;
+}
+
+std::vector<ProfileColumn> SlabProfiles::columns(double muC, double density) const {
+    const std::size_t nb = blocksDone_;
+    if (nb < 2) throw std::runtime_error("profiles need at least 2 completed averaging blocks");
+    const double slabArea = lx_ * width_;
+    const char* names[] = {"phi",         "number_density_per_d2", "ux_d_per_t0",   "uz_d_per_t0",
+                           "dvx_rms_d_per_t0", "dvz_rms_d_per_t0",  "sigma_xx_Pw",   "sigma_zz_Pw",
+                           "sigma_xz_Pw", "sigma_zx_Pw",           "P_Pw",          "tau_Pw",
+                           "body_fx_Pw_per_d", "body_fz_Pw_per_d",  "gammadot_per_t0", "I",
+                           "mu",          "Y"};
+    constexpr std::size_t c_columns = 18;
+    // per block, per slab, per column
+    std::vector<double> values(nb * count_ * c_columns, std::numeric_limits<double>::quiet_NaN());
+    auto at = [&](std::size_t b, std::size_t k, std::size_t c) -> double& {
+        return values[(b * count_ + k) * c_columns + c];
+    };
+    for (std::size_t b = 0; b < nb; ++b) {
+        const double* block = &blockMeans_[b * count_ * c_fieldCount];
+        for (std::size_t k = 0; k < count_; ++k) {
+            const double* f = block + k * c_fieldCount;
+            const double mass = f[c_mass];
+            at(b, k, 0) = f[c_area] / slabArea;
+            at(b, k, 1) = f[c_count] / slabArea;
+            const double ux = mass > 0 ? f[c_momentumX] / mass : std::numeric_limits<double>::quiet_NaN();
+            const double uz = mass > 0 ? f[c_momentumZ] / mass : std::numeric_limits<double>::quiet_NaN();
+            at(b, k, 2) = ux;
+            at(b, k, 3) = uz;
+            const double kxx = mass > 0 ? f[c_kinXX] - mass * ux * ux : 0;
+            const double kzz = mass > 0 ? f[c_kinZZ] - mass * uz * uz : 0;
+            const double kxz = mass > 0 ? f[c_kinXZ] - mass * ux * uz : 0;
+            at(b, k, 4) = mass > 0 ? std::sqrt(std::max(0.0, kxx / mass)) : std::numeric_limits<double>::quiet_NaN();
+            at(b, k, 5) = mass > 0 ? std::sqrt(std::max(0.0, kzz / mass)) : std::numeric_limits<double>::quiet_NaN();
+            // Cauchy stress, tension positive: sigma_ij = -(1/A)(sum m u_i u_j + sum F_i r_j)
+            at(b, k, 6) = -(kxx + f[c_contactXX]) / slabArea;
+            at(b, k, 7) = -(kzz + f[c_contactZZ]) / slabArea;
+            at(b, k, 8) = -(kxz + f[c_contactXZ]) / slabArea;
+            at(b, k, 9) = -(kxz + f[c_contactZX]) / slabArea;
+            at(b, k, 10) = -at(b, k, 7);
+            at(b, k, 11) = at(b, k, 8);
+            at(b, k, 12) = f[c_bodyX] / slabArea;
+            at(b, k, 13) = f[c_bodyZ] / slabArea;
+        }
+        for (std::size_t k = 0; k < count_; ++k) {
+            // shear rate by central differences (one-sided at the ends)
+            const std::size_t lo = k == 0 ? 0 : k - 1, hi = k + 1 == count_ ? k : k + 1;
+            const double gammadot =
+                hi > lo ? (at(b, hi, 2) - at(b, lo, 2)) / (width_ * static_cast<double>(hi - lo))
+                        : std::numeric_limits<double>::quiet_NaN();
+            const double pressure = at(b, k, 10), tau = at(b, k, 11);
+            at(b, k, 14) = gammadot;
+            at(b, k, 15) = pressure > 0 ? std::abs(gammadot) / std::sqrt(pressure / density) : std::numeric_limits<double>::quiet_NaN();
+            at(b, k, 16) = pressure > 0 ? tau / pressure : std::numeric_limits<double>::quiet_NaN();
+            at(b, k, 17) = at(b, k, 16) / muC;
+        }
+    }
+    std::vector<ProfileColumn> out(c_columns);
+    for (std::size_t c = 0; c < c_columns; ++c) {
+        out[c].name = names[c];
+        out[c].mean.assign(count_, std::numeric_limits<double>::quiet_NaN());
+        out[c].error.assign(count_, std::numeric_limits<double>::quiet_NaN());
+        for (std::size_t k = 0; k < count_; ++k) {
+            double sum = 0, sum2 = 0;
+            std::size_t n = 0;
+            for (std::size_t b = 0; b < nb; ++b) {
+                const double v = at(b, k, c);
+                if (!std::isfinite(v)) continue;
+                sum += v;
+                sum2 += v * v;
+                ++n;
+            }
+            if (n == 0) continue;
+            const double mean = sum / static_cast<double>(n);
+            out[c].mean[k] = mean;
+            if (n >= 2) {
+                const double variance = std::max(0.0, (sum2 - static_cast<double>(n) * mean * mean) / static_cast<double>(n - 1));
+                out[c].error[k] = std::sqrt(variance / static_cast<double>(n));
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace dem2d

@@ -1,0 +1,87 @@
+// Coarse-grained profiles in thin z-slabs, time-averaged in blocks for error bars (PHYSICS.md section 6).
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/particle_store.hpp"
+
+namespace dem2d {
+
+// One contact's contribution to the stress: branch vector r = x_i - x_j (minimum
+// image), the force F on i, and the z of both centres (relative to the profile origin).
+struct ContactSample {
+    double dx, dz;
+    double fx, fz;
+    double zi, zj;
+};
+
+// A body force acting on a grain during the sample.
+struct BodyForceSample {
+    double z;
+    double fx, fz;
+};
+
+// The measured profile of one quantity: mean and error (standard error over blocks) per slab.
+struct ProfileColumn {
+    std::string name;  // e.g. "P_Pw"; the unit follows the last underscore
+    std::vector<double> mean, error;
+};
+
+class SlabProfiles {
+public:
+    // Slabs [zMin + k width, zMin + (k+1) width), k < count; z relative to the
+    // profile origin given with each sample. lx: period along x (reduced, d).
+    SlabProfiles(double zMin, double width, std::size_t count, double lx, std::size_t blocks,
+                 std::size_t samplesPerBlock);
+
+    // Accumulates one snapshot: free grains (wall grains count in neither the
+    // kinetic nor the number terms), contacts (all, walls included) and body forces.
+    // zOrigin: the z that profile coordinates are measured from. zPeriod: the box
+    // period along z for a doubly periodic box (grains and branch vectors wrap), 0 if none.
+    void addSample(const ParticleStore& store, double zOrigin, double zPeriod,
+                   std::span<const ContactSample> contacts, std::span<const BodyForceSample> bodyForces);
+
+    std::size_t completedBlocks() const { return blocksDone_; }
+    std::size_t slabCount() const { return count_; }
+    double slabCentre(std::size_t k) const { return zMin_ + (static_cast<double>(k) + 0.5) * width_; }
+    double slabWidth() const { return width_; }
+
+    // Means and block errors of every quantity: phi, number density, u_x, velocity
+    // fluctuations, stresses (Cauchy, tension positive), P = -sigma_zz, tau = sigma_xz,
+    // body-force densities, and the derived gammadot, I, mu, Y (needs mu_c and rho).
+    std::vector<ProfileColumn> columns(double muC, double density) const;
+
+    // Raw state, for checkpoints.
+    std::vector<double>& rawSums() { return sums_; }
+    const std::vector<double>& rawSums() const { return sums_; }
+    std::vector<double>& rawBlocks() { return blockMeans_; }
+    const std::vector<double>& rawBlocks() const { return blockMeans_; }
+    std::size_t& rawSamplesInBlock() { return samplesInBlock_; }
+    std::size_t& rawBlocksDone() { return blocksDone_; }
+
+    // Quantities accumulated per slab.
+    enum Field : std::size_t {
+        c_area, c_count, c_mass, c_momentumX, c_momentumZ, c_kinXX, c_kinZZ, c_kinXZ,
+        c_contactXX, c_contactZZ, c_contactXZ, c_contactZX, c_bodyX, c_bodyZ, c_fieldCount
+    };
+
+private:
+    double& sum(std::size_t slab, Field f) { return sums_[slab * c_fieldCount + f]; }
+    void closeBlock();
+
+    double zMin_, width_;
+    std::size_t count_;
+    double lx_;
+    std::size_t blocks_, samplesPerBlock_;
+    std::vector<double> sums_;        // current block: count_ * c_fieldCount
+    std::vector<double> blockMeans_;  // closed blocks: blocks_ * count_ * c_fieldCount
+    std::size_t samplesInBlock_ = 0, blocksDone_ = 0;
+};
+
+// Area of the part of a disk (centre zc, radius r) between heights a < b.
+double diskAreaBetween(double zc, double r, double a, double b);
+
+}  // namespace dem2d

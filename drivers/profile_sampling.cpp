@@ -1,0 +1,60 @@
+// Contact and body-force samples for the slab profiles.
+#include "profile_sampling.hpp"
+
+#include "kernels/contact_law.hpp"
+
+namespace dem2d {
+
+namespace {
+
+template <Friction friction>
+void sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) {
+    const ParticleStore& s = sim.store();
+    const PairList& pairs = sim.neighborList().pairs();
+    const PeriodicBox& box = sim.box();
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+        const auto i = pairs.i[p], j = pairs.j[p];
+        PairState<double> pair{};
+        pair.dx = s.x[i] - s.x[j];
+        pair.dz = s.z[i] - s.z[j];
+        const int image = box.minimumImage(pair.dx, pair.dz);
+        pair.dvx = s.vx[i] - s.vx[j] - image * box.shearVelocity;
+        pair.dvz = s.vz[i] - s.vz[j];
+        pair.ri = s.radius[i];
+        pair.rj = s.radius[j];
+        pair.omegai = s.omega[i];
+        pair.omegaj = s.omega[j];
+        pair.invMassSum = s.invMass[i] + s.invMass[j];
+        // dt = 0: the spring already holds this step's update (and its Coulomb cap)
+        double xi = pairs.xi[p];
+        const PairForce<double> f = hookeContact<friction>(sim.contact(), pair, xi, 0.0);
+        if (f.overlap <= 0) continue;
+        out.push_back({pair.dx, pair.dz, f.fx, f.fz, s.z[i], s.z[j]});
+    }
+}
+
+}  // namespace
+
+void sampleContacts(const Simulation& sim, std::vector<ContactSample>& out) {
+    out.clear();
+    if (sim.kernel().friction == Friction::Coulomb) sampleContactsWith<Friction::Coulomb>(sim, out);
+    else sampleContactsWith<Friction::Off>(sim, out);
+}
+
+void sampleBodyForces(const Simulation& sim, std::vector<BodyForceSample>& out) {
+    out.clear();
+    if (!sim.bodyForces()) return;
+    const ParticleStore& s = sim.store();
+    const int bands = sim.bodyForces()->lines ? 4 : 2;
+    for (int b = 0; b < bands; ++b) {
+        const ForceBand& band = sim.lastBands()[b];
+        const std::size_t count = sim.bandCounts()[b];
+        if (count == 0) continue;
+        const double fx = band.totalFx / static_cast<double>(count), fz = band.totalFz / static_cast<double>(count);
+        for (std::size_t k = 0; k < s.size(); ++k)
+            if (s.kind[k] == GrainKind::Free && s.z[k] >= band.zLow && s.z[k] < band.zHigh)
+                out.push_back({s.z[k], fx, fz});
+    }
+}
+
+}  // namespace dem2d
