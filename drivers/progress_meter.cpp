@@ -22,8 +22,10 @@ void ProgressMeter::update(std::uint64_t done) {
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0;
     const double eta = rate > 0 && total_ > done ? static_cast<double>(total_ - done) / rate : 0;
-    std::fputs(fmt::format("\r[{}] step {}/{}  t = {:.3f} t0  {:.0f} steps/s  ETA {:.0f} s   ", label_, done,
-                           total_, static_cast<double>(done) * dt_, rate, eta).c_str(), stderr);
+    const double time = static_cast<double>(done) * dt_;
+    const std::string strain = strainRate_ > 0 ? fmt::format("  strain {:.3g}", strainRate_ * time) : "";
+    std::fputs(fmt::format("\r[{}] step {}/{}  t = {:.3f} t0{}  {:.0f} steps/s  ETA {:.0f} s   ", label_, done, total_,
+                           time, strain, rate, eta).c_str(), stderr);
 }
 
 void ProgressMeter::finish() {

@@ -13,6 +13,8 @@ public:
     ProgressMeter(std::string label, std::uint64_t totalSteps, double dt, bool enabled);
     ~ProgressMeter();
 
+    // Shows the accumulated strain too (strain rate in 1/t0; 0 hides it).
+    void setStrainRate(double rate) { strainRate_ = rate; }
     void update(std::uint64_t stepsDone);
     void finish();
 
@@ -20,6 +22,7 @@ private:
     std::string label_;
     std::uint64_t total_;
     double dt_;
+    double strainRate_ = 0;
     bool active_;
     bool finished_ = false;
     std::chrono::steady_clock::time_point start_, lastPrint_;

@@ -284,9 +284,12 @@ void RunSession::sample() {
     const Simulation& sim = *sim_;
     if (!profiles_) {
         // the slab grid is laid at the first sample, around the current cell
+        // walls: the gap and a margin; periodic z: whole slabs tiling the period exactly
         const double halfHeight = sim.walls() ? 0.5 * sim.walls()->gap() + 1.0 : 0.5 * sim.box().lz;
-        const double width = profile_.measure.slabWidth;
-        const auto count = static_cast<std::size_t>(std::ceil(2 * halfHeight / width));
+        const auto count = static_cast<std::size_t>(
+            sim.walls() ? std::ceil(2 * halfHeight / profile_.measure.slabWidth)
+                        : std::max(1.0, std::round(2 * halfHeight / profile_.measure.slabWidth)));
+        const double width = sim.walls() ? profile_.measure.slabWidth : 2 * halfHeight / static_cast<double>(count);
         const std::uint64_t totalSamples =
             (measureEnd_ - transientEnd_) / static_cast<std::uint64_t>(profile_.measure.sampleInterval);
         const auto blocks = static_cast<std::size_t>(profile_.measure.blocks);
@@ -326,6 +329,9 @@ int RunSession::run(std::uint64_t stopAfterStep) {
         code = 3;
     } else {
         ProgressMeter meter("run", measureEnd_, sim.dt(), !quiet_);
+        if (leesEdwards_) meter.setStrainRate(sim.shearRate());
+        if (shearCell_ && sim.walls())
+            meter.setStrainRate(std::abs(sim.walls()->top.vx - sim.walls()->bottom.vx) / sim.walls()->gap());
         try {
             while (sim.steps() < measureEnd_) {
                 if (leesEdwards_) {
@@ -424,8 +430,10 @@ std::string RunSession::summary(const std::string& status) const {
     auto line = [&](const char* name, const MeanError& m) {
         out += fmt::format("{} = {:.6g}\n{}_err = {:.3g}\n", name, m.mean, name, m.error);
     };
-    line("pressure_box_Pw", blockAverage(sampledPressure_, blocks));
-    line("shear_stress_box_Pw", blockAverage(sampledShear_, blocks));
+    if (!sim.walls()) {
+        line("pressure_box_Pw", blockAverage(sampledPressure_, blocks));
+        line("shear_stress_box_Pw", blockAverage(sampledShear_, blocks));
+    }
     if (!sim.walls()) line("packing_fraction", blockAverage(sampledPacking_, blocks));
     if (leesEdwards_) {
         const MeanError p = blockAverage(sampledPressure_, blocks);
@@ -435,6 +443,18 @@ std::string RunSession::summary(const std::string& status) const {
         out += fmt::format("shear_rate_per_t0 = {:.6g}\ninertial_number = {:.6g}\nstrain_measured = {:.6g}\n",
                            sim.shearRate(), sim.shearRate() / std::sqrt(p.mean / grainDensity(profile_)),
                            sim.shearRate() * profile_.measure.duration);
+    }
+    // steady state: the shear stress of the first and second half of the measurement agree within 3 sigma
+    const std::vector<double>& shearSeries = shearCell_ ? sampledWallShear_ : sampledShear_;
+    if (shearSeries.size() >= 2 * blocks) {
+        const std::size_t half = shearSeries.size() / 2;
+        const std::size_t halfBlocks = std::max<std::size_t>(2, blocks / 2);
+        const auto middle = shearSeries.begin() + static_cast<std::ptrdiff_t>(half);
+        const MeanError first = blockAverage(std::vector<double>(shearSeries.begin(), middle), halfBlocks);
+        const MeanError second = blockAverage(std::vector<double>(middle, shearSeries.end()), halfBlocks);
+        const bool steady = std::abs(first.mean - second.mean) < 3 * std::hypot(first.error, second.error);
+        out += fmt::format("steady_state = {}\nshear_stress_first_half_Pw = {:.6g}\nshear_stress_second_half_Pw = {:.6g}\n",
+                           steady ? "true" : "false", first.mean, second.mean);
     }
     if (shearCell_) {
         const ShearCellSettings& cell = profile_.shearCell;

@@ -9,7 +9,10 @@ add_executable(dem_tests
   test_profile_loader.cpp
   test_configuration_file.cpp
   test_extremes.cpp
-  test_reproducibility.cpp)
+  test_reproducibility.cpp
+  test_shear_cell.cpp
+  test_restart.cpp
+  test_output_files.cpp)
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -28,3 +31,7 @@ add_test(NAME driver.restart-from-configuration COMMAND dem2d run ${CMAKE_CURREN
 set_tests_properties(driver.restart-from-configuration PROPERTIES DEPENDS driver.run)
 set_tests_properties(driver.run driver.profile driver.bad-profile driver.restart-from-configuration
                      PROPERTIES LABELS driver-smoke)
+add_test(NAME driver.sigterm-checkpoint
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signal_checkpoint.sh $<TARGET_FILE:dem2d>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml ${CMAKE_CURRENT_BINARY_DIR}/sigterm-run)
+set_tests_properties(driver.sigterm-checkpoint PROPERTIES LABELS driver-smoke)

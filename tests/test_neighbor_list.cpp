@@ -76,6 +76,66 @@ TEST_SUITE("unit") {
         }
     }
 
+    TEST_CASE("under Lees-Edwards shear the list equals an explicit search over sheared images") {
+        // independent oracle: every image (m lx + k offset, k lz), k, m in {-1, 0, 1}
+        for (double offset : {0.0, 0.37, 3.9, 7.99}) {
+            CAPTURE(offset);
+            PeriodicBox box{8.0, 9.0, true};
+            box.shearOffset = offset;
+            box.shearVelocity = 0.5;  // marks the box as sheared
+            ParticleStore store = test::randomGas(60, PeriodicBox{8.0, 9.0, true}, 31);
+            const double skin = 0.4;
+            NeighborList list(skin);
+            list.rebuild(store, box);
+            PairSet expected;
+            for (std::size_t a = 0; a < store.size(); ++a)
+                for (std::size_t b = a + 1; b < store.size(); ++b) {
+                    double best = 1e300;
+                    for (int k = -1; k <= 1; ++k)
+                        for (int m = -1; m <= 1; ++m) {
+                            const double dx = store.x[a] - (store.x[b] + m * box.lx + k * box.shearOffset);
+                            const double dz = store.z[a] - (store.z[b] + k * box.lz);
+                            best = std::min(best, dx * dx + dz * dz);
+                        }
+                    const double reach = store.radius[a] + store.radius[b] + skin;
+                    if (best < reach * reach) expected.insert(std::minmax(store.id[a], store.id[b]));
+                }
+            CHECK(listed(store, list.pairs()) == expected);
+        }
+    }
+
+    TEST_CASE("under shear a tall cell does not rebuild more often than a short one") {
+        // Rows of grains 1.5 d apart (never touching) carried exactly by the affine
+        // flow: only the affine drift between neighbours, gammadot * cutoff * t, uses
+        // up the skin, so the rebuild count must not depend on the height. A
+        // lab-frame criterion would rebuild 4 times more often in the 4x taller cell.
+        auto rebuilds = [](double height) {
+            const ContactParams params = deriveContactParams(test::paperContact(0.9, 0.4), 1.0);
+            PeriodicBox box{10, height, true};
+            ParticleStore store;
+            const double gammadot = 0.5;
+            for (int row = 0; row * 1.5 < height - 1; ++row)
+                for (int col = 0; col < 8; ++col) {
+                    GrainState g;
+                    g.x = 1.25 * col + 0.3 * row;
+                    g.z = 0.75 + 1.5 * row;
+                    g.vx = gammadot * (g.z - 0.5 * height);
+                    store.add(g);
+                }
+            Simulation sim(std::move(store), box, params, test::stepSettings(params, 50));
+            sim.setShearRate(gammadot);
+            const std::size_t before = sim.neighborList().rebuildCount();
+            sim.run(20000);
+            return sim.neighborList().rebuildCount() - before;
+        };
+        const std::size_t shortCell = rebuilds(10), tallCell = rebuilds(40);
+        CAPTURE(shortCell);
+        CAPTURE(tallCell);
+        CHECK(shortCell > 5);
+        CHECK(tallCell <= shortCell + 1);
+        MESSAGE("rebuilds over 20000 steps: short cell " << shortCell << ", tall cell " << tallCell);
+    }
+
     TEST_CASE("rebuild is triggered by a displacement beyond half the skin across periodic wrap") {
         const PeriodicBox box{10, 10, true};
         ParticleStore store = test::randomGas(30, box, 4);

@@ -1,0 +1,154 @@
+// Output formats parse back: VTK PolyData, extended XYZ, LAMMPS data (exact round trip); and the
+// slab profiles' exact disk areas.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+#include <regex>
+#include <sstream>
+
+#include "analysis/slab_profiles.hpp"
+#include "lammps_data_file.hpp"
+#include "scene_fixtures.hpp"
+#include "snapshot_files.hpp"
+
+using namespace dem2d;
+
+namespace {
+
+ParticleStore sampleStore() {
+    const PeriodicBox box{12.5, 9.25, true};
+    ParticleStore store = test::randomGas(23, box, 17);
+    store.invMass[4] = 0;  // a wall grain
+    store.invInertia[4] = 0;
+    store.kind[4] = GrainKind::Wall;
+    for (std::size_t k = 0; k < store.size(); ++k) {
+        store.fx[k] = 0.1 * static_cast<double>(k);
+        store.fz[k] = -1.0 / 3.0;
+        store.torque[k] = 1e-7 * static_cast<double>(k);
+    }
+    return store;
+}
+
+// Numbers of the DataArray called name in a .vtp text.
+std::vector<double> vtpArray(const std::string& text, const std::string& name) {
+    const auto start = text.find("Name=\"" + name + "\"");
+    REQUIRE(start != std::string::npos);
+    const auto open = text.find('>', start) + 1;
+    const auto close = text.find("</DataArray>", open);
+    std::istringstream values(text.substr(open, close - open));
+    std::vector<double> out;
+    for (double v; values >> v;) out.push_back(v);
+    return out;
+}
+
+}  // namespace
+
+TEST_SUITE("unit") {
+    TEST_CASE("VTK PolyData snapshots parse back with every grain and field") {
+        const ParticleStore s = sampleStore();
+        const std::string vtp = formatVtp(s, 2.5);
+        CHECK(vtp.find("<VTKFile type=\"PolyData\"") != std::string::npos);
+        CHECK(vtp.find("NumberOfPoints=\"23\"") != std::string::npos);
+        const auto points = vtpArray(vtp, "Points");
+        const auto velocity = vtpArray(vtp, "velocity");
+        const auto radius = vtpArray(vtp, "radius");
+        const auto torque = vtpArray(vtp, "torque");
+        REQUIRE(points.size() == 3 * s.size());
+        REQUIRE(velocity.size() == 3 * s.size());
+        for (std::size_t k = 0; k < s.size(); ++k) {
+            CHECK(points[3 * k] == s.x[k]);
+            CHECK(points[3 * k + 1] == s.z[k]);
+            CHECK(velocity[3 * k] == s.vx[k]);
+            CHECK(radius[k] == s.radius[k]);
+            CHECK(torque[k] == s.torque[k]);
+        }
+        CHECK(vtpArray(vtp, "offsets").back() == 23);
+    }
+
+    TEST_CASE("extended XYZ snapshots parse back: count, lattice, properties, values") {
+        const ParticleStore s = sampleStore();
+        const PeriodicBox box{12.5, 9.25, true};
+        std::istringstream in(formatExtendedXyz(s, box, 1.0));
+        std::size_t n = 0;
+        in >> n;
+        CHECK(n == s.size());
+        std::string header;
+        std::getline(in, header);
+        std::getline(in, header);
+        CHECK(std::regex_search(header, std::regex("Lattice=\"12.5 0 0 0 9.25 0 0 0 1\"")));
+        CHECK(header.find("Properties=id:I:1:species:S:1:radius:R:1:pos:R:3:velo:R:3:omega:R:1:force:R:3:torque:R:1") !=
+              std::string::npos);
+        for (std::size_t k = 0; k < n; ++k) {
+            std::uint32_t id = 0;
+            std::string species;
+            double r, x, y, z, vx, vy, vz, w, fx, fy, fz, t;
+            const bool parsed = static_cast<bool>(in >> id >> species >> r >> x >> y >> z >> vx >> vy >> vz >> w >> fx >> fy >> fz >> t);
+            REQUIRE(parsed);
+            CHECK(id == s.id[k]);
+            CHECK(species == (s.kind[k] == GrainKind::Wall ? "W" : "G"));
+            CHECK(x == s.x[k]);
+            CHECK(y == s.z[k]);
+            CHECK(vy == s.vz[k]);
+            CHECK(w == s.omega[k]);
+            CHECK(fy == s.fz[k]);
+        }
+    }
+
+    TEST_CASE("LAMMPS data files round-trip exactly") {
+        const ParticleStore s = sampleStore();
+        const PeriodicBox box{12.5, 9.25, true};
+        const std::string text = formatLammpsData(s, box);
+        CHECK(text.find("Atoms # sphere") != std::string::npos);
+        const Configuration back = parseLammpsData(text, "mem.data");
+        REQUIRE(back.store.size() == s.size());
+        CHECK(back.box.lx == box.lx);
+        CHECK(back.box.lz == box.lz);
+        for (std::uint32_t id = 0; id < s.size(); ++id) {
+            const GrainState a = s.grain(s.indexOfId(id)), b = back.store.grain(back.store.indexOfId(id));
+            CHECK(b.x == a.x);
+            CHECK(b.z == a.z);
+            CHECK(b.vx == a.vx);
+            CHECK(b.vz == a.vz);
+            CHECK(b.omega == a.omega);
+            CHECK(b.radius == a.radius);
+            CHECK(b.kind == a.kind);
+            // mass travels as a 2D density m / (pi r^2): exact to one rounding each way
+            CHECK(b.mass == doctest::Approx(a.mass).epsilon(4e-16));
+        }
+        // written again, positions and velocities are the same text (only densities may move by an ulp)
+        const std::string again = formatLammpsData(back.store, back.box);
+        CHECK(again.substr(again.find("Velocities")) == text.substr(text.find("Velocities")));
+        CHECK_THROWS_WITH_AS(parseLammpsData("title\n\n3 atoms\n0 5 xlo xhi\n0 5 ylo yhi\n\nAtoms\n\n1 1 1.0 1.27 1 1 0\n",
+                                             "bad.data"),
+                             doctest::Contains("header declares 3 atoms, found 1"), std::runtime_error);
+    }
+
+    TEST_CASE("slab packing fractions sum to the total grain area to round-off") {
+        // exact disk areas per slab: summing phi * slab area over all slabs must give
+        // sum pi r^2 for grains well inside the grid (relative 1e-12: round-off of asin sums)
+        const PeriodicBox box{15, 15, true};
+        ParticleStore s = test::randomGas(80, box, 3);
+        SlabProfiles profiles(-7.0, 0.37, 38, box.lx, 2, 1);
+        for (int sample = 0; sample < 2; ++sample) profiles.addSample(s, 7.5, 0.0, {}, {});
+        const auto columns = profiles.columns(0.3, 4 / std::numbers::pi);
+        double area = 0, expected = 0;
+        for (std::size_t k = 0; k < profiles.slabCount(); ++k) area += columns[0].mean[k] * box.lx * profiles.slabWidth();
+        for (std::size_t k = 0; k < s.size(); ++k)
+            if (std::abs(s.z[k] - 7.5) + s.radius[k] < 7.0) expected += std::numbers::pi * s.radius[k] * s.radius[k];
+            else if (std::abs(s.z[k] - 7.5) - s.radius[k] < 7.0) expected = std::numeric_limits<double>::quiet_NaN();
+        if (std::isnan(expected)) {
+            // some grain straddles the grid edge: compare with a periodic grid instead
+            SlabProfiles periodic(-7.5, 0.5, 30, box.lx, 2, 1);
+            for (int sample = 0; sample < 2; ++sample) periodic.addSample(s, 7.5, 15.0, {}, {});
+            const auto c = periodic.columns(0.3, 4 / std::numbers::pi);
+            area = 0;
+            for (std::size_t k = 0; k < periodic.slabCount(); ++k) area += c[0].mean[k] * box.lx * 0.5;
+            expected = 0;
+            for (std::size_t k = 0; k < s.size(); ++k) expected += std::numbers::pi * s.radius[k] * s.radius[k];
+        }
+        CHECK(area == doctest::Approx(expected).epsilon(1e-12));
+        CHECK(diskAreaBetween(0.0, 0.5, -1, 1) == doctest::Approx(std::numbers::pi / 4).epsilon(1e-15));
+        CHECK(diskAreaBetween(0.0, 0.5, 0, 1) == doctest::Approx(std::numbers::pi / 8).epsilon(1e-15));
+    }
+}

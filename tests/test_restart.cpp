@@ -1,0 +1,115 @@
+// Checkpoint and restart: a resumed run continues bitwise; damaged checkpoints are refused and
+// nothing is overwritten.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "checkpoint_file.hpp"
+#include "run_fixtures.hpp"
+
+using namespace dem2d;
+
+namespace {
+
+constexpr const char* c_cell = R"(
+[scene]
+type = "shear_cell"
+[shear_cell]
+lx = 10.0
+layer_thickness = 2.0
+h_b = 3.0
+h_m = 1.5
+line_width = 1.0
+yield_band = 0.3
+controller_time = 2.0
+[measure]
+transient = 4.0
+duration = 4.0
+sample_interval = 10
+blocks = 4
+[output]
+plots = false
+checkpoint_interval = 0
+thermo_interval = 100
+)";
+
+constexpr const char* c_shearBox = R"(
+[scene]
+type = "lees_edwards"
+grains = 60
+lx = 10.0
+lz = 12.0
+[preparation]
+max_time = 4.0
+max_strain_rate = 0.1
+[lees_edwards]
+inertial_number = 0.2
+[measure]
+transient = 2.0
+duration = 2.0
+sample_interval = 10
+blocks = 4
+[output]
+plots = false
+checkpoint_interval = 0
+thermo_interval = 100
+)";
+
+std::filesystem::path runDir(const std::string& name) { return test::scratchDir(name) / "run"; }
+
+void checkBitwiseContinuation(const std::string& name, const char* profile, std::uint64_t pauseAt) {
+    REQUIRE(test::runText(name + "-whole", profile) == 0);
+    REQUIRE(test::runText(name + "-split", profile, {}, pauseAt) == 0);
+    REQUIRE(std::filesystem::exists(runDir(name + "-split") / "checkpoint.dem2d"));
+    REQUIRE(resumeRun(runDir(name + "-split").string(), true) == 0);
+    for (const char* file : {"final.config", "timeseries.csv", "profiles.csv", "final.data"}) {
+        CAPTURE(file);
+        const std::string whole = test::readText(runDir(name + "-whole") / file);
+        CHECK(whole.size() > 100);
+        CHECK(whole == test::readText(runDir(name + "-split") / file));
+    }
+}
+
+}  // namespace
+
+TEST_SUITE("physics") {
+    TEST_CASE("a shear cell resumed from a checkpoint continues bitwise identically") {
+        // paused inside the transient, while the controller still adapts the bands
+        checkBitwiseContinuation("restart-cell", c_cell, 3000);
+    }
+
+    TEST_CASE("a Lees-Edwards cell resumed from a checkpoint continues bitwise identically") {
+        // the preparation takes 9000 steps; pause in the measurement
+        checkBitwiseContinuation("restart-le", c_shearBox, 15000);
+    }
+}
+
+TEST_SUITE("unit") {
+    TEST_CASE("damaged checkpoints are refused with a clear message and nothing is overwritten") {
+        REQUIRE(test::runText("damaged", c_cell, {}, 2000) == 0);
+        const auto dir = runDir("damaged");
+        const auto checkpoint = dir / "checkpoint.dem2d";
+        const std::string good = test::readText(checkpoint);
+        const std::string finalBefore = test::readText(dir / "final.config");
+
+        auto refusal = [&](const std::string& content) {
+            std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << content;
+            try {
+                resumeRun(dir.string(), true);
+            } catch (const CheckpointError& e) {
+                return std::string(e.what());
+            }
+            return std::string();
+        };
+        CHECK(refusal(good.substr(0, good.size() - 100)).find("truncated") != std::string::npos);
+        std::string flipped = good;
+        flipped[good.size() / 2] = static_cast<char>(flipped[good.size() / 2] ^ 0x10);
+        CHECK(refusal(flipped).find("checksum mismatch") != std::string::npos);
+        std::string otherVersion = good;
+        otherVersion[8] = 7;  // the version field follows the 8-byte magic
+        CHECK(refusal(otherVersion).find("format version 7") != std::string::npos);
+        CHECK(refusal("hello").find("not a dem2d checkpoint") != std::string::npos);
+        CHECK(test::readText(dir / "final.config") == finalBefore);  // nothing overwritten
+    }
+}

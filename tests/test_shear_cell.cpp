@@ -1,0 +1,152 @@
+// The shear cell: momentum balance of the measured stresses, wall pressure, the micro-rheometer's
+// stress jump, and what a frictionless scene skips.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "run_fixtures.hpp"
+
+using namespace dem2d;
+
+namespace {
+
+// A small cell (L_x = 12, Delta = 3, H_b = 5: about 190 grains) sheared for 60 t0.
+constexpr const char* c_smallCell = R"(
+[scene]
+type = "shear_cell"
+[shear_cell]
+lx = 12.0
+layer_thickness = 3.0
+h_b = 5.0
+h_m = 0.0
+controller_time = 5.0
+[measure]
+transient = 30.0
+duration = 30.0
+sample_interval = 20
+slab_width = 1.0
+blocks = 10
+[output]
+plots = false
+checkpoint_interval = 0
+lammps_data = false
+)";
+
+const std::map<std::string, std::vector<double>>& smallCellProfiles() {
+    static const auto profiles = [] {
+        REQUIRE(test::runText("cell", c_smallCell) == 0);
+        return test::readProfiles("cell");
+    }();
+    return profiles;
+}
+
+}  // namespace
+
+TEST_SUITE("physics") {
+    TEST_CASE("the time-averaged wall normal stress equals P_w within 2 percent") {
+        smallCellProfiles();
+        const toml::table summary = test::readSummary("cell");
+        const double stress = *summary["wall_normal_stress_Pw"].value<double>();
+        const double error = *summary["wall_normal_stress_Pw_err"].value<double>();
+        CAPTURE(stress);
+        CAPTURE(error);
+        CHECK(std::abs(stress - 1.0) < 0.02);
+        CHECK(error < 0.02);  // the measurement resolves the 2 % bound
+    }
+
+    TEST_CASE("momentum balance: measured stress differences equal the integrated body forces") {
+        // Integral form of dP/dz = f_z and dtau/dz = -f_x (Cauchy sigma, P = -sigma_zz,
+        // tau = sigma_xz): between any two slabs a < b of the filled gap,
+        // P_b - P_a = sum of body-force density * slab width over (a, b], and tau is
+        // uniform (no x forces). Tolerance: 3 combined standard errors plus half a
+        // slab of body force (where in a slab the force acts is not resolved).
+        const auto& p = smallCellProfiles();
+        const auto& z = p.at("z_d");
+        const auto& P = p.at("P_Pw");
+        const auto& Perr = p.at("P_Pw_err");
+        const auto& tau = p.at("tau_Pw");
+        const auto& tauErr = p.at("tau_Pw_err");
+        const auto& bz = p.at("body_fz_Pw_per_d");
+        const auto& phi = p.at("phi");
+        std::vector<std::size_t> filled;
+        for (std::size_t k = 0; k < z.size(); ++k)
+            if (phi[k] > 0.6 && std::isfinite(P[k])) filled.push_back(k);
+        REQUIRE(filled.size() > 10);
+        // stay a grain away from the walls, where branch vectors end on wall grains
+        const std::size_t first = filled[1], last = filled[filled.size() - 2];
+        const double width = z[1] - z[0];
+        int checked = 0;
+        double bodyMax = 0;
+        for (double b : bz) bodyMax = std::max(bodyMax, std::abs(b));
+        for (std::size_t a = first; a < last; ++a) {
+            double integral = 0;
+            for (std::size_t b = a + 1; b <= last; ++b) {
+                integral += bz[b] * width;
+                const double tolerance = 3 * std::hypot(Perr[a], Perr[b]) + 0.5 * width * bodyMax;
+                CAPTURE(z[a]);
+                CAPTURE(z[b]);
+                CHECK(std::abs((P[b] - P[a]) - integral) < tolerance);
+                CHECK(std::abs(tau[b] - tau[a]) < 3 * std::hypot(tauErr[a], tauErr[b]) + 0.01);
+                ++checked;
+            }
+        }
+        CHECK(checked > 50);
+        // the layers do raise the pressure: bulk above the wall value
+        const toml::table summary = test::readSummary("cell");
+        CHECK(*summary["bulk_pressure_measured_Pw"].value<double>() > 1.05);
+    }
+
+    TEST_CASE("the shear-stress jump across each micro-rheometer line equals its line force per length") {
+        // Band of half width H_m = 3 with target Y_m = -0.5 (sheared against the bulk):
+        // tau inside the band must differ from tau outside by F_line / L_x.
+        const std::string cell = std::string(c_smallCell) + "";
+        REQUIRE(test::runText("band", cell, {"shear_cell.h_m=3.0", "shear_cell.h_b=4.0", "shear_cell.yield_band=-0.5",
+                                             "shear_cell.line_width=1.0"}) == 0);
+        const auto p = test::readProfiles("band");
+        const toml::table summary = test::readSummary("band");
+        const double jump = *summary["line_force_Pw_d"].value<double>() / 12.0;
+        const auto& z = p.at("z_d");
+        const auto& tau = p.at("tau_Pw");
+        const auto& tauErr = p.at("tau_Pw_err");
+        double inside = 0, insideVar = 0, outside = 0, outsideVar = 0;
+        int nIn = 0, nOut = 0;
+        for (std::size_t k = 0; k < z.size(); ++k) {
+            const double a = std::abs(z[k]);
+            if (a < 2.0) inside += tau[k], insideVar += tauErr[k] * tauErr[k], ++nIn;
+            else if (a > 4.0 && a < 6.5) outside += tau[k], outsideVar += tauErr[k] * tauErr[k], ++nOut;
+        }
+        REQUIRE(nIn > 0);
+        REQUIRE(nOut > 0);
+        const double measured = outside / nOut - inside / nIn;
+        const double error = std::hypot(std::sqrt(outsideVar) / nOut, std::sqrt(insideVar) / nIn);
+        CAPTURE(measured);
+        CAPTURE(jump);
+        CAPTURE(error);
+        CHECK(jump > 0.1);  // the band is really driven
+        CHECK(std::abs(measured - jump) < 3 * error + 0.02);
+    }
+
+    TEST_CASE("in stress drive the measured wall shear stress equals the imposed one") {
+        // The walls' x motion is integrated under the imposed force; in steady flow the
+        // contact force on each wall balances it on average. Imposed tau = 0.4 P_w is
+        // above mu_c P_w, so the cell flows. Tolerance: 3 standard errors + 0.01.
+        REQUIRE(test::runText("stress-drive", c_smallCell,
+                              {"shear_cell.drive=stress", "shear_cell.shear_stress=0.4"}) == 0);
+        const toml::table summary = test::readSummary("stress-drive");
+        const double tau = *summary["wall_shear_stress_Pw"].value<double>();
+        const double error = *summary["wall_shear_stress_Pw_err"].value<double>();
+        CAPTURE(tau);
+        CAPTURE(error);
+        CHECK(std::abs(tau - 0.4) < 3 * error + 0.01);
+        CHECK(error < 0.05);
+    }
+
+    TEST_CASE("a frictionless shear cell runs the frictionless kernel and never spins a grain") {
+        REQUIRE(test::runText("frictionless", c_smallCell, {"contact.friction=0.0", "measure.transient=2.0",
+                                                           "measure.duration=2.0"}) == 0);
+        const toml::table summary = test::readSummary("frictionless");
+        CHECK(*summary["kernel"].value<std::string>() == "hooke.frictionless.reference");
+        const std::string final = test::readText(test::scratchDir("frictionless") / "run" / "final.config");
+        CHECK(final.find("contacts 0\n") != std::string::npos);  // no tangential history kept
+    }
+}
