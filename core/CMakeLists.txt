@@ -3,6 +3,7 @@ add_library(dem2d_core STATIC
   particle_store.cpp
   cell_grid.cpp
   neighbor_list.cpp
+  pair_colouring.cpp
   contact_params.cpp
   velocity_verlet.cpp
   observables.cpp

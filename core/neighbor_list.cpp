@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "cell_grid.hpp"
+#include "pair_colouring.hpp"
 
 namespace dem2d {
 
@@ -88,13 +89,14 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
                     if (dx * dx + dz * dz >= reach * reach) continue;
                     if (store.invMass[a] == 0 && store.invMass[b] == 0) continue;  // two immovable grains
                     const bool aFirst = store.id[a] < store.id[b];
-                    pairs_.i.push_back(aFirst ? a : b);
-                    pairs_.j.push_back(aFirst ? b : a);
+                    pairs_.i.push_back(static_cast<std::int64_t>(aFirst ? a : b));
+                    pairs_.j.push_back(static_cast<std::int64_t>(aFirst ? b : a));
                 }
             }
         }
     }
 
+    colourPairs(pairs_, n);
     pairs_.xi.assign(pairs_.size(), 0.0);
     if (!history.empty()) {
         for (std::size_t p = 0; p < pairs_.size(); ++p) {

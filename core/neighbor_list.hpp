@@ -13,10 +13,15 @@ namespace dem2d {
 // Candidate pairs (each unordered pair once). In every pair the grain at
 // index i has the smaller stable id, so the sign of the tangential spring xi
 // (defined with the normal pointing from j to i) never depends on storage order.
+// Pairs are grouped by colour: within one colour no grain appears twice, so a
+// colour's pairs can be processed in any grouping (SIMD lanes, threads) without
+// two writers on one grain. Indices are 64-bit to feed SIMD gathers directly.
 struct PairList {
-    AlignedVector<std::uint32_t> i, j;
+    AlignedVector<std::int64_t> i, j;
     AlignedVector<double> xi;  // tangential elastic displacement (reduced, d); 0 = no contact yet
+    std::vector<std::size_t> colourStart;  // colour c holds pairs [colourStart[c], colourStart[c+1])
     std::size_t size() const { return i.size(); }
+    std::size_t colours() const { return colourStart.empty() ? 0 : colourStart.size() - 1; }
 };
 
 // A contact's tangential spring keyed by the stable ids of its grains.

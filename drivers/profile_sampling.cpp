@@ -14,17 +14,7 @@ void sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) 
     const PeriodicBox& box = sim.box();
     for (std::size_t p = 0; p < pairs.size(); ++p) {
         const auto i = pairs.i[p], j = pairs.j[p];
-        PairState<double> pair{};
-        pair.dx = s.x[i] - s.x[j];
-        pair.dz = s.z[i] - s.z[j];
-        const int image = box.minimumImage(pair.dx, pair.dz);
-        pair.dvx = s.vx[i] - s.vx[j] - image * box.shearVelocity;
-        pair.dvz = s.vz[i] - s.vz[j];
-        pair.ri = s.radius[i];
-        pair.rj = s.radius[j];
-        pair.omegai = s.omega[i];
-        pair.omegaj = s.omega[j];
-        pair.invMassSum = s.invMass[i] + s.invMass[j];
+        const PairState<double> pair = gatherPair(s, box, i, j);
         // dt = 0: the spring already holds this step's update (and its Coulomb cap)
         double xi = pairs.xi[p];
         const PairForce<double> f = hookeContact<friction>(sim.contact(), pair, xi, 0.0);

@@ -530,6 +530,7 @@ void RunSession::writeCheckpoint() const {
     w.putArray(list.pairs.i);
     w.putArray(list.pairs.j);
     w.putArray(list.pairs.xi);
+    w.putArray(list.pairs.colourStart);
     w.putArray(list.x0);
     w.putArray(list.z0);
     w.put(list.cutoff);
@@ -585,6 +586,7 @@ void RunSession::loadCheckpoint() {
     r.getArray(list.pairs.i);
     r.getArray(list.pairs.j);
     r.getArray(list.pairs.xi);
+    r.getArray(list.pairs.colourStart);
     r.getArray(list.x0);
     r.getArray(list.z0);
     list.cutoff = r.get<double>();

@@ -9,14 +9,7 @@ namespace dem2d {
 
 Simulation::Simulation(ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
                        const StepSettings& settings)
-    : store_(std::move(store)),
-      box_(box),
-      contact_(contact),
-      settings_(settings),
-      kernel_(&selectKernel(settings.backend, contact.friction > 0 ? Friction::Coulomb : Friction::Off)),
-      rotation_(contact.friction > 0 ? Rotation::On : Rotation::Off),
-      neighbors_(settings.skin) {
-    if (!(settings.dt > 0)) throw std::invalid_argument("time step must be positive");
+    : Simulation(RestoreTag{}, std::move(store), box, contact, settings) {
     for (std::size_t k = 0; k < store_.size(); ++k) box_.wrap(store_.x[k], store_.z[k]);
     refreshForces();
 }
@@ -29,7 +22,9 @@ Simulation::Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, 
       settings_(settings),
       kernel_(&selectKernel(settings.backend, contact.friction > 0 ? Friction::Coulomb : Friction::Off)),
       rotation_(contact.friction > 0 ? Rotation::On : Rotation::Off),
-      neighbors_(settings.skin) {}
+      neighbors_(settings.skin) {
+    if (!(settings.dt > 0)) throw std::invalid_argument("time step must be positive");
+}
 
 Simulation Simulation::restored(ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
                                 const StepSettings& settings, SavedState state) {

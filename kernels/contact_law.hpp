@@ -2,8 +2,11 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 
 #include "core/contact_params.hpp"
+#include "core/particle_store.hpp"
+#include "core/periodic_box.hpp"
 #include "variant_axes.hpp"
 
 namespace dem2d {
@@ -21,6 +24,23 @@ struct PairState {
     T omegai, omegaj;  // angular velocities (reduced, 1/t0)
     T invMassSum;      // 1/m_i + 1/m_j (reduced, 1/m)
 };
+
+// The relative state of grains i and j of the store: minimum image, and the
+// Lees-Edwards velocity of j's image when the pair crosses a sheared boundary.
+inline PairState<double> gatherPair(const ParticleStore& s, const PeriodicBox& box, std::uint32_t i, std::uint32_t j) {
+    PairState<double> pair{};
+    pair.dx = s.x[i] - s.x[j];
+    pair.dz = s.z[i] - s.z[j];
+    const int image = box.minimumImage(pair.dx, pair.dz);
+    pair.dvx = s.vx[i] - s.vx[j] - image * box.shearVelocity;
+    pair.dvz = s.vz[i] - s.vz[j];
+    pair.ri = s.radius[i];
+    pair.rj = s.radius[j];
+    pair.omegai = s.omega[i];
+    pair.omegaj = s.omega[j];
+    pair.invMassSum = s.invMass[i] + s.invMass[j];
+    return pair;
+}
 
 // Force on i (the force on j is its opposite) and the torque on each grain.
 template <class T>

@@ -10,17 +10,7 @@ void referenceContactForces(const ContactParams& params, ParticleStore& s, PairL
                             const PeriodicBox& box, double dt, ForceDiagnostics& diag) {
     for (std::size_t p = 0; p < pairs.size(); ++p) {
         const auto i = pairs.i[p], j = pairs.j[p];
-        PairState<double> pair{};
-        pair.dx = s.x[i] - s.x[j];
-        pair.dz = s.z[i] - s.z[j];
-        const int image = box.minimumImage(pair.dx, pair.dz);
-        pair.dvx = s.vx[i] - s.vx[j] - image * box.shearVelocity;
-        pair.dvz = s.vz[i] - s.vz[j];
-        pair.ri = s.radius[i];
-        pair.rj = s.radius[j];
-        pair.omegai = s.omega[i];
-        pair.omegaj = s.omega[j];
-        pair.invMassSum = s.invMass[i] + s.invMass[j];
+        const PairState<double> pair = gatherPair(s, box, i, j);
 
         const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[p], dt);
         if (f.overlap <= 0) continue;
