@@ -26,6 +26,11 @@ NeighborList::NeighborList(double skin) : skin_(skin) {
 bool NeighborList::needsRebuild(const ParticleStore& store, const PeriodicBox& box) const {
     const std::size_t n = store.size();
     if (x0_.size() != n) return true;
+    return movedTooFar(store, box, 0, n);
+}
+
+bool NeighborList::movedTooFar(const ParticleStore& store, const PeriodicBox& box, std::size_t begin,
+                               std::size_t end) const {
     // Under Lees-Edwards shear, displacements are measured from the affine flow
     // u_x = gammadot (z - lz/2), and two neighbours (at most a cutoff apart in z)
     // drift apart affinely by at most |offset change| * cutoff / lz: the list stays
@@ -35,7 +40,7 @@ bool NeighborList::needsRebuild(const ParticleStore& store, const PeriodicBox& b
     const double budget = 0.5 * (skin_ - std::abs(offsetChange) * cutoff_ / box.lz);
     if (budget <= 0) return true;
     const double limit2 = budget * budget;
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = begin; k < end; ++k) {
         double dx = store.x[k] - x0_[k];
         double dz = store.z[k] - z0_[k];
         box.minimumImage(dx, dz);

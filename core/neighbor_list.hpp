@@ -55,6 +55,8 @@ public:
 
     // True when some grain moved more than half the skin since the last build.
     bool needsRebuild(const ParticleStore& store, const PeriodicBox& box) const;
+    // The same test on grains [begin, end) only (the list must have been built).
+    bool movedTooFar(const ParticleStore& store, const PeriodicBox& box, std::size_t begin, std::size_t end) const;
 
     // Sorts the grains by Morton cell, lists every pair closer than the sum of
     // radii plus the skin, and carries each live contact's xi over by stable ids.

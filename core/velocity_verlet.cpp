@@ -4,22 +4,20 @@
 namespace dem2d {
 
 template <Rotation rotation>
-void halfKick(ParticleStore& s, double dt) {
+void halfKick(ParticleStore& s, double dt, GrainRange range) {
     const double h = 0.5 * dt;
-    const std::size_t n = s.size();
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = range.begin; k < range.end; ++k) {
         s.vx[k] += h * s.fx[k] * s.invMass[k];
         s.vz[k] += h * s.fz[k] * s.invMass[k];
         if constexpr (rotation == Rotation::On) s.omega[k] += h * s.torque[k] * s.invInertia[k];
     }
 }
 
-template void halfKick<Rotation::Off>(ParticleStore&, double);
-template void halfKick<Rotation::On>(ParticleStore&, double);
+template void halfKick<Rotation::Off>(ParticleStore&, double, GrainRange);
+template void halfKick<Rotation::On>(ParticleStore&, double, GrainRange);
 
-void drift(ParticleStore& s, const PeriodicBox& box, double dt) {
-    const std::size_t n = s.size();
-    for (std::size_t k = 0; k < n; ++k) {
+void drift(ParticleStore& s, const PeriodicBox& box, double dt, GrainRange range) {
+    for (std::size_t k = range.begin; k < range.end; ++k) {
         s.x[k] += dt * s.vx[k];
         s.z[k] += dt * s.vz[k];
         box.wrap(s.x[k], s.z[k], s.vx[k]);

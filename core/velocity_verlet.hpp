@@ -9,14 +9,19 @@ namespace dem2d {
 // Whether a scene integrates spins: frictionless grains never spin, and skip it.
 enum class Rotation { Off, On };
 
+// Grains [begin, end) of the store.
+struct GrainRange {
+    std::size_t begin = 0, end = 0;
+};
+
 // v += dt/2 F/m (and omega += dt/2 T/I with Rotation::On); grains of zero inverse mass do not move.
 template <Rotation rotation>
-void halfKick(ParticleStore& store, double dt);
-extern template void halfKick<Rotation::Off>(ParticleStore&, double);
-extern template void halfKick<Rotation::On>(ParticleStore&, double);
+void halfKick(ParticleStore& store, double dt, GrainRange range);
+extern template void halfKick<Rotation::Off>(ParticleStore&, double, GrainRange);
+extern template void halfKick<Rotation::On>(ParticleStore&, double, GrainRange);
 
 // x += dt v for every grain (wall grains follow their imposed velocity), then wrap
 // (a grain crossing a Lees-Edwards boundary has its x velocity shifted).
-void drift(ParticleStore& store, const PeriodicBox& box, double dt);
+void drift(ParticleStore& store, const PeriodicBox& box, double dt, GrainRange range);
 
 }  // namespace dem2d

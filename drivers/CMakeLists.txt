@@ -21,7 +21,7 @@ add_library(dem2d_drivers STATIC
   checkpoint_file.cpp)
 target_include_directories(dem2d_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(dem2d_drivers PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(dem2d_drivers PUBLIC dem2d_kernels dem2d_analysis tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(dem2d_drivers PUBLIC dem2d_kernels dem2d_analysis tomlplusplus::tomlplusplus fmt::fmt OpenMP::OpenMP_CXX)
 
 add_executable(dem2d main.cpp)
 target_link_libraries(dem2d PRIVATE dem2d_drivers CLI11::CLI11)

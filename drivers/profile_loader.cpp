@@ -292,7 +292,14 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     const auto& n = p.numerics;
     b.require(n.skin > 0, "numerics.skin", "must be positive");
     try {
-        backendByName(n.kernel);
+        if (n.kernel == "reference" || n.kernel == "simd") {
+            selectKernel(backendByName(n.kernel), c.friction > 0 ? Friction::Coulomb : Friction::Off);
+        } else {
+            const ContactKernel& k = kernelByName(n.kernel);
+            b.require(runsHere(k), "numerics.kernel", "this CPU cannot run it");
+            b.require((k.friction == Friction::Coulomb) == (c.friction > 0), "numerics.kernel",
+                      "its friction axis does not match contact.friction");
+        }
     } catch (const std::invalid_argument& e) {
         b.require(false, "numerics.kernel", e.what());
     }

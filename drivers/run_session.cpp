@@ -61,7 +61,9 @@ StepSettings stepSettingsOf(const RunProfile& p, const ContactParams& contact) {
     StepSettings step;
     step.dt = timeStep(contact, p.numerics.stepsPerCollision);
     step.skin = p.numerics.skin;
-    step.backend = backendByName(p.numerics.kernel);
+    // numerics.kernel: a backend ("reference", "simd") or a variant's name
+    if (p.numerics.kernel == "reference" || p.numerics.kernel == "simd") step.backend = backendByName(p.numerics.kernel);
+    else step.kernelName = p.numerics.kernel;
     step.guards = p.guards;
     step.guardInterval = p.guardInterval;
     return step;

@@ -1,7 +1,10 @@
 // The step pipeline of a simulation, run sequentially.
 #include "simulation.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+
+#include <omp.h>
 
 #include "core/velocity_verlet.hpp"
 
@@ -20,10 +23,15 @@ Simulation::Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, 
       box_(box),
       contact_(contact),
       settings_(settings),
-      kernel_(&selectKernel(settings.backend, contact.friction > 0 ? Friction::Coulomb : Friction::Off)),
+      kernel_(settings.kernelName.empty()
+                  ? &selectKernel(settings.backend, contact.friction > 0 ? Friction::Coulomb : Friction::Off)
+                  : &kernelByName(settings.kernelName)),
       rotation_(contact.friction > 0 ? Rotation::On : Rotation::Off),
       neighbors_(settings.skin) {
     if (!(settings.dt > 0)) throw std::invalid_argument("time step must be positive");
+    if ((kernel_->friction == Friction::Coulomb) != (contact.friction > 0))
+        throw std::invalid_argument("kernel " + std::string(kernel_->name) + " does not match the friction coefficient");
+    if (!runsHere(*kernel_)) throw std::invalid_argument("kernel " + std::string(kernel_->name) + " does not run on this CPU");
 }
 
 Simulation Simulation::restored(ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
@@ -59,10 +67,70 @@ void Simulation::refreshForces() {
     computeForces();
 }
 
+namespace {
+
+// Fixed work sizes: results never depend on the thread count, because the
+// chunks (and the order their diagnostics are merged in) are always the same.
+constexpr std::size_t c_pairChunk = 2048;
+constexpr std::size_t c_grainChunk = 4096;
+
+void mergeDiagnostics(ForceDiagnostics& into, const ForceDiagnostics& part) {
+    into.contacts += part.contacts;
+    into.virialXX += part.virialXX;
+    into.virialZZ += part.virialZZ;
+    into.virialXZ += part.virialXZ;
+    into.virialZX += part.virialZX;
+    if (part.maxOverlapFraction > into.maxOverlapFraction) {
+        into.maxOverlapFraction = part.maxOverlapFraction;
+        into.maxOverlapIdI = part.maxOverlapIdI;
+        into.maxOverlapIdJ = part.maxOverlapIdJ;
+    }
+}
+
+std::size_t chunks(std::size_t n, std::size_t size) { return (n + size - 1) / size; }
+
+}  // namespace
+
+int Simulation::threads() { return omp_get_max_threads(); }
+
 void Simulation::computeForces() {
     store_.clearForces();
     diagnostics_.clear();
-    kernel_->compute(contact_, store_, neighbors_.pairs(), box_, settings_.dt, diagnostics_);
+    contactForcesByColour();
+    bodyAndWallForces();
+}
+
+// Contact forces colour by colour, each colour in fixed chunks merged in order.
+// Called from a task of the pipeline (or sequentially); creates no tasks itself
+// but the taskloop over one colour's chunks, which the pipeline's task owns.
+void Simulation::contactForcesByColour() {
+    PairList& pairs = neighbors_.pairs();
+    if (!kernel_->colourParallel()) {
+        kernel_->compute(contact_, store_, pairs, box_, settings_.dt, {0, pairs.size()}, diagnostics_);
+        return;
+    }
+    std::size_t total = 0;
+    for (std::size_t c = 0; c < pairs.colours(); ++c)
+        total += chunks(pairs.colourStart[c + 1] - pairs.colourStart[c], c_pairChunk);
+    chunkDiagnostics_.assign(total, ForceDiagnostics{});
+    std::size_t first = 0;
+    for (std::size_t c = 0; c < pairs.colours(); ++c) {
+        const std::size_t begin = pairs.colourStart[c], end = pairs.colourStart[c + 1];
+        const auto n = static_cast<long>(chunks(end - begin, c_pairChunk));
+        // one colour: chunks run concurrently (no grain twice); the taskloop's
+        // implicit taskgroup is the barrier before the next colour
+#pragma omp taskloop default(shared) grainsize(1) if (threads() > 1)
+        for (long k = 0; k < n; ++k) {
+            const std::size_t a = begin + static_cast<std::size_t>(k) * c_pairChunk;
+            kernel_->compute(contact_, store_, pairs, box_, settings_.dt, {a, std::min(end, a + c_pairChunk)},
+                             chunkDiagnostics_[first + static_cast<std::size_t>(k)]);
+        }
+        first += static_cast<std::size_t>(n);
+    }
+    for (const auto& part : chunkDiagnostics_) mergeDiagnostics(diagnostics_, part);
+}
+
+void Simulation::bodyAndWallForces() {
     if (walls_) {
         sumWallForces(store_, walls_->bottom);
         sumWallForces(store_, walls_->top);
@@ -82,20 +150,20 @@ void Simulation::computeForces() {
     }
 }
 
-void Simulation::kick() {
-    if (rotation_ == Rotation::On) halfKick<Rotation::On>(store_, settings_.dt);
-    else halfKick<Rotation::Off>(store_, settings_.dt);
-    if (walls_) {
-        wallHalfKick(walls_->bottom, settings_.dt);
-        wallHalfKick(walls_->top, settings_.dt);
-        setWallGrainVelocities(store_, walls_->bottom);
-        setWallGrainVelocities(store_, walls_->top);
-    }
+void Simulation::kickWalls() {
+    if (!walls_) return;
+    wallHalfKick(walls_->bottom, settings_.dt);
+    wallHalfKick(walls_->top, settings_.dt);
+    setWallGrainVelocities(store_, walls_->bottom);
+    setWallGrainVelocities(store_, walls_->top);
 }
 
-void Simulation::step() {
-    kick();
-    drift(store_, box_, settings_.dt);
+void Simulation::stepSequential() {
+    const GrainRange all{0, store_.size()};
+    if (rotation_ == Rotation::On) halfKick<Rotation::On>(store_, settings_.dt, all);
+    else halfKick<Rotation::Off>(store_, settings_.dt, all);
+    kickWalls();
+    drift(store_, box_, settings_.dt, all);
     if (walls_) {
         walls_->bottom.z += settings_.dt * walls_->bottom.vz;
         walls_->top.z += settings_.dt * walls_->top.vz;
@@ -103,7 +171,80 @@ void Simulation::step() {
     if (box_.sheared()) box_.advanceShear(settings_.dt);
     if (neighbors_.needsRebuild(store_, box_)) neighbors_.rebuild(store_, box_);
     computeForces();
-    kick();
+    if (rotation_ == Rotation::On) halfKick<Rotation::On>(store_, settings_.dt, all);
+    else halfKick<Rotation::Off>(store_, settings_.dt, all);
+    kickWalls();
+}
+
+// The step as an OpenMP task graph. The depend clauses name what each stage
+// reads and writes: velocities (v, omega), positions (x, z and the box),
+// pairs (list, order, springs), forces (f, torque), walls (the rigid bodies).
+void Simulation::stepTasks() {
+    char velocities = 0, positions = 0, pairs = 0, forces = 0, walls = 0;
+    const std::size_t n = store_.size();
+    const auto grainChunks = static_cast<long>(chunks(n, c_grainChunk));
+    const double dt = settings_.dt;
+    auto kickChunks = [&] {
+#pragma omp taskloop default(shared) grainsize(1)
+        for (long k = 0; k < grainChunks; ++k) {
+            const GrainRange r{static_cast<std::size_t>(k) * c_grainChunk,
+                               std::min(n, static_cast<std::size_t>(k + 1) * c_grainChunk)};
+            if (rotation_ == Rotation::On) halfKick<Rotation::On>(store_, dt, r);
+            else halfKick<Rotation::Off>(store_, dt, r);
+        }
+    };
+    std::vector<char> moved(static_cast<std::size_t>(grainChunks), 0);
+#pragma omp parallel default(shared)
+#pragma omp single
+    {
+#pragma omp task depend(in: forces) depend(inout: velocities)
+        kickChunks();
+        // after the grains' kick: the wall grains' velocities are overwritten by their wall's
+#pragma omp task depend(in: forces) depend(inout: velocities, walls)
+        kickWalls();
+#pragma omp task depend(in: velocities, walls) depend(inout: positions)
+        {
+#pragma omp taskloop default(shared) grainsize(1)
+            for (long k = 0; k < grainChunks; ++k) {
+                const GrainRange r{static_cast<std::size_t>(k) * c_grainChunk,
+                                   std::min(n, static_cast<std::size_t>(k + 1) * c_grainChunk)};
+                drift(store_, box_, dt, r);
+                moved[static_cast<std::size_t>(k)] = neighbors_.movedTooFar(store_, box_, r.begin, r.end) ? 1 : 0;
+            }
+        }
+#pragma omp task depend(inout: walls, positions)
+        {
+            if (walls_) {
+                walls_->bottom.z += dt * walls_->bottom.vz;
+                walls_->top.z += dt * walls_->top.vz;
+            }
+            if (box_.sheared()) box_.advanceShear(dt);
+        }
+#pragma omp task depend(inout: positions, pairs)
+        {
+            // the drift measured displacements before the offset advanced: test again when sheared
+            bool rebuild = box_.sheared() ? neighbors_.needsRebuild(store_, box_)
+                                          : std::find(moved.begin(), moved.end(), 1) != moved.end();
+            if (rebuild) neighbors_.rebuild(store_, box_);
+        }
+#pragma omp task depend(in: positions) depend(inout: pairs, forces)
+        {
+            store_.clearForces();
+            diagnostics_.clear();
+            contactForcesByColour();
+        }
+#pragma omp task depend(in: positions) depend(inout: forces, walls)
+        bodyAndWallForces();
+#pragma omp task depend(in: forces) depend(inout: velocities)
+        kickChunks();
+#pragma omp task depend(in: forces) depend(inout: velocities, walls)
+        kickWalls();
+    }
+}
+
+void Simulation::step() {
+    if (threads() > 1 && kernel_->colourParallel()) stepTasks();
+    else stepSequential();
     ++steps_;
     if (steps_ % static_cast<std::uint64_t>(settings_.guardInterval) == 0)
         checkStability(store_, diagnostics_, settings_.guards, steps_);

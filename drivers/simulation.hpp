@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/contact_params.hpp"
@@ -24,6 +25,7 @@ struct StepSettings {
     double dt = 0;                   // (reduced, t0)
     double skin = 0.3;               // (reduced, d)
     Backend backend = Backend::Reference;
+    std::string kernelName;          // a variant by name (kernel table); empty: the backend's best
     GuardLimits guards{0.1, 1e3};
     std::int64_t guardInterval = 50;  // steps between guard checks
 };
@@ -112,12 +114,19 @@ public:
     // Recomputes the list and forces from the current state (after the state was changed from outside).
     void refreshForces();
 
+    // Threads the step pipeline uses (OpenMP); 1 runs the sequential path.
+    static int threads();
+
 private:
     struct RestoreTag {};
+    void stepSequential();
+    void stepTasks();
+    void contactForcesByColour();
+    void bodyAndWallForces();
+    void kickWalls();
     Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
                const StepSettings& settings);
     void computeForces();
-    void kick();
 
     ParticleStore store_;
     PeriodicBox box_;
@@ -131,6 +140,7 @@ private:
     std::optional<BodyForceBands> bands_;
     std::size_t bandCounts_[4] = {0, 0, 0, 0};
     ForceBand lastBands_[4] = {};
+    std::vector<ForceDiagnostics> chunkDiagnostics_;
     std::uint64_t steps_ = 0;
 };
 

@@ -1,7 +1,15 @@
-# kernels: the contact law, the reference and fast pair kernels, the kernel table. Uses core.
+# kernels: the contact law, the reference and SIMD pair kernels, walls, body forces, the kernel table.
+# Uses core. Each SIMD architecture is one translation unit compiled with that architecture's flags;
+# everything else stays portable (no -march=native).
 add_library(dem2d_kernels STATIC
   reference_kernel.cpp
   kernel_table.cpp
   rigid_walls.cpp
-  body_forces.cpp)
-target_link_libraries(dem2d_kernels PUBLIC dem2d_core)
+  body_forces.cpp
+  simd_kernel_avx2.cpp
+  simd_kernel_avx512.cpp)
+set_source_files_properties(simd_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+# GCC 12 warns falsely inside its own AVX-512 headers (_mm512_undefined_pd is "maybe uninitialized")
+set_source_files_properties(simd_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+  "-mavx512f;-mavx512dq;-mavx512cd;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized")
+target_link_libraries(dem2d_kernels PUBLIC dem2d_core xsimd)

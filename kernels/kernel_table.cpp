@@ -1,34 +1,79 @@
-// Kernel variant table (no self-registration: every variant is listed here).
+// Kernel variant table (no self-registration: every variant is listed here) and run-time selection.
 #include "kernel_table.hpp"
 
 #include <array>
 #include <stdexcept>
 #include <string>
 
+#include <xsimd/xsimd.hpp>
+
 #include "reference_kernel.hpp"
+#include "simd_kernel.hpp"
 
 namespace dem2d {
 
+// explicit instantiations live in simd_kernel_avx2.cpp and simd_kernel_avx512.cpp
+extern template struct SimdContactKernel<xsimd::avx2, Friction::Off>;
+extern template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb>;
+extern template struct SimdContactKernel<xsimd::avx512f, Friction::Off>;
+extern template struct SimdContactKernel<xsimd::avx512f, Friction::Coulomb>;
+
 namespace {
 
-const std::array<ContactKernel, 2> c_kernels{{
-    {"hooke.frictionless.reference", Friction::Off, Backend::Reference, &referenceContactForces<Friction::Off>},
-    {"hooke.coulomb.reference", Friction::Coulomb, Backend::Reference, &referenceContactForces<Friction::Coulomb>},
+const std::array<ContactKernel, 6> c_kernels{{
+    {"hooke.frictionless.reference", Friction::Off, Backend::Reference, SimdArch::None,
+     &referenceContactForces<Friction::Off>},
+    {"hooke.coulomb.reference", Friction::Coulomb, Backend::Reference, SimdArch::None,
+     &referenceContactForces<Friction::Coulomb>},
+    {"hooke.frictionless.simd-avx2", Friction::Off, Backend::Simd, SimdArch::Avx2,
+     &SimdContactKernel<xsimd::avx2, Friction::Off>::compute},
+    {"hooke.coulomb.simd-avx2", Friction::Coulomb, Backend::Simd, SimdArch::Avx2,
+     &SimdContactKernel<xsimd::avx2, Friction::Coulomb>::compute},
+    {"hooke.frictionless.simd-avx512", Friction::Off, Backend::Simd, SimdArch::Avx512,
+     &SimdContactKernel<xsimd::avx512f, Friction::Off>::compute},
+    {"hooke.coulomb.simd-avx512", Friction::Coulomb, Backend::Simd, SimdArch::Avx512,
+     &SimdContactKernel<xsimd::avx512f, Friction::Coulomb>::compute},
 }};
 
 }  // namespace
 
 std::span<const ContactKernel> contactKernels() { return c_kernels; }
 
+bool runsHere(const ContactKernel& kernel) {
+    const auto available = xsimd::available_architectures();
+    switch (kernel.arch) {
+        case SimdArch::None: return true;
+        case SimdArch::Avx2: return available.avx2 != 0;
+        case SimdArch::Avx512: return available.avx512f != 0 && available.avx512dq != 0;
+    }
+    return false;
+}
+
 const ContactKernel& selectKernel(Backend backend, Friction friction) {
+    const ContactKernel* best = nullptr;
     for (const auto& k : c_kernels)
-        if (k.backend == backend && k.friction == friction) return k;
-    throw std::invalid_argument("no contact kernel built for the requested backend and friction");
+        if (k.backend == backend && k.friction == friction && runsHere(k))
+            if (!best || static_cast<int>(k.arch) > static_cast<int>(best->arch)) best = &k;
+    if (!best)
+        throw std::invalid_argument(backend == Backend::Simd
+                                        ? "no SIMD kernel runs on this CPU (needs AVX2 or AVX-512): use kernel = \"reference\""
+                                        : "no contact kernel built for the requested backend and friction");
+    return *best;
+}
+
+const ContactKernel& kernelByName(std::string_view name) {
+    std::string names;
+    for (const auto& k : c_kernels) {
+        if (k.name == name) return k;
+        names += std::string(names.empty() ? "" : ", ") + std::string(k.name);
+    }
+    throw std::invalid_argument("unknown kernel '" + std::string(name) + "' (built: " + names + ")");
 }
 
 Backend backendByName(std::string_view name) {
     if (name == "reference") return Backend::Reference;
-    throw std::invalid_argument("unknown kernel backend '" + std::string(name) + "' (available: reference)");
+    if (name == "simd") return Backend::Simd;
+    throw std::invalid_argument("unknown kernel backend '" + std::string(name) + "' (available: reference, simd)");
 }
 
 }  // namespace dem2d

@@ -1,4 +1,4 @@
-// The one table of contact-force kernel variants: name, axes and entry point.
+// The one table of contact-force kernel variants: name, axes, architecture and entry point.
 #pragma once
 
 #include <span>
@@ -9,26 +9,39 @@
 #include "core/neighbor_list.hpp"
 #include "core/particle_store.hpp"
 #include "core/periodic_box.hpp"
+#include "pair_range.hpp"
 #include "variant_axes.hpp"
 
 namespace dem2d {
 
 using ContactForceFunction = void (*)(const ContactParams&, ParticleStore&, PairList&, const PeriodicBox&, double,
-                                      ForceDiagnostics&);
+                                      PairRange, ForceDiagnostics&);
 
 struct ContactKernel {
-    std::string_view name;  // e.g. "hooke.coulomb.reference"
+    std::string_view name;  // e.g. "hooke.coulomb.simd-avx512"
     Friction friction;
     Backend backend;
+    SimdArch arch;
     ContactForceFunction compute;
+    // Whether calls may be split into ranges within one colour and run
+    // concurrently (SIMD variants); the reference runs on the whole list in order.
+    bool colourParallel() const { return backend == Backend::Simd; }
 };
 
+// Every variant built into this program.
 std::span<const ContactKernel> contactKernels();
 
-// The variant for these axes; throws std::invalid_argument if none is built.
+// Whether this CPU can run the variant.
+bool runsHere(const ContactKernel& kernel);
+
+// The variant for these axes (for Simd, the widest architecture this CPU runs);
+// throws std::invalid_argument if none is usable.
 const ContactKernel& selectKernel(Backend backend, Friction friction);
 
-// Backend by its profile name ("reference"); throws std::invalid_argument.
+// A variant by its name; throws std::invalid_argument listing the names.
+const ContactKernel& kernelByName(std::string_view name);
+
+// Backend by its profile name ("reference", "simd"); throws std::invalid_argument.
 Backend backendByName(std::string_view name);
 
 }  // namespace dem2d

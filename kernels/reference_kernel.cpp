@@ -7,10 +7,10 @@ namespace dem2d {
 
 template <Friction friction>
 void referenceContactForces(const ContactParams& params, ParticleStore& s, PairList& pairs,
-                            const PeriodicBox& box, double dt, ForceDiagnostics& diag) {
-    for (std::size_t p = 0; p < pairs.size(); ++p) {
+                            const PeriodicBox& box, double dt, PairRange range, ForceDiagnostics& diag) {
+    for (std::size_t p = range.begin; p < range.end; ++p) {
         const auto i = pairs.i[p], j = pairs.j[p];
-        const PairState<double> pair = gatherPair(s, box, i, j);
+        const PairState<double> pair = gatherPair(s, box, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
 
         const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[p], dt);
         if (f.overlap <= 0) continue;
@@ -37,8 +37,8 @@ void referenceContactForces(const ContactParams& params, ParticleStore& s, PairL
 }
 
 template void referenceContactForces<Friction::Off>(const ContactParams&, ParticleStore&, PairList&,
-                                                     const PeriodicBox&, double, ForceDiagnostics&);
+                                                     const PeriodicBox&, double, PairRange, ForceDiagnostics&);
 template void referenceContactForces<Friction::Coulomb>(const ContactParams&, ParticleStore&, PairList&,
-                                                         const PeriodicBox&, double, ForceDiagnostics&);
+                                                         const PeriodicBox&, double, PairRange, ForceDiagnostics&);
 
 }  // namespace dem2d

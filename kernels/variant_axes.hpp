@@ -7,6 +7,10 @@ namespace dem2d {
 enum class Friction { Off, Coulomb };
 
 // Reference: the plain scalar loop that every faster kernel is checked against.
-enum class Backend { Reference };
+// Simd: xsimd batches of pairs within one colour (conflict-free scatters).
+enum class Backend { Reference, Simd };
+
+// Instruction set of a SIMD variant, chosen at run time from what the CPU offers.
+enum class SimdArch { None, Avx2, Avx512 };
 
 }  // namespace dem2d

@@ -12,8 +12,9 @@ add_executable(dem_tests
   test_reproducibility.cpp
   test_shear_cell.cpp
   test_restart.cpp
-  test_output_files.cpp)
-target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest)
+  test_output_files.cpp
+  test_kernel_variants.cpp)
+target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest OpenMP::OpenMP_CXX)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 doctest_discover_tests(dem_tests ADD_LABELS 1)
@@ -35,3 +36,10 @@ add_test(NAME driver.sigterm-checkpoint
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signal_checkpoint.sh $<TARGET_FILE:dem2d>
                  ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml ${CMAKE_CURRENT_BINARY_DIR}/sigterm-run)
 set_tests_properties(driver.sigterm-checkpoint PROPERTIES LABELS driver-smoke)
+
+# determinism matrix: the determinism suite again under 1, 2 and 4 OpenMP threads
+foreach(threads 1 2 4)
+  add_test(NAME determinism.omp-${threads} COMMAND dem_tests -ts=determinism)
+  set_tests_properties(determinism.omp-${threads} PROPERTIES ENVIRONMENT OMP_NUM_THREADS=${threads}
+                       LABELS determinism)
+endforeach()

@@ -32,7 +32,8 @@ struct ForcesById {
 ForcesById evaluate(const Simulation& sim, ParticleStore store, NeighborList list) {
     store.clearForces();
     ForceDiagnostics diag;
-    referenceContactForces<Friction::Coulomb>(sim.contact(), store, list.pairs(), sim.box(), sim.dt(), diag);
+    referenceContactForces<Friction::Coulomb>(sim.contact(), store, list.pairs(), sim.box(), sim.dt(),
+                                              {0, list.pairs().size()}, diag);
     ForcesById out;
     out.fx.resize(store.size());
     out.fz.resize(store.size());

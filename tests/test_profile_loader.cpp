@@ -81,7 +81,7 @@ TEST_SUITE("unit") {
             {"[numerics]\nn_c = 3\n", "bad.toml:2: numerics.n_c = 3: below the stability bound n_c >= 4"},
             {"[scene]\ngrains = 100000\n", "bad.toml:2: scene.grains = 100000: more grains than fit the box"},
             {"[scene]\ndiameter_min = 1.3\n", "scene.diameter_max = 1.2: must be at least scene.diameter_min"},
-            {"[numerics]\nkernel = \"fast\"\n", "bad.toml:2: numerics.kernel = 'fast': unknown kernel backend 'fast'"},
+            {"[numerics]\nkernel = \"fast\"\n", "bad.toml:2: numerics.kernel = 'fast': unknown kernel 'fast'"},
             {"[scene]\ntype = \"hourglass\"\n", "bad.toml:2: scene.type = 'hourglass': unknown scene"},
         };
         for (const auto& c : cases) {

@@ -42,3 +42,77 @@ TEST_SUITE("determinism") {
         CHECK(a != c);
     }
 }
+
+#include <omp.h>
+
+#include "run_fixtures.hpp"
+
+namespace {
+
+constexpr const char* c_threadedCell = R"(
+[scene]
+type = "shear_cell"
+[shear_cell]
+lx = 12.0
+layer_thickness = 3.0
+h_b = 4.0
+h_m = 1.5
+line_width = 1.0
+yield_band = 0.4
+controller_time = 2.0
+[numerics]
+kernel = "simd"
+[measure]
+transient = 3.0
+duration = 3.0
+sample_interval = 10
+blocks = 4
+[output]
+plots = false
+checkpoint_interval = 0
+)";
+
+constexpr const char* c_threadedShearBox = R"(
+[scene]
+type = "lees_edwards"
+grains = 150
+lx = 16.0
+lz = 16.0
+[numerics]
+kernel = "simd"
+[preparation]
+max_time = 4.0
+max_strain_rate = 0.1
+[measure]
+transient = 1.0
+duration = 2.0
+sample_interval = 10
+blocks = 4
+[output]
+plots = false
+checkpoint_interval = 0
+)";
+
+std::string finalWithThreads(const std::string& name, const char* profile, int threads) {
+    omp_set_num_threads(threads);
+    const std::string run = name + "-t" + std::to_string(threads);
+    REQUIRE(dem2d::test::runText(run, profile) == 0);
+    return dem2d::test::readText(dem2d::test::scratchDir(run) / "run" / "final.config") +
+           dem2d::test::readText(dem2d::test::scratchDir(run) / "run" / "profiles.csv");
+}
+
+}  // namespace
+
+TEST_SUITE("determinism") {
+    TEST_CASE("the SIMD kernel under the task pipeline gives bitwise the same run on 1 2 and 4 threads") {
+        // walls, body forces, the band controller and Lees-Edwards images all take part
+        for (const auto& [name, profile] : {std::pair{"threads-cell", c_threadedCell}, {"threads-le", c_threadedShearBox}}) {
+            CAPTURE(name);
+            const std::string one = finalWithThreads(name, profile, 1);
+            CHECK(one.size() > 1000);
+            CHECK(finalWithThreads(name, profile, 2) == one);
+            CHECK(finalWithThreads(name, profile, 4) == one);
+        }
+        omp_set_num_threads(1);
+    }
+}

@@ -1,0 +1,196 @@
+// Every fast kernel against the scalar reference on the same states: dense frictional packings
+// (sticking and sliding contacts), walls, Lees-Edwards images, lane tails, an exact-zero overlap.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+#include "kernels/kernel_table.hpp"
+#include "periodic_packing.hpp"
+#include "scene_fixtures.hpp"
+#include "profile_loader.hpp"
+#include "shear_cell_scene.hpp"
+
+using namespace dem2d;
+
+namespace {
+
+struct Fixture {
+    std::string name;
+    ParticleStore store;
+    PeriodicBox box;
+    NeighborList list{0.3};
+    ContactParams params;
+    double dt = 0;
+};
+
+// A compressed frictional (or frictionless) packing, then agitated: stick and slip.
+Fixture densePacking(double friction) {
+    Fixture f;
+    f.name = friction > 0 ? "dense frictional packing" : "dense frictionless packing";
+    f.params = deriveContactParams(test::paperContact(0.9, friction), 1.0);
+    const PeriodicBox box{14, 14, true};
+    Simulation sim(test::randomGas(101, box, 9, 2.0), box, f.params, test::stepSettings(f.params, 50));
+    PreparationSettings squeeze{0.05, 0.02, 1e-9, 16.0};
+    compressToPressure(sim, 1.0, squeeze);
+    f.store = sim.store();
+    f.box = sim.box();
+    f.list = sim.neighborList();
+    f.dt = sim.dt();
+    return f;
+}
+
+// The small shear cell after a short run: contacts with wall grains (infinite mass).
+Fixture shearCell() {
+    Fixture f;
+    f.name = "shear cell with walls";
+    RunProfile profile = dem2d::loadProfileFromString("[scene]\ntype = \"shear_cell\"\n[shear_cell]\nlx = 12.0\n"
+                                                      "layer_thickness = 3.0\nh_b = 4.0\n", "fixture");
+    Random random(4);
+    ShearCellScene cell = buildShearCell(profile, random);
+    f.params = deriveContactParams(profile.contact, 1.0);
+    Simulation sim(std::move(cell.store), cell.box, f.params, test::stepSettings(f.params, 50));
+    sim.attachWalls(cell.walls);
+    sim.run(6000);
+    f.store = sim.store();
+    f.box = sim.box();
+    f.list = sim.neighborList();
+    f.dt = sim.dt();
+    return f;
+}
+
+// A sheared Lees-Edwards box: pairs across the moving images.
+Fixture leesEdwards() {
+    Fixture f = densePacking(0.4);
+    f.name = "Lees-Edwards images";
+    f.box.shearVelocity = 0.8;
+    f.box.shearOffset = 3.3;
+    for (std::size_t k = 0; k < f.store.size(); ++k) f.store.vx[k] += 0.05 * (f.store.z[k] - 0.5 * f.box.lz);
+    f.list.rebuild(f.store, f.box);
+    return f;
+}
+
+// 7 grains (not a multiple of any lane count), one pair touching at exactly zero overlap.
+Fixture smallCluster() {
+    Fixture f;
+    f.name = "7 grains, a zero-overlap pair";
+    f.params = deriveContactParams(test::paperContact(0.9, 0.4), 1.0);
+    f.box = PeriodicBox{20, 20, true};
+    Random random(12);
+    for (int k = 0; k < 7; ++k) {
+        GrainState g;
+        g.x = 5 + 0.9 * k;
+        g.z = 5 + 0.3 * (k % 2);
+        g.vx = random.uniform(-1, 1);
+        g.vz = random.uniform(-1, 1);
+        g.omega = random.uniform(-3, 3);
+        f.store.add(g);
+    }
+    GrainState a, b;  // centres exactly one diameter apart
+    a.x = 12;
+    a.z = 12;
+    b.x = 13;
+    b.z = 12;
+    f.store.add(a);
+    f.store.add(b);
+    f.list.rebuild(f.store, f.box);
+    f.dt = timeStep(f.params, 50);
+    return f;
+}
+
+// Runs a kernel over every colour of the list in chunks of chunkSize pairs.
+void runKernel(const ContactKernel& k, Fixture& f, std::size_t chunkSize, ForceDiagnostics& diag) {
+    f.store.clearForces();
+    PairList& pairs = f.list.pairs();
+    if (!k.colourParallel()) {
+        k.compute(f.params, f.store, pairs, f.box, f.dt, {0, pairs.size()}, diag);
+        return;
+    }
+    for (std::size_t c = 0; c < pairs.colours(); ++c)
+        for (std::size_t a = pairs.colourStart[c]; a < pairs.colourStart[c + 1]; a += chunkSize)
+            k.compute(f.params, f.store, pairs, f.box, f.dt, {a, std::min(pairs.colourStart[c + 1], a + chunkSize)}, diag);
+}
+
+void compareWithReference(Fixture base) {
+    const Friction friction = base.params.friction > 0 ? Friction::Coulomb : Friction::Off;
+    const ContactKernel& reference = selectKernel(Backend::Reference, friction);
+    Fixture expected = base;
+    ForceDiagnostics expectedDiag;
+    runKernel(reference, expected, 0, expectedDiag);
+    int variants = 0;
+    for (const ContactKernel& k : contactKernels()) {
+        if (k.backend != Backend::Simd || k.friction != friction || !runsHere(k)) continue;
+        for (std::size_t chunk : {std::size_t{3}, std::size_t{2048}}) {  // lane tails, and whole colours
+            Fixture got = base;
+            ForceDiagnostics diag;
+            runKernel(k, got, chunk, diag);
+            // Tolerance 1e-12 of the largest force (double precision, no FMA contraction:
+            // lanes compute what the scalar code computes, so equality is expected).
+            double scale = 1e-300, worst = 0;
+            std::size_t worstGrain = 0;
+            bool bitwise = true;
+            for (std::size_t g = 0; g < got.store.size(); ++g)
+                scale = std::max({scale, std::abs(expected.store.fx[g]), std::abs(expected.store.fz[g]),
+                                  std::abs(expected.store.torque[g])});
+            for (std::size_t g = 0; g < got.store.size(); ++g) {
+                for (auto [a, b] : {std::pair{got.store.fx[g], expected.store.fx[g]}, {got.store.fz[g], expected.store.fz[g]},
+                                    {got.store.torque[g], expected.store.torque[g]}}) {
+                    bitwise = bitwise && a == b;
+                    if (std::abs(a - b) / scale > worst) worst = std::abs(a - b) / scale, worstGrain = g;
+                }
+            }
+            double worstXi = 0;
+            for (std::size_t p = 0; p < got.list.pairs().size(); ++p) {
+                const double a = got.list.pairs().xi[p], b = expected.list.pairs().xi[p];
+                bitwise = bitwise && a == b;
+                worstXi = std::max(worstXi, std::abs(a - b) / (std::abs(b) + 1e-300) * (b != 0));
+            }
+            CAPTURE(base.name);
+            CAPTURE(k.name);
+            CAPTURE(chunk);
+            CAPTURE(worstGrain);
+            CHECK(worst <= 1e-12);
+            CHECK(worstXi <= 1e-12);
+            CHECK(diag.contacts == expectedDiag.contacts);
+            CHECK(diag.maxOverlapFraction == expectedDiag.maxOverlapFraction);
+            MESSAGE(base.name << ", " << k.name << ", chunk " << chunk << ": worst relative difference " << worst
+                              << std::string(bitwise ? " (bitwise equal)" : ""));
+            ++variants;
+        }
+    }
+    CHECK(variants >= 2);  // at least AVX2 runs on any machine this project supports
+}
+
+}  // namespace
+
+TEST_SUITE("variant") {
+    TEST_CASE("SIMD kernels equal the reference on a dense frictional packing") { compareWithReference(densePacking(0.4)); }
+    TEST_CASE("SIMD kernels equal the reference on a dense frictionless packing") { compareWithReference(densePacking(0.0)); }
+    TEST_CASE("SIMD kernels equal the reference with walls") { compareWithReference(shearCell()); }
+    TEST_CASE("SIMD kernels equal the reference across Lees-Edwards images") { compareWithReference(leesEdwards()); }
+    TEST_CASE("SIMD kernels equal the reference on lane tails and a zero overlap") {
+        compareWithReference(smallCluster());
+    }
+
+    TEST_CASE("the pair colouring never puts a grain twice in one colour and keeps every pair") {
+        Fixture f = densePacking(0.4);
+        const PairList& pairs = f.list.pairs();
+        REQUIRE(pairs.colours() > 1);
+        CHECK(pairs.colourStart.back() == pairs.size());
+        for (std::size_t c = 0; c < pairs.colours(); ++c) {
+            std::vector<char> seen(f.store.size(), 0);
+            for (std::size_t p = pairs.colourStart[c]; p < pairs.colourStart[c + 1]; ++p) {
+                CHECK(seen[static_cast<std::size_t>(pairs.i[p])]++ == 0);
+                CHECK(seen[static_cast<std::size_t>(pairs.j[p])]++ == 0);
+            }
+        }
+        // deterministic: two builds from the same state give the same list and colours
+        NeighborList first(0.3), second(0.3);
+        ParticleStore a = f.store, b = f.store;
+        first.rebuild(a, f.box);
+        second.rebuild(b, f.box);
+        CHECK(first.pairs().i == second.pairs().i);
+        CHECK(first.pairs().j == second.pairs().j);
+        CHECK(first.pairs().colourStart == second.pairs().colourStart);
+    }
+}
