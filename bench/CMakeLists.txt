@@ -1,6 +1,7 @@
 # bench: Google Benchmark programs; each also runs once as a CTest smoke test with a tiny minimum time.
 add_executable(bench_step bench_step.cpp)
-target_link_libraries(bench_step PRIVATE dem2d_drivers benchmark::benchmark xsimd)
+target_link_libraries(bench_step PRIVATE dem2d_drivers benchmark::benchmark xsimd OpenMP::OpenMP_CXX)
 
-add_test(NAME bench.step-smoke COMMAND bench_step --sizes=200 --benchmark_min_time=0.01)
+add_test(NAME bench.step-smoke COMMAND bench_step --sizes=200 --threads=1,2 --benchmark_min_time=0.01
+         --benchmark_filter=-BM_step_cell)
 set_tests_properties(bench.step-smoke PROPERTIES LABELS bench-smoke)

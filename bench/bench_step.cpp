@@ -1,145 +1,192 @@
-// Full-step benchmark of the kernels on a dense periodic packing: BM_step/<kernel>/<N>, ns per particle-step.
+// Benchmarks, registered at run time from the kernel table:
+//   BM_step/<kernel>/<N>/threads:<t>  full step of a dense sheared packing (Lees-Edwards, I ~ 0.1)
+//   BM_step_cell/<kernel>/threads:<t> full step of the paper's shear cell (walls, body forces, ~2000 grains)
+//   BM_pairs/<kernel>/<N>             the contact kernel alone over the whole pair list
+//   BM_rebuild/<N>                    neighbour-list rebuild (Morton sort, cell search, colouring, history)
+// Counters: ns_per_particle_step, contacts_per_s, bytes_per_grain.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <cstring>
-#include <map>
-#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
+#include <omp.h>
 #include <xsimd/xsimd.hpp>
 
-#include "core/random.hpp"
-#include "kernels/kernel_table.hpp"
-#include "periodic_packing.hpp"
-#include "profile_loader.hpp"
+#include "packing_cache.hpp"
+#include "shear_cell_scene.hpp"
 #include "version.hpp"
 
 using namespace dem2d;
 
 namespace {
 
-// Dense packings by size and friction, prepared once with the kernel's own
-// friction (a frictional packing is not jammed without friction): a base packing
-// of up to 2000 grains compressed to P = 1, tiled periodically for larger sizes.
-class PackingCache {
-public:
-    struct Packing {
-        ParticleStore store;
-        PeriodicBox box;
-    };
-
-    const Packing& get(std::size_t n, Friction friction) {
-        auto it = packings_.find({n, friction});
-        if (it != packings_.end()) return it->second;
-        const std::size_t baseSize = n % 2000 == 0 ? 2000 : n;
-        const Packing& base = basePacking(baseSize, friction);
-        const int tiles = static_cast<int>(std::lround(std::sqrt(static_cast<double>(n / baseSize))));
-        if (static_cast<std::size_t>(tiles * tiles) * baseSize != n)
-            throw std::invalid_argument("benchmark size must be k^2 * 2000 or at most 2000");
-        Packing tiled{ParticleStore{}, base.box};
-        tiled.store = tilePeriodically(base.store, tiled.box, tiles, tiles);
-        return packings_.emplace(std::pair{n, friction}, std::move(tiled)).first->second;
-    }
-
-private:
-    const Packing& basePacking(std::size_t n, Friction friction) {
-        auto it = packings_.find({n, friction});
-        if (it != packings_.end()) return it->second;
-        RunProfile profile = loadProfileFromString("", "bench");
-        if (friction == Friction::Off) profile.contact.friction = 0;
-        profile.scene.grains = static_cast<std::int64_t>(n);
-        // box at initial packing fraction 0.4
-        const double side = std::sqrt(static_cast<double>(n) * 0.7959 / 0.4);
-        PeriodicBox box{side, side, true};
-        Random random(profile.numerics.seed);
-        ParticleStore store = insertRandomGrains(profile.scene, box, random);
-        const ContactParams contact = deriveContactParams(profile.contact, profile.scene.grainMass);
-        StepSettings step;
-        step.dt = timeStep(contact, profile.numerics.stepsPerCollision);
-        step.skin = profile.numerics.skin;
-        Simulation sim(std::move(store), box, contact, step);
-        PreparationSettings fast = profile.preparation;
-        fast.maxStrainRate = 0.05;
-        fast.maxTime = 60;
-        compressToPressure(sim, 1.0, fast);
-        return packings_.emplace(std::pair{n, friction}, Packing{sim.store(), sim.box()}).first->second;
-    }
-
-    std::map<std::pair<std::size_t, Friction>, Packing> packings_;
-};
-
-PackingCache& cache() {
-    static PackingCache c;
-    return c;
+// Memory held per grain by the store and the neighbour list (capacity, bytes).
+double bytesPerGrain(const Simulation& sim) {
+    const ParticleStore& s = sim.store();
+    const PairList& p = sim.neighborList().pairs();
+    const double store = static_cast<double>(s.x.capacity()) * 11 * sizeof(double) +
+                         static_cast<double>(s.id.capacity()) * (sizeof(std::uint32_t) * 2 + sizeof(GrainKind));
+    const double list = static_cast<double>(p.i.capacity() + p.j.capacity()) * sizeof(std::int64_t) +
+                        static_cast<double>(p.xi.capacity()) * sizeof(double) +
+                        2.0 * static_cast<double>(s.size()) * sizeof(double);  // reference positions
+    return (store + list) / static_cast<double>(s.size());
 }
 
-void stepBenchmark(benchmark::State& state, const ContactKernel* kernel, std::size_t n) {
-    const auto& packing = cache().get(n, kernel->friction);
+void setCounters(benchmark::State& state, const Simulation& sim, double particlesPerIteration) {
+    const double iterations = static_cast<double>(state.iterations());
+    // inverted rate of particle-steps / 1e9: seconds per 1e9 particle-steps = ns per particle-step
+    state.counters["ns_per_particle_step"] = benchmark::Counter(
+        particlesPerIteration * iterations * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["contacts_per_s"] = benchmark::Counter(static_cast<double>(sim.forces().contacts) * iterations,
+                                                          benchmark::Counter::kIsRate);
+    state.counters["bytes_per_grain"] = bytesPerGrain(sim);
+    state.counters["contacts_per_grain"] =
+        static_cast<double>(sim.forces().contacts) / static_cast<double>(sim.store().size());
+}
+
+StepSettings stepFor(const ContactKernel& kernel, const ContactParams& contact) {
+    StepSettings step = bench::benchStep(contact);
+    step.kernelName = std::string(kernel.name);
+    return step;
+}
+
+// A dense packing sheared at I = 0.1 (gammadot = 0.0886 / t0) with affine velocities.
+void stepBenchmark(benchmark::State& state, const ContactKernel* kernel, std::size_t n, int threads) {
+    omp_set_num_threads(threads);
+    const bench::Packing& packing = bench::packings().get(n, kernel->friction);
+    const ContactParams contact = deriveContactParams(bench::benchContact(kernel->friction), 1.0);
     ParticleStore store = packing.store;
-    // agitate the packing gently (kinetic energy well below the elastic energy of
-    // the contacts, so it stays jammed) so that grains move and the list is rebuilt now and then
-    Random random(7);
-    for (std::size_t k = 0; k < store.size(); ++k) {
-        store.vx[k] = 2e-3 * random.uniform(-1, 1);
-        store.vz[k] = 2e-3 * random.uniform(-1, 1);
-    }
-    const RunProfile profile = loadProfileFromString("", "bench");
-    ContactSettings settings = profile.contact;
-    if (kernel->friction == Friction::Off) settings.friction = 0;
-    const ContactParams contact = deriveContactParams(settings, 1.0);
-    StepSettings step;
-    step.dt = timeStep(contact, profile.numerics.stepsPerCollision);
-    step.skin = profile.numerics.skin;
-    step.backend = kernel->backend;
-    step.guards = profile.guards;
-    step.guardInterval = profile.guardInterval;
-    Simulation sim(std::move(store), packing.box, contact, step);
-    const std::size_t rebuildsBefore = sim.neighborList().rebuildCount();
+    const double gammadot = 0.0886;
+    for (std::size_t k = 0; k < store.size(); ++k) store.vx[k] = gammadot * (store.z[k] - 0.5 * packing.box.lz);
+    Simulation sim(std::move(store), packing.box, contact, stepFor(*kernel, contact));
+    sim.setShearRate(gammadot);
+    sim.run(std::max<std::size_t>(10, 400000 / n));  // past the start-up (fewer steps for large N)
     for (auto _ : state) sim.step();
-    const double steps = static_cast<double>(state.iterations());
-    // inverted rate of (particle-steps / 1e9): seconds per 1e9 particle-steps = ns per particle-step
-    state.counters["ns_per_particle_step"] = benchmark::Counter(static_cast<double>(n) * steps * 1e-9,
-                                                                benchmark::Counter::kIsRate |
-                                                                    benchmark::Counter::kInvert);
-    state.counters["contacts_per_grain"] = static_cast<double>(sim.forces().contacts) / static_cast<double>(n);
-    state.counters["rebuilds_per_1000_steps"] =
-        1000.0 * static_cast<double>(sim.neighborList().rebuildCount() - rebuildsBefore) / steps;
+    setCounters(state, sim, static_cast<double>(n));
+    state.counters["threads"] = threads;
 }
 
-std::vector<std::size_t> parseSizes(int& argc, char** argv) {
-    std::vector<std::size_t> sizes{2000, 32000};
+// The paper's cell: shear_cell defaults (L_x = 36, about 2000 grains), after a short run-in.
+void cellBenchmark(benchmark::State& state, const ContactKernel* kernel, int threads) {
+    omp_set_num_threads(threads);
+    static const std::pair<ShearCellScene, RunProfile> prepared = [] {
+        RunProfile profile = loadProfileFromString("[scene]\ntype = \"shear_cell\"\n", "bench");
+        Random random(profile.numerics.seed);
+        return std::pair{buildShearCell(profile, random), profile};
+    }();
+    const auto& [scene, profile] = prepared;
+    const ContactParams contact = deriveContactParams(profile.contact, 1.0);
+    if ((kernel->friction == Friction::Coulomb) != (contact.friction > 0)) {
+        state.SkipWithError("friction axis does not match the cell");
+        return;
+    }
+    ShearCellScene cell = scene;
+    Simulation sim(std::move(cell.store), cell.box, contact, stepFor(*kernel, contact));
+    sim.attachWalls(cell.walls);
+    sim.setBodyForces(cell.bands);
+    sim.run(20000);  // the walls close in on the grains
+    for (auto _ : state) sim.step();
+    setCounters(state, sim, static_cast<double>(sim.store().size()));
+    state.counters["threads"] = threads;
+}
+
+void pairsBenchmark(benchmark::State& state, const ContactKernel* kernel, std::size_t n) {
+    omp_set_num_threads(1);
+    const bench::Packing& packing = bench::packings().get(n, kernel->friction);
+    const ContactParams contact = deriveContactParams(bench::benchContact(kernel->friction), 1.0);
+    Simulation sim(packing.store, packing.box, contact, stepFor(*kernel, contact));
+    ParticleStore store = sim.store();
+    PairList pairs = sim.neighborList().pairs();
+    ForceDiagnostics diag;
+    for (auto _ : state) {
+        diag.clear();
+        for (std::size_t c = 0; c < pairs.colours(); ++c)
+            kernel->compute(contact, store, pairs, sim.box(), sim.dt(), {pairs.colourStart[c], pairs.colourStart[c + 1]},
+                            diag);
+        benchmark::DoNotOptimize(store.fx.data());
+    }
+    state.counters["pairs_per_s"] =
+        benchmark::Counter(static_cast<double>(pairs.size()) * static_cast<double>(state.iterations()),
+                           benchmark::Counter::kIsRate);
+    state.counters["contacts_per_s"] = benchmark::Counter(
+        static_cast<double>(diag.contacts) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void rebuildBenchmark(benchmark::State& state, std::size_t n) {
+    const bench::Packing& packing = bench::packings().get(n, Friction::Coulomb);
+    ParticleStore store = packing.store;
+    NeighborList list(0.3);
+    list.rebuild(store, packing.box);
+    for (auto _ : state) list.rebuild(store, packing.box);
+    state.counters["ns_per_grain"] = benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()) * 1e-9,
+                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+std::vector<std::size_t> parseList(int& argc, char** argv, const char* flag, std::vector<std::size_t> fallback) {
+    const std::size_t length = std::strlen(flag);
     for (int i = 1; i < argc; ++i) {
-        if (std::strncmp(argv[i], "--sizes=", 8) != 0) continue;
-        sizes.clear();
-        std::stringstream list(argv[i] + 8);
+        if (std::strncmp(argv[i], flag, length) != 0) continue;
+        fallback.clear();
+        std::stringstream list(argv[i] + length);
         std::string item;
-        while (std::getline(list, item, ',')) sizes.push_back(std::stoul(item));
+        while (std::getline(list, item, ',')) fallback.push_back(std::stoul(item));
         for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
         --argc;
         break;
     }
-    return sizes;
+    return fallback;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    const std::vector<std::size_t> sizes = parseSizes(argc, argv);
-    for (const auto& kernel : contactKernels())
-        for (const std::size_t n : sizes)
-            benchmark::RegisterBenchmark(fmt::format("BM_step/{}/{}", kernel.name, n).c_str(),
-                                         [k = &kernel, n](benchmark::State& s) { stepBenchmark(s, k, n); })
+    // --sizes=2000,32000,... and --threads=1,2 choose the grid; --no-cell skips the shear cell
+    const std::vector<std::size_t> sizes = parseList(argc, argv, "--sizes=", {2000, 32000, 512000, 2048000});
+    const std::vector<std::size_t> threads = parseList(argc, argv, "--threads=", {1, 2});
+    for (const auto& kernel : contactKernels()) {
+        if (!runsHere(kernel)) continue;
+        for (const std::size_t n : sizes) {
+            for (const std::size_t t : threads) {
+                if (t > 1 && !kernel.colourParallel()) continue;  // the reference is sequential
+                benchmark::RegisterBenchmark(fmt::format("BM_step/{}/{}/threads:{}", kernel.name, n, t).c_str(),
+                                             [k = &kernel, n, t](benchmark::State& s) {
+                                                 stepBenchmark(s, k, n, static_cast<int>(t));
+                                             })
+                    ->UseRealTime()
+                    ->Unit(benchmark::kMicrosecond);
+            }
+            benchmark::RegisterBenchmark(fmt::format("BM_pairs/{}/{}", kernel.name, n).c_str(),
+                                         [k = &kernel, n](benchmark::State& s) { pairsBenchmark(s, k, n); })
                 ->UseRealTime()
                 ->Unit(benchmark::kMicrosecond);
+        }
+        if (kernel.friction == Friction::Coulomb)
+            for (const std::size_t t : threads) {
+                if (t > 1 && !kernel.colourParallel()) continue;
+                benchmark::RegisterBenchmark(fmt::format("BM_step_cell/{}/threads:{}", kernel.name, t).c_str(),
+                                             [k = &kernel, t](benchmark::State& s) {
+                                                 cellBenchmark(s, k, static_cast<int>(t));
+                                             })
+                    ->UseRealTime()
+                    ->Unit(benchmark::kMicrosecond);
+            }
+    }
+    for (const std::size_t n : sizes)
+        benchmark::RegisterBenchmark(fmt::format("BM_rebuild/{}", n).c_str(),
+                                     [n](benchmark::State& s) { rebuildBenchmark(s, n); })
+            ->UseRealTime()
+            ->Unit(benchmark::kMicrosecond);
+
+    const auto available = xsimd::available_architectures();
     benchmark::AddCustomContext("dem2d_version", c_version);
     benchmark::AddCustomContext("git_hash", c_gitHash);
-    benchmark::AddCustomContext("simd_best_architecture", xsimd::available_architectures().best > 0 ? "detected" : "none");
-    const char* threads = std::getenv("OMP_NUM_THREADS");
-    benchmark::AddCustomContext("omp_num_threads", threads ? threads : "unset");
+    benchmark::AddCustomContext("simd_architectures", fmt::format("avx2={} avx512f={}", available.avx2 != 0,
+                                                                  available.avx512f != 0));
+    benchmark::AddCustomContext("omp_max_threads", std::to_string(omp_get_max_threads()));
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::RunSpecifiedBenchmarks();

@@ -43,10 +43,14 @@ void SimdContactKernel<Arch, friction>::compute(const ContactParams& params, Par
     using Real = xsimd::batch<double, Arch>;
     using Index = xsimd::batch<std::int64_t, Arch>;
     constexpr std::size_t c_lanes = Real::size;
-    alignas(64) double dxL[c_lanes], dzL[c_lanes], riL[c_lanes], rjL[c_lanes];
-    alignas(64) double fxL[c_lanes], fzL[c_lanes], tiL[c_lanes], tjL[c_lanes], ovL[c_lanes];
-
+    const Real zero(0.0), one(1.0);
     const Real lx(box.lx), lz(box.lz), offset(box.shearOffset), shearVelocity(box.shearVelocity);
+
+    // diagnostics accumulated lane-wise over the range, reduced once at the end
+    Real contacts(0.0), virialXX(0.0), virialZZ(0.0), virialXZ(0.0), virialZX(0.0);
+    Real bestFraction(0.0), bestPair(-1.0);
+    alignas(64) double pairIndex[c_lanes];
+
     std::size_t p = range.begin;
     for (; p + c_lanes <= range.end; p += c_lanes) {
         const Index i = Index::load_unaligned(&pairs.i[p]);
@@ -62,15 +66,21 @@ void SimdContactKernel<Arch, friction>::compute(const ContactParams& params, Par
             st.dx = st.dx - image * offset;
         }
         st.dx = st.dx - lx * xsimd::nearbyint(st.dx / lx);
-        st.dvx = Real::gather(s.vx.data(), i) - Real::gather(s.vx.data(), j) - image * shearVelocity;
-        st.dvz = Real::gather(s.vz.data(), i) - Real::gather(s.vz.data(), j);
         st.ri = Real::gather(s.radius.data(), i);
         st.rj = Real::gather(s.radius.data(), j);
+        // most listed pairs are within the skin but not touching: skip whole batches early
+        const Real sumR = st.ri + st.rj;
+        if (xsimd::none(st.dx * st.dx + st.dz * st.dz < sumR * sumR)) {
+            Real(0.0).store_unaligned(&pairs.xi[p]);  // what the law does to open contacts
+            continue;
+        }
+        st.dvx = Real::gather(s.vx.data(), i) - Real::gather(s.vx.data(), j) - image * shearVelocity;
+        st.dvz = Real::gather(s.vz.data(), i) - Real::gather(s.vz.data(), j);
         if constexpr (friction == Friction::Coulomb) {
             st.omegai = Real::gather(s.omega.data(), i);
             st.omegaj = Real::gather(s.omega.data(), j);
         } else {
-            st.omegai = st.omegaj = Real(0.0);
+            st.omegai = st.omegaj = zero;
         }
         st.invMassSum = Real::gather(s.invMass.data(), i) + Real::gather(s.invMass.data(), j);
 
@@ -78,21 +88,45 @@ void SimdContactKernel<Arch, friction>::compute(const ContactParams& params, Par
         const PairForce<Real> f = hookeContact<friction>(params, st, xi, dt);
         xi.store_unaligned(&pairs.xi[p]);
 
-        // conflict-free scatter: within a colour every grain appears in one lane at most
-        if (xsimd::none(f.overlap > Real(0.0))) continue;
-        st.dx.store_aligned(dxL);
-        st.dz.store_aligned(dzL);
-        st.ri.store_aligned(riL);
-        st.rj.store_aligned(rjL);
-        f.fx.store_aligned(fxL);
-        f.fz.store_aligned(fzL);
-        f.torqueI.store_aligned(tiL);
-        f.torqueJ.store_aligned(tjL);
-        f.overlap.store_aligned(ovL);
-        for (std::size_t l = 0; l < c_lanes; ++l)
-            simd_detail::accumulatePair(s, pairs.i[p + l], pairs.j[p + l], dxL[l], dzL[l], riL[l], rjL[l], fxL[l],
-                                        fzL[l], tiL[l], tjL[l], ovL[l], diag);
+        // conflict-free scatter: within a colour every grain sits in one lane at most;
+        // non-touching lanes add exactly zero, as the reference skips them
+        (Real::gather(s.fx.data(), i) + f.fx).scatter(s.fx.data(), i);
+        (Real::gather(s.fz.data(), i) + f.fz).scatter(s.fz.data(), i);
+        (Real::gather(s.fx.data(), j) - f.fx).scatter(s.fx.data(), j);
+        (Real::gather(s.fz.data(), j) - f.fz).scatter(s.fz.data(), j);
+        if constexpr (friction == Friction::Coulomb) {
+            (Real::gather(s.torque.data(), i) + f.torqueI).scatter(s.torque.data(), i);
+            (Real::gather(s.torque.data(), j) + f.torqueJ).scatter(s.torque.data(), j);
+        }
+
+        const auto touching = f.overlap > zero;
+        contacts = contacts + xsimd::select(touching, one, zero);
+        virialXX = virialXX + st.dx * f.fx;
+        virialZZ = virialZZ + st.dz * f.fz;
+        virialXZ = virialXZ + st.dx * f.fz;
+        virialZX = virialZX + st.dz * f.fx;
+        const Real fraction = f.overlap / sumR;
+        for (std::size_t l = 0; l < c_lanes; ++l) pairIndex[l] = static_cast<double>(p + l);
+        const auto better = fraction > bestFraction;
+        bestFraction = xsimd::select(better, fraction, bestFraction);
+        bestPair = xsimd::select(better, Real::load_aligned(pairIndex), bestPair);
     }
+    diag.contacts += static_cast<std::size_t>(xsimd::hadd(contacts));
+    diag.virialXX += xsimd::hadd(virialXX);
+    diag.virialZZ += xsimd::hadd(virialZZ);
+    diag.virialXZ += xsimd::hadd(virialXZ);
+    diag.virialZX += xsimd::hadd(virialZX);
+    alignas(64) double fractions[c_lanes], bestPairs[c_lanes];
+    bestFraction.store_aligned(fractions);
+    bestPair.store_aligned(bestPairs);
+    for (std::size_t l = 0; l < c_lanes; ++l)
+        if (fractions[l] > diag.maxOverlapFraction && bestPairs[l] >= 0) {
+            const auto q = static_cast<std::size_t>(bestPairs[l]);
+            diag.maxOverlapFraction = fractions[l];
+            diag.maxOverlapIdI = s.id[pairs.i[q]];
+            diag.maxOverlapIdJ = s.id[pairs.j[q]];
+        }
+
     // the tail, fewer pairs than lanes: the same law on scalars
     for (; p < range.end; ++p) {
         const auto i = pairs.i[p], j = pairs.j[p];
