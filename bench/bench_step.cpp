@@ -51,6 +51,7 @@ void setCounters(benchmark::State& state, const Simulation& sim, double particle
 StepSettings stepFor(const ContactKernel& kernel, const ContactParams& contact) {
     StepSettings step = bench::benchStep(contact);
     step.kernelName = std::string(kernel.name);
+    step.parallelMinGrains = 0;  // measure the task pipeline at every size
     return step;
 }
 

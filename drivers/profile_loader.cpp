@@ -214,6 +214,7 @@ RunProfile toProfile(ProfileBuilder& b) {
     p.numerics.skin = b.number("numerics.skin");
     p.numerics.kernel = b.text("numerics.kernel");
     p.numerics.seed = static_cast<std::uint64_t>(b.integer("numerics.seed"));
+    p.numerics.parallelMinGrains = b.integer("numerics.parallel_min_grains");
     auto& sc = p.shearCell;
     sc.lx = b.number("shear_cell.lx");
     sc.layerThickness = b.number("shear_cell.layer_thickness");
@@ -291,6 +292,7 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
 
     const auto& n = p.numerics;
     b.require(n.skin > 0, "numerics.skin", "must be positive");
+    b.require(n.parallelMinGrains >= 0, "numerics.parallel_min_grains", "must be non-negative");
     try {
         if (n.kernel == "reference" || n.kernel == "simd") {
             selectKernel(backendByName(n.kernel), c.friction > 0 ? Friction::Coulomb : Friction::Off);

@@ -63,6 +63,7 @@ struct NumericsSettings {
     double skin = 0;
     std::string kernel;
     std::uint64_t seed = 0;
+    std::int64_t parallelMinGrains = 0;
 };
 
 struct OutputSettings {

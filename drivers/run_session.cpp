@@ -66,6 +66,7 @@ StepSettings stepSettingsOf(const RunProfile& p, const ContactParams& contact) {
     else step.kernelName = p.numerics.kernel;
     step.guards = p.guards;
     step.guardInterval = p.guardInterval;
+    step.parallelMinGrains = static_cast<std::size_t>(p.numerics.parallelMinGrains);
     return step;
 }
 

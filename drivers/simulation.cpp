@@ -180,7 +180,8 @@ void Simulation::stepSequential() {
 // reads and writes: velocities (v, omega), positions (x, z and the box),
 // pairs (list, order, springs), forces (f, torque), walls (the rigid bodies).
 void Simulation::stepTasks() {
-    char velocities = 0, positions = 0, pairs = 0, forces = 0, walls = 0;
+    // dependence tokens: only their addresses matter (GCC 12 calls them unused)
+    [[maybe_unused]] char velocities = 0, positions = 0, pairs = 0, forces = 0, walls = 0;
     const std::size_t n = store_.size();
     const auto grainChunks = static_cast<long>(chunks(n, c_grainChunk));
     const double dt = settings_.dt;
@@ -243,7 +244,7 @@ void Simulation::stepTasks() {
 }
 
 void Simulation::step() {
-    if (threads() > 1 && kernel_->colourParallel()) stepTasks();
+    if (threads() > 1 && kernel_->colourParallel() && store_.size() >= settings_.parallelMinGrains) stepTasks();
     else stepSequential();
     ++steps_;
     if (steps_ % static_cast<std::uint64_t>(settings_.guardInterval) == 0)

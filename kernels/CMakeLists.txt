@@ -9,7 +9,8 @@ add_library(dem2d_kernels STATIC
   simd_kernel_avx2.cpp
   simd_kernel_avx512.cpp)
 set_source_files_properties(simd_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-# GCC 12 warns falsely inside its own AVX-512 headers (_mm512_undefined_pd is "maybe uninitialized")
+# GCC 12 warns falsely inside its own AVX-512 headers (_mm512_undefined_pd / _mm256_undefined_pd
+# are reported as uninitialized)
 set_source_files_properties(simd_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
-  "-mavx512f;-mavx512dq;-mavx512cd;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized")
+  "-mavx512f;-mavx512dq;-mavx512cd;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized;-Wno-uninitialized")
 target_link_libraries(dem2d_kernels PUBLIC dem2d_core xsimd)

@@ -17,7 +17,8 @@ add_executable(dem_tests
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest OpenMP::OpenMP_CXX)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-doctest_discover_tests(dem_tests ADD_LABELS 1)
+# passive waiting: OpenMP threads must not spin on a 2-core machine shared by parallel tests
+doctest_discover_tests(dem_tests ADD_LABELS 1 PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 
 # driver smoke tests: the dem2d program end to end
 add_test(NAME driver.run COMMAND dem2d run ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --quiet
@@ -37,9 +38,9 @@ add_test(NAME driver.sigterm-checkpoint
                  ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml ${CMAKE_CURRENT_BINARY_DIR}/sigterm-run)
 set_tests_properties(driver.sigterm-checkpoint PROPERTIES LABELS driver-smoke)
 
-# determinism matrix: the determinism suite again under 1, 2 and 4 OpenMP threads
+# determinism matrix: the thread-count comparison under OMP_NUM_THREADS = 1, 2 and 4
 foreach(threads 1 2 4)
-  add_test(NAME determinism.omp-${threads} COMMAND dem_tests -ts=determinism)
-  set_tests_properties(determinism.omp-${threads} PROPERTIES ENVIRONMENT OMP_NUM_THREADS=${threads}
-                       LABELS determinism)
+  add_test(NAME determinism.omp-${threads} COMMAND dem_tests "-tc=*any thread count*")
+  set_tests_properties(determinism.omp-${threads} PROPERTIES
+                       ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_WAIT_POLICY=passive" LABELS determinism)
 endforeach()

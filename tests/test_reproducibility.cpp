@@ -43,6 +43,8 @@ TEST_SUITE("determinism") {
     }
 }
 
+#include <algorithm>
+
 #include <omp.h>
 
 #include "run_fixtures.hpp"
@@ -62,6 +64,7 @@ yield_band = 0.4
 controller_time = 2.0
 [numerics]
 kernel = "simd"
+parallel_min_grains = 0
 [measure]
 transient = 3.0
 duration = 3.0
@@ -80,6 +83,7 @@ lx = 16.0
 lz = 16.0
 [numerics]
 kernel = "simd"
+parallel_min_grains = 0
 [preparation]
 max_time = 4.0
 max_strain_rate = 0.1
@@ -104,15 +108,18 @@ std::string finalWithThreads(const std::string& name, const char* profile, int t
 }  // namespace
 
 TEST_SUITE("determinism") {
-    TEST_CASE("the SIMD kernel under the task pipeline gives bitwise the same run on 1 2 and 4 threads") {
-        // walls, body forces, the band controller and Lees-Edwards images all take part
+    TEST_CASE("the SIMD kernel under the task pipeline gives bitwise the same run on any thread count") {
+        // Compares one thread with OMP_NUM_THREADS (at least 2); CTest runs it with
+        // OMP_NUM_THREADS = 1, 2, 4. Walls, body forces, the band controller and
+        // Lees-Edwards images all take part.
+        const int threads = std::max(2, omp_get_max_threads());
         for (const auto& [name, profile] : {std::pair{"threads-cell", c_threadedCell}, {"threads-le", c_threadedShearBox}}) {
             CAPTURE(name);
+            CAPTURE(threads);
             const std::string one = finalWithThreads(name, profile, 1);
             CHECK(one.size() > 1000);
-            CHECK(finalWithThreads(name, profile, 2) == one);
-            CHECK(finalWithThreads(name, profile, 4) == one);
+            CHECK(finalWithThreads(name, profile, threads) == one);
         }
-        omp_set_num_threads(1);
+        omp_set_num_threads(threads);
     }
 }
