@@ -75,7 +75,7 @@ l1=$(lammps_rate "$work/lmp1.log"); l2=$(lammps_rate "$work/lmp2.log")
 r1=$(dem2d_rate reference 1); s1=$(dem2d_rate simd 1); s2=$(dem2d_rate simd 2)
 {
   echo "LAMMPS vs dem2d, 2000 grains, dense frictional packing sheared at gammadot = $gammadot, $steps steps"
-  echo "$(lmp -h | grep -m1 'LAMMPS ('), gran/hooke/history, kn=$kn kt=$kt gamma_n=$gamman xmu=$xmu dt=$dt"
+  echo "LAMMPS $(lmp -h | grep -m1 -o 'Simulator - .*' | cut -d' ' -f3-), gran/hooke/history, kn=$kn kt=$kt gamma_n=$gamman xmu=$xmu dt=$dt"
   printf "%-28s %10s %10s\n" "code" "ns/p-step" "LAMMPS-1/x"
   for row in "LAMMPS 1 rank:$l1" "LAMMPS 2 ranks:$l2" "dem2d reference 1 thread:$r1" "dem2d simd 1 thread:$s1" "dem2d simd 2 threads:$s2"; do
     label=${row%%:*}; value=${row##*:}

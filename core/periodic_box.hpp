@@ -25,27 +25,29 @@ struct PeriodicBox {
     // Minimum-image separation vector (in place); returns the index k of the z
     // image crossed (j taken at z_j + k lz), so that velocities can be corrected
     // by k * shearVelocity.
+    // (The tests |d| > L/2 only skip work: inside them nearbyint would give 0.)
     int minimumImage(double& dx, double& dz) const {
         int k = 0;
-        if (periodicZ) {
+        if (periodicZ && std::abs(dz) > 0.5 * lz) {
             k = static_cast<int>(std::nearbyint(dz / lz));
             dz -= k * lz;
             dx -= k * shearOffset;
         }
-        dx -= lx * std::nearbyint(dx / lx);
+        if (std::abs(dx) > 0.5 * lx) dx -= lx * std::nearbyint(dx / lx);
         return k;
     }
 
     // Brings a position back into [0, lx) x [0, lz); returns the number of z
     // periods removed (a grain leaving through the top has k = 1).
+    // (The range tests only skip work: inside the box floor would give 0.)
     int wrap(double& x, double& z) const {
         int k = 0;
-        if (periodicZ) {
+        if (periodicZ && (z < 0 || z >= lz)) {
             k = static_cast<int>(std::floor(z / lz));
             z -= k * lz;
             x -= k * shearOffset;
         }
-        x -= lx * std::floor(x / lx);
+        if (x < 0 || x >= lx) x -= lx * std::floor(x / lx);
         return k;
     }
 
