@@ -194,3 +194,38 @@ TEST_SUITE("variant") {
         CHECK(first.pairs().colourStart == second.pairs().colourStart);
     }
 }
+
+#include "run_fixtures.hpp"
+
+TEST_SUITE("variant") {
+    TEST_CASE("a shear-cell run with the SIMD kernel reproduces the reference run and its profiles") {
+        // The SIMD forces equal the reference bit for bit and the cell's controllers use
+        // only wall forces, so the whole trajectory and the averaged profiles must agree
+        // exactly (a stronger check than agreement within error bars).
+        const char* cell = R"(
+[scene]
+type = "shear_cell"
+[shear_cell]
+lx = 12.0
+layer_thickness = 3.0
+h_b = 4.0
+controller_time = 2.0
+[measure]
+transient = 5.0
+duration = 5.0
+sample_interval = 20
+blocks = 4
+[output]
+plots = false
+checkpoint_interval = 0
+)";
+        REQUIRE(test::runText("variant-reference", cell, {"numerics.kernel=reference"}) == 0);
+        REQUIRE(test::runText("variant-simd", cell, {"numerics.kernel=simd"}) == 0);
+        for (const char* file : {"final.config", "profiles.csv"}) {
+            CAPTURE(file);
+            const std::string reference = test::readText(test::scratchDir("variant-reference") / "run" / file);
+            CHECK(reference.size() > 1000);
+            CHECK(test::readText(test::scratchDir("variant-simd") / "run" / file) == reference);
+        }
+    }
+}
