@@ -13,15 +13,24 @@ namespace dem2d {
 // Candidate pairs (each unordered pair once). In every pair the grain at
 // index i has the smaller stable id, so the sign of the tangential spring xi
 // (defined with the normal pointing from j to i) never depends on storage order.
-// Pairs are grouped by colour: within one colour no grain appears twice, so a
-// colour's pairs can be processed in any grouping (SIMD lanes, threads) without
-// two writers on one grain. Indices are 64-bit to feed SIMD gathers directly.
+// The list is cut into spatial blocks of consecutive pairs (the build order follows
+// the Morton cells), and ordered by (phase, block, colour):
+// - a segment [colourStart[s], colourStart[s+1]) holds one colour of one block: no
+//   grain appears twice in it, so its pairs can share SIMD lanes;
+// - blocks of one phase share no grain, so they can run on different threads; the
+//   segments of one block run one after the other, which keeps a block's grains in cache.
+// Processing the segments in list order is always correct. Indices are 64-bit to
+// feed SIMD gathers directly.
 struct PairList {
     AlignedVector<std::int64_t> i, j;
     AlignedVector<double> xi;  // tangential elastic displacement (reduced, d); 0 = no contact yet
-    std::vector<std::size_t> colourStart;  // colour c holds pairs [colourStart[c], colourStart[c+1])
+    std::vector<std::size_t> colourStart;        // segment s: pairs [colourStart[s], colourStart[s+1])
+    std::vector<std::size_t> blockSegmentStart;  // block b: segments [blockSegmentStart[b], ...[b+1])
+    std::vector<std::size_t> phaseBlockStart;    // phase k: blocks [phaseBlockStart[k], ...[k+1])
     std::size_t size() const { return i.size(); }
     std::size_t colours() const { return colourStart.empty() ? 0 : colourStart.size() - 1; }
+    std::size_t blocks() const { return blockSegmentStart.empty() ? 0 : blockSegmentStart.size() - 1; }
+    std::size_t phases() const { return phaseBlockStart.empty() ? 0 : phaseBlockStart.size() - 1; }
 };
 
 // A contact's tangential spring keyed by the stable ids of its grains.

@@ -7,11 +7,14 @@
 
 namespace dem2d {
 
-// Gives each pair, in list order, the smallest colour used by neither of its
-// grains, then reorders the pairs by colour (stable) and fills colourStart.
-// Depends only on the list order: the same list always gets the same colouring.
+// Cuts the list into blocks of c_blockPairs consecutive pairs; gives each pair, in
+// list order, the smallest colour free at both its grains within its block; gives
+// each block the smallest phase used by no earlier block sharing a grain; then
+// reorders the pairs by (phase, block, colour), stably, and fills the PairList's
+// segment, block and phase tables. Depends only on the list order.
 // grainCount: number of grains the indices refer to. xi is reordered along when
 // it has one entry per pair, and left alone otherwise (the caller fills it).
+inline constexpr std::size_t c_blockPairs = 4096;
 void colourPairs(PairList& pairs, std::size_t grainCount);
 
 }  // namespace dem2d

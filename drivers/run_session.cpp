@@ -534,6 +534,8 @@ void RunSession::writeCheckpoint() const {
     w.putArray(list.pairs.j);
     w.putArray(list.pairs.xi);
     w.putArray(list.pairs.colourStart);
+    w.putArray(list.pairs.blockSegmentStart);
+    w.putArray(list.pairs.phaseBlockStart);
     w.putArray(list.x0);
     w.putArray(list.z0);
     w.put(list.cutoff);
@@ -590,6 +592,8 @@ void RunSession::loadCheckpoint() {
     r.getArray(list.pairs.j);
     r.getArray(list.pairs.xi);
     r.getArray(list.pairs.colourStart);
+    r.getArray(list.pairs.blockSegmentStart);
+    r.getArray(list.pairs.phaseBlockStart);
     r.getArray(list.x0);
     r.getArray(list.z0);
     list.cutoff = r.get<double>();

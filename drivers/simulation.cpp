@@ -69,9 +69,9 @@ void Simulation::refreshForces() {
 
 namespace {
 
-// Fixed work sizes: results never depend on the thread count, because the
-// chunks (and the order their diagnostics are merged in) are always the same.
-constexpr std::size_t c_pairChunk = 2048;
+// Fixed work sizes: results never depend on the thread count, because the chunks
+// (and the order their diagnostics are merged in) are always the same. Pair work is
+// cut into the pair list's blocks (core/pair_colouring.hpp).
 constexpr std::size_t c_grainChunk = 4096;
 
 void mergeDiagnostics(ForceDiagnostics& into, const ForceDiagnostics& part) {
@@ -100,32 +100,28 @@ void Simulation::computeForces() {
     bodyAndWallForces();
 }
 
-// Contact forces colour by colour, each colour in fixed chunks merged in order.
-// Called from a task of the pipeline (or sequentially); creates no tasks itself
-// but the taskloop over one colour's chunks, which the pipeline's task owns.
+// Contact forces phase by phase: the blocks of a phase share no grain and run as a
+// taskloop (its implicit taskgroup is the barrier before the next phase); inside a
+// block its colour segments run in order. Diagnostics are kept per block and merged
+// in block order, so nothing depends on the thread count. Creates no tasks but the
+// taskloop, which the pipeline's task owns.
 void Simulation::contactForcesByColour() {
     PairList& pairs = neighbors_.pairs();
     if (!kernel_->colourParallel()) {
         kernel_->compute(contact_, store_, pairs, box_, settings_.dt, {0, pairs.size()}, diagnostics_);
         return;
     }
-    std::size_t total = 0;
-    for (std::size_t c = 0; c < pairs.colours(); ++c)
-        total += chunks(pairs.colourStart[c + 1] - pairs.colourStart[c], c_pairChunk);
-    chunkDiagnostics_.assign(total, ForceDiagnostics{});
-    std::size_t first = 0;
-    for (std::size_t c = 0; c < pairs.colours(); ++c) {
-        const std::size_t begin = pairs.colourStart[c], end = pairs.colourStart[c + 1];
-        const auto n = static_cast<long>(chunks(end - begin, c_pairChunk));
-        // one colour: chunks run concurrently (no grain twice); the taskloop's
-        // implicit taskgroup is the barrier before the next colour
+    chunkDiagnostics_.assign(pairs.blocks(), ForceDiagnostics{});
+    for (std::size_t k = 0; k < pairs.phases(); ++k) {
+        const auto first = static_cast<long>(pairs.phaseBlockStart[k]);
+        const auto last = static_cast<long>(pairs.phaseBlockStart[k + 1]);
 #pragma omp taskloop default(shared) grainsize(1) if (threads() > 1)
-        for (long k = 0; k < n; ++k) {
-            const std::size_t a = begin + static_cast<std::size_t>(k) * c_pairChunk;
-            kernel_->compute(contact_, store_, pairs, box_, settings_.dt, {a, std::min(end, a + c_pairChunk)},
-                             chunkDiagnostics_[first + static_cast<std::size_t>(k)]);
+        for (long b = first; b < last; ++b) {
+            const auto block = static_cast<std::size_t>(b);
+            for (std::size_t seg = pairs.blockSegmentStart[block]; seg < pairs.blockSegmentStart[block + 1]; ++seg)
+                kernel_->compute(contact_, store_, pairs, box_, settings_.dt,
+                                 {pairs.colourStart[seg], pairs.colourStart[seg + 1]}, chunkDiagnostics_[block]);
         }
-        first += static_cast<std::size_t>(n);
     }
     for (const auto& part : chunkDiagnostics_) mergeDiagnostics(diagnostics_, part);
 }

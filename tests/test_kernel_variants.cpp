@@ -184,6 +184,25 @@ TEST_SUITE("variant") {
                 CHECK(seen[static_cast<std::size_t>(pairs.j[p])]++ == 0);
             }
         }
+        // blocks of one phase share no grain (they run on different threads)
+        const PeriodicBox bigBox{110, 110, true};
+        ParticleStore many = test::randomGas(5000, bigBox, 5);
+        NeighborList wide(1.5);  // a wide skin: many pairs, several blocks
+        wide.rebuild(many, bigBox);
+        const PairList& big = wide.pairs();
+        REQUIRE(big.blocks() > 3);
+        CHECK(big.phases() >= 2);
+        CHECK(big.colourStart.back() == big.size());
+        for (std::size_t k = 0; k < big.phases(); ++k) {
+            std::vector<int> owner(many.size(), -1);
+            for (std::size_t b = big.phaseBlockStart[k]; b < big.phaseBlockStart[k + 1]; ++b)
+                for (std::size_t p = big.colourStart[big.blockSegmentStart[b]]; p < big.colourStart[big.blockSegmentStart[b + 1]]; ++p)
+                    for (const auto g : {big.i[p], big.j[p]}) {
+                        const auto gi = static_cast<std::size_t>(g);
+                        CHECK((owner[gi] == -1 || owner[gi] == static_cast<int>(b)));
+                        owner[gi] = static_cast<int>(b);
+                    }
+        }
         // deterministic: two builds from the same state give the same list and colours
         NeighborList first(0.3), second(0.3);
         ParticleStore a = f.store, b = f.store;
