@@ -30,6 +30,7 @@ public:
     template <class Vector>
     void putArray(const Vector& v) {
         put<std::uint64_t>(v.size());
+        if (v.empty()) return;
         const auto* p = reinterpret_cast<const char*>(v.data());
         bytes_.insert(bytes_.end(), p, p + v.size() * sizeof(typename Vector::value_type));
     }
@@ -59,7 +60,7 @@ public:
         const std::size_t size = n * sizeof(typename Vector::value_type);
         need(size);
         v.resize(n);
-        std::memcpy(v.data(), bytes_.data() + offset_, size);
+        if (size > 0) std::memcpy(v.data(), bytes_.data() + offset_, size);  // data() may be null when empty
         offset_ += size;
     }
     std::string getString() {
