@@ -60,6 +60,7 @@ public:
     std::vector<double>& rawBlocks() { return blockMeans_; }
     const std::vector<double>& rawBlocks() const { return blockMeans_; }
     std::size_t& rawSamplesInBlock() { return samplesInBlock_; }
+    std::size_t rawSamplesInBlock() const { return samplesInBlock_; }
     std::size_t& rawBlocksDone() { return blocksDone_; }
 
     // Quantities accumulated per slab.

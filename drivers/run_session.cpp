@@ -557,14 +557,14 @@ void RunSession::writeCheckpoint() const {
         w.putArray(*v);
     w.put<std::uint8_t>(profiles_ ? 1 : 0);
     if (profiles_) {
-        SlabProfiles& p = const_cast<SlabProfiles&>(*profiles_);
-        w.put(profiles_->slabCentre(0) - 0.5 * profiles_->slabWidth());
-        w.put(profiles_->slabWidth());
-        w.put<std::uint64_t>(profiles_->slabCount());
+        const SlabProfiles& p = *profiles_;
+        w.put(p.slabCentre(0) - 0.5 * p.slabWidth());
+        w.put(p.slabWidth());
+        w.put<std::uint64_t>(p.slabCount());
         w.putArray(p.rawSums());
         w.putArray(p.rawBlocks());
         w.put<std::uint64_t>(p.rawSamplesInBlock());
-        w.put<std::uint64_t>(p.rawBlocksDone());
+        w.put<std::uint64_t>(p.completedBlocks());
     }
     w.put(wallSeconds_);
     writeCheckpointFile((dir_ / "checkpoint.dem2d").string(), w);
