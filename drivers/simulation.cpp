@@ -146,6 +146,11 @@ void Simulation::bodyAndWallForces() {
     }
 }
 
+void Simulation::kickGrains(GrainRange range) {
+    if (rotation_ == Rotation::On) halfKick<Rotation::On>(store_, settings_.dt, range);
+    else halfKick<Rotation::Off>(store_, settings_.dt, range);
+}
+
 void Simulation::kickWalls() {
     if (!walls_) return;
     wallHalfKick(walls_->bottom, settings_.dt);
@@ -156,8 +161,7 @@ void Simulation::kickWalls() {
 
 void Simulation::stepSequential() {
     const GrainRange all{0, store_.size()};
-    if (rotation_ == Rotation::On) halfKick<Rotation::On>(store_, settings_.dt, all);
-    else halfKick<Rotation::Off>(store_, settings_.dt, all);
+    kickGrains(all);
     kickWalls();
     drift(store_, box_, settings_.dt, all);
     if (walls_) {
@@ -167,8 +171,7 @@ void Simulation::stepSequential() {
     if (box_.sheared()) box_.advanceShear(settings_.dt);
     if (neighbors_.needsRebuild(store_, box_)) neighbors_.rebuild(store_, box_);
     computeForces();
-    if (rotation_ == Rotation::On) halfKick<Rotation::On>(store_, settings_.dt, all);
-    else halfKick<Rotation::Off>(store_, settings_.dt, all);
+    kickGrains(all);
     kickWalls();
 }
 
@@ -186,8 +189,7 @@ void Simulation::stepTasks() {
         for (long k = 0; k < grainChunks; ++k) {
             const GrainRange r{static_cast<std::size_t>(k) * c_grainChunk,
                                std::min(n, static_cast<std::size_t>(k + 1) * c_grainChunk)};
-            if (rotation_ == Rotation::On) halfKick<Rotation::On>(store_, dt, r);
-            else halfKick<Rotation::Off>(store_, dt, r);
+            kickGrains(r);
         }
     };
     std::vector<char> moved(static_cast<std::size_t>(grainChunks), 0);

@@ -126,6 +126,7 @@ private:
     void stepTasks();
     void contactForcesByColour();
     void bodyAndWallForces();
+    void kickGrains(GrainRange range);  // half kick with or without spins, as the scene needs
     void kickWalls();
     Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
                const StepSettings& settings);

@@ -12,6 +12,7 @@
 #include "configuration_file.hpp"
 #include "profile_loader.hpp"
 #include "run_command.hpp"
+#include "run_fixtures.hpp"
 
 using namespace dem2d;
 
@@ -40,19 +41,11 @@ struct Result {
     std::string message;
 };
 
-std::filesystem::path scratch(const std::string& name) {
-    return std::filesystem::temp_directory_path() / ("dem2d-test-" + std::to_string(::getpid())) / name;
-}
-
-std::string readText(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using test::readText;
+using test::scratchDir;
 
 Result runCase(const std::string& name, const std::vector<std::string>& overrides) {
-    const auto dir = scratch(name);
+    const auto dir = scratchDir(name);
     std::filesystem::create_directories(dir);
     const auto profile = dir / "profile-in.toml";
     std::ofstream(profile) << c_smallPacking;
@@ -120,6 +113,6 @@ TEST_SUITE("physics") {
         REQUIRE(stopped.outcome == Outcome::Stopped);
         CHECK(stopped.message.find("status = \"stopped: instability at step") != std::string::npos);
         CHECK(stopped.message.find("overlap of grains") != std::string::npos);
-        CHECK(std::filesystem::exists(scratch("overlap") / "run" / "crash.config"));
+        CHECK(std::filesystem::exists(scratchDir("overlap") / "run" / "crash.config"));
     }
 }

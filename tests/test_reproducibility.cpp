@@ -1,33 +1,18 @@
 // A profile and a seed determine a run: identical outputs for the same seed, different for another.
 #include <doctest/doctest.h>
 
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
-#include <unistd.h>
-
-#include "run_command.hpp"
+#include "run_fixtures.hpp"
 
 using namespace dem2d;
 
 namespace {
 
 std::string finalState(const std::string& name, const std::vector<std::string>& overrides) {
-    const auto dir = std::filesystem::temp_directory_path() / ("dem2d-test-" + std::to_string(::getpid())) / name;
-    std::filesystem::create_directories(dir);
-    std::ofstream(dir / "p.toml") << "[scene]\ngrains = 40\nlx = 10.0\nlz = 10.0\n"
-                                     "[preparation]\nmax_time = 5.0\n[measure]\ntransient = 0.0\nduration = 1.0\n";
-    RunOptions options;
-    options.profilePath = (dir / "p.toml").string();
-    options.overrides = overrides;
-    options.outDirectory = (dir / "run").string();
-    options.quiet = true;
-    REQUIRE(runProfile(options) == 0);
-    std::ifstream in(dir / "run" / "final.config");
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
+    REQUIRE(test::runText(name,
+                          "[scene]\ngrains = 40\nlx = 10.0\nlz = 10.0\n"
+                          "[preparation]\nmax_time = 5.0\n[measure]\ntransient = 0.0\nduration = 1.0\n",
+                          overrides) == 0);
+    return test::readText(test::scratchDir(name) / "run" / "final.config");
 }
 
 }  // namespace
@@ -46,8 +31,6 @@ TEST_SUITE("determinism") {
 #include <algorithm>
 
 #include <omp.h>
-
-#include "run_fixtures.hpp"
 
 namespace {
 
