@@ -1,5 +1,10 @@
-# analysis: coarse-grained profiles, fits and model curves. Depends only on core and Eigen.
+# analysis: coarse-grained profiles, fits, the rheology models and the non-local solver.
+# Depends only on core and Eigen.
 add_library(dem2d_analysis STATIC
   slab_profiles.cpp
-  profile_fits.cpp)
+  profile_fits.cpp
+  rheology_fits.cpp
+  nonlocal_linear.cpp
+  nonlocal_solver.cpp
+  profile_table.cpp)
 target_link_libraries(dem2d_analysis PUBLIC dem2d_core Eigen3::Eigen)

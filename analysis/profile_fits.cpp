@@ -20,8 +20,10 @@ FitResult fitLevenbergMarquardt(const ModelFunction& model, std::span<const doub
         return result;
     }
     Eigen::VectorXd weight(n);
+    bool measuredErrors = false;  // without any, the scatter itself sets the errors
     for (Eigen::Index i = 0; i < n; ++i) {
         const double s = sigma.empty() ? 0 : sigma[static_cast<std::size_t>(i)];
+        measuredErrors = measuredErrors || (std::isfinite(s) && s > 0);
         weight[i] = std::isfinite(s) && s > 0 ? 1 / s : 1;
     }
     auto residuals = [&](const Eigen::VectorXd& p) {
@@ -89,7 +91,7 @@ FitResult fitLevenbergMarquardt(const ModelFunction& model, std::span<const doub
     }
     Eigen::MatrixXd covariance = lu.inverse();
     const double reduced = cost / result.degreesOfFreedom;
-    if (reduced > 1) covariance *= reduced;
+    if (reduced > 1 || !measuredErrors) covariance *= reduced;
     result.errors = covariance.diagonal().cwiseSqrt();
     result.converged = result.parameters.allFinite() && result.errors.allFinite();
     if (!result.converged) result.message = "fit did not converge to finite values";

@@ -11,7 +11,8 @@ namespace dem2d {
 
 struct FitResult {
     Eigen::VectorXd parameters;
-    Eigen::VectorXd errors;  // one standard deviation, from the covariance (scaled by chi2/dof when > 1)
+    Eigen::VectorXd errors;  // one standard deviation, from the covariance (scaled by chi2/dof when > 1,
+                             // or always when no point carries an error)
     double chi2 = 0;
     int degreesOfFreedom = 0;
     bool converged = false;

@@ -24,6 +24,11 @@ int main(int argc, char** argv) {
     runCommand->add_flag("--quiet,-q", run.quiet, "No progress line on stderr");
     runCommand->add_option("--stop-after-step", run.stopAfterStep,
                            "Pause after this step: write a checkpoint and the outputs, exit 0");
+    std::string kernelFlag, precisionFlag;
+    runCommand->add_option("--kernel", kernelFlag,
+                           "Contact kernel: reference, simd or a variant from `dem2d kernels` (= --set numerics.kernel=...)");
+    runCommand->add_option("--precision", precisionFlag,
+                           "Precision of the SIMD contact law: double, mixed, float (= --set numerics.precision=...)");
 
     std::string resumeDirectory;
     bool resumeQuiet = false;
@@ -45,14 +50,21 @@ int main(int argc, char** argv) {
 
     CLI11_PARSE(app, argc, argv);
     try {
-        if (*runCommand) return dem2d::runProfile(run);
+        if (*runCommand) {
+            // the flags are shorthands for overrides, applied after the --set ones
+            if (!kernelFlag.empty()) run.overrides.push_back("numerics.kernel=" + kernelFlag);
+            if (!precisionFlag.empty()) run.overrides.push_back("numerics.precision=" + precisionFlag);
+            return dem2d::runProfile(run);
+        }
         if (*resumeCommand) return dem2d::resumeRun(resumeDirectory, resumeQuiet, resumeStop);
         if (*profileCommand) {
             std::cout << dem2d::loadProfile(profilePath, overrides).resolvedToml;
             return 0;
         }
         if (*kernelsCommand) {
-            for (const auto& k : dem2d::contactKernels()) fmt::print("{}\n", k.name);
+            for (const auto& k : dem2d::contactKernels())
+                fmt::print("{:36} precision={:6} runs here: {}\n", k.name, dem2d::precisionName(k.precision),
+                           dem2d::runsHere(k) ? "yes" : "no");
             return 0;
         }
     } catch (const dem2d::CheckpointError& e) {

@@ -213,6 +213,7 @@ RunProfile toProfile(ProfileBuilder& b) {
     p.numerics.stepsPerCollision = b.number("numerics.n_c");
     p.numerics.skin = b.number("numerics.skin");
     p.numerics.kernel = b.text("numerics.kernel");
+    p.numerics.precision = b.text("numerics.precision");
     p.numerics.seed = static_cast<std::uint64_t>(b.integer("numerics.seed"));
     p.numerics.parallelMinGrains = b.integer("numerics.parallel_min_grains");
     auto& sc = p.shearCell;
@@ -294,16 +295,22 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     b.require(n.skin > 0, "numerics.skin", "must be positive");
     b.require(n.parallelMinGrains >= 0, "numerics.parallel_min_grains", "must be non-negative");
     try {
+        const Precision precision = precisionByName(n.precision);
         if (n.kernel == "reference" || n.kernel == "simd") {
-            selectKernel(backendByName(n.kernel), c.friction > 0 ? Friction::Coulomb : Friction::Off);
+            selectKernel(backendByName(n.kernel), c.friction > 0 ? Friction::Coulomb : Friction::Off, precision);
         } else {
             const ContactKernel& k = kernelByName(n.kernel);
             b.require(runsHere(k), "numerics.kernel", "this CPU cannot run it");
             b.require((k.friction == Friction::Coulomb) == (c.friction > 0), "numerics.kernel",
                       "its friction axis does not match contact.friction");
+            b.require(k.precision == precision, "numerics.kernel",
+                      "its precision is " + std::string(precisionName(k.precision)) + " but numerics.precision is " +
+                          n.precision);
         }
     } catch (const std::invalid_argument& e) {
-        b.require(false, "numerics.kernel", e.what());
+        b.require(false, std::string(e.what()).find("precision") != std::string::npos ? "numerics.precision"
+                                                                                       : "numerics.kernel",
+                  e.what());
     }
     const auto& sc = p.shearCell;
     b.require(sc.lx > 0, "shear_cell.lx", "must be positive");

@@ -62,6 +62,7 @@ struct NumericsSettings {
     double stepsPerCollision = 0;  // n_c
     double skin = 0;
     std::string kernel;
+    std::string precision;  // of the SIMD contact law: double, mixed, float
     std::uint64_t seed = 0;
     std::int64_t parallelMinGrains = 0;
 };

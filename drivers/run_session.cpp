@@ -64,6 +64,7 @@ StepSettings stepSettingsOf(const RunProfile& p, const ContactParams& contact) {
     // numerics.kernel: a backend ("reference", "simd") or a variant's name
     if (p.numerics.kernel == "reference" || p.numerics.kernel == "simd") step.backend = backendByName(p.numerics.kernel);
     else step.kernelName = p.numerics.kernel;
+    step.precision = precisionByName(p.numerics.precision);
     step.guards = p.guards;
     step.guardInterval = p.guardInterval;
     step.parallelMinGrains = static_cast<std::size_t>(p.numerics.parallelMinGrains);

@@ -24,7 +24,8 @@ Simulation::Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, 
       contact_(contact),
       settings_(settings),
       kernel_(settings.kernelName.empty()
-                  ? &selectKernel(settings.backend, contact.friction > 0 ? Friction::Coulomb : Friction::Off)
+                  ? &selectKernel(settings.backend, contact.friction > 0 ? Friction::Coulomb : Friction::Off,
+                                  settings.precision)
                   : &kernelByName(settings.kernelName)),
       rotation_(contact.friction > 0 ? Rotation::On : Rotation::Off),
       neighbors_(settings.skin) {

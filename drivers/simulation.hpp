@@ -26,6 +26,7 @@ struct StepSettings {
     double skin = 0.3;               // (reduced, d)
     Backend backend = Backend::Reference;
     std::string kernelName;          // a variant by name (kernel table); empty: the backend's best
+    Precision precision = Precision::Double;  // of the backend's best (ignored with kernelName)
     // Below this many grains the step runs sequentially even with several threads:
     // the task graph's fixed cost per step outweighs the gain on small systems.
     std::size_t parallelMinGrains = 8000;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "core/contact_params.hpp"
 #include "core/particle_store.hpp"
@@ -50,23 +51,45 @@ struct PairForce {
     T overlap;  // delta where touching, else 0 (reduced, d)
 };
 
-// One evaluation of the law. xi is the pair's tangential spring, updated in place
-// (kept while touching, reset to 0 when the contact opens). dt advances xi.
-// Contact point: the middle of the overlap, at lever arms R_i - delta/2 and
-// R_j - delta/2 that add up to the centre distance, so that torques conserve
-// angular momentum exactly.
-template <Friction friction, class T>
-inline PairForce<T> hookeContact(const ContactParams& p, const PairState<T>& s, T& xi, double dt) {
-    using std::abs;
-    using std::max;
+// The mask type of comparisons on T: bool for double, a batch_bool for SIMD batches.
+template <class T>
+using MaskOf = decltype(std::declval<T>() < std::declval<T>());
+
+// Where the pair touches, along which normal and by how much.
+template <class T>
+struct ContactGeometry {
+    MaskOf<T> touching;
+    T nx, nz;  // unit normal from j to i
+    T delta;   // overlap where touching, else 0 (reduced, d)
+};
+
+// The geometric half of the law: distance, normal and overlap. Kept apart so that the
+// mixed-precision kernel can do this cancellation-prone part (sumR - dist) in double.
+template <class T>
+inline ContactGeometry<T> contactGeometry(const PairState<T>& s) {
     using std::sqrt;
     const T zero(0.0);
     const T dist2 = s.dx * s.dx + s.dz * s.dz;
     const T sumR = s.ri + s.rj;
     const auto touching = dist2 < sumR * sumR;
     const T dist = sqrt(dist2);
-    const T nx = s.dx / dist, nz = s.dz / dist;  // unit normal from j to i
-    const T delta = select(touching, sumR - dist, zero);
+    return {touching, s.dx / dist, s.dz / dist, select(touching, sumR - dist, zero)};
+}
+
+// The force half of the law for a known geometry. xi is the pair's tangential spring,
+// updated in place (kept while touching, reset to 0 when the contact opens). dt advances xi.
+// Contact point: the middle of the overlap, at lever arms R_i - delta/2 and
+// R_j - delta/2 that add up to the centre distance, so that torques conserve
+// angular momentum exactly.
+template <Friction friction, class T>
+inline PairForce<T> contactForce(const ContactParams& p, const PairState<T>& s, const ContactGeometry<T>& g, T& xi,
+                                 double dt) {
+    using std::abs;
+    using std::max;
+    using std::sqrt;
+    const T zero(0.0);
+    const auto touching = g.touching;
+    const T nx = g.nx, nz = g.nz, delta = g.delta;
     const T eta = T(p.dampingPrefactor) * sqrt(T(1.0) / s.invMassSum);
     const T vn = s.dvx * nx + s.dvz * nz;  // > 0 when separating
 
@@ -97,6 +120,12 @@ inline PairForce<T> hookeContact(const ContactParams& p, const PairState<T>& s, 
         xi = zero;
     }
     return out;
+}
+
+// One evaluation of the whole law (geometry, then forces) in the precision of T.
+template <Friction friction, class T>
+inline PairForce<T> hookeContact(const ContactParams& p, const PairState<T>& s, T& xi, double dt) {
+    return contactForce<friction>(p, s, contactGeometry(s), xi, dt);
 }
 
 }  // namespace dem2d

@@ -13,26 +13,52 @@
 namespace dem2d {
 
 // explicit instantiations live in simd_kernel_avx2.cpp and simd_kernel_avx512.cpp
-extern template struct SimdContactKernel<xsimd::avx2, Friction::Off>;
-extern template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb>;
-extern template struct SimdContactKernel<xsimd::avx512f, Friction::Off>;
-extern template struct SimdContactKernel<xsimd::avx512f, Friction::Coulomb>;
+extern template struct SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Double>;
+extern template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Double>;
+extern template struct SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Mixed>;
+extern template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Mixed>;
+extern template struct SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Float>;
+extern template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Float>;
+extern template struct SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Double>;
+extern template struct SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Double>;
+extern template struct SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Mixed>;
+extern template struct SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Mixed>;
+extern template struct SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Float>;
+extern template struct SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Float>;
 
 namespace {
 
-const std::array<ContactKernel, 6> c_kernels{{
-    {"hooke.frictionless.reference", Friction::Off, Backend::Reference, SimdArch::None,
+// Double-precision SIMD names carry no suffix (they are the default and keep the benchmark
+// history); the mixed and float variants end in ".mixed" and ".float".
+const std::array<ContactKernel, 14> c_kernels{{
+    {"hooke.frictionless.reference", Friction::Off, Backend::Reference, SimdArch::None, Precision::Double,
      &referenceContactForces<Friction::Off>},
-    {"hooke.coulomb.reference", Friction::Coulomb, Backend::Reference, SimdArch::None,
+    {"hooke.coulomb.reference", Friction::Coulomb, Backend::Reference, SimdArch::None, Precision::Double,
      &referenceContactForces<Friction::Coulomb>},
-    {"hooke.frictionless.simd-avx2", Friction::Off, Backend::Simd, SimdArch::Avx2,
-     &SimdContactKernel<xsimd::avx2, Friction::Off>::compute},
-    {"hooke.coulomb.simd-avx2", Friction::Coulomb, Backend::Simd, SimdArch::Avx2,
-     &SimdContactKernel<xsimd::avx2, Friction::Coulomb>::compute},
-    {"hooke.frictionless.simd-avx512", Friction::Off, Backend::Simd, SimdArch::Avx512,
-     &SimdContactKernel<xsimd::avx512f, Friction::Off>::compute},
-    {"hooke.coulomb.simd-avx512", Friction::Coulomb, Backend::Simd, SimdArch::Avx512,
-     &SimdContactKernel<xsimd::avx512f, Friction::Coulomb>::compute},
+    {"hooke.frictionless.simd-avx2", Friction::Off, Backend::Simd, SimdArch::Avx2, Precision::Double,
+     &SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Double>::compute},
+    {"hooke.coulomb.simd-avx2", Friction::Coulomb, Backend::Simd, SimdArch::Avx2, Precision::Double,
+     &SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Double>::compute},
+    {"hooke.frictionless.simd-avx2.mixed", Friction::Off, Backend::Simd, SimdArch::Avx2, Precision::Mixed,
+     &SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Mixed>::compute},
+    {"hooke.coulomb.simd-avx2.mixed", Friction::Coulomb, Backend::Simd, SimdArch::Avx2, Precision::Mixed,
+     &SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Mixed>::compute},
+    {"hooke.frictionless.simd-avx2.float", Friction::Off, Backend::Simd, SimdArch::Avx2, Precision::Float,
+     &SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Float>::compute},
+    {"hooke.coulomb.simd-avx2.float", Friction::Coulomb, Backend::Simd, SimdArch::Avx2, Precision::Float,
+     &SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Float>::compute},
+    {"hooke.frictionless.simd-avx512", Friction::Off, Backend::Simd, SimdArch::Avx512, Precision::Double,
+     &SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Double>::compute},
+    {"hooke.coulomb.simd-avx512", Friction::Coulomb, Backend::Simd, SimdArch::Avx512, Precision::Double,
+     &SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Double>::compute},
+    {"hooke.frictionless.simd-avx512.mixed", Friction::Off, Backend::Simd, SimdArch::Avx512, Precision::Mixed,
+     &SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Mixed>::compute},
+    {"hooke.coulomb.simd-avx512.mixed", Friction::Coulomb, Backend::Simd, SimdArch::Avx512, Precision::Mixed,
+     &SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Mixed>::compute},
+    {"hooke.frictionless.simd-avx512.float", Friction::Off, Backend::Simd, SimdArch::Avx512, Precision::Float,
+     &SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Float>::compute},
+    {"hooke.coulomb.simd-avx512.float", Friction::Coulomb, Backend::Simd, SimdArch::Avx512, Precision::Float,
+     &SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Float>::compute},
 }};
 
 }  // namespace
@@ -49,10 +75,13 @@ bool runsHere(const ContactKernel& kernel) {
     return false;
 }
 
-const ContactKernel& selectKernel(Backend backend, Friction friction) {
+const ContactKernel& selectKernel(Backend backend, Friction friction, Precision precision) {
+    if (backend == Backend::Reference && precision != Precision::Double)
+        throw std::invalid_argument("the reference kernel is double precision only: use kernel = \"simd\" for "
+                                    "precision = \"" + std::string(precisionName(precision)) + "\"");
     const ContactKernel* best = nullptr;
     for (const auto& k : c_kernels)
-        if (k.backend == backend && k.friction == friction && runsHere(k))
+        if (k.backend == backend && k.friction == friction && k.precision == precision && runsHere(k))
             if (!best || static_cast<int>(k.arch) > static_cast<int>(best->arch)) best = &k;
     if (!best)
         throw std::invalid_argument(backend == Backend::Simd
@@ -68,6 +97,22 @@ const ContactKernel& kernelByName(std::string_view name) {
         names += std::string(names.empty() ? "" : ", ") + std::string(k.name);
     }
     throw std::invalid_argument("unknown kernel '" + std::string(name) + "' (built: " + names + ")");
+}
+
+Precision precisionByName(std::string_view name) {
+    if (name == "double") return Precision::Double;
+    if (name == "mixed") return Precision::Mixed;
+    if (name == "float") return Precision::Float;
+    throw std::invalid_argument("unknown precision '" + std::string(name) + "' (available: double, mixed, float)");
+}
+
+std::string_view precisionName(Precision precision) {
+    switch (precision) {
+        case Precision::Double: return "double";
+        case Precision::Mixed: return "mixed";
+        case Precision::Float: return "float";
+    }
+    return "?";
 }
 
 Backend backendByName(std::string_view name) {

@@ -22,6 +22,7 @@ struct ContactKernel {
     Friction friction;
     Backend backend;
     SimdArch arch;
+    Precision precision;
     ContactForceFunction compute;
     // Whether calls may be split into ranges within one colour and run
     // concurrently (SIMD variants); the reference runs on the whole list in order.
@@ -35,13 +36,17 @@ std::span<const ContactKernel> contactKernels();
 bool runsHere(const ContactKernel& kernel);
 
 // The variant for these axes (for Simd, the widest architecture this CPU runs);
-// throws std::invalid_argument if none is usable.
-const ContactKernel& selectKernel(Backend backend, Friction friction);
+// throws std::invalid_argument if none is usable (the reference is double only).
+const ContactKernel& selectKernel(Backend backend, Friction friction, Precision precision = Precision::Double);
 
 // A variant by its name; throws std::invalid_argument listing the names.
 const ContactKernel& kernelByName(std::string_view name);
 
 // Backend by its profile name ("reference", "simd"); throws std::invalid_argument.
 Backend backendByName(std::string_view name);
+
+// Precision by its profile name ("double", "mixed", "float"); throws std::invalid_argument.
+Precision precisionByName(std::string_view name);
+std::string_view precisionName(Precision precision);
 
 }  // namespace dem2d

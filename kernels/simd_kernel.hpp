@@ -14,7 +14,7 @@ namespace dem2d {
 
 // Defined in simd_kernel_impl.hpp, instantiated once per architecture in
 // simd_kernel_<arch>.cpp (each compiled with that architecture's flags).
-template <class Arch, Friction friction>
+template <class Arch, Friction friction, Precision precision>
 struct SimdContactKernel {
     // Adds the forces of pairs [range) (one colour) to the store and updates their springs.
     static void compute(const ContactParams& params, ParticleStore& store, PairList& pairs, const PeriodicBox& box,

@@ -5,6 +5,7 @@
 
 #include "contact_law.hpp"
 #include "simd_kernel.hpp"
+#include "simd_precision.hpp"
 
 namespace dem2d {
 
@@ -36,10 +37,10 @@ inline void accumulatePair(ParticleStore& s, std::int64_t i, std::int64_t j, dou
 
 }  // namespace simd_detail
 
-template <class Arch, Friction friction>
-void SimdContactKernel<Arch, friction>::compute(const ContactParams& params, ParticleStore& s, PairList& pairs,
-                                                const PeriodicBox& box, double dt, PairRange range,
-                                                ForceDiagnostics& diag) {
+template <class Arch, Friction friction, Precision precision>
+void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& params, ParticleStore& s,
+                                                           PairList& pairs, const PeriodicBox& box, double dt,
+                                                           PairRange range, ForceDiagnostics& diag) {
     using Real = xsimd::batch<double, Arch>;
     using Index = xsimd::batch<std::int64_t, Arch>;
     constexpr std::size_t c_lanes = Real::size;
@@ -55,37 +56,77 @@ void SimdContactKernel<Arch, friction>::compute(const ContactParams& params, Par
     for (; p + c_lanes <= range.end; p += c_lanes) {
         const Index i = Index::load_unaligned(&pairs.i[p]);
         const Index j = Index::load_unaligned(&pairs.j[p]);
-        PairState<Real> st;
-        st.dx = Real::gather(s.x.data(), i) - Real::gather(s.x.data(), j);
-        st.dz = Real::gather(s.z.data(), i) - Real::gather(s.z.data(), j);
-        // minimum image, as PeriodicBox::minimumImage does it
-        Real image(0.0);
-        if (box.periodicZ) {
-            image = xsimd::nearbyint(st.dz / lz);
-            st.dz = st.dz - image * lz;
-            st.dx = st.dx - image * offset;
+        const Real xI = Real::gather(s.x.data(), i), xJ = Real::gather(s.x.data(), j);
+        const Real zI = Real::gather(s.z.data(), i), zJ = Real::gather(s.z.data(), j);
+        const Real ri = Real::gather(s.radius.data(), i), rj = Real::gather(s.radius.data(), j);
+        const Real sumR = ri + rj;
+
+        // separation and minimum image, as PeriodicBox::minimumImage does it, in double
+        // except for the float variant, which rounds the positions first
+        Real dx, dz, image(0.0);
+        if constexpr (precision == Precision::Float) {
+            using Narrow = simd_detail::NarrowBatch<Arch>;
+            Narrow ndx = simd_detail::narrow(xI) - simd_detail::narrow(xJ);
+            Narrow ndz = simd_detail::narrow(zI) - simd_detail::narrow(zJ);
+            if (box.periodicZ) {
+                const Narrow nimage = xsimd::nearbyint(ndz / Narrow(static_cast<float>(box.lz)));
+                ndz = ndz - nimage * Narrow(static_cast<float>(box.lz));
+                ndx = ndx - nimage * Narrow(static_cast<float>(box.shearOffset));
+                image = simd_detail::widen(nimage);
+            }
+            const Narrow nlx(static_cast<float>(box.lx));
+            ndx = ndx - nlx * xsimd::nearbyint(ndx / nlx);
+            dx = simd_detail::widen(ndx);
+            dz = simd_detail::widen(ndz);
+        } else {
+            dx = xI - xJ;
+            dz = zI - zJ;
+            if (box.periodicZ) {
+                image = xsimd::nearbyint(dz / lz);
+                dz = dz - image * lz;
+                dx = dx - image * offset;
+            }
+            dx = dx - lx * xsimd::nearbyint(dx / lx);
         }
-        st.dx = st.dx - lx * xsimd::nearbyint(st.dx / lx);
-        st.ri = Real::gather(s.radius.data(), i);
-        st.rj = Real::gather(s.radius.data(), j);
         // most listed pairs are within the skin but not touching: skip whole batches early
-        const Real sumR = st.ri + st.rj;
-        if (xsimd::none(st.dx * st.dx + st.dz * st.dz < sumR * sumR)) {
+        if (xsimd::none(dx * dx + dz * dz < sumR * sumR)) {
             Real(0.0).store_unaligned(&pairs.xi[p]);  // what the law does to open contacts
             continue;
         }
-        st.dvx = Real::gather(s.vx.data(), i) - Real::gather(s.vx.data(), j) - image * shearVelocity;
-        st.dvz = Real::gather(s.vz.data(), i) - Real::gather(s.vz.data(), j);
+        const Real dvx = Real::gather(s.vx.data(), i) - Real::gather(s.vx.data(), j) - image * shearVelocity;
+        const Real dvz = Real::gather(s.vz.data(), i) - Real::gather(s.vz.data(), j);
+        Real omegai = zero, omegaj = zero;
         if constexpr (friction == Friction::Coulomb) {
-            st.omegai = Real::gather(s.omega.data(), i);
-            st.omegaj = Real::gather(s.omega.data(), j);
-        } else {
-            st.omegai = st.omegaj = zero;
+            omegai = Real::gather(s.omega.data(), i);
+            omegaj = Real::gather(s.omega.data(), j);
         }
-        st.invMassSum = Real::gather(s.invMass.data(), i) + Real::gather(s.invMass.data(), j);
+        const Real invMassSum = Real::gather(s.invMass.data(), i) + Real::gather(s.invMass.data(), j);
 
         Real xi = Real::load_unaligned(&pairs.xi[p]);
-        const PairForce<Real> f = hookeContact<friction>(params, st, xi, dt);
+        PairForce<Real> f;
+        if constexpr (precision == Precision::Double) {
+            const PairState<Real> st{dx, dz, dvx, dvz, ri, rj, omegai, omegaj, invMassSum};
+            f = hookeContact<friction>(params, st, xi, dt);
+        } else {
+            // the law in float on the lanes' relative state; springs and sums stay double
+            using Narrow = simd_detail::NarrowBatch<Arch>;
+            using simd_detail::narrow;
+            using simd_detail::widen;
+            const PairState<Narrow> st{narrow(dx),     narrow(dz),     narrow(dvx),    narrow(dvz),       narrow(ri),
+                                       narrow(rj),     narrow(omegai), narrow(omegaj), narrow(invMassSum)};
+            ContactGeometry<Narrow> g;
+            if constexpr (precision == Precision::Mixed) {
+                const PairState<Real> wide{dx, dz, dvx, dvz, ri, rj, omegai, omegaj, invMassSum};
+                const ContactGeometry<Real> wg = contactGeometry(wide);
+                g = {simd_detail::narrowMask(wg.touching), narrow(wg.nx), narrow(wg.nz), narrow(wg.delta)};
+            } else {
+                g = contactGeometry(st);
+            }
+            Narrow nxi = narrow(xi);
+            const PairForce<Narrow> nf = contactForce<friction>(params, st, g, nxi, dt);
+            xi = widen(nxi);
+            f = {widen(nf.fx), widen(nf.fz), widen(nf.torqueI), widen(nf.torqueJ), widen(nf.overlap)};
+        }
         xi.store_unaligned(&pairs.xi[p]);
 
         // conflict-free scatter: within a colour every grain sits in one lane at most;
@@ -101,10 +142,10 @@ void SimdContactKernel<Arch, friction>::compute(const ContactParams& params, Par
 
         const auto touching = f.overlap > zero;
         contacts = contacts + xsimd::select(touching, one, zero);
-        virialXX = virialXX + st.dx * f.fx;
-        virialZZ = virialZZ + st.dz * f.fz;
-        virialXZ = virialXZ + st.dx * f.fz;
-        virialZX = virialZX + st.dz * f.fx;
+        virialXX = virialXX + dx * f.fx;
+        virialZZ = virialZZ + dz * f.fz;
+        virialXZ = virialXZ + dx * f.fz;
+        virialZX = virialZX + dz * f.fx;
         const Real fraction = f.overlap / sumR;
         for (std::size_t l = 0; l < c_lanes; ++l) pairIndex[l] = static_cast<double>(p + l);
         const auto better = fraction > bestFraction;
@@ -127,7 +168,7 @@ void SimdContactKernel<Arch, friction>::compute(const ContactParams& params, Par
             diag.maxOverlapIdJ = s.id[pairs.j[q]];
         }
 
-    // the tail, fewer pairs than lanes: the same law on scalars
+    // the tail, fewer pairs than lanes: the same law on scalars, in double whatever the variant
     for (; p < range.end; ++p) {
         const auto i = pairs.i[p], j = pairs.j[p];
         const PairState<double> pair = gatherPair(s, box, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));

@@ -13,4 +13,13 @@ enum class Backend { Reference, Simd };
 // Instruction set of a SIMD variant, chosen at run time from what the CPU offers.
 enum class SimdArch { None, Avx2, Avx512 };
 
+// Arithmetic of the contact law. The store, the springs and the force sums stay double
+// in every variant; what changes is the precision of the per-pair arithmetic.
+//   Double: everything in double (the reference's precision).
+//   Mixed:  separation, distance and overlap in double (sumR - dist cancels: at
+//           delta ~ 1e-4 d a float distance would lose 3 digits), the rest in float.
+//   Float:  the whole law in float, from positions rounded to float (error grows
+//           with the box size: float spacing at |x| = L is ~6e-8 L).
+enum class Precision { Double, Mixed, Float };
+
 }  // namespace dem2d

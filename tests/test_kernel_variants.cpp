@@ -119,7 +119,8 @@ void compareWithReference(Fixture base) {
     runKernel(reference, expected, 0, expectedDiag);
     int variants = 0;
     for (const ContactKernel& k : contactKernels()) {
-        if (k.backend != Backend::Simd || k.friction != friction || !runsHere(k)) continue;
+        if (k.backend != Backend::Simd || k.friction != friction || k.precision != Precision::Double || !runsHere(k))
+            continue;
         for (std::size_t chunk : {std::size_t{3}, std::size_t{2048}}) {  // lane tails, and whole colours
             Fixture got = base;
             ForceDiagnostics diag;
@@ -161,9 +162,87 @@ void compareWithReference(Fixture base) {
     CHECK(variants >= 2);  // at least AVX2 runs on any machine this project supports
 }
 
+// The worst force or torque difference of a kernel from the reference, relative to the largest
+// reference force or torque, over all grains.
+double worstRelativeDifference(const Fixture& got, const Fixture& expected) {
+    double scale = 1e-300, worst = 0;
+    for (std::size_t g = 0; g < got.store.size(); ++g)
+        scale = std::max({scale, std::abs(expected.store.fx[g]), std::abs(expected.store.fz[g]),
+                          std::abs(expected.store.torque[g])});
+    for (std::size_t g = 0; g < got.store.size(); ++g)
+        worst = std::max({worst, std::abs(got.store.fx[g] - expected.store.fx[g]) / scale,
+                          std::abs(got.store.fz[g] - expected.store.fz[g]) / scale,
+                          std::abs(got.store.torque[g] - expected.store.torque[g]) / scale});
+    return worst;
+}
+
+// Mixed and float variants against the reference, within bounds derived from float rounding
+// (eps_f = 2^-24 relative per operation):
+//  - mixed: the geometry is double, so only the force arithmetic rounds: a few tens of eps_f
+//    of the largest force; bound 100 eps_f. The contact set is the double one, exactly.
+//  - float: positions are rounded to float first, an error up to eps_f |x| per coordinate,
+//    so the separation can be off by 2 eps_f max|x| and a normal force by kn times that;
+//    bound 4 kn eps_f max|x| of the largest force (and 100 eps_f, whichever is larger).
+//    Contacts this close to touching may open or close: at most 1 % of them.
+void compareReducedPrecision(Fixture base) {
+    const Friction friction = base.params.friction > 0 ? Friction::Coulomb : Friction::Off;
+    Fixture expected = base;
+    ForceDiagnostics expectedDiag;
+    runKernel(selectKernel(Backend::Reference, friction), expected, 0, expectedDiag);
+    const double epsF = std::ldexp(1.0, -24);
+    double maxAbsPosition = 0, largestForce = 1e-300;
+    for (std::size_t g = 0; g < base.store.size(); ++g) {
+        maxAbsPosition = std::max({maxAbsPosition, std::abs(base.store.x[g]), std::abs(base.store.z[g])});
+        largestForce = std::max({largestForce, std::abs(expected.store.fx[g]), std::abs(expected.store.fz[g]),
+                                 std::abs(expected.store.torque[g])});
+    }
+    int variants = 0;
+    for (const ContactKernel& k : contactKernels()) {
+        if (k.backend != Backend::Simd || k.friction != friction || k.precision == Precision::Double || !runsHere(k))
+            continue;
+        // 11 pairs: whole batches and a (double) tail for 4 and 8 lanes; 2048: whole colours
+        for (std::size_t chunk : {std::size_t{11}, std::size_t{2048}}) {
+            Fixture got = base;
+            ForceDiagnostics diag;
+            runKernel(k, got, chunk, diag);
+            const double worst = worstRelativeDifference(got, expected);
+            const double bound = k.precision == Precision::Mixed
+                                     ? 100 * epsF
+                                     : std::max(100 * epsF, 4 * base.params.kn * epsF * maxAbsPosition / largestForce);
+            CAPTURE(base.name);
+            CAPTURE(k.name);
+            CAPTURE(chunk);
+            CAPTURE(bound);
+            CHECK(worst <= bound);
+            CHECK(worst > 0);  // the arithmetic really is reduced (a double kernel would give 0)
+            if (k.precision == Precision::Mixed) CHECK(diag.contacts == expectedDiag.contacts);
+            else
+                CHECK(std::abs(static_cast<double>(diag.contacts) - static_cast<double>(expectedDiag.contacts)) <=
+                      0.01 * static_cast<double>(expectedDiag.contacts) + 1);
+            MESSAGE(base.name << ", " << k.name << ", chunk " << chunk << ": worst relative difference " << worst
+                              << " (bound " << bound << ")");
+            ++variants;
+        }
+    }
+    CHECK(variants >= 4);  // mixed and float, AVX2 at least, two chunkings
+}
+
 }  // namespace
 
 TEST_SUITE("variant") {
+    TEST_CASE("mixed and float kernels stay within their rounding bounds on a dense frictional packing") {
+        compareReducedPrecision(densePacking(0.4));
+    }
+    TEST_CASE("mixed and float kernels stay within their rounding bounds on a dense frictionless packing") {
+        compareReducedPrecision(densePacking(0.0));
+    }
+    TEST_CASE("mixed and float kernels stay within their rounding bounds with walls") {
+        compareReducedPrecision(shearCell());
+    }
+    TEST_CASE("mixed and float kernels stay within their rounding bounds across Lees-Edwards images") {
+        compareReducedPrecision(leesEdwards());
+    }
+
     TEST_CASE("SIMD kernels equal the reference on a dense frictional packing") { compareWithReference(densePacking(0.4)); }
     TEST_CASE("SIMD kernels equal the reference on a dense frictionless packing") { compareWithReference(densePacking(0.0)); }
     TEST_CASE("SIMD kernels equal the reference with walls") { compareWithReference(shearCell()); }
