@@ -177,8 +177,12 @@ NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSol
     for (std::size_t k = n - 1; k-- > 0;) guess[k] = std::max(guess[k], guess[k + 1] - disc.h * inverseEll(k));
     for (std::size_t k = 0; k < n; ++k) s[static_cast<Eigen::Index>(k)] = std::max(guess[k], std::log(1e-200));
 
+    // Newton on F(s) = 0; the line search asks for an Armijo decrease of |F|^2 / 2, for which
+    // the Newton direction is always a descent direction; convergence is judged on max |F|
+    const double startMax = s.maxCoeff();
     Eigen::VectorXd f = disc.residual(s);
     double norm = f.lpNorm<Eigen::Infinity>();
+    double merit = 0.5 * f.squaredNorm();
     Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
     for (out.iterations = 0; out.iterations < options.maxIterations; ++out.iterations) {
         if (!std::isfinite(norm)) break;
@@ -199,11 +203,12 @@ NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSol
         for (int halving = 0; halving < 40; ++halving, alpha *= 0.5) {
             const Eigen::VectorXd candidate = s + alpha * step;
             const Eigen::VectorXd fc = disc.residual(candidate);
-            const double nc = fc.lpNorm<Eigen::Infinity>();
-            if (std::isfinite(nc) && nc < (1 - 1e-4 * alpha) * norm) {
+            const double mc = 0.5 * fc.squaredNorm();
+            if (std::isfinite(mc) && mc <= (1 - 2e-4 * alpha) * merit) {
                 s = candidate;
                 f = fc;
-                norm = nc;
+                merit = mc;
+                norm = fc.lpNorm<Eigen::Infinity>();
                 accepted = true;
                 break;
             }
@@ -222,6 +227,9 @@ NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSol
         if (out.message.empty())
             out.message = "no convergence in " + std::to_string(options.maxIterations) + " Newton iterations (max residual " +
                           std::to_string(norm) + ")";
+        if (s.maxCoeff() < startMax - 5)
+            out.message += "; I was decaying toward 0 everywhere: with these boundaries the flowing zones are too thin "
+                           "to sustain flow (drive a boundary with a fixed I)";
         return out;
     }
 

@@ -133,13 +133,58 @@ SinhProfileFit fitSinhProfile(std::span<const double> z, std::span<const double>
         return out;
     }
     out.offset = best.parameters[0];
-    out.amplitude = best.parameters[1];
+    // A sinh((z - z0) / ell) with ell < 0 is -A sinh((z - z0) / |ell|): report ell > 0
+    out.amplitude = best.parameters[3] < 0 ? -best.parameters[1] : best.parameters[1];
     out.centre = best.parameters[2];
     out.ell = std::abs(best.parameters[3]);
     out.ellError = best.errors[3];
     out.chi2PerDof = best.chi2 / best.degreesOfFreedom;
     out.converged = true;
     return out;
+}
+
+LinearCombinationFit fitLinearCombination(std::span<const std::function<double(double)>> basis,
+                                          std::span<const double> z, std::span<const double> u,
+                                          std::span<const double> uError, double zLow, double zHigh) {
+    LinearCombinationFit out;
+    std::vector<std::size_t> rows;
+    bool measuredErrors = !uError.empty();
+    for (std::size_t k = 0; k < z.size(); ++k)
+        if (z[k] >= zLow && z[k] <= zHigh && std::isfinite(u[k])) {
+            rows.push_back(k);
+            if (!uError.empty() && !(std::isfinite(uError[k]) && uError[k] > 0)) measuredErrors = false;
+        }
+    const auto m = static_cast<Eigen::Index>(basis.size());
+    const auto n = static_cast<Eigen::Index>(rows.size());
+    out.points = static_cast<int>(n);
+    if (n <= m) {
+        out.message = "too few points (" + std::to_string(n) + ") for " + std::to_string(m) + " coefficients";
+        return out;
+    }
+    Eigen::MatrixXd a(n, m);
+    Eigen::VectorXd b(n);
+    for (Eigen::Index r = 0; r < n; ++r) {
+        const std::size_t k = rows[static_cast<std::size_t>(r)];
+        const double w = measuredErrors ? 1 / uError[k] : 1.0;
+        for (Eigen::Index c = 0; c < m; ++c) a(r, c) = w * basis[static_cast<std::size_t>(c)](z[k]);
+        b[r] = w * u[k];
+    }
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
+    if (qr.rank() < m) {
+        out.message = "the basis functions are not independent on these points";
+        return out;
+    }
+    out.coefficients = qr.solve(b);
+    const double chi2 = (a * out.coefficients - b).squaredNorm();
+    out.chi2PerDof = chi2 / static_cast<double>(n - m);
+    out.covariance = (a.transpose() * a).inverse();
+    if (!measuredErrors || out.chi2PerDof > 1) out.covariance *= out.chi2PerDof;
+    out.converged = out.coefficients.allFinite();
+    return out;
+}
+
+double sinhProfileSlope(const SinhProfileFit& fit, double z) {
+    return fit.amplitude / fit.ell * std::cosh((z - fit.centre) / fit.ell);
 }
 
 double valueWhereCrossing(std::span<const double> z, std::span<const double> f, std::span<const double> g,

@@ -31,14 +31,31 @@ FitResult fitLevenbergMarquardt(const ModelFunction& model, std::span<const doub
 // fitted on zLow <= z <= zHigh (z from the cell middle).
 struct SinhProfileFit {
     double ell = 0, ellError = 0;  // relaxation length (reduced, d)
-    double amplitude = 0, offset = 0, centre = 0;
+    double amplitude = 0, offset = 0, centre = 0;  // u = offset + amplitude sinh((z - centre) / ell)
     double chi2PerDof = 0;
     int points = 0;
     bool converged = false;
     std::string message;
 };
+// du/dz of a fitted sinh profile at z.
+double sinhProfileSlope(const SinhProfileFit& fit, double z);
 SinhProfileFit fitSinhProfile(std::span<const double> z, std::span<const double> u, std::span<const double> uError,
                               double zLow, double zHigh);
+
+// Weighted linear least squares u(z) = sum_k c_k basis_k(z) on zLow <= z <= zHigh (points with a
+// finite u): coefficients and their covariance (scaled by chi2/dof when > 1, or always without
+// errors). converged = false (and message) with fewer points than coefficients + 1.
+struct LinearCombinationFit {
+    Eigen::VectorXd coefficients;
+    Eigen::MatrixXd covariance;
+    double chi2PerDof = 0;
+    int points = 0;
+    bool converged = false;
+    std::string message;
+};
+LinearCombinationFit fitLinearCombination(std::span<const std::function<double(double)>> basis,
+                                          std::span<const double> z, std::span<const double> u,
+                                          std::span<const double> uError, double zLow, double zHigh);
 
 // Linear interpolation of f at the first z (scanning from zStart toward zEnd) where
 // g crosses `level`; NaN if it never does.

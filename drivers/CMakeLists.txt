@@ -13,6 +13,7 @@ add_library(dem2d_drivers STATIC
   atomic_file.cpp
   progress_meter.cpp
   run_command.cpp
+  analyze_command.cpp
   run_session.cpp
   shear_cell_scene.cpp
   profile_sampling.cpp

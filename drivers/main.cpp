@@ -1,10 +1,11 @@
-// The dem2d command-line program: run a profile, print a resolved profile, list kernels.
+// The dem2d command-line program: run a profile, resume, analyse runs, print a resolved profile, list kernels.
 #include <cstdio>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "analyze_command.hpp"
 #include "checkpoint_file.hpp"
 #include "kernels/kernel_table.hpp"
 #include "profile_loader.hpp"
@@ -48,6 +49,28 @@ int main(int argc, char** argv) {
 
     auto* kernelsCommand = app.add_subcommand("kernels", "List the contact-force kernel variants built in");
 
+    dem2d::AnalyzeOptions analyze;
+    double muC = 0, mu2 = 0, i0 = 0, nu = 0;
+    auto* analyzeCommand = app.add_subcommand(
+        "analyze", "Fit mu(I), phi(I), ell(Y), nu and compare shear cells with the non-local model (writes CSV, TOML, PNG)");
+    analyzeCommand->add_option("runs", analyze.runDirectories, "Run directories (Lees-Edwards and shear-cell runs)")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    analyzeCommand->add_option("--out", analyze.outDirectory,
+                               "Directory for the calibration (default: <parent of the first run>/analysis)");
+    analyzeCommand->add_option("--calibration", analyze.calibrationFile,
+                               "calibration.toml of an earlier analyze, used where these runs fit nothing")
+        ->check(CLI::ExistingFile);
+    auto* muCOption = analyzeCommand->add_option("--mu-c", muC, "mu_c of mu(I), overriding any fit (reduced)");
+    auto* mu2Option = analyzeCommand->add_option("--mu-2", mu2, "mu_2 of mu(I), overriding any fit (reduced)");
+    auto* i0Option = analyzeCommand->add_option("--i0", i0, "I_0 of mu(I), overriding any fit (reduced)");
+    auto* nuOption = analyzeCommand->add_option("--nu", nu, "nu of chi(kappa) = nu kappa, overriding any fit (reduced)");
+    analyzeCommand->add_option("--wall-boundary", analyze.wallBoundary,
+                               "Non-local model at the walls: local (I = I_local(Y), default), measured (the DEM's I), "
+                               "no-flux (dI/dz = 0)");
+    analyzeCommand->add_flag("--no-plots", [&](std::int64_t) { analyze.plots = false; }, "Write no PNG");
+    analyzeCommand->add_flag("--quiet,-q", analyze.quiet, "Print nothing on success");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*runCommand) {
@@ -60,6 +83,13 @@ int main(int argc, char** argv) {
         if (*profileCommand) {
             std::cout << dem2d::loadProfile(profilePath, overrides).resolvedToml;
             return 0;
+        }
+        if (*analyzeCommand) {
+            if (*muCOption) analyze.muC = muC;
+            if (*mu2Option) analyze.mu2 = mu2;
+            if (*i0Option) analyze.i0 = i0;
+            if (*nuOption) analyze.nu = nu;
+            return dem2d::analyzeRuns(analyze);
         }
         if (*kernelsCommand) {
             for (const auto& k : dem2d::contactKernels())

@@ -14,7 +14,8 @@ add_executable(dem_tests
   test_restart.cpp
   test_output_files.cpp
   test_kernel_variants.cpp
-  test_rheology_analysis.cpp)
+  test_rheology_analysis.cpp
+  test_analyze_command.cpp)
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest OpenMP::OpenMP_CXX)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -45,3 +46,12 @@ foreach(threads 1 2 4)
   set_tests_properties(determinism.omp-${threads} PROPERTIES
                        ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_WAIT_POLICY=passive" LABELS determinism)
 endforeach()
+
+# dem2d analyze from the command line, on copies of the committed results (it writes next to the data)
+add_test(NAME driver.analyze
+         COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/analyze-cli' && mkdir -p '${CMAKE_CURRENT_BINARY_DIR}/analyze-cli' && cp -r '${CMAKE_SOURCE_DIR}/docs/results/shear_cell_Yb0.9' '${CMAKE_SOURCE_DIR}/docs/results/microrheometer' '${CMAKE_CURRENT_BINARY_DIR}/analyze-cli/' && '$<TARGET_FILE:dem2d>' analyze '${CMAKE_CURRENT_BINARY_DIR}/analyze-cli/shear_cell_Yb0.9' '${CMAKE_CURRENT_BINARY_DIR}/analyze-cli/microrheometer' --mu-c 0.27 --mu-2 0.65 --i0 0.3 --no-plots")
+set_tests_properties(driver.analyze PROPERTIES LABELS driver-smoke
+                     PASS_REGULAR_EXPRESSION "shear_cell_Yb0.9: non-local model converged")
+add_test(NAME driver.analyze-bad-boundary
+         COMMAND dem2d analyze ${CMAKE_SOURCE_DIR}/docs/results/shear_cell_Yb0.9 --wall-boundary sticky --no-plots)
+set_tests_properties(driver.analyze-bad-boundary PROPERTIES LABELS driver-smoke WILL_FAIL TRUE)
