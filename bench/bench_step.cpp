@@ -10,6 +10,7 @@
 #include <cstring>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -142,15 +143,32 @@ std::vector<std::size_t> parseList(int& argc, char** argv, const char* flag, std
     return fallback;
 }
 
+// Removes a flag of ours from argv (so that Google Benchmark does not see it); whether it was there.
+bool takeFlag(int& argc, char** argv, std::string_view flag) {
+    for (int a = 1; a < argc; ++a)
+        if (argv[a] == flag) {
+            for (int b = a; b + 1 < argc; ++b) argv[b] = argv[b + 1];
+            --argc;
+            return true;
+        }
+    return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-    // --sizes=2000,32000,... and --threads=1,2 choose the grid; --no-cell skips the shear cell
+    // --sizes=2000,32000,... and --threads=1,2 choose the grid; --no-cell skips the shear cell;
+    // --all-precisions benchmarks mixed and float at every size
     const std::vector<std::size_t> sizes = parseList(argc, argv, "--sizes=", {2000, 32000, 512000, 2048000});
     const std::vector<std::size_t> threads = parseList(argc, argv, "--threads=", {1, 2});
+    const bool allPrecisions = takeFlag(argc, argv, "--all-precisions");
+    const bool withCell = !takeFlag(argc, argv, "--no-cell");
     for (const auto& kernel : contactKernels()) {
         if (!runsHere(kernel)) continue;
         for (const std::size_t n : sizes) {
+            // mixed and float only where their speed question is answered (they are not
+            // faster, docs/performance.md): up to 32k grains, unless --all-precisions
+            if (kernel.precision != Precision::Double && n > 32000 && !allPrecisions) continue;
             for (const std::size_t t : threads) {
                 if (t > 1 && !kernel.colourParallel()) continue;  // the reference is sequential
                 benchmark::RegisterBenchmark(fmt::format("BM_step/{}/{}/threads:{}", kernel.name, n, t).c_str(),
@@ -165,7 +183,7 @@ int main(int argc, char** argv) {
                 ->UseRealTime()
                 ->Unit(benchmark::kMicrosecond);
         }
-        if (kernel.friction == Friction::Coulomb)
+        if (kernel.friction == Friction::Coulomb && withCell)
             for (const std::size_t t : threads) {
                 if (t > 1 && !kernel.colourParallel()) continue;
                 benchmark::RegisterBenchmark(fmt::format("BM_step_cell/{}/threads:{}", kernel.name, t).c_str(),

@@ -30,6 +30,53 @@ def load(path):
     return context, rows
 
 
+def ns(rows, name):
+    b = rows.get(name)
+    return b.get("ns_per_particle_step") if b else None
+
+
+def best(rows, pattern):
+    """Lowest ns/particle-step among benchmarks matching the regex, and its name."""
+    found = [(b["ns_per_particle_step"], n) for n, b in rows.items()
+             if re.fullmatch(pattern, n) and "ns_per_particle_step" in b]
+    return min(found) if found else (None, None)
+
+
+def targets(rows):
+    """The issue-4 targets against the latest run: (quantity, target, reached, met)."""
+    out = []
+    double_simd = r"hooke\.coulomb\.simd-avx(2|512)"
+    cell, cell_name = best(rows, rf"BM_step_cell/{double_simd}/threads:1")
+    out.append(("double, friction, 1 thread, paper's cell", "<= 10 ns", cell, cell_name, cell is not None and cell <= 10))
+    k32, k32_name = best(rows, rf"BM_step/{double_simd}/32000/threads:1")
+    out.append(("double, friction, 1 thread, 32k", "<= 10 ns", k32, k32_name, k32 is not None and k32 <= 10))
+    low, low_name = best(rows, r"BM_step(_cell)?/hooke\.coulomb\.simd-avx(2|512)\.(mixed|float)(/32000)?/threads:1")
+    out.append(("float or mixed, friction, 1 thread", "<= 6 ns", low, low_name, low is not None and low <= 6))
+    for n, goal in (("32000", 1.8), ("512000", 1.8), ("2048000", 1.8)):
+        for arch in ("avx2", "avx512"):
+            one = ns(rows, f"BM_step/hooke.coulomb.simd-{arch}/{n}/threads:1")
+            two = ns(rows, f"BM_step/hooke.coulomb.simd-{arch}/{n}/threads:2")
+            if one and two:
+                out.append((f"2 threads / 1 thread, {n} grains", f">= {goal}x", one / two,
+                            f"simd-{arch}", one / two >= goal))
+    for arch in ("avx2", "avx512"):
+        one = ns(rows, f"BM_step_cell/hooke.coulomb.simd-{arch}/threads:1")
+        two = ns(rows, f"BM_step_cell/hooke.coulomb.simd-{arch}/threads:2")
+        if one and two:
+            out.append(("2 threads / 1 thread, paper's cell", ">= 1.4x", one / two, f"simd-{arch}", one / two >= 1.4))
+        small = ns(rows, f"BM_step/hooke.coulomb.simd-{arch}/32000/threads:1")
+        large = ns(rows, f"BM_step/hooke.coulomb.simd-{arch}/2048000/threads:1")
+        if small and large:
+            out.append(("2M / 32k ns per particle-step", "<= 1.5x", large / small, f"simd-{arch}", large / small <= 1.5))
+        fl = ns(rows, f"BM_step/hooke.frictionless.simd-{arch}/32000/threads:1")
+        if fl and small:
+            out.append(("frictionless / friction, 32k", "< 1", fl / small, f"simd-{arch}", fl / small < 1))
+    sizes = [b["bytes_per_grain"] for b in rows.values() if "bytes_per_grain" in b]
+    if sizes:
+        out.append(("bytes per grain (largest)", "<= 400", max(sizes), "", max(sizes) <= 400))
+    return out
+
+
 def main():
     files = sorted(glob.glob(os.path.join(ROOT, "bench", "results", "*.json")), key=os.path.getmtime)
     if not files:
@@ -47,6 +94,14 @@ def main():
             return format(b[key], spec) if key in b else ""
         lines.append(f"| `{bench_name}` | {b.get('real_time', 0):.1f} | {fmt('ns_per_particle_step', '.2f')} | "
                      f"{fmt('contacts_per_s', '.3g')} | {fmt('bytes_per_grain', '.0f')} |")
+    block = ["## Targets (issue 4) against this run", "",
+             "| quantity | target | reached | by | met |", "| --- | --- | ---: | --- | --- |"]
+    for quantity, goal, value, by, met in targets(latest):
+        shown = "not measured" if value is None else f"{value:.3g}"
+        block.append(f"| {quantity} | {goal} | {shown} | `{by or ''}` | {'yes' if met else 'no'} |")
+    block += ["", "Where the time goes and why targets are missed (perf profile, gathers, task overhead): "
+              "[performance.md](performance.md).", "", "## All benchmarks", ""]
+    lines[4:4] = block
     lines += ["", "## History (ns/particle-step of BM_step)", ""]
     step_names = sorted({n for _, _, rows in runs for n in rows if n.startswith("BM_step")})
     lines.append("| benchmark | " + " | ".join(r[0].replace(".json", "") for r in runs) + " |")
