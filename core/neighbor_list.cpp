@@ -102,6 +102,7 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
     }
 
     colourPairs(pairs_, n);
+    touchingFirstInEachColour(store, box);
     pairs_.xi.assign(pairs_.size(), 0.0);
     if (!history.empty()) {
         for (std::size_t p = 0; p < pairs_.size(); ++p) {
@@ -114,6 +115,34 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
     x0_.assign(store.x.begin(), store.x.begin() + static_cast<std::ptrdiff_t>(n));
     z0_.assign(store.z.begin(), store.z.begin() + static_cast<std::ptrdiff_t>(n));
     ++rebuildCount_;
+}
+
+void NeighborList::touchingFirstInEachColour(const ParticleStore& store, const PeriodicBox& box) {
+    // Most listed pairs are within the skin but not touching, and most contacts last longer
+    // than a list does: with the touching pairs first, a SIMD batch is mostly all-touching or
+    // all-open, and open batches are skipped after the distance test. Inside one colour no
+    // grain appears twice, so this order changes no grain's summation order: forces and
+    // trajectories are what they were, for every kernel.
+    std::vector<std::int64_t> i, j;
+    for (std::size_t c = 0; c + 1 < pairs_.colourStart.size(); ++c) {
+        const std::size_t begin = pairs_.colourStart[c], end = pairs_.colourStart[c + 1];
+        i.clear();
+        j.clear();
+        for (int touching = 1; touching >= 0; --touching)
+            for (std::size_t p = begin; p < end; ++p) {
+                const auto a = static_cast<std::size_t>(pairs_.i[p]), b = static_cast<std::size_t>(pairs_.j[p]);
+                double dx = store.x[a] - store.x[b];
+                double dz = store.z[a] - store.z[b];
+                box.minimumImage(dx, dz);
+                const double sumR = store.radius[a] + store.radius[b];
+                if ((dx * dx + dz * dz < sumR * sumR) == (touching == 1)) {
+                    i.push_back(pairs_.i[p]);
+                    j.push_back(pairs_.j[p]);
+                }
+            }
+        std::copy(i.begin(), i.end(), pairs_.i.begin() + static_cast<std::ptrdiff_t>(begin));
+        std::copy(j.begin(), j.end(), pairs_.j.begin() + static_cast<std::ptrdiff_t>(begin));
+    }
 }
 
 std::vector<ContactRecord> NeighborList::history(const ParticleStore& store) const {

@@ -82,6 +82,9 @@ public:
     std::size_t rebuildCount() const { return rebuildCount_; }
 
 private:
+    // Within each colour segment, pairs touching now come first (stable); see the definition.
+    void touchingFirstInEachColour(const ParticleStore& store, const PeriodicBox& box);
+
     double skin_;
     PairList pairs_;
     std::vector<ContactRecord> seeded_;

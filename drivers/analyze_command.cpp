@@ -442,6 +442,23 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
             const double mTop = valueAt(sol.z, sol.shearRate, zTop), mBottom = valueAt(sol.z, sol.shearRate, zBottom);
             const double modelB = 0.5 * (std::abs(mTop) + std::abs(mBottom));
             t += fmt::format("gammadot_b_per_t0 = {:.6g}  # at the measured bulk boundaries\n", modelB);
+            // grid check: the same problem on a grid twice as fine
+            NonlocalSolverOptions fine = options;
+            fine.points = 2 * (options.points - 1) + 1;
+            const NonlocalSolution refined = solveNonlocal(problem, fine);
+            if (refined.converged) {
+                const double fineB = 0.5 * (std::abs(valueAt(refined.z, refined.shearRate, zTop)) +
+                                            std::abs(valueAt(refined.z, refined.shearRate, zBottom)));
+                double worst = 0;
+                for (std::size_t k = 0; k < sol.z.size(); ++k)
+                    if (sol.inertialNumber[k] > 0)
+                        worst = std::max(worst, std::abs(refined.inertialNumber[2 * k] / sol.inertialNumber[k] - 1));
+                t += fmt::format("grid_check_gammadot_b_change = {:.3g}  # relative, on a grid twice as fine\n"
+                                 "grid_check_max_I_change = {:.3g}\n",
+                                 std::abs(fineB / modelB - 1), worst);
+            } else {
+                t += fmt::format("grid_check = \"the finer grid did not converge: {}\"\n", refined.message);
+            }
             if (run.hasBand()) {
                 const double modelM = valueAt(sol.z, sol.shearRate, 0.0);
                 t += fmt::format("gammadot_m_per_t0 = {:.6g}\nshear_rate_ratio = {:.6g}\n", modelM,
