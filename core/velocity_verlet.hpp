@@ -20,6 +20,13 @@ void halfKick(ParticleStore& store, double dt, GrainRange range);
 extern template void halfKick<Rotation::Off>(ParticleStore&, double, GrainRange);
 extern template void halfKick<Rotation::On>(ParticleStore&, double, GrainRange);
 
+// halfKick then drift for each grain in one pass over memory (the same arithmetic, so the
+// same bits as the two calls one after the other). Wall grains' velocities must be set first.
+template <Rotation rotation>
+void kickAndDrift(ParticleStore& store, const PeriodicBox& box, double dt, GrainRange range);
+extern template void kickAndDrift<Rotation::Off>(ParticleStore&, const PeriodicBox&, double, GrainRange);
+extern template void kickAndDrift<Rotation::On>(ParticleStore&, const PeriodicBox&, double, GrainRange);
+
 // x += dt v for every grain (wall grains follow their imposed velocity), then wrap
 // (a grain crossing a Lees-Edwards boundary has its x velocity shifted).
 void drift(ParticleStore& store, const PeriodicBox& box, double dt, GrainRange range);

@@ -160,19 +160,31 @@ void Simulation::kickWalls() {
     setWallGrainVelocities(store_, walls_->top);
 }
 
+void Simulation::kickAndDriftGrains(GrainRange range) {
+    if (rotation_ == Rotation::On) kickAndDrift<Rotation::On>(store_, box_, settings_.dt, range);
+    else kickAndDrift<Rotation::Off>(store_, box_, settings_.dt, range);
+}
+
 void Simulation::stepSequential() {
-    const GrainRange all{0, store_.size()};
-    kickGrains(all);
+    const std::size_t n = store_.size();
+    // the walls first: their grains' velocities are set before the grains drift
     kickWalls();
-    drift(store_, box_, settings_.dt, all);
+    // kick, drift and the rebuild test chunk by chunk, while the chunk is in cache
+    bool moved = false;
+    for (std::size_t begin = 0; begin < n; begin += c_grainChunk) {
+        const GrainRange r{begin, std::min(n, begin + c_grainChunk)};
+        kickAndDriftGrains(r);
+        if (!moved && !box_.sheared()) moved = neighbors_.movedTooFar(store_, box_, r.begin, r.end);
+    }
     if (walls_) {
         walls_->bottom.z += settings_.dt * walls_->bottom.vz;
         walls_->top.z += settings_.dt * walls_->top.vz;
     }
     if (box_.sheared()) box_.advanceShear(settings_.dt);
-    if (neighbors_.needsRebuild(store_, box_)) neighbors_.rebuild(store_, box_);
+    // the drift measured displacements before the offset advanced: test again when sheared
+    if (box_.sheared() ? neighbors_.needsRebuild(store_, box_) : moved) neighbors_.rebuild(store_, box_);
     computeForces();
-    kickGrains(all);
+    kickGrains({0, n});
     kickWalls();
 }
 
@@ -197,18 +209,16 @@ void Simulation::stepTasks() {
 #pragma omp parallel default(shared)
 #pragma omp single
     {
-#pragma omp task depend(in: forces) depend(inout: velocities)
-        kickChunks();
-        // after the grains' kick: the wall grains' velocities are overwritten by their wall's
+        // the walls first: their grains' velocities are set before the grains drift
 #pragma omp task depend(in: forces) depend(inout: velocities, walls)
         kickWalls();
-#pragma omp task depend(in: velocities, walls) depend(inout: positions)
+#pragma omp task depend(in: forces, walls) depend(inout: velocities, positions)
         {
 #pragma omp taskloop default(shared) grainsize(1)
             for (long k = 0; k < grainChunks; ++k) {
                 const GrainRange r{static_cast<std::size_t>(k) * c_grainChunk,
                                    std::min(n, static_cast<std::size_t>(k + 1) * c_grainChunk)};
-                drift(store_, box_, dt, r);
+                kickAndDriftGrains(r);
                 moved[static_cast<std::size_t>(k)] = neighbors_.movedTooFar(store_, box_, r.begin, r.end) ? 1 : 0;
             }
         }

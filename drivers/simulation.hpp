@@ -127,6 +127,7 @@ private:
     void stepTasks();
     void contactForcesByColour();
     void bodyAndWallForces();
+    void kickAndDriftGrains(GrainRange range);  // the step's first half kick and drift, one pass
     void kickGrains(GrainRange range);  // half kick with or without spins, as the scene needs
     void kickWalls();
     Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, const ContactParams& contact,

@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "core/observables.hpp"
+#include "core/random.hpp"
+#include "core/velocity_verlet.hpp"
 #include "scene_fixtures.hpp"
 
 using namespace dem2d;
@@ -78,5 +80,37 @@ TEST_SUITE("physics") {
         const Momentum m1 = momentum(sim.store());
         CHECK(contacts > 0);
         CHECK(std::abs(m1.angular - m0.angular) < 1e-11 * 36 * 100);
+    }
+}
+
+TEST_SUITE("unit") {
+    TEST_CASE("the fused kick and drift equals a half kick then a drift bit for bit") {
+        // sheared Lees-Edwards box, so that wrapping also shifts velocities
+        PeriodicBox box{10, 10, true};
+        box.shearVelocity = 0.7;
+        box.shearOffset = 2.5;
+        ParticleStore a = test::randomGas(40, box, 17, 3.0);
+        Random random(5);
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            a.fx[k] = random.uniform(-50, 50);
+            a.fz[k] = random.uniform(-50, 50);
+            a.torque[k] = random.uniform(-5, 5);
+        }
+        ParticleStore b = a;
+        const ParticleStore before = a;
+        const double dt = 0.3;  // large, so that many grains cross the boundaries
+        halfKick<Rotation::On>(a, dt, {0, a.size()});
+        drift(a, box, dt, {0, a.size()});
+        kickAndDrift<Rotation::On>(b, box, dt, {0, b.size()});
+        bool same = true;
+        int crossedZ = 0;
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            same = same && a.x[k] == b.x[k] && a.z[k] == b.z[k] && a.vx[k] == b.vx[k] && a.vz[k] == b.vz[k] &&
+                   a.omega[k] == b.omega[k];
+            const double zFree = before.z[k] + dt * (before.vz[k] + 0.5 * dt * before.fz[k] * before.invMass[k]);
+            crossedZ += zFree < 0 || zFree >= box.lz;
+        }
+        CHECK(same);
+        CHECK(crossedZ >= 3);  // the Lees-Edwards velocity shift was exercised
     }
 }
