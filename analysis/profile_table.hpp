@@ -11,6 +11,7 @@ namespace dem2d {
 
 class ProfileTable {
 public:
+    ProfileTable() = default;  // empty: no columns
     // Throws std::runtime_error naming the file and line for a missing file, an empty
     // table, a row of the wrong width or a cell that is not a number.
     static ProfileTable read(const std::string& path);

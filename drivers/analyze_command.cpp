@@ -50,10 +50,10 @@ struct RunData {
 
 RunData readRun(const std::string& directory) {
     const fs::path dir(directory);
-    for (const char* file : {"profile.toml", "summary.toml", "profiles.csv"})
+    for (const char* file : {"profile.toml", "summary.toml"})
         if (!fs::exists(dir / file))
             throw std::runtime_error(directory + ": no " + file + " (is this a finished dem2d run directory?)");
-    RunData run{dir, loadProfile((dir / "profile.toml").string(), {}), {}, ProfileTable::read((dir / "profiles.csv").string())};
+    RunData run{dir, loadProfile((dir / "profile.toml").string(), {}), {}, {}};
     try {
         run.summary = toml::parse_file((dir / "summary.toml").string());
     } catch (const toml::parse_error& e) {
@@ -62,6 +62,11 @@ RunData readRun(const std::string& directory) {
     if (!run.isLeesEdwards() && !run.isShearCell())
         throw std::runtime_error(directory + ": scene '" + run.profile.scene.type +
                                  "' has no rheology to analyse (use lees_edwards or shear_cell runs)");
+    // a shear cell is analysed through its profiles; a Lees-Edwards run through its summary
+    if (run.isShearCell()) {
+        if (!fs::exists(dir / "profiles.csv")) throw std::runtime_error(directory + ": no profiles.csv (a shear cell needs it)");
+        run.profiles = ProfileTable::read((dir / "profiles.csv").string());
+    }
     return run;
 }
 
@@ -100,6 +105,10 @@ double muCInUse(const Calibration& cal, const RunData& run) {
     return cal.mu ? cal.mu->muC : run.profile.shearCell.muC;
 }
 
+// phi(I) = phi_c - a I is fitted on I <= this (it curves down faster beyond; measured chi2/dof
+// ~ 100 with I = 0.3 included)
+constexpr double phiFitMaxI = 0.15;
+
 void fitLeesEdwards(const std::vector<RunData>& runs, Calibration& cal, const fs::path& out) {
     std::vector<double> i, mu, muErr, phi, phiErr;
     std::string csv = "# mu(I) and phi(I) points from Lees-Edwards runs; errors are standard errors over blocks\n"
@@ -122,8 +131,14 @@ void fitLeesEdwards(const std::vector<RunData>& runs, Calibration& cal, const fs
     } else {
         cal.notes.push_back(fmt::format("mu(I): {} Lees-Edwards run(s), the 3-parameter fit needs at least 4", i.size()));
     }
-    if (i.size() >= 3) cal.phi = fitPhiOfI({i, phi, phiErr});
-    else cal.notes.push_back(fmt::format("phi(I): {} Lees-Edwards run(s), the fit needs at least 3", i.size()));
+    // phi(I) is linear only in the slow regime: fit it there (PHYSICS.md section 7's form)
+    std::vector<double> iSlow, phiSlow, phiSlowErr;
+    for (std::size_t k = 0; k < i.size(); ++k)
+        if (i[k] <= phiFitMaxI) iSlow.push_back(i[k]), phiSlow.push_back(phi[k]), phiSlowErr.push_back(phiErr[k]);
+    if (iSlow.size() >= 3) cal.phi = fitPhiOfI({iSlow, phiSlow, phiSlowErr});
+    else
+        cal.notes.push_back(fmt::format("phi(I): {} Lees-Edwards run(s) with I <= {}, the fit needs at least 3",
+                                        iSlow.size(), phiFitMaxI));
 }
 
 std::vector<EllPoint> measureEllPoints(const std::vector<RunData>& runs, const Calibration& cal) {
@@ -235,7 +250,7 @@ void writeCalibration(const Calibration& cal, const fs::path& out) {
         t += fmt::format("chi2_per_dof = {:.4g}\npoints = {}\n", cal.mu->quality.chi2PerDof, cal.mu->quality.points);
     }
     if (cal.phi) {
-        t += "\n[phi_of_I]  # phi(I) = phi_c - a I\n";
+        t += fmt::format("\n[phi_of_I]  # phi(I) = phi_c - a I, fitted on I <= {}\n", phiFitMaxI);
         t += valueLine("phi_c", cal.phi->phiC, cal.phi->phiCError) + valueLine("a", cal.phi->slope, cal.phi->slopeError);
         t += fmt::format("chi2_per_dof = {:.4g}\npoints = {}\n", cal.phi->quality.chi2PerDof, cal.phi->quality.points);
     }
@@ -313,8 +328,10 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
         if (fit.converged)
             t += fmt::format("ell_d = {:.6g}\nell_d_err = {:.3g}\nell_fit_chi2_per_dof = {:.3g}\nell_fit_window_d = {:.4g}\n",
                              fit.ell, fit.ellError, fit.chi2PerDof, window);
-        if (cal.nu)
+        if (cal.nu && std::abs(yb) < 1)
             t += fmt::format("\n[linear_prediction]\nell_d = {:.6g}  # d sqrt(nu / (1 - Y_b))\n", ellOf(*cal.nu, yb));
+        else if (cal.nu)
+            t += "\n# linear prediction: none, |Y_b| >= 1 (the bulk flows; ell diverges at yield)\n";
     } else {
         const double ym = run.requireNumber("yield_band_measured") * scale;
         // each side's model fit of the measured shear rate (block errors of gammadot itself, which
@@ -375,7 +392,9 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
         } else {
             t += "# R: a side's model fit failed (too few points in a zone)\n";
         }
-        if (cal.nu) {
+        if (cal.nu && !(std::abs(yb) < 1 && std::abs(ym) < 1)) {
+            t += "\n# linear predictions: none, |Y_b| or |Y_m| >= 1 (outside the creeping regime)\n";
+        } else if (cal.nu) {
             geometry = {sc.hM, hBMeasured, ellOf(*cal.nu, ym), ellOf(*cal.nu, yb), ym, yb};
             t += fmt::format("\n[linear_prediction]  # ell(Y) = d sqrt(nu / (1 - |Y|)); H_b as measured\n"
                              "ell_band_d = {:.6g}\nell_bulk_d = {:.6g}\n"

@@ -55,8 +55,10 @@ def plot_calibration(out_dir):
     if ell_model:
         ax[2].plot(ell_model["Y"], ell_model["ell_nu_law_d"], "-", label=r"$\sqrt{\nu/(1-Y)}$")
         ax[2].plot(ell_model["Y"], ell_model["ell_near_yield_fit_d"], "--", label="near-yield fit")
-        ax[3].plot([1 / e**2 for e in ell_model["ell_nu_law_d"] if e == e and e > 0],
-                   [1 - y for y, e in zip(ell_model["Y"], ell_model["ell_nu_law_d"]) if e == e and e > 0], "-")
+        kappa_max = 1.5 * max(ells["kappa"]) if ells else 1.0
+        line = [(1 / e**2, 1 - y) for y, e in zip(ell_model["Y"], ell_model["ell_nu_law_d"])
+                if e == e and e > 0 and 1 / e**2 <= kappa_max]
+        ax[3].plot([p[0] for p in line], [p[1] for p in line], "-", label=r"$\nu \kappa$")
     ax[2].set_xlabel(r"$Y_b$")
     ax[2].set_ylabel(r"$\ell$ ($d$)")
     ax[2].legend()
