@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -115,39 +116,39 @@ NuFit fitNuFromChi(std::span<const ChiPoint> points, double kappaMax) {
     if (used.size() < 2)
         throw std::invalid_argument("chi(kappa) fit: " + std::to_string(used.size()) +
                                     " point(s) with kappa <= kappaMax; need at least 2");
-    // chi = nu kappa; effective variance iterated to a fixed point (converges in a few passes)
+    // chi = nu kappa, weighted least squares (Eigen QR) with the effective variance
+    // sigma_chi^2 + nu^2 sigma_kappa^2, iterated to a fixed point in nu (a few passes)
+    const auto n = static_cast<Eigen::Index>(used.size());
+    auto solve = [&](double nuGuess, bool& weighted) {
+        Eigen::MatrixXd a(n, 1);
+        Eigen::VectorXd b(n);
+        weighted = false;
+        for (Eigen::Index k = 0; k < n; ++k) {
+            const ChiPoint& q = used[static_cast<std::size_t>(k)];
+            const double var = q.chiError * q.chiError + nuGuess * nuGuess * q.kappaError * q.kappaError;
+            const double w = var > 0 ? 1 / std::sqrt(var) : 1.0;
+            weighted = weighted || var > 0;
+            a(k, 0) = w * q.kappa;
+            b[k] = w * q.chi;
+        }
+        const double value = a.colPivHouseholderQr().solve(b)[0];
+        return std::tuple{value, (a * value - b).squaredNorm(), (a.transpose() * a)(0, 0)};
+    };
     double nu = 0;
     for (const auto& q : used) nu += q.chi / q.kappa / static_cast<double>(used.size());
-    double sw = 0, chi2 = 0;
     bool weighted = false;
-    for (int pass = 0; pass < 20; ++pass) {
-        double sxy = 0, sxx = 0;
-        weighted = false;
-        for (const auto& q : used) {
-            const double var = q.chiError * q.chiError + nu * nu * q.kappaError * q.kappaError;
-            const double w = var > 0 ? 1 / var : 1.0;
-            weighted = weighted || var > 0;
-            sxy += w * q.kappa * q.chi;
-            sxx += w * q.kappa * q.kappa;
-        }
-        const double next = sxy / sxx;
-        sw = sxx;
-        if (std::abs(next - nu) <= 1e-12 * std::abs(next)) {
-            nu = next;
-            break;
-        }
+    for (int pass = 0; pass < 50; ++pass) {
+        const double next = std::get<0>(solve(nu, weighted));
+        const bool settled = std::abs(next - nu) <= 1e-12 * std::abs(next);
         nu = next;
+        if (settled) break;
     }
-    for (const auto& q : used) {
-        const double var = q.chiError * q.chiError + nu * nu * q.kappaError * q.kappaError;
-        const double r = q.chi - nu * q.kappa;
-        chi2 += r * r / (var > 0 ? var : 1.0);
-    }
+    const auto [value, chi2, information] = solve(nu, weighted);
     const int dof = static_cast<int>(used.size()) - 1;
-    double variance = 1 / sw;
+    double variance = 1 / information;
     if (!weighted || chi2 / dof > 1) variance *= chi2 / dof;
     NuFit out;
-    out.nu = nu;
+    out.nu = value;
     out.nuError = std::sqrt(variance);
     out.quality = {chi2 / dof, static_cast<int>(used.size())};
     return out;
