@@ -83,6 +83,10 @@ TEST_SUITE("unit") {
             {"[scene]\ndiameter_min = 1.3\n", "scene.diameter_max = 1.2: must be at least scene.diameter_min"},
             {"[numerics]\nkernel = \"fast\"\n", "bad.toml:2: numerics.kernel = 'fast': unknown kernel 'fast'"},
             {"[scene]\ntype = \"hourglass\"\n", "bad.toml:2: scene.type = 'hourglass': unknown scene"},
+            {"[numerics]\nprecision = \"quad\"\n", "numerics.precision = 'quad': unknown precision 'quad'"},
+            {"[numerics]\nprecision = \"mixed\"\n", "the reference kernel is double precision only"},
+            {"[numerics]\nkernel = \"hooke.coulomb.simd-avx2.float\"\n",
+             "its precision is float but numerics.precision is double"},
         };
         for (const auto& c : cases) {
             CAPTURE(c.text);

@@ -44,6 +44,7 @@ struct Pulls {
         CAPTURE(mean);
         CAPTURE(spread);
         CAPTURE(inside / n);
+        MESSAGE(std::string(what) << ": pull mean " << mean << ", spread " << spread << ", within 1 error " << inside / n);
         CHECK(std::abs(mean) < 0.3);
         CHECK(spread > 0.8);
         CHECK(spread < 1.25);
