@@ -3,8 +3,6 @@
 phi(I), ell(Y), chi(kappa) with the fitted curves); `plot_analysis.py run RUN_DIR` draws
 analysis.png (measured u_x, |gammadot| and Y against the non-local model and, for a
 micro-rheometer, the linear predictions). Uses Debian's numpy and matplotlib."""
-import csv
-import math
 import os
 import sys
 
@@ -13,28 +11,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def read_csv(path):
-    if not os.path.exists(path):
-        return None
-    with open(path) as f:
-        rows = [line for line in f if not line.startswith("#")]
-    reader = csv.DictReader(rows)
-    data = {name: [] for name in reader.fieldnames}
-    for row in reader:
-        for name in reader.fieldnames:
-            try:
-                data[name].append(float(row[name]))
-            except ValueError:
-                data[name].append(math.nan)
-    return data
+from dem2d_csv import read_csv  # noqa: E402
 
 
 def plot_calibration(out_dir):
-    points = read_csv(os.path.join(out_dir, "mu_phi_points.csv"))
-    model = read_csv(os.path.join(out_dir, "mu_phi_model.csv"))
-    ells = read_csv(os.path.join(out_dir, "ell_points.csv"))
-    ell_model = read_csv(os.path.join(out_dir, "ell_model.csv"))
+    points = read_csv(os.path.join(out_dir, "mu_phi_points.csv"), missing_ok=True)
+    model = read_csv(os.path.join(out_dir, "mu_phi_model.csv"), missing_ok=True)
+    ells = read_csv(os.path.join(out_dir, "ell_points.csv"), missing_ok=True)
+    ell_model = read_csv(os.path.join(out_dir, "ell_model.csv"), missing_ok=True)
     fig, ax = plt.subplots(1, 4, figsize=(16, 4))
     if points:
         ax[0].errorbar(points["I"], points["mu"], yerr=points["mu_err"], fmt="o", label="Lees-Edwards")
@@ -70,7 +54,7 @@ def plot_calibration(out_dir):
 
 def plot_run(run_dir):
     data = read_csv(os.path.join(run_dir, "profiles.csv"))
-    model = read_csv(os.path.join(run_dir, "model_profiles.csv"))
+    model = read_csv(os.path.join(run_dir, "model_profiles.csv"), missing_ok=True)
     fig, ax = plt.subplots(1, 3, figsize=(12, 4.5), sharey=True)
     z = data["z_d"]
     ax[0].errorbar(data["ux_d_per_t0"], z, xerr=data["ux_d_per_t0_err"], fmt=".", label="DEM")

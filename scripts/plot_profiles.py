@@ -1,7 +1,6 @@
 #!/usr/bin/python3
 """Plots a dem2d run directory: profiles.png (velocity, shear rate, stresses, packing, Y, I
 against z, with block error bars) and timeseries.png. Uses Debian's numpy and matplotlib."""
-import csv
 import math
 import os
 import sys
@@ -11,19 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def read_csv(path):
-    with open(path) as f:
-        rows = [line for line in f if not line.startswith("#")]
-    reader = csv.DictReader(rows)
-    data = {name: [] for name in reader.fieldnames}
-    for row in reader:
-        for name in reader.fieldnames:
-            try:
-                data[name].append(float(row[name]))
-            except ValueError:
-                data[name].append(math.nan)
-    return data
+from dem2d_csv import read_csv  # noqa: E402
 
 
 def plot_profiles(run_dir):
