@@ -3,7 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <tuple>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -76,26 +76,14 @@ PhiOfIFit fitPhiOfI(const MeasuredPoints& p) {
     checkPoints(p, "phi(I) fit", 2);
     for (std::size_t k = 0; k < p.x.size(); ++k)
         if (!(p.x[k] >= 0)) throw std::invalid_argument("phi(I) fit: I must be non-negative (point " + std::to_string(k) + ")");
-    // weighted linear least squares: rows w (1, -I), right-hand side w phi
-    const auto n = static_cast<Eigen::Index>(p.x.size());
-    Eigen::MatrixXd a(n, 2);
-    Eigen::VectorXd b(n);
-    for (Eigen::Index k = 0; k < n; ++k) {
-        const auto q = static_cast<std::size_t>(k);
-        const double w = p.sigma.empty() ? 1.0 : 1.0 / p.sigma[q];
-        a(k, 0) = w;
-        a(k, 1) = -w * p.x[q];
-        b[k] = w * p.y[q];
-    }
-    const Eigen::VectorXd solution = a.colPivHouseholderQr().solve(b);
-    const double chi2 = (a * solution - b).squaredNorm();
-    const int dof = static_cast<int>(n) - 2;
-    Eigen::MatrixXd covariance = (a.transpose() * a).inverse();
-    if (p.sigma.empty() || chi2 / dof > 1) covariance *= chi2 / dof;
+    // phi = phi_c - a I: a linear combination of 1 and -I
+    const std::function<double(double)> basis[] = {[](double) { return 1.0; }, [](double i) { return -i; }};
+    const LinearCombinationFit fit = fitLinearCombination(basis, p.x, p.y, p.sigma, -INFINITY, INFINITY);
+    if (!fit.converged) throw std::runtime_error("phi(I) fit failed: " + fit.message);
     PhiOfIFit out;
-    out.phiC = solution[0], out.phiCError = std::sqrt(covariance(0, 0));
-    out.slope = solution[1], out.slopeError = std::sqrt(covariance(1, 1));
-    out.quality = {chi2 / dof, static_cast<int>(n)};
+    out.phiC = fit.coefficients[0], out.phiCError = std::sqrt(fit.covariance(0, 0));
+    out.slope = fit.coefficients[1], out.slopeError = std::sqrt(fit.covariance(1, 1));
+    out.quality = {fit.chi2PerDof, fit.points};
     return out;
 }
 
@@ -116,41 +104,29 @@ NuFit fitNuFromChi(std::span<const ChiPoint> points, double kappaMax) {
     if (used.size() < 2)
         throw std::invalid_argument("chi(kappa) fit: " + std::to_string(used.size()) +
                                     " point(s) with kappa <= kappaMax; need at least 2");
-    // chi = nu kappa, weighted least squares (Eigen QR) with the effective variance
+    // chi = nu kappa through the origin, weighted by the effective variance
     // sigma_chi^2 + nu^2 sigma_kappa^2, iterated to a fixed point in nu (a few passes)
-    const auto n = static_cast<Eigen::Index>(used.size());
-    auto solve = [&](double nuGuess, bool& weighted) {
-        Eigen::MatrixXd a(n, 1);
-        Eigen::VectorXd b(n);
-        weighted = false;
-        for (Eigen::Index k = 0; k < n; ++k) {
-            const ChiPoint& q = used[static_cast<std::size_t>(k)];
-            const double var = q.chiError * q.chiError + nuGuess * nuGuess * q.kappaError * q.kappaError;
-            const double w = var > 0 ? 1 / std::sqrt(var) : 1.0;
-            weighted = weighted || var > 0;
-            a(k, 0) = w * q.kappa;
-            b[k] = w * q.chi;
-        }
-        const double value = a.colPivHouseholderQr().solve(b)[0];
-        return std::tuple{value, (a * value - b).squaredNorm(), (a.transpose() * a)(0, 0)};
+    std::vector<double> kappa, chi, sigma(used.size());
+    for (const auto& q : used) kappa.push_back(q.kappa), chi.push_back(q.chi);
+    const std::function<double(double)> basis[] = {[](double k) { return k; }};
+    auto solve = [&](double nuGuess) {
+        for (std::size_t k = 0; k < used.size(); ++k)
+            sigma[k] = std::hypot(used[k].chiError, nuGuess * used[k].kappaError);
+        return fitLinearCombination(basis, kappa, chi, sigma, -INFINITY, INFINITY);
     };
     double nu = 0;
     for (const auto& q : used) nu += q.chi / q.kappa / static_cast<double>(used.size());
-    bool weighted = false;
     for (int pass = 0; pass < 50; ++pass) {
-        const double next = std::get<0>(solve(nu, weighted));
+        const double next = solve(nu).coefficients[0];
         const bool settled = std::abs(next - nu) <= 1e-12 * std::abs(next);
         nu = next;
         if (settled) break;
     }
-    const auto [value, chi2, information] = solve(nu, weighted);
-    const int dof = static_cast<int>(used.size()) - 1;
-    double variance = 1 / information;
-    if (!weighted || chi2 / dof > 1) variance *= chi2 / dof;
+    const LinearCombinationFit fit = solve(nu);
     NuFit out;
-    out.nu = value;
-    out.nuError = std::sqrt(variance);
-    out.quality = {chi2 / dof, static_cast<int>(used.size())};
+    out.nu = fit.coefficients[0];
+    out.nuError = std::sqrt(fit.covariance(0, 0));
+    out.quality = {fit.chi2PerDof, fit.points};
     return out;
 }
 

@@ -111,6 +111,20 @@ void runKernel(const ContactKernel& k, Fixture& f, std::size_t chunkSize, ForceD
             k.compute(f.params, f.store, pairs, f.box, f.dt, {a, std::min(pairs.colourStart[c + 1], a + chunkSize)}, diag);
 }
 
+// The worst force or torque difference of a kernel from the reference, relative to the largest
+// reference force or torque, over all grains.
+double worstRelativeDifference(const Fixture& got, const Fixture& expected) {
+    double scale = 1e-300, worst = 0;
+    for (std::size_t g = 0; g < got.store.size(); ++g)
+        scale = std::max({scale, std::abs(expected.store.fx[g]), std::abs(expected.store.fz[g]),
+                          std::abs(expected.store.torque[g])});
+    for (std::size_t g = 0; g < got.store.size(); ++g)
+        worst = std::max({worst, std::abs(got.store.fx[g] - expected.store.fx[g]) / scale,
+                          std::abs(got.store.fz[g] - expected.store.fz[g]) / scale,
+                          std::abs(got.store.torque[g] - expected.store.torque[g]) / scale});
+    return worst;
+}
+
 void compareWithReference(Fixture base) {
     const Friction friction = base.params.friction > 0 ? Friction::Coulomb : Friction::Off;
     const ContactKernel& reference = selectKernel(Backend::Reference, friction);
@@ -127,19 +141,11 @@ void compareWithReference(Fixture base) {
             runKernel(k, got, chunk, diag);
             // Tolerance 1e-12 of the largest force (double precision, no FMA contraction:
             // lanes compute what the scalar code computes, so equality is expected).
-            double scale = 1e-300, worst = 0;
-            std::size_t worstGrain = 0;
+            const double worst = worstRelativeDifference(got, expected);
             bool bitwise = true;
             for (std::size_t g = 0; g < got.store.size(); ++g)
-                scale = std::max({scale, std::abs(expected.store.fx[g]), std::abs(expected.store.fz[g]),
-                                  std::abs(expected.store.torque[g])});
-            for (std::size_t g = 0; g < got.store.size(); ++g) {
-                for (auto [a, b] : {std::pair{got.store.fx[g], expected.store.fx[g]}, {got.store.fz[g], expected.store.fz[g]},
-                                    {got.store.torque[g], expected.store.torque[g]}}) {
-                    bitwise = bitwise && a == b;
-                    if (std::abs(a - b) / scale > worst) worst = std::abs(a - b) / scale, worstGrain = g;
-                }
-            }
+                bitwise = bitwise && got.store.fx[g] == expected.store.fx[g] && got.store.fz[g] == expected.store.fz[g] &&
+                          got.store.torque[g] == expected.store.torque[g];
             double worstXi = 0;
             for (std::size_t p = 0; p < got.list.pairs().size(); ++p) {
                 const double a = got.list.pairs().xi[p], b = expected.list.pairs().xi[p];
@@ -149,7 +155,6 @@ void compareWithReference(Fixture base) {
             CAPTURE(base.name);
             CAPTURE(k.name);
             CAPTURE(chunk);
-            CAPTURE(worstGrain);
             CHECK(worst <= 1e-12);
             CHECK(worstXi <= 1e-12);
             CHECK(diag.contacts == expectedDiag.contacts);
@@ -160,20 +165,6 @@ void compareWithReference(Fixture base) {
         }
     }
     CHECK(variants >= 2);  // at least AVX2 runs on any machine this project supports
-}
-
-// The worst force or torque difference of a kernel from the reference, relative to the largest
-// reference force or torque, over all grains.
-double worstRelativeDifference(const Fixture& got, const Fixture& expected) {
-    double scale = 1e-300, worst = 0;
-    for (std::size_t g = 0; g < got.store.size(); ++g)
-        scale = std::max({scale, std::abs(expected.store.fx[g]), std::abs(expected.store.fz[g]),
-                          std::abs(expected.store.torque[g])});
-    for (std::size_t g = 0; g < got.store.size(); ++g)
-        worst = std::max({worst, std::abs(got.store.fx[g] - expected.store.fx[g]) / scale,
-                          std::abs(got.store.fz[g] - expected.store.fz[g]) / scale,
-                          std::abs(got.store.torque[g] - expected.store.torque[g]) / scale});
-    return worst;
 }
 
 // Mixed and float variants against the reference, within bounds derived from float rounding
