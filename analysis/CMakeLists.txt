@@ -1,6 +1,7 @@
 # analysis: coarse-grained profiles, fits, the rheology models and the non-local solver.
 # Depends only on core and Eigen.
 add_library(dem2d_analysis STATIC
+  block_average.cpp
   slab_profiles.cpp
   profile_fits.cpp
   rheology_fits.cpp

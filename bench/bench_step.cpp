@@ -18,7 +18,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include "packing_cache.hpp"
-#include "shear_cell_scene.hpp"
+#include "scenes/shear_cell_scene.hpp"
 #include "version.hpp"
 
 using namespace dem2d;
@@ -75,7 +75,7 @@ void stepBenchmark(benchmark::State& state, const ContactKernel* kernel, std::si
 // The paper's cell: shear_cell defaults (L_x = 36, about 2000 grains), after a short run-in.
 void cellBenchmark(benchmark::State& state, const ContactKernel* kernel, int threads) {
     omp_set_num_threads(threads);
-    static const std::pair<ShearCellScene, RunProfile> prepared = [] {
+    static const std::pair<GeneratedShearCell, RunProfile> prepared = [] {
         RunProfile profile = loadProfileFromString("[scene]\ntype = \"shear_cell\"\n", "bench");
         Random random(profile.numerics.seed);
         return std::pair{buildShearCell(profile, random), profile};
@@ -86,7 +86,7 @@ void cellBenchmark(benchmark::State& state, const ContactKernel* kernel, int thr
         state.SkipWithError("friction axis does not match the cell");
         return;
     }
-    ShearCellScene cell = scene;
+    GeneratedShearCell cell = scene;
     Simulation sim(std::move(cell.store), cell.box, contact, stepFor(*kernel, contact));
     sim.attachWalls(cell.walls);
     sim.setBodyForces(cell.bands);

@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "core/random.hpp"
-#include "periodic_packing.hpp"
+#include "scenes/packing_preparation.hpp"
 #include "profile_loader.hpp"
 
 namespace dem2d::bench {

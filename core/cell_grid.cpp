@@ -77,7 +77,7 @@ void CellGrid::neighbourCells(std::uint32_t rank, std::vector<std::uint32_t>& ou
         const bool crossesBoundary = z < 0 || z >= nz_;
         if (box_.periodicZ) z = (z + nz_) % nz_;
         else if (crossesBoundary) continue;
-        if (crossesBoundary && box_.sheared()) {
+        if (crossesBoundary && box_.shiftedImages()) {
             for (int x = 0; x < nx_; ++x) addOnce(rankOfCell_[static_cast<std::size_t>(z) * nx_ + x]);
             continue;
         }

@@ -29,8 +29,8 @@ public:
 
     // The distinct cells (by rank) adjacent to the cell of rank r, itself included,
     // with periodic wrap; fewer than 9 on small or non-periodic grids. Across a
-    // Lees-Edwards boundary the image row is shifted by a varying offset, so the
-    // whole row beyond it is listed.
+    // Lees-Edwards boundary the image row is shifted (by a static offset or one that
+    // moves with the shear), so the whole row beyond it is listed.
     void neighbourCells(std::uint32_t rank, std::vector<std::uint32_t>& out) const;
 
 private:

@@ -53,10 +53,14 @@ bool NeighborList::movedTooFar(const ParticleStore& store, const PeriodicBox& bo
 void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
     const std::size_t n = store.size();
 
-    // live contacts before the re-sort, keyed by stable ids
+    // live contacts before the re-sort, keyed by stable ids; a seeded history (a saved state's
+    // springs) replaces them
     std::vector<std::pair<std::uint64_t, double>> history;
-    for (std::size_t p = 0; p < pairs_.size(); ++p)
-        if (pairs_.xi[p] != 0.0) history.emplace_back(pairKey(store.id[pairs_.i[p]], store.id[pairs_.j[p]]), pairs_.xi[p]);
+    if (seeded_.empty()) {
+        for (std::size_t p = 0; p < pairs_.size(); ++p)
+            if (pairs_.xi[p] != 0.0)
+                history.emplace_back(pairKey(store.id[pairs_.i[p]], store.id[pairs_.j[p]]), pairs_.xi[p]);
+    }
     for (const auto& c : seeded_) history.emplace_back(pairKey(c.idLow, c.idHigh), c.xi);
     seeded_.clear();
     std::sort(history.begin(), history.end());

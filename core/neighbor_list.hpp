@@ -71,7 +71,8 @@ public:
     // radii plus the skin, and carries each live contact's xi over by stable ids.
     void rebuild(ParticleStore& store, const PeriodicBox& box);
 
-    // Contacts to restore at the next rebuild (stable ids, idLow < idHigh), e.g. from a file.
+    // Springs to restore at the next rebuild (stable ids, idLow < idHigh), e.g. from a file;
+    // they replace the list's own.
     void seedHistory(std::vector<ContactRecord> contacts) { seeded_ = std::move(contacts); }
 
     // Live contacts (xi != 0) by stable ids, in pair-list order.

@@ -58,6 +58,8 @@ struct PeriodicBox {
     }
 
     bool sheared() const { return periodicZ && shearVelocity != 0; }
+    // The images across z are shifted along x, now (a static offset) or as the shear advances.
+    bool shiftedImages() const { return periodicZ && (shearOffset != 0 || shearVelocity != 0); }
     double area() const { return lx * lz; }
 };
 

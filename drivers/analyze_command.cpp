@@ -18,7 +18,7 @@
 #include "analysis/profile_fits.hpp"
 #include "analysis/profile_table.hpp"
 #include "analysis/rheology_fits.hpp"
-#include "atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "profile_loader.hpp"
 
 namespace dem2d {
@@ -34,8 +34,8 @@ struct RunData {
     toml::table summary;
     ProfileTable profiles;
     bool isLeesEdwards() const { return profile.scene.type == "lees_edwards"; }
-    bool isShearCell() const { return profile.scene.type == "shear_cell"; }
-    bool hasBand() const { return isShearCell() && profile.shearCell.hasBand(); }
+    bool isShearCell() const { return profile.scene.type == "shear_cell" || profile.scene.type == "microrheometer"; }
+    bool hasBand() const { return profile.scene.type == "microrheometer"; }
     double number(const std::string& key) const { return summary[key].value<double>().value_or(c_nan); }
     double requireNumber(const std::string& key) const {
         const double v = number(key);
@@ -61,7 +61,7 @@ RunData readRun(const std::string& directory) {
     }
     if (!run.isLeesEdwards() && !run.isShearCell())
         throw std::runtime_error(directory + ": scene '" + run.profile.scene.type +
-                                 "' has no rheology to analyse (use lees_edwards or shear_cell runs)");
+                                 "' has no rheology to analyse (use lees_edwards, shear_cell or microrheometer runs)");
     // a shear cell is analysed through its profiles; a Lees-Edwards run through its summary
     if (run.isShearCell()) {
         if (!fs::exists(dir / "profiles.csv")) throw std::runtime_error(directory + ": no profiles.csv (a shear cell needs it)");

@@ -6,7 +6,8 @@
 #include <fmt/format.h>
 
 #include "analyze_command.hpp"
-#include "checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
+#include "scenes/starting_state.hpp"
 #include "kernels/kernel_table.hpp"
 #include "profile_loader.hpp"
 #include "run_command.hpp"
@@ -99,6 +100,9 @@ int main(int argc, char** argv) {
         }
     } catch (const dem2d::CheckpointError& e) {
         fmt::print(stderr, "dem2d: refusing the checkpoint: {}\n(nothing was overwritten)\n", e.what());
+        return 1;
+    } catch (const dem2d::SceneStateError& e) {
+        fmt::print(stderr, "dem2d: refusing the starting state: {}\n(nothing was written)\n", e.what());
         return 1;
     } catch (const dem2d::ProfileError& e) {
         fmt::print(stderr, "dem2d: invalid profile:\n{}\n", e.what());

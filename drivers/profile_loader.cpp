@@ -254,8 +254,10 @@ RunProfile toProfile(ProfileBuilder& b) {
 
 void validate(ProfileBuilder& b, const RunProfile& p) {
     const auto& s = p.scene;
-    b.require(s.type == "periodic_packing" || s.type == "shear_cell" || s.type == "lees_edwards", "scene.type",
-              "unknown scene (available: periodic_packing, shear_cell, lees_edwards)");
+    b.require(s.type == "periodic_packing" || s.type == "shear_cell" || s.type == "lees_edwards" ||
+                  s.type == "microrheometer",
+              "scene.type", "unknown scene (available: periodic_packing, lees_edwards, shear_cell, microrheometer)");
+    const bool walled = s.type == "shear_cell" || s.type == "microrheometer";
     b.require(s.grains >= 1, "scene.grains", "must be at least 1");
     b.require(s.lx > 0, "scene.lx", "must be positive");
     b.require(s.lz > 0, "scene.lz", "must be positive");
@@ -263,7 +265,7 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     b.require(s.diameterMax >= s.diameterMin, "scene.diameter_max", "must be at least scene.diameter_min");
     b.require(s.grainMass > 0, "scene.grain_mass", "must be positive");
     b.require(s.pressure > 0, "scene.pressure", "must be positive");
-    if (s.type != "shear_cell" && s.initialConfiguration.empty() && s.lx > 0 && s.lz > 0 && s.diameterMin > 0) {
+    if (!walled && s.initialConfiguration.empty() && s.lx > 0 && s.lz > 0 && s.diameterMin > 0) {
         // random insertion jams near packing fraction 0.55: ask for at most 0.5
         const double dMin = s.diameterMin, dMax = std::max(s.diameterMax, dMin);
         const double meanSquare = (dMax * dMax + dMax * dMin + dMin * dMin) / 3;
@@ -317,6 +319,10 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     b.require(sc.layerThickness > 0, "shear_cell.layer_thickness", "must be positive");
     b.require(sc.hB > 0, "shear_cell.h_b", "must be positive");
     b.require(sc.hM >= 0, "shear_cell.h_m", "must be non-negative");
+    if (s.type == "shear_cell")
+        b.require(sc.hM == 0, "shear_cell.h_m",
+                  "a shear cell has no band: set scene.type = 'microrheometer' for the band of half width H_m");
+    if (s.type == "microrheometer") b.require(sc.hM > 0, "shear_cell.h_m", "the micro-rheometer's band needs H_m > 0");
     b.require(sc.lineWidth > 0 && (sc.hM == 0 || sc.lineWidth < sc.hM), "shear_cell.line_width",
               "must be positive and narrower than shear_cell.h_m");
     b.require(sc.fillFraction > 0.5 && sc.fillFraction < 0.9, "shear_cell.fill_fraction", "must be in (0.5, 0.9)");
@@ -331,7 +337,7 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     b.require(sc.yieldBand < sc.yieldBulk * 10 && sc.yieldBand > -10, "shear_cell.yield_band", "must be in (-10, 10 Y_b)");
     b.require(sc.muC > 0, "shear_cell.mu_c", "must be positive");
     b.require(sc.controllerTime > 0, "shear_cell.controller_time", "must be positive");
-    if (s.type == "shear_cell")
+    if (walled)
         b.require(sc.lx >= 2 * (s.diameterMax + p.numerics.skin), "shear_cell.lx",
                   "cell period must be at least twice (diameter_max + skin)");
     b.require(p.leesEdwards.inertialNumber >= 0, "lees_edwards.inertial_number", "must be non-negative");

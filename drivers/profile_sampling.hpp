@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "analysis/slab_profiles.hpp"
-#include "simulation.hpp"
+#include "engine/simulation.hpp"
 
 namespace dem2d {
 

@@ -1,28 +1,26 @@
-// One run of a profile from scene building to outputs: phases (preparation, transient with
-// controllers, measurement), periodic outputs, checkpoints, and resumption from a checkpoint.
+// One run of a profile from its scene to its outputs: phases (preparation, transient with the
+// scene's controllers, measurement), periodic outputs, checkpoints, and resumption.
 #pragma once
 
 #include <filesystem>
 #include <memory>
-#include <optional>
 #include <string>
-#include <vector>
 
-#include "analysis/slab_profiles.hpp"
+#include "engine/simulation.hpp"
 #include "run_profile.hpp"
-#include "shear_cell_scene.hpp"
-#include "simulation.hpp"
+#include "scenes/measurements.hpp"
+#include "scenes/scene.hpp"
 
 namespace dem2d {
 
 class RunSession {
 public:
-    // Builds the profile's scene in `directory` and prepares it (compression for
-    // periodic scenes); writes profile.toml.
+    // Builds the profile's scene in `directory`, generated and prepared (compression for
+    // periodic scenes) or from scene.initial_configuration by the scene's rule; writes profile.toml.
     static RunSession start(const RunProfile& profile, const std::filesystem::path& directory, bool quiet);
 
-    // Continues the run saved in directory/checkpoint.dem2d under directory/profile.toml.
-    // Throws CheckpointError (nothing written) if the checkpoint is damaged.
+    // Continues the run saved in directory/checkpoint.dem2d. Throws CheckpointError (nothing
+    // written) if the checkpoint is damaged or from a build with another layout.
     static RunSession resume(const std::filesystem::path& directory, bool quiet);
 
     // Runs to the end of the measurement (or until a guard trips, or SIGINT/SIGTERM),
@@ -41,23 +39,17 @@ private:
     void writeOutputs(const std::string& status) const;
     std::string thermoRow() const;
     std::string summary(const std::string& status) const;
-    double wallShearStress() const;
-    double wallNormalStress() const;
     double zOrigin() const;
 
     RunProfile profile_;
     std::filesystem::path dir_;
     bool quiet_ = false;
+    std::unique_ptr<Scene> scene_;
     std::unique_ptr<Simulation> sim_;
-    bool shearCell_ = false, leesEdwards_ = false;
-    YieldController controller_;
-    BodyForceBands bands_;
+    std::string startedFrom_ = "generated";  // or the state file the run started from
     std::uint64_t transientEnd_ = 0, measureEnd_ = 0;
-    std::optional<SlabProfiles> profiles_;
+    Measurements measured_;
     std::string timeseries_;
-    // per-sample scalars during measurement, for block errors
-    std::vector<double> sampledWallNormal_, sampledWallShear_, sampledGap_;
-    std::vector<double> sampledPressure_, sampledShear_, sampledPacking_;
     double wallSeconds_ = 0;  // compute time spent so far, all sessions (s)
     std::uint64_t stepsThisSession_ = 0;
     double sessionSeconds_ = 0;

@@ -7,7 +7,7 @@
 #include "core/particle_store.hpp"
 #include "core/periodic_box.hpp"
 #include "core/random.hpp"
-#include "simulation.hpp"
+#include "engine/simulation.hpp"
 
 namespace dem2d::test {
 

@@ -18,7 +18,7 @@ wait "$pid"
 code=$?
 [ "$code" -eq 143 ] || { echo "expected exit code 143 after SIGTERM, got $code"; cat "$dir.log"; exit 1; }
 [ -s "$dir/checkpoint.dem2d" ] || { echo "no checkpoint after SIGTERM"; exit 1; }
-grep -q 'status = "interrupted by signal 15' "$dir/summary.toml" || { echo "summary does not say interrupted"; exit 1; }
+/usr/bin/python3 -c 'import sys, tomllib; sys.exit(0 if tomllib.load(open(sys.argv[1], "rb"))["status"].startswith("interrupted by signal 15") else 1)' "$dir/summary.toml" || { echo "summary does not say interrupted"; exit 1; }
 "$dem2d" resume "$dir" --quiet --stop-after-step 1 > "$dir.resume.log" 2>&1 || { echo "resume failed"; cat "$dir.resume.log"; exit 1; }
 grep -q "resuming" "$dir.resume.log" || { echo "resume did not resume"; exit 1; }
 echo "SIGTERM checkpoint and resume: ok"

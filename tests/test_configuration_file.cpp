@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "configuration_file.hpp"
+#include "io/configuration_file.hpp"
 #include "scene_fixtures.hpp"
 
 using namespace dem2d;
@@ -58,7 +58,7 @@ TEST_SUITE("unit") {
         const std::string good = formatConfiguration(test::randomGas(5, box, 1), box, {});
         CHECK(errorOf(good).empty());
         CHECK(errorOf(good.substr(0, good.size() / 2)).find("bad.config:") != std::string::npos);
-        CHECK(errorOf("dem2d-configuration 2\n").find("unsupported configuration version 2") != std::string::npos);
+        CHECK(errorOf("dem2d-configuration 3\n").find("unsupported configuration version 3") != std::string::npos);
         CHECK(errorOf("hello\n").find("not a dem2d configuration file") != std::string::npos);
         CHECK(errorOf("dem2d-configuration 1\nbox -1 10 1\n").find("bad.config:2") != std::string::npos);
     }

@@ -7,7 +7,7 @@
 
 #include "core/random.hpp"
 #include "kernels/reference_kernel.hpp"
-#include "periodic_packing.hpp"
+#include "scenes/packing_preparation.hpp"
 #include "scene_fixtures.hpp"
 
 using namespace dem2d;

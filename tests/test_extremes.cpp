@@ -1,6 +1,7 @@
 // Stability at the extremes of the parameter space: each case runs stably, or is refused or
 // stopped with its documented message; never a silent NaN.
 #include <doctest/doctest.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <filesystem>
@@ -9,7 +10,7 @@
 
 #include <unistd.h>
 
-#include "configuration_file.hpp"
+#include "io/configuration_file.hpp"
 #include "profile_loader.hpp"
 #include "run_command.hpp"
 #include "run_fixtures.hpp"
@@ -57,7 +58,7 @@ Result runCase(const std::string& name, const std::vector<std::string>& override
     try {
         const int code = runProfile(options);
         const std::string summary = readText(dir / "run" / "summary.toml");
-        if (code == 3) return {Outcome::Stopped, summary};
+        if (code == 3) return {Outcome::Stopped, toml::parse(summary)["status"].value_or(std::string())};
         // a completed run must have left a finite state
         const Configuration final = readConfiguration((dir / "run" / "final.config").string());
         for (std::size_t k = 0; k < final.store.size(); ++k) {
@@ -111,7 +112,7 @@ TEST_SUITE("physics") {
         // soft grains under a pressure 20x their stiffness scale overlap by ~20 % of d
         const Result stopped = runCase("overlap", {"contact.kn=1e2", "scene.pressure=20.0"});
         REQUIRE(stopped.outcome == Outcome::Stopped);
-        CHECK(stopped.message.find("status = \"stopped: instability at step") != std::string::npos);
+        CHECK(stopped.message.starts_with("stopped: instability at step"));
         CHECK(stopped.message.find("overlap of grains") != std::string::npos);
         CHECK(std::filesystem::exists(scratchDir("overlap") / "run" / "crash.config"));
     }

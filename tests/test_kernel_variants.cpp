@@ -6,10 +6,10 @@
 #include <string>
 
 #include "kernels/kernel_table.hpp"
-#include "periodic_packing.hpp"
+#include "scenes/packing_preparation.hpp"
 #include "scene_fixtures.hpp"
 #include "profile_loader.hpp"
-#include "shear_cell_scene.hpp"
+#include "scenes/shear_cell_scene.hpp"
 
 using namespace dem2d;
 
@@ -47,7 +47,7 @@ Fixture shearCell() {
     RunProfile profile = dem2d::loadProfileFromString("[scene]\ntype = \"shear_cell\"\n[shear_cell]\nlx = 12.0\n"
                                                       "layer_thickness = 3.0\nh_b = 4.0\n", "fixture");
     Random random(4);
-    ShearCellScene cell = buildShearCell(profile, random);
+    GeneratedShearCell cell = buildShearCell(profile, random);
     f.params = deriveContactParams(profile.contact, 1.0);
     Simulation sim(std::move(cell.store), cell.box, f.params, test::stepSettings(f.params, 50));
     sim.attachWalls(cell.walls);

@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "analysis/slab_profiles.hpp"
-#include "lammps_data_file.hpp"
+#include "io/lammps_data_file.hpp"
 #include "scene_fixtures.hpp"
-#include "snapshot_files.hpp"
+#include "io/snapshot_files.hpp"
 
 using namespace dem2d;
 

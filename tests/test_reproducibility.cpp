@@ -36,7 +36,7 @@ namespace {
 
 constexpr const char* c_threadedCell = R"(
 [scene]
-type = "shear_cell"
+type = "microrheometer"
 [shear_cell]
 lx = 12.0
 layer_thickness = 3.0

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 #include "run_fixtures.hpp"
 
 using namespace dem2d;
@@ -14,7 +14,7 @@ namespace {
 
 constexpr const char* c_cell = R"(
 [scene]
-type = "shear_cell"
+type = "microrheometer"
 [shear_cell]
 lx = 10.0
 layer_thickness = 2.0

@@ -100,7 +100,7 @@ TEST_SUITE("physics") {
         // Band of half width H_m = 3 with target Y_m = -0.5 (sheared against the bulk):
         // tau inside the band must differ from tau outside by F_line / L_x.
         const std::string cell = std::string(c_smallCell) + "";
-        REQUIRE(test::runText("band", cell, {"shear_cell.h_m=3.0", "shear_cell.h_b=4.0", "shear_cell.yield_band=-0.5",
+        REQUIRE(test::runText("band", cell, {"scene.type=microrheometer", "shear_cell.h_m=3.0", "shear_cell.h_b=4.0", "shear_cell.yield_band=-0.5",
                                              "shear_cell.line_width=1.0"}) == 0);
         const auto p = test::readProfiles("band");
         const toml::table summary = test::readSummary("band");

@@ -1,5 +1,5 @@
-// The first scene: grains in a doubly periodic box, inserted without overlap, compressed to a
-// target pressure and relaxed.
+// Preparing a periodic packing: grains inserted without overlap, compressed to a target pressure
+// and relaxed; periodic tiling of a packing.
 #pragma once
 
 #include <functional>
@@ -8,7 +8,7 @@
 #include "core/periodic_box.hpp"
 #include "core/random.hpp"
 #include "run_profile.hpp"
-#include "simulation.hpp"
+#include "engine/simulation.hpp"
 
 namespace dem2d {
 

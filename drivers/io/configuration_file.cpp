@@ -1,6 +1,7 @@
-// Reading and writing dem2d configuration files (format "dem2d-configuration 1").
+// Reading and writing dem2d configuration files (format "dem2d-configuration 2"; 1 is read too).
 #include "configuration_file.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -13,10 +14,13 @@
 namespace dem2d {
 
 std::string formatConfiguration(const ParticleStore& s, const PeriodicBox& box,
-                                const std::vector<ContactRecord>& contacts) {
-    std::string out = "dem2d-configuration 1\n";
+                                const std::vector<ContactRecord>& contacts, const SceneState& sceneState) {
+    std::string out = "dem2d-configuration 2\n";
     out += "# reduced units: lengths d, masses m, times t0 = sqrt(m / P_w)\n";
-    out += fmt::format("box {} {} {}\n", box.lx, box.lz, box.periodicZ ? 1 : 0);
+    out += "# box LX LZ PERIODIC_Z SHEAR_OFFSET SHEAR_VELOCITY: the image above z + LZ is shifted by SHEAR_OFFSET\n"
+           "# along x and moves at SHEAR_VELOCITY (Lees-Edwards; both 0 for a plain box)\n";
+    out += fmt::format("box {} {} {} {} {}\n", box.lx, box.lz, box.periodicZ ? 1 : 0, box.shearOffset,
+                       box.shearVelocity);
     out += fmt::format("grains {}\n", s.size());
     out += "# id kind x z vx vz omega radius mass\n";
     for (std::uint32_t grainId = 0; grainId < s.size(); ++grainId) {
@@ -28,12 +32,15 @@ std::string formatConfiguration(const ParticleStore& s, const PeriodicBox& box,
     out += fmt::format("contacts {}\n", contacts.size());
     out += "# id_low id_high xi\n";
     for (const auto& c : contacts) out += fmt::format("{} {} {}\n", c.idLow, c.idHigh, c.xi);
+    out += fmt::format("state {}\n", sceneState.size());
+    out += "# name value: what the scene carries to a run that starts from this state\n";
+    for (const auto& [name, value] : sceneState) out += fmt::format("{} {}\n", name, value);
     return out;
 }
 
 void writeConfiguration(const std::string& path, const ParticleStore& store, const PeriodicBox& box,
-                        const std::vector<ContactRecord>& contacts) {
-    writeFileAtomically(path, formatConfiguration(store, box, contacts));
+                        const std::vector<ContactRecord>& contacts, const SceneState& sceneState) {
+    writeFileAtomically(path, formatConfiguration(store, box, contacts, sceneState));
 }
 
 namespace {
@@ -71,13 +78,25 @@ Configuration parseConfiguration(const std::string& text, const std::string& sou
     int version = 0;
     auto header = reader.next("the header");
     if (!(header >> word >> version) || word != "dem2d-configuration") reader.fail("not a dem2d configuration file");
-    if (version != 1) reader.fail("unsupported configuration version " + std::to_string(version) + " (this build reads 1)");
+    if (version != 1 && version != 2)
+        reader.fail("unsupported configuration version " + std::to_string(version) + " (this build reads 1 and 2)");
 
     auto boxLine = reader.next("the box line");
     int periodicZ = 0;
-    if (!(boxLine >> word >> c.box.lx >> c.box.lz >> periodicZ) || word != "box" || !(c.box.lx > 0) || !(c.box.lz > 0))
-        reader.fail("expected 'box LX LZ PERIODIC_Z' with positive lengths");
+    if (!(boxLine >> word >> c.box.lx >> c.box.lz >> periodicZ) || word != "box" || !(c.box.lx > 0) || !(c.box.lz > 0) ||
+        !std::isfinite(c.box.lx) || !std::isfinite(c.box.lz) || (periodicZ != 0 && periodicZ != 1))
+        reader.fail("expected 'box LX LZ PERIODIC_Z' with positive finite lengths and PERIODIC_Z 0 or 1");
     c.box.periodicZ = periodicZ != 0;
+    if (version >= 2) {
+        if (!(boxLine >> c.box.shearOffset >> c.box.shearVelocity) || !std::isfinite(c.box.shearOffset) ||
+            !std::isfinite(c.box.shearVelocity))
+            reader.fail("expected 'box LX LZ PERIODIC_Z SHEAR_OFFSET SHEAR_VELOCITY' with finite numbers");
+        if (!c.box.periodicZ && (c.box.shearOffset != 0 || c.box.shearVelocity != 0))
+            reader.fail("a box that is not periodic along z has no Lees-Edwards images: offset and velocity must be 0");
+        // any offset is taken modulo LX into [0, LX)
+        c.box.shearOffset -= c.box.lx * std::floor(c.box.shearOffset / c.box.lx);
+        c.box.shearDisplacement = c.box.shearOffset;
+    }
 
     std::size_t count = 0;
     auto grainsLine = reader.next("the grains line");
@@ -91,7 +110,10 @@ Configuration parseConfiguration(const std::string& text, const std::string& sou
             reader.fail("expected 'id kind x z vx vz omega radius mass'");
         if (grainId != k) reader.fail("grain ids must be 0, 1, 2, ... in order");
         if (kind != 0 && kind != 1) reader.fail("grain kind must be 0 (free) or 1 (wall)");
+        for (const double v : {g.x, g.z, g.vx, g.vz, g.omega, g.radius, g.mass})
+            if (!std::isfinite(v)) reader.fail("grain values must be finite");
         if (!(g.radius > 0) || g.mass < 0) reader.fail("grain radius must be positive and mass non-negative");
+        if (kind == 1 && g.mass != 0) reader.fail("a wall grain (kind 1) must have mass 0 (its wall moves it)");
         g.kind = static_cast<GrainKind>(kind);
         c.store.add(g);
     }
@@ -103,7 +125,19 @@ Configuration parseConfiguration(const std::string& text, const std::string& sou
         ContactRecord r{};
         if (!(line >> r.idLow >> r.idHigh >> r.xi)) reader.fail("expected 'id_low id_high xi'");
         if (r.idLow >= r.idHigh || r.idHigh >= c.store.size()) reader.fail("contact ids out of range or not ordered");
+        if (!std::isfinite(r.xi)) reader.fail("contact spring must be finite");
         c.contacts.push_back(r);
+    }
+    if (version >= 2) {
+        auto stateLine = reader.next("the state line");
+        if (!(stateLine >> word >> count) || word != "state") reader.fail("expected 'state K'");
+        for (std::size_t k = 0; k < count; ++k) {
+            auto line = reader.next("a state line");
+            std::string name;
+            double value = 0;
+            if (!(line >> name >> value) || !std::isfinite(value)) reader.fail("expected 'name value' with a finite value");
+            if (!c.sceneState.emplace(name, value).second) reader.fail("state '" + name + "' appears twice");
+        }
     }
     return c;
 }

@@ -1,19 +1,19 @@
-// The step pipeline of a simulation, run sequentially.
+// The simulation: construction, stages, the sequential step and the box stress.
 #include "simulation.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 
-#include <omp.h>
-
 #include "core/velocity_verlet.hpp"
+#include "work_chunks.hpp"
 
 namespace dem2d {
 
 Simulation::Simulation(ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
-                       const StepSettings& settings)
+                       const StepSettings& settings, std::vector<ContactRecord> history)
     : Simulation(RestoreTag{}, std::move(store), box, contact, settings) {
     for (std::size_t k = 0; k < store_.size(); ++k) box_.wrap(store_.x[k], store_.z[k]);
+    if (!history.empty()) neighbors_.seedHistory(std::move(history));
     refreshForces();
 }
 
@@ -50,7 +50,7 @@ void Simulation::attachWalls(const WallPair& walls) {
     walls_ = walls;
     setWallGrainVelocities(store_, walls_->bottom);
     setWallGrainVelocities(store_, walls_->top);
-    computeForces();
+    computeForces(0.0);
 }
 
 void Simulation::setBodyForces(const BodyForceBands& bands) {
@@ -65,66 +65,14 @@ void Simulation::setShearRate(double gammadot) {
 
 void Simulation::refreshForces() {
     neighbors_.rebuild(store_, box_);
-    computeForces();
+    computeForces(0.0);
 }
 
-namespace {
-
-// Fixed work sizes: results never depend on the thread count, because the chunks
-// (and the order their diagnostics are merged in) are always the same. Pair work is
-// cut into the pair list's blocks (core/pair_colouring.hpp).
-constexpr std::size_t c_grainChunk = 4096;
-
-void mergeDiagnostics(ForceDiagnostics& into, const ForceDiagnostics& part) {
-    into.contacts += part.contacts;
-    into.virialXX += part.virialXX;
-    into.virialZZ += part.virialZZ;
-    into.virialXZ += part.virialXZ;
-    into.virialZX += part.virialZX;
-    if (part.maxOverlapFraction > into.maxOverlapFraction) {
-        into.maxOverlapFraction = part.maxOverlapFraction;
-        into.maxOverlapIdI = part.maxOverlapIdI;
-        into.maxOverlapIdJ = part.maxOverlapIdJ;
-    }
-}
-
-std::size_t chunks(std::size_t n, std::size_t size) { return (n + size - 1) / size; }
-
-}  // namespace
-
-int Simulation::threads() { return omp_get_max_threads(); }
-
-void Simulation::computeForces() {
+void Simulation::computeForces(double springDt) {
     store_.clearForces();
     diagnostics_.clear();
-    contactForcesByColour();
+    contactForcesByColour(springDt);
     bodyAndWallForces();
-}
-
-// Contact forces phase by phase: the blocks of a phase share no grain and run as a
-// taskloop (its implicit taskgroup is the barrier before the next phase); inside a
-// block its colour segments run in order. Diagnostics are kept per block and merged
-// in block order, so nothing depends on the thread count. Creates no tasks but the
-// taskloop, which the pipeline's task owns.
-void Simulation::contactForcesByColour() {
-    PairList& pairs = neighbors_.pairs();
-    if (!kernel_->colourParallel()) {
-        kernel_->compute(contact_, store_, pairs, box_, settings_.dt, {0, pairs.size()}, diagnostics_);
-        return;
-    }
-    chunkDiagnostics_.assign(pairs.blocks(), ForceDiagnostics{});
-    for (std::size_t k = 0; k < pairs.phases(); ++k) {
-        const auto first = static_cast<long>(pairs.phaseBlockStart[k]);
-        const auto last = static_cast<long>(pairs.phaseBlockStart[k + 1]);
-#pragma omp taskloop default(shared) grainsize(1) if (threads() > 1)
-        for (long b = first; b < last; ++b) {
-            const auto block = static_cast<std::size_t>(b);
-            for (std::size_t seg = pairs.blockSegmentStart[block]; seg < pairs.blockSegmentStart[block + 1]; ++seg)
-                kernel_->compute(contact_, store_, pairs, box_, settings_.dt,
-                                 {pairs.colourStart[seg], pairs.colourStart[seg + 1]}, chunkDiagnostics_[block]);
-        }
-    }
-    for (const auto& part : chunkDiagnostics_) mergeDiagnostics(diagnostics_, part);
 }
 
 void Simulation::bodyAndWallForces() {
@@ -183,73 +131,9 @@ void Simulation::stepSequential() {
     if (box_.sheared()) box_.advanceShear(settings_.dt);
     // the drift measured displacements before the offset advanced: test again when sheared
     if (box_.sheared() ? neighbors_.needsRebuild(store_, box_) : moved) neighbors_.rebuild(store_, box_);
-    computeForces();
+    computeForces(settings_.dt);
     kickGrains({0, n});
     kickWalls();
-}
-
-// The step as an OpenMP task graph. The depend clauses name what each stage
-// reads and writes: velocities (v, omega), positions (x, z and the box),
-// pairs (list, order, springs), forces (f, torque), walls (the rigid bodies).
-void Simulation::stepTasks() {
-    // dependence tokens: only their addresses matter (GCC 12 calls them unused)
-    [[maybe_unused]] char velocities = 0, positions = 0, pairs = 0, forces = 0, walls = 0;
-    const std::size_t n = store_.size();
-    const auto grainChunks = static_cast<long>(chunks(n, c_grainChunk));
-    const double dt = settings_.dt;
-    auto kickChunks = [&] {
-#pragma omp taskloop default(shared) grainsize(1)
-        for (long k = 0; k < grainChunks; ++k) {
-            const GrainRange r{static_cast<std::size_t>(k) * c_grainChunk,
-                               std::min(n, static_cast<std::size_t>(k + 1) * c_grainChunk)};
-            kickGrains(r);
-        }
-    };
-    std::vector<char> moved(static_cast<std::size_t>(grainChunks), 0);
-#pragma omp parallel default(shared)
-#pragma omp single
-    {
-        // the walls first: their grains' velocities are set before the grains drift
-#pragma omp task depend(in: forces) depend(inout: velocities, walls)
-        kickWalls();
-#pragma omp task depend(in: forces, walls) depend(inout: velocities, positions)
-        {
-#pragma omp taskloop default(shared) grainsize(1)
-            for (long k = 0; k < grainChunks; ++k) {
-                const GrainRange r{static_cast<std::size_t>(k) * c_grainChunk,
-                                   std::min(n, static_cast<std::size_t>(k + 1) * c_grainChunk)};
-                kickAndDriftGrains(r);
-                moved[static_cast<std::size_t>(k)] = neighbors_.movedTooFar(store_, box_, r.begin, r.end) ? 1 : 0;
-            }
-        }
-#pragma omp task depend(inout: walls, positions)
-        {
-            if (walls_) {
-                walls_->bottom.z += dt * walls_->bottom.vz;
-                walls_->top.z += dt * walls_->top.vz;
-            }
-            if (box_.sheared()) box_.advanceShear(dt);
-        }
-#pragma omp task depend(inout: positions, pairs)
-        {
-            // the drift measured displacements before the offset advanced: test again when sheared
-            bool rebuild = box_.sheared() ? neighbors_.needsRebuild(store_, box_)
-                                          : std::find(moved.begin(), moved.end(), 1) != moved.end();
-            if (rebuild) neighbors_.rebuild(store_, box_);
-        }
-#pragma omp task depend(in: positions) depend(inout: pairs, forces)
-        {
-            store_.clearForces();
-            diagnostics_.clear();
-            contactForcesByColour();
-        }
-#pragma omp task depend(in: positions) depend(inout: forces, walls)
-        bodyAndWallForces();
-#pragma omp task depend(in: forces) depend(inout: velocities)
-        kickChunks();
-#pragma omp task depend(in: forces) depend(inout: velocities, walls)
-        kickWalls();
-    }
 }
 
 void Simulation::step() {

@@ -1,6 +1,7 @@
-// A running simulation: grain store, box, neighbour list and the step pipeline
-// (kick, drift, rebuild when needed, contact forces, walls, body forces, kick, guards).
-// A scene attaches only the stages it uses; an absent stage costs nothing.
+// The engine: grain store, box, neighbour list and the step pipeline (kick, drift, rebuild
+// when needed, contact forces, walls, body forces, kick, guards), run sequentially or as an
+// OpenMP task graph (step_tasks.cpp, the one place that creates tasks). A scene attaches only
+// the stages it uses; an absent stage costs nothing. Knows no scene, no file and no profile.
 #pragma once
 
 #include <cstdint>
@@ -18,6 +19,9 @@
 #include "kernels/body_forces.hpp"
 #include "kernels/kernel_table.hpp"
 #include "kernels/rigid_walls.hpp"
+#include "body_force_bands.hpp"
+#include "stress_tensor.hpp"
+#include "wall_pair.hpp"
 
 namespace dem2d {
 
@@ -34,32 +38,6 @@ struct StepSettings {
     std::int64_t guardInterval = 50;  // steps between guard checks
 };
 
-// The two walls of a shear cell.
-struct WallPair {
-    RigidWall bottom, top;
-    double gap() const { return top.z - bottom.z; }
-};
-
-// Body-force bands placed relative to the walls: a boundary layer of thickness
-// `layerThickness` above the bottom wall's surface and below the top wall's, and
-// two lines of grains (width `lineWidth`) at mid-gap +- `lineOffset`.
-struct BodyForceBands {
-    double wallSurface = 0.5;     // distance from a wall's centre line to its surface (reduced, d)
-    double layerThickness = 0;    // Delta (reduced, d)
-    double layerForce = 0;        // total z force per layer, toward the middle: (P_b - P_w) L_x (reduced, P_w d)
-    double lineOffset = 0;        // H_m (reduced, d)
-    double lineWidth = 1;         // (reduced, d)
-    double lineForce = 0;         // x force on the lower line, opposite on the upper: (tau_b - tau_m) L_x
-    bool lines = false;
-};
-
-// Cauchy stress of the whole box, tension positive: kinetic (velocities relative
-// to the imposed affine flow) plus contact virial, over the box area (reduced, P_w).
-struct StressTensor {
-    double xx = 0, zz = 0, xz = 0, zx = 0;
-    double pressure() const { return -0.5 * (xx + zz); }
-};
-
 class Simulation {
 public:
     // Everything beyond the grain store that the next step depends on, for checkpoints.
@@ -74,8 +52,10 @@ public:
     static Simulation restored(ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
                                const StepSettings& settings, SavedState state);
 
-    // Builds the neighbour list and the initial forces.
-    Simulation(ParticleStore store, const PeriodicBox& box, const ContactParams& contact, const StepSettings& settings);
+    // Builds the neighbour list and the initial forces; `history` restores the tangential springs
+    // of a saved state (by stable ids). The initial forces leave the springs as they are.
+    Simulation(ParticleStore store, const PeriodicBox& box, const ContactParams& contact, const StepSettings& settings,
+               std::vector<ContactRecord> history = {});
 
     // One velocity-Verlet step. Throws InstabilityError when a guard trips.
     void step();
@@ -115,7 +95,8 @@ public:
     // P = -trace(sigma)/2 from the last force evaluation (reduced, P_w).
     double pressure() const { return stress().pressure(); }
 
-    // Recomputes the list and forces from the current state (after the state was changed from outside).
+    // Recomputes the list and forces from the current state (after the state was changed from
+    // outside). The springs are not advanced: the forces are those of the state as it is.
     void refreshForces();
 
     // Threads the step pipeline uses (OpenMP); 1 runs the sequential path.
@@ -125,14 +106,15 @@ private:
     struct RestoreTag {};
     void stepSequential();
     void stepTasks();
-    void contactForcesByColour();
+    // springDt advances the tangential springs: dt in a step, 0 to evaluate a given state
+    void contactForcesByColour(double springDt);
     void bodyAndWallForces();
     void kickAndDriftGrains(GrainRange range);  // the step's first half kick and drift, one pass
     void kickGrains(GrainRange range);  // half kick with or without spins, as the scene needs
     void kickWalls();
     Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
                const StepSettings& settings);
-    void computeForces();
+    void computeForces(double springDt);
 
     ParticleStore store_;
     PeriodicBox box_;

@@ -1,5 +1,5 @@
-// Periodic-packing scene: insertion, pressure-controlled compression and relaxation, tiling.
-#include "periodic_packing.hpp"
+// Periodic packings: insertion, pressure-controlled compression and relaxation, tiling.
+#include "packing_preparation.hpp"
 
 #include <cmath>
 #include <stdexcept>

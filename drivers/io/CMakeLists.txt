@@ -1,0 +1,12 @@
+# io: the files dem2d reads and writes: configurations, LAMMPS data files, checkpoints (named
+# fields), snapshots for viewers, TOML outputs, atomic writes. Uses the engine's types and core.
+add_library(dem2d_io STATIC
+  atomic_file.cpp
+  configuration_file.cpp
+  lammps_data_file.cpp
+  checkpoint_file.cpp
+  simulation_checkpoint.cpp
+  snapshot_files.cpp
+  toml_output.cpp)
+target_include_directories(dem2d_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(dem2d_io PUBLIC dem2d_engine tomlplusplus::tomlplusplus fmt::fmt)

@@ -1,0 +1,206 @@
+// Simulation state to and from named checkpoint fields.
+#include "simulation_checkpoint.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace dem2d {
+
+namespace {
+
+// The store's double fields by checkpoint name.
+template <class Store>
+auto storeDoubleFields(Store& s) {
+    return std::array{std::pair{"store.x", &s.x},           std::pair{"store.z", &s.z},
+                      std::pair{"store.vx", &s.vx},         std::pair{"store.vz", &s.vz},
+                      std::pair{"store.omega", &s.omega},   std::pair{"store.fx", &s.fx},
+                      std::pair{"store.fz", &s.fz},         std::pair{"store.torque", &s.torque},
+                      std::pair{"store.radius", &s.radius}, std::pair{"store.inv_mass", &s.invMass},
+                      std::pair{"store.inv_inertia", &s.invInertia}};
+}
+
+template <class T>
+std::vector<T> live(const AlignedVector<T>& a, std::size_t n) {
+    return std::vector<T>(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(n));
+}
+
+void writeStore(FieldWriter& w, const ParticleStore& s) {
+    w.put<std::uint64_t>("store.size", s.size());
+    for (const auto& [name, field] : storeDoubleFields(s)) w.putArray(name, live(*field, s.size()));
+    w.putArray("store.id", live(s.id, s.size()));
+    w.putArray("store.kind", live(s.kind, s.size()));
+}
+
+ParticleStore readStore(FieldReader& r) {
+    const auto n = r.get<std::uint64_t>("store.size");
+    const auto ids = r.getArray<std::vector<std::uint32_t>>("store.id");
+    const auto kinds = r.getArray<std::vector<GrainKind>>("store.kind");
+    if (ids.size() != n || kinds.size() != n) throw CheckpointError("checkpoint grain arrays disagree in length");
+    // grains added in id order, then put in the saved order, then every field restored bit for bit
+    std::vector<std::uint32_t> indexOfId(n, static_cast<std::uint32_t>(n));
+    for (std::size_t k = 0; k < n; ++k) {
+        if (ids[k] >= n || indexOfId[ids[k]] != n) throw CheckpointError("checkpoint grain ids are not a permutation");
+        indexOfId[ids[k]] = static_cast<std::uint32_t>(k);
+    }
+    ParticleStore s;
+    for (std::size_t grainId = 0; grainId < n; ++grainId) s.add(GrainState{});
+    s.permute(ids);
+    for (const auto& [name, field] : storeDoubleFields(s)) {
+        const auto values = r.getArray<std::vector<double>>(name);
+        if (values.size() != n) throw CheckpointError(std::string("checkpoint field '") + name + "' has the wrong length");
+        std::copy(values.begin(), values.end(), field->begin());
+    }
+    std::copy(kinds.begin(), kinds.end(), s.kind.begin());
+    return s;
+}
+
+void writeBox(FieldWriter& w, const PeriodicBox& b) {
+    w.put("box.lx", b.lx);
+    w.put("box.lz", b.lz);
+    w.put("box.periodic_z", b.periodicZ);
+    w.put("box.shear_offset", b.shearOffset);
+    w.put("box.shear_velocity", b.shearVelocity);
+    w.put("box.shear_displacement", b.shearDisplacement);
+}
+
+PeriodicBox readBox(FieldReader& r) {
+    PeriodicBox b;
+    b.lx = r.get<double>("box.lx");
+    b.lz = r.get<double>("box.lz");
+    b.periodicZ = r.get<bool>("box.periodic_z");
+    b.shearOffset = r.get<double>("box.shear_offset");
+    b.shearVelocity = r.get<double>("box.shear_velocity");
+    b.shearDisplacement = r.get<double>("box.shear_displacement");
+    return b;
+}
+
+void writeWall(FieldWriter& w, const std::string& p, const RigidWall& wall) {
+    w.putArray(p + "grain_ids", wall.grainIds);
+    w.put(p + "z", wall.z);
+    w.put(p + "vx", wall.vx);
+    w.put(p + "vz", wall.vz);
+    w.put(p + "mass", wall.mass);
+    w.put(p + "damping", wall.damping);
+    w.put(p + "drive", wall.drive);
+    w.put(p + "applied_fx", wall.appliedFx);
+    w.put(p + "applied_fz", wall.appliedFz);
+    w.put(p + "contact_fx", wall.contactFx);
+    w.put(p + "contact_fz", wall.contactFz);
+}
+
+RigidWall readWall(FieldReader& r, const std::string& p) {
+    RigidWall wall;
+    r.getArray(p + "grain_ids", wall.grainIds);
+    wall.z = r.get<double>(p + "z");
+    wall.vx = r.get<double>(p + "vx");
+    wall.vz = r.get<double>(p + "vz");
+    wall.mass = r.get<double>(p + "mass");
+    wall.damping = r.get<double>(p + "damping");
+    wall.drive = r.get<WallDrive>(p + "drive");
+    wall.appliedFx = r.get<double>(p + "applied_fx");
+    wall.appliedFz = r.get<double>(p + "applied_fz");
+    wall.contactFx = r.get<double>(p + "contact_fx");
+    wall.contactFz = r.get<double>(p + "contact_fz");
+    return wall;
+}
+
+void writeDiagnostics(FieldWriter& w, const ForceDiagnostics& d) {
+    w.put("forces.max_overlap_fraction", d.maxOverlapFraction);
+    w.put("forces.max_overlap_id_i", d.maxOverlapIdI);
+    w.put("forces.max_overlap_id_j", d.maxOverlapIdJ);
+    w.put("forces.virial_xx", d.virialXX);
+    w.put("forces.virial_zz", d.virialZZ);
+    w.put("forces.virial_xz", d.virialXZ);
+    w.put("forces.virial_zx", d.virialZX);
+    w.put<std::uint64_t>("forces.contacts", d.contacts);
+}
+
+ForceDiagnostics readDiagnostics(FieldReader& r) {
+    ForceDiagnostics d;
+    d.maxOverlapFraction = r.get<double>("forces.max_overlap_fraction");
+    d.maxOverlapIdI = r.get<std::uint32_t>("forces.max_overlap_id_i");
+    d.maxOverlapIdJ = r.get<std::uint32_t>("forces.max_overlap_id_j");
+    d.virialXX = r.get<double>("forces.virial_xx");
+    d.virialZZ = r.get<double>("forces.virial_zz");
+    d.virialXZ = r.get<double>("forces.virial_xz");
+    d.virialZX = r.get<double>("forces.virial_zx");
+    d.contacts = r.get<std::uint64_t>("forces.contacts");
+    return d;
+}
+
+}  // namespace
+
+void writeSimulationFields(FieldWriter& w, const Simulation& sim) {
+    w.put<std::uint64_t>("simulation.steps", sim.steps());
+    writeBox(w, sim.box());
+    writeStore(w, sim.store());
+    const NeighborList::State list = sim.neighborList().state();
+    w.putArray("list.i", list.pairs.i);
+    w.putArray("list.j", list.pairs.j);
+    w.putArray("list.xi", list.pairs.xi);
+    w.putArray("list.colour_start", list.pairs.colourStart);
+    w.putArray("list.block_segment_start", list.pairs.blockSegmentStart);
+    w.putArray("list.phase_block_start", list.pairs.phaseBlockStart);
+    w.putArray("list.x0", list.x0);
+    w.putArray("list.z0", list.z0);
+    w.put("list.cutoff", list.cutoff);
+    w.put("list.offset0", list.offset0);
+    w.put<std::uint64_t>("list.rebuild_count", list.rebuildCount);
+    writeDiagnostics(w, sim.forces());
+    w.put("walls.present", sim.walls().has_value());
+    if (sim.walls()) {
+        writeWall(w, "walls.bottom.", sim.walls()->bottom);
+        writeWall(w, "walls.top.", sim.walls()->top);
+    }
+}
+
+Simulation readSimulationFields(FieldReader& r, const ContactParams& contact, const StepSettings& settings) {
+    Simulation::SavedState saved;
+    saved.steps = r.get<std::uint64_t>("simulation.steps");
+    const PeriodicBox box = readBox(r);
+    ParticleStore store = readStore(r);
+    NeighborList::State& list = saved.list;
+    r.getArray("list.i", list.pairs.i);
+    r.getArray("list.j", list.pairs.j);
+    r.getArray("list.xi", list.pairs.xi);
+    r.getArray("list.colour_start", list.pairs.colourStart);
+    r.getArray("list.block_segment_start", list.pairs.blockSegmentStart);
+    r.getArray("list.phase_block_start", list.pairs.phaseBlockStart);
+    r.getArray("list.x0", list.x0);
+    r.getArray("list.z0", list.z0);
+    list.cutoff = r.get<double>("list.cutoff");
+    list.offset0 = r.get<double>("list.offset0");
+    list.rebuildCount = r.get<std::uint64_t>("list.rebuild_count");
+    const std::size_t n = store.size();
+    if (list.pairs.j.size() != list.pairs.i.size() || list.pairs.xi.size() != list.pairs.i.size())
+        throw CheckpointError("checkpoint pair arrays disagree in length");
+    for (std::size_t p = 0; p < list.pairs.i.size(); ++p)
+        if (list.pairs.i[p] < 0 || list.pairs.j[p] < 0 || static_cast<std::size_t>(list.pairs.i[p]) >= n ||
+            static_cast<std::size_t>(list.pairs.j[p]) >= n)
+            throw CheckpointError("checkpoint pair index out of range");
+    saved.diagnostics = readDiagnostics(r);
+    if (r.get<bool>("walls.present")) saved.walls = WallPair{readWall(r, "walls.bottom."), readWall(r, "walls.top.")};
+    return Simulation::restored(std::move(store), box, contact, settings, std::move(saved));
+}
+
+Configuration readConfigurationFields(FieldReader& r) {
+    Configuration c;
+    c.box = readBox(r);
+    const ParticleStore saved = readStore(r);
+    const auto i = r.getArray<std::vector<std::int64_t>>("list.i");
+    const auto j = r.getArray<std::vector<std::int64_t>>("list.j");
+    const auto xi = r.getArray<std::vector<double>>("list.xi");
+    if (j.size() != i.size() || xi.size() != i.size()) throw CheckpointError("checkpoint pair arrays disagree in length");
+    for (std::uint32_t grainId = 0; grainId < saved.size(); ++grainId) c.store.add(saved.grain(saved.indexOfId(grainId)));
+    for (std::size_t p = 0; p < i.size(); ++p) {
+        if (xi[p] == 0.0) continue;
+        if (i[p] < 0 || j[p] < 0 || static_cast<std::size_t>(i[p]) >= saved.size() ||
+            static_cast<std::size_t>(j[p]) >= saved.size())
+            throw CheckpointError("checkpoint pair index out of range");
+        const std::uint32_t a = saved.id[static_cast<std::size_t>(i[p])], b = saved.id[static_cast<std::size_t>(j[p])];
+        c.contacts.push_back({std::min(a, b), std::max(a, b), xi[p]});
+    }
+    return c;
+}
+
+}  // namespace dem2d

@@ -1,0 +1,49 @@
+// The Lees-Edwards scene.
+#include "lees_edwards_scene.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "io/toml_output.hpp"
+
+namespace dem2d {
+
+double LeesEdwardsScene::shearRate() const {
+    // imposed I = gammadot d / sqrt(P / rho), rho = m / (pi d^2 / 4)
+    const double rho = profile_.scene.grainMass / (std::numbers::pi / 4);
+    return profile_.leesEdwards.inertialNumber * std::sqrt(profile_.scene.pressure / rho);
+}
+
+std::string LeesEdwardsScene::stateRule() const {
+    return "kept: positions, spins, contact springs, box and image offset; set: the state's mean flow replaced by "
+           "the imposed affine shear, the images' velocity, the height servo";
+}
+
+void LeesEdwardsScene::begin(Simulation& sim) {
+    const double gammadot = shearRate();
+    sim.setShearRate(gammadot);
+    ParticleStore& s = sim.store();
+    for (std::size_t k = 0; k < s.size(); ++k) s.vx[k] += gammadot * (s.z[k] - 0.5 * sim.box().lz);
+    sim.refreshForces();
+}
+
+void LeesEdwardsScene::beforeStep(Simulation& sim) {
+    // expand when over-pressed
+    const double mismatch = -sim.stress().zz / profile_.scene.pressure - 1;
+    sim.deformAffinely(1.0, 1.0 + profile_.leesEdwards.heightServoRate * std::tanh(mismatch) * sim.dt());
+}
+
+void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const {
+    PeriodicPackingScene::summarize(sim, m, summary);
+    const MeanError p = blockAverage(m.pressure, m.blocks);
+    std::vector<double> mu(m.shear.size());
+    for (std::size_t k = 0; k < mu.size(); ++k) mu[k] = m.shear[k] / m.pressure[k];
+    const MeanError muMean = blockAverage(mu, m.blocks);
+    insertMeasured(summary, "mu", muMean.mean, muMean.error);
+    const double rho = profile_.scene.grainMass / (std::numbers::pi / 4);
+    summary.insert("shear_rate_per_t0", sim.shearRate());
+    summary.insert("inertial_number", significant(sim.shearRate() / std::sqrt(p.mean / rho), 6));
+    summary.insert("strain_measured", significant(sim.shearRate() * m.duration, 6));
+}
+
+}  // namespace dem2d

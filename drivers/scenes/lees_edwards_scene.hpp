@@ -1,0 +1,28 @@
+// Homogeneous shear in a Lees-Edwards periodic box at imposed inertial number, with a height
+// servo on sigma_zz = P: the periodic packing plus moving images and the servo.
+#pragma once
+
+#include "periodic_packing_scene.hpp"
+
+namespace dem2d {
+
+class LeesEdwardsScene : public PeriodicPackingScene {
+public:
+    using PeriodicPackingScene::PeriodicPackingScene;
+    std::string_view name() const override { return "lees_edwards"; }
+    std::string stateRule() const override;
+    // Imposes gammadot = I sqrt(P / rho) / d: the images move, and the affine profile
+    // gammadot (z - lz/2) is added to the velocities (at rest after preparation, or with the
+    // state's own mean flow removed by fromState).
+    void begin(Simulation& sim) override;
+    // Height servo: the box height follows sigma_zz toward P (strain rate at most
+    // lees_edwards.height_servo_rate).
+    void beforeStep(Simulation& sim) override;
+    double strainRate(const Simulation& sim) const override { return sim.shearRate(); }
+    void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const override;
+
+private:
+    double shearRate() const;
+};
+
+}  // namespace dem2d

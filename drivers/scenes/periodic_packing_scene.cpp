@@ -1,0 +1,44 @@
+// The periodic packing scene.
+#include "periodic_packing_scene.hpp"
+
+#include <fmt/format.h>
+
+#include "io/toml_output.hpp"
+
+namespace dem2d {
+
+std::unique_ptr<Simulation> PeriodicPackingScene::generate(Random& random) {
+    const PeriodicBox box{profile_.scene.lx, profile_.scene.lz, true};
+    return simulate(insertRandomGrains(profile_.scene, box, random), box);
+}
+
+std::optional<PreparationReport> PeriodicPackingScene::prepare(Simulation& sim,
+                                                               const std::function<void(double)>& progress) {
+    return compressToPressure(sim, profile_.scene.pressure, profile_.preparation, progress);
+}
+
+std::unique_ptr<Simulation> PeriodicPackingScene::fromState(StartingState state) {
+    Configuration& c = state.configuration;
+    if (const std::size_t walls = wallGrainCount(c.store); walls > 0 || !c.box.periodicZ)
+        throw SceneStateError(fmt::format("{}: a {} scene needs a doubly periodic state without walls; this one has {} "
+                                          "wall grains{} (start a shear cell or micro-rheometer from it instead)",
+                                          state.source, name(), walls, c.box.periodicZ ? "" : " and no period along z"));
+    removeMeanFlow(c.store, c.box.lz);
+    c.box.shearVelocity = 0;  // the offset stays, as a static tilt of the images
+    c.box.shearDisplacement = c.box.shearOffset;
+    return simulate(std::move(c.store), c.box, std::move(c.contacts));
+}
+
+std::string PeriodicPackingScene::stateRule() const {
+    return "kept: positions, spins, contact springs, box and image offset (static); set: the state's mean flow "
+           "removed from the velocities";
+}
+
+void PeriodicPackingScene::summarize(const Simulation&, const Measurements& m, toml::table& summary) const {
+    auto put = [&](const char* key, const MeanError& v) { insertMeasured(summary, key, v.mean, v.error); };
+    put("pressure_box_Pw", blockAverage(m.pressure, m.blocks));
+    put("shear_stress_box_Pw", blockAverage(m.shear, m.blocks));
+    put("packing_fraction", blockAverage(m.packing, m.blocks));
+}
+
+}  // namespace dem2d

@@ -1,0 +1,88 @@
+// What a scene is to a run: how its grains, box and stages are set up (generated from the
+// profile and seed, or from a saved state by the scene's documented rule), what acts between
+// steps, what it carries to the next run and what it adds to the run's summary.
+#pragma once
+
+#include <functional>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <toml++/toml.h>
+
+#include "core/random.hpp"
+#include "engine/simulation.hpp"
+#include "io/checkpoint_file.hpp"
+#include "measurements.hpp"
+#include "packing_preparation.hpp"
+#include "run_profile.hpp"
+#include "starting_state.hpp"
+
+namespace dem2d {
+
+class Scene {
+public:
+    explicit Scene(const RunProfile& profile);
+    virtual ~Scene() = default;
+    Scene(const Scene&) = delete;
+    Scene& operator=(const Scene&) = delete;
+
+    virtual std::string_view name() const = 0;
+
+    // Generated start: grains, box and stages from the profile and the seed, not yet prepared.
+    virtual std::unique_ptr<Simulation> generate(Random& random) = 0;
+    // Preparation of a generated start (periodic scenes: compression to the pressure);
+    // progress(fraction) is called now and then. None by default.
+    virtual std::optional<PreparationReport> prepare(Simulation& sim, const std::function<void(double)>& progress);
+    // Start from a saved state by the scene's rule (what is kept, what the scene sets); throws
+    // SceneStateError where the state does not fit the scene.
+    virtual std::unique_ptr<Simulation> fromState(StartingState state) = 0;
+    // The rule of fromState in one line, printed when a run starts from a state.
+    virtual std::string stateRule() const = 0;
+    // After generate + prepare or fromState, before the run's first step (LE imposes its shear).
+    virtual void begin(Simulation&) {}
+
+    // Around each step of the run: controllers and servos.
+    virtual void beforeStep(Simulation&) {}
+    virtual void afterStep(Simulation&, bool /*inTransient*/, bool /*transientEnds*/) {}
+
+    // The strain rate the progress meter reports (1/t0); 0 if the scene has none.
+    virtual double strainRate(const Simulation&) const { return 0; }
+
+    // The scene's own exact state in a checkpoint, and back.
+    virtual void save(FieldWriter&) const {}
+    virtual void load(FieldReader&, Simulation&) {}
+    // What the scene carries to a run that starts from this one's state (configuration files
+    // and checkpoints hold it).
+    virtual SceneState carriedState() const { return {}; }
+
+    // Columns of timeseries.csv that only some scenes have (NaN where the scene has none).
+    virtual double bulkPressureSetpoint() const { return std::numeric_limits<double>::quiet_NaN(); }
+    virtual double lineForce() const { return std::numeric_limits<double>::quiet_NaN(); }
+
+    // The scene's entries in summary.toml from the measurement.
+    virtual void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const = 0;
+
+    // The slab profiles' mu_c (Y = tau / (mu_c P)); the shear cell's calibration value.
+    virtual double muC() const { return profile_.shearCell.muC; }
+
+protected:
+    // The simulation of a store and box under the profile's contact law and numerics, with the
+    // state's contact springs restored.
+    std::unique_ptr<Simulation> simulate(ParticleStore store, const PeriodicBox& box,
+                                         std::vector<ContactRecord> history = {}) const;
+
+    RunProfile profile_;
+    ContactParams contact_;
+    StepSettings step_;
+};
+
+// The scene of profile.scene.type.
+std::unique_ptr<Scene> makeScene(const RunProfile& profile);
+
+// The step settings (time step, skin, kernel, guards) a profile asks for.
+StepSettings stepSettingsOf(const RunProfile& profile, const ContactParams& contact);
+
+}  // namespace dem2d

@@ -1,0 +1,283 @@
+// Shear-cell construction (walls, grain insertion), its start from a state, the controller's
+// stages, and the cell's summary (wall stresses, measured Y_b, ell, gammadot_b).
+#include "shear_cell_scene.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "analysis/profile_fits.hpp"
+#include "io/toml_output.hpp"
+
+namespace dem2d {
+
+namespace {
+
+// A periodic row of grains along x at height z; diameters from the distribution,
+// spacing scaled so that the row closes on itself over lx.
+std::vector<std::uint32_t> addWallRow(ParticleStore& store, double lx, double z, const PackingSceneSettings& scene,
+                                      Random& random) {
+    std::vector<double> diameters;
+    double total = 0;
+    while (total < lx) {
+        diameters.push_back(random.uniform(scene.diameterMin, scene.diameterMax));
+        total += diameters.back();
+    }
+    const double scale = lx / total;
+    std::vector<std::uint32_t> ids;
+    double x = 0;
+    for (const double d : diameters) {
+        GrainState g;
+        g.x = x + 0.5 * d * scale;
+        g.z = z;
+        g.radius = 0.5 * d;
+        g.mass = 0;  // moved as a rigid body, never by the integrator
+        g.kind = GrainKind::Wall;
+        x += d * scale;
+        const std::size_t index = store.add(g);
+        ids.push_back(store.id[index]);
+    }
+    return ids;
+}
+
+// The walls' mass, damping, load toward the grains and x drive, from the profile.
+void configureWalls(WallPair& walls, const RunProfile& profile) {
+    const ShearCellSettings& cell = profile.shearCell;
+    for (const double sign : {-1.0, 1.0}) {
+        RigidWall& w = sign < 0 ? walls.bottom : walls.top;
+        w.mass = cell.wallMass > 0 ? cell.wallMass : static_cast<double>(w.grainIds.size()) * profile.scene.grainMass;
+        w.damping = cell.wallDamping;
+        w.appliedFz = -sign * profile.scene.pressure * cell.lx;  // toward the grains
+        if (cell.drive == ShearDrive::Velocity) {
+            w.drive = WallDrive::Velocity;
+            w.vx = sign * 0.5 * cell.wallSpeed;
+            w.appliedFx = 0;
+        } else {
+            w.drive = WallDrive::Force;
+            w.appliedFx = sign * cell.shearStress * cell.lx;
+        }
+    }
+}
+
+// Distance from a wall's centre line to its surface: the mean wall-grain radius (reduced, d).
+double wallSurface(const PackingSceneSettings& scene) { return 0.25 * (scene.diameterMin + scene.diameterMax); }
+
+// Where the bands act (their forces are the controller's): layers next to the walls' surfaces,
+// lines at mid-gap +- H_m when the cell has a band.
+BodyForceBands bandsOf(const RunProfile& profile) {
+    BodyForceBands bands;
+    bands.wallSurface = wallSurface(profile.scene);
+    bands.layerThickness = profile.shearCell.layerThickness;
+    bands.lineOffset = profile.shearCell.hM;
+    bands.lineWidth = profile.shearCell.lineWidth;
+    bands.lines = profile.shearCell.hasBand();
+    return bands;
+}
+
+}  // namespace
+
+GeneratedShearCell buildShearCell(const RunProfile& profile, Random& random) {
+    const ShearCellSettings& cell = profile.shearCell;
+    const PackingSceneSettings& scene = profile.scene;
+    const double dMin = scene.diameterMin, dMax = scene.diameterMax;
+    const double meanArea = std::numbers::pi / 4 * (dMax * dMax + dMax * dMin + dMin * dMin) / 3;
+    const double lx = cell.lx;
+    const double gap = cell.gap();
+    const double surface = wallSurface(scene);
+
+    GeneratedShearCell out;
+    out.freeGrains = static_cast<std::size_t>(std::llround(cell.fillFraction * lx * gap / meanArea));
+    const double insertHeight = static_cast<double>(out.freeGrains) * meanArea / (cell.insertFraction * lx);
+
+    const std::vector<std::uint32_t> bottomIds = addWallRow(out.store, lx, 0.0, scene, random);
+    const double topZ = 2 * surface + insertHeight;
+    const std::vector<std::uint32_t> topIds = addWallRow(out.store, lx, topZ, scene, random);
+
+    // random sequential insertion between the walls, no overlap with grains or walls
+    out.box = PeriodicBox{lx, topZ + 10, false};
+    constexpr int c_attempts = 200000;
+    for (std::size_t k = 0; k < out.freeGrains; ++k) {
+        GrainState g;
+        g.radius = 0.5 * random.uniform(dMin, dMax);
+        g.mass = scene.grainMass;
+        bool placed = false;
+        for (int attempt = 0; attempt < c_attempts && !placed; ++attempt) {
+            g.x = random.uniform(0, lx);
+            g.z = random.uniform(surface + g.radius, topZ - surface - g.radius);
+            placed = true;
+            for (std::size_t j = 0; j < out.store.size() && placed; ++j) {
+                double dx = g.x - out.store.x[j], dz = g.z - out.store.z[j];
+                if (std::abs(dz) > 2 * dMax) continue;
+                out.box.minimumImage(dx, dz);
+                const double reach = g.radius + out.store.radius[j];
+                placed = dx * dx + dz * dz >= reach * reach;
+            }
+        }
+        if (!placed)
+            throw std::runtime_error("cannot insert grain " + std::to_string(k) + " of the shear cell without overlap "
+                                     "(lower shear_cell.insert_fraction)");
+        out.store.add(g);
+    }
+
+    out.walls.bottom.grainIds = bottomIds;
+    out.walls.top.grainIds = topIds;
+    out.walls.top.z = topZ;
+    configureWalls(out.walls, profile);
+
+    out.bands = bandsOf(profile);
+    return out;
+}
+
+
+ShearCellScene::ShearCellScene(const RunProfile& profile) : Scene(profile) {}
+
+void ShearCellScene::attachStages(Simulation& sim, const WallPair& walls, const SceneState& carried) {
+    sim.attachWalls(walls);
+    bands_ = bandsOf(profile_);
+    bands_.lines = hasBand();
+    const auto tau = carried.find(c_carriedShearStress);
+    controller_ = tau == carried.end() ? YieldController(profile_.shearCell, profile_.scene.pressure)
+                                       : YieldController(profile_.shearCell, profile_.scene.pressure, tau->second);
+    controller_.applyTo(bands_);
+    sim.setBodyForces(bands_);
+}
+
+std::unique_ptr<Simulation> ShearCellScene::generate(Random& random) {
+    GeneratedShearCell cell = buildShearCell(profile_, random);
+    auto sim = simulate(std::move(cell.store), cell.box);
+    attachStages(*sim, cell.walls, {});
+    return sim;
+}
+
+std::unique_ptr<Simulation> ShearCellScene::fromState(StartingState state) {
+    Configuration& c = state.configuration;
+    const ShearCellSettings& cell = profile_.shearCell;
+    if (wallGrainCount(c.store) == 0 || c.box.periodicZ)
+        throw SceneStateError(fmt::format("{}: a {} starts from a state with walls (a shear-cell or micro-rheometer "
+                                          "state); this one has none (periodic packings and Lees-Edwards states "
+                                          "start those scenes, or generate the cell: scene.initial_configuration = '')",
+                                          state.source, name()));
+    if (std::abs(c.box.lx - cell.lx) > 1e-9 * cell.lx)
+        throw SceneStateError(fmt::format("{}: the state's period L_x = {} d differs from shear_cell.lx = {} d",
+                                          state.source, c.box.lx, cell.lx));
+    WallPair walls = wallsOfState(state);
+    const double gap = walls.gap() - 2 * wallSurface(profile_.scene);
+    if (std::abs(gap / cell.gap() - 1) > 0.05)
+        throw SceneStateError(fmt::format(
+            "{}: the state's gap between the wall surfaces is {:.4g} d, but this profile's 2 Delta + 2 (H_b + H_m) is "
+            "{:.4g} d (more than 5 % apart: set shear_cell.h_b, h_m, layer_thickness to the state's geometry)",
+            state.source, gap, cell.gap()));
+    configureWalls(walls, profile_);
+    c.box.lx = cell.lx;
+    auto sim = simulate(std::move(c.store), c.box, std::move(c.contacts));
+    attachStages(*sim, walls, c.sceneState);
+    return sim;
+}
+
+std::string ShearCellScene::stateRule() const {
+    return "kept: free grains (positions, velocities, spins), contact springs, the walls' grains, heights and z "
+           "velocities, the averaged wall shear stress; set: walls' drive, mass, damping and load, the bands";
+}
+
+void ShearCellScene::afterStep(Simulation& sim, bool inTransient, bool transientEnds) {
+    if (inTransient) controller_.update(sim.walls()->shearStress(sim.box().lx), sim.dt(), bands_);
+    if (transientEnds) controller_.freeze();
+    sim.setBodyForces(bands_);
+}
+
+double ShearCellScene::strainRate(const Simulation& sim) const {
+    const WallPair& w = *sim.walls();
+    return std::abs(w.top.vx - w.bottom.vx) / w.gap();
+}
+
+void ShearCellScene::save(FieldWriter& w) const {
+    w.put("bands.wall_surface", bands_.wallSurface);
+    w.put("bands.layer_thickness", bands_.layerThickness);
+    w.put("bands.layer_force", bands_.layerForce);
+    w.put("bands.line_offset", bands_.lineOffset);
+    w.put("bands.line_width", bands_.lineWidth);
+    w.put("bands.line_force", bands_.lineForce);
+    w.put("bands.lines", bands_.lines);
+    const YieldController::State s = controller_.state();
+    w.put("controller.tau_average", s.tauAverage);
+    w.put("controller.bulk_pressure", s.bulkPressure);
+    w.put("controller.frozen", s.frozen);
+    for (const auto& [name, value] : carriedState()) w.put("scene_state." + name, value);
+}
+
+void ShearCellScene::load(FieldReader& r, Simulation& sim) {
+    bands_.wallSurface = r.get<double>("bands.wall_surface");
+    bands_.layerThickness = r.get<double>("bands.layer_thickness");
+    bands_.layerForce = r.get<double>("bands.layer_force");
+    bands_.lineOffset = r.get<double>("bands.line_offset");
+    bands_.lineWidth = r.get<double>("bands.line_width");
+    bands_.lineForce = r.get<double>("bands.line_force");
+    bands_.lines = r.get<bool>("bands.lines");
+    controller_ = YieldController(profile_.shearCell, profile_.scene.pressure);
+    controller_.restore({r.get<double>("controller.tau_average"), r.get<double>("controller.bulk_pressure"),
+                         r.get<bool>("controller.frozen")});
+    for (const auto& [name, value] : carriedState()) r.get<double>("scene_state." + name);  // derived: read, not used
+    sim.setBodyForces(bands_);
+}
+
+SceneState ShearCellScene::carriedState() const { return {{c_carriedShearStress, controller_.averagedShearStress()}}; }
+
+void ShearCellScene::summarize(const Simulation&, const Measurements& m, toml::table& out) const {
+    const ShearCellSettings& cell = profile_.shearCell;
+    auto put = [&](const std::string& key, const MeanError& v) { insertMeasured(out, key, v.mean, v.error); };
+    auto value = [&](const std::string& key, double v) { out.insert(key, significant(v, 6)); };
+    put("wall_normal_stress_Pw", blockAverage(m.wallNormal, m.blocks));
+    put("wall_shear_stress_Pw", blockAverage(m.wallShear, m.blocks));
+    put("gap_d", blockAverage(m.gap, m.blocks));
+    value("bulk_pressure_setpoint_Pw", controller_.bulkPressure());
+    value("line_force_Pw_d", bands_.lineForce);
+    out.insert("yield_bulk_target", cell.yieldBulk);
+    out.insert("yield_band_target", hasBand() ? cell.yieldBand : 0.0);
+    out.insert("mu_c", cell.muC);
+    if (!m.profilesReady()) return;
+    const SlabProfiles& profiles = *m.profiles;
+    const auto columns = profiles.columns(cell.muC, profile_.scene.grainMass / (std::numbers::pi / 4));
+    auto column = [&](const std::string& name) -> const ProfileColumn& {
+        for (const auto& c : columns)
+            if (c.name == name) return c;
+        throw std::logic_error("no profile column " + name);
+    };
+    std::vector<double> z(profiles.slabCount());
+    for (std::size_t k = 0; k < z.size(); ++k) z[k] = profiles.slabCentre(k);
+    const ProfileColumn& P = column("P_Pw");
+    const ProfileColumn& Y = column("Y");
+    const ProfileColumn& ux = column("ux_d_per_t0");
+    const ProfileColumn& gd = column("gammadot_per_t0");
+    // measured Y in the bulk: outside the band's lines, 1 d inside the bulk edges
+    const double bulkEdge = cell.hB + cell.hM - 1.0, bandEdge = hasBand() ? cell.hM + cell.lineWidth : 0.0;
+    double yb = 0, yb2 = 0, nb = 0, pb = 0, npb = 0;
+    for (std::size_t k = 0; k < z.size(); ++k) {
+        const double a = std::abs(z[k]);
+        if (a >= bulkEdge || a <= bandEdge) continue;
+        if (std::isfinite(Y.mean[k])) yb += Y.mean[k], yb2 += Y.error[k] * Y.error[k], ++nb;
+        if (std::isfinite(P.mean[k])) pb += P.mean[k], ++npb;
+    }
+    if (nb > 0) insertMeasured(out, "yield_bulk_measured", yb / nb, std::sqrt(yb2) / nb);
+    if (npb > 0) value("bulk_pressure_measured_Pw", pb / npb);
+    if (!hasBand()) {
+        const SinhProfileFit fit = fitSinhProfile(z, ux.mean, ux.error, -bulkEdge, bulkEdge);
+        if (fit.converged) {
+            insertMeasured(out, "ell_d", fit.ell, fit.ellError);
+            out.insert("ell_fit_chi2_per_dof", significant(fit.chi2PerDof, 3));
+            value("ell_fit_window_d", bulkEdge);
+        } else {
+            out.insert("ell_fit", "failed: " + fit.message);
+        }
+    }
+    // gammadot_b: where Y crosses 1 coming from each wall
+    const double top = z.back(), bottom = z.front();
+    value("gammadot_b_top_per_t0", valueWhereCrossing(z, gd.mean, Y.mean, 1.0, top - 1.0, 0.0));
+    value("gammadot_b_bottom_per_t0", valueWhereCrossing(z, gd.mean, Y.mean, 1.0, bottom + 1.0, 0.0));
+    summarizeBand(z, Y, gd, out);
+}
+
+}  // namespace dem2d

@@ -1,0 +1,71 @@
+// The paper's shear cell (Fig. 1a): two rough walls of glued grains, pressure-controlled along z,
+// grains between them, boundary layers whose body forces raise the bulk pressure to P_b, and the
+// yield controller that sets P_b from the measured wall shear stress.
+#pragma once
+
+#include "core/particle_store.hpp"
+#include "core/periodic_box.hpp"
+#include "core/random.hpp"
+#include "run_profile.hpp"
+#include "scene.hpp"
+#include "yield_controller.hpp"
+
+namespace dem2d {
+
+// A freshly generated cell, before it runs.
+struct GeneratedShearCell {
+    ParticleStore store;
+    PeriodicBox box;
+    WallPair walls;
+    BodyForceBands bands;
+    std::size_t freeGrains = 0;
+};
+
+// Walls: rows of grains of the scene's size distribution spanning shear_cell.lx,
+// the bottom at z = 0, the top above a random insertion at insert_fraction of
+// N = fill_fraction * L_x * gap / <grain area> grains (gap = 2 Delta + 2 (H_b + H_m)).
+// Each wall is loaded by P_w L_x toward the grains and driven along x.
+GeneratedShearCell buildShearCell(const RunProfile& profile, Random& random);
+
+class ShearCellScene : public Scene {
+public:
+    explicit ShearCellScene(const RunProfile& profile);
+    std::string_view name() const override { return "shear_cell"; }
+    std::unique_ptr<Simulation> generate(Random& random) override;
+    // Keeps the free grains (positions, velocities, spins), the contact springs, the walls' grains,
+    // heights and z velocities, and the carried average wall shear stress (the controller starts
+    // from it); sets the walls' drive, mass, damping and load, and the bands, from the profile.
+    // Refuses a state without two walls, of another L_x, or whose gap differs from the profile's
+    // 2 Delta + 2 (H_b + H_m) by more than 5 %.
+    std::unique_ptr<Simulation> fromState(StartingState state) override;
+    std::string stateRule() const override;
+    void afterStep(Simulation& sim, bool inTransient, bool transientEnds) override;
+    double strainRate(const Simulation& sim) const override;
+    void save(FieldWriter& w) const override;
+    void load(FieldReader& r, Simulation& sim) override;
+    SceneState carriedState() const override;
+    double bulkPressureSetpoint() const override { return controller_.bulkPressure(); }
+    double lineForce() const override { return bands_.lineForce; }
+    void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const override;
+
+    const BodyForceBands& bands() const { return bands_; }
+    const YieldController& controller() const { return controller_; }
+
+    // The carried-state name of the controller's averaged wall shear stress.
+    static constexpr const char* c_carriedShearStress = "shear_cell.wall_shear_stress_average_Pw";
+
+protected:
+    // The micro-rheometer's band: lines of grains at mid-gap +- H_m.
+    virtual bool hasBand() const { return false; }
+    // Entries of the band (micro-rheometer) from the measured profiles.
+    virtual void summarizeBand(const std::vector<double>& /*z*/, const ProfileColumn& /*Y*/,
+                               const ProfileColumn& /*gammadot*/, toml::table&) const {}
+
+private:
+    void attachStages(Simulation& sim, const WallPair& walls, const SceneState& carried);
+
+    BodyForceBands bands_;
+    YieldController controller_;
+};
+
+}  // namespace dem2d

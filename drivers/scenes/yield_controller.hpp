@@ -1,0 +1,45 @@
+// The shear cell's yield-parameter controller: body forces set from the measured wall shear stress.
+#pragma once
+
+#include "engine/body_force_bands.hpp"
+#include "run_profile.hpp"
+
+namespace dem2d {
+
+// Sets the body forces from the running average of the wall shear stress tau:
+// P_b = tau / (mu_c Y_b) and the line force (tau - tau_m) L_x with tau_m = Y_m mu_c P_b;
+// the average is exponential over controller_time. Frozen at the end of the transient.
+class YieldController {
+public:
+    YieldController() = default;
+    // Starts where the bands exert nothing (P_b = P_w), or from a carried average of tau.
+    YieldController(const ShearCellSettings& cell, double wallPressure);
+    YieldController(const ShearCellSettings& cell, double wallPressure, double shearStressAverage);
+
+    // One step of the running average and the resulting bands (unless frozen).
+    void update(double wallShearStress, double dt, BodyForceBands& bands);
+    void freeze() { frozen_ = true; }
+    bool frozen() const { return frozen_; }
+    double averagedShearStress() const { return tauAverage_; }
+    double bulkPressure() const { return bulkPressure_; }
+
+    // The target bands for the current average (used by update; also after restart).
+    void applyTo(BodyForceBands& bands) const;
+
+    // The exact state, for checkpoints.
+    struct State {
+        double tauAverage, bulkPressure;
+        bool frozen;
+    };
+    State state() const { return {tauAverage_, bulkPressure_, frozen_}; }
+    void restore(const State& s) { tauAverage_ = s.tauAverage, bulkPressure_ = s.bulkPressure, frozen_ = s.frozen; }
+
+private:
+    ShearCellSettings cell_;
+    double wallPressure_ = 1;
+    double tauAverage_ = 0;
+    double bulkPressure_ = 1;
+    bool frozen_ = false;
+};
+
+}  // namespace dem2d
