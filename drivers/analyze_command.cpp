@@ -19,6 +19,7 @@
 #include "analysis/profile_table.hpp"
 #include "analysis/rheology_fits.hpp"
 #include "io/atomic_file.hpp"
+#include "io/toml_output.hpp"
 #include "profile_loader.hpp"
 
 namespace dem2d {
@@ -82,8 +83,10 @@ struct Calibration {
     std::vector<std::string> notes;
 };
 
-std::string valueLine(const char* name, double value, double error) {
-    return fmt::format("{} = {:.6g}\n{}_err = {:.3g}\n", name, value, name, error);
+// The fit quality entries of a calibration section.
+void insertQuality(toml::table& t, const FitQuality& q) {
+    t.insert("chi2_per_dof", significant(q.chi2PerDof, 4));
+    t.insert("points", static_cast<std::int64_t>(q.points));
 }
 
 // ---- cross-run calibration ----------------------------------------------------------------
@@ -241,36 +244,46 @@ void applyOverrides(const AnalyzeOptions& o, Calibration& cal) {
 }
 
 void writeCalibration(const Calibration& cal, const fs::path& out) {
-    std::string t = "# dem2d calibration: reduced units (d, P_w, t0); errors one standard deviation\n";
-    t += fmt::format("mu_source = \"{}\"\nnu_source = \"{}\"\n", cal.muSource, cal.nuSource);
+    toml::table t;
+    t.insert("mu_source", cal.muSource);
+    t.insert("nu_source", cal.nuSource);
     if (cal.mu) {
-        t += "\n[mu_of_I]  # mu(I) = mu_c + (mu_2 - mu_c) / (1 + I_0 / I)\n";
-        t += valueLine("mu_c", cal.mu->muC, cal.mu->muCError) + valueLine("mu_2", cal.mu->mu2, cal.mu->mu2Error) +
-             valueLine("I_0", cal.mu->i0, cal.mu->i0Error);
-        t += fmt::format("chi2_per_dof = {:.4g}\npoints = {}\n", cal.mu->quality.chi2PerDof, cal.mu->quality.points);
+        toml::table m;
+        m.insert("form", "mu(I) = mu_c + (mu_2 - mu_c) / (1 + I_0 / I)");
+        insertMeasured(m, "mu_c", cal.mu->muC, cal.mu->muCError);
+        insertMeasured(m, "mu_2", cal.mu->mu2, cal.mu->mu2Error);
+        insertMeasured(m, "I_0", cal.mu->i0, cal.mu->i0Error);
+        insertQuality(m, cal.mu->quality);
+        t.insert("mu_of_I", std::move(m));
     }
     if (cal.phi) {
-        t += fmt::format("\n[phi_of_I]  # phi(I) = phi_c - a I, fitted on I <= {}\n", phiFitMaxI);
-        t += valueLine("phi_c", cal.phi->phiC, cal.phi->phiCError) + valueLine("a", cal.phi->slope, cal.phi->slopeError);
-        t += fmt::format("chi2_per_dof = {:.4g}\npoints = {}\n", cal.phi->quality.chi2PerDof, cal.phi->quality.points);
+        toml::table m;
+        m.insert("form", fmt::format("phi(I) = phi_c - a I, fitted on I <= {}", phiFitMaxI));
+        insertMeasured(m, "phi_c", cal.phi->phiC, cal.phi->phiCError);
+        insertMeasured(m, "a", cal.phi->slope, cal.phi->slopeError);
+        insertQuality(m, cal.phi->quality);
+        t.insert("phi_of_I", std::move(m));
     }
     if (cal.nu) {
-        t += "\n[chi_of_kappa]  # chi(kappa) = nu kappa, kappa = d^2/ell^2, chi = 1 - |Y_b|\n";
-        t += valueLine("nu", cal.nu->nu, cal.nu->nuError);
-        t += fmt::format("chi2_per_dof = {:.4g}\npoints = {}\n", cal.nu->quality.chi2PerDof, cal.nu->quality.points);
+        toml::table m;
+        m.insert("form", "chi(kappa) = nu kappa, kappa = d^2/ell^2, chi = 1 - |Y_b|");
+        insertMeasured(m, "nu", cal.nu->nu, cal.nu->nuError);
+        insertQuality(m, cal.nu->quality);
+        t.insert("chi_of_kappa", std::move(m));
     }
     if (cal.nearYield) {
-        t += "\n[near_yield]  # ell = A (1 - |Y|)^(-n); theory: n = 1/2, A = sqrt(nu) d\n";
-        t += valueLine("amplitude_d", cal.nearYield->amplitude, cal.nearYield->amplitudeError) +
-             valueLine("exponent", cal.nearYield->exponent, cal.nearYield->exponentError);
-        t += fmt::format("chi2_per_dof = {:.4g}\npoints = {}\n", cal.nearYield->quality.chi2PerDof,
-                         cal.nearYield->quality.points);
+        toml::table m;
+        m.insert("form", "ell = A (1 - |Y|)^(-n); theory: n = 1/2, A = sqrt(nu) d");
+        insertMeasured(m, "amplitude_d", cal.nearYield->amplitude, cal.nearYield->amplitudeError);
+        insertMeasured(m, "exponent", cal.nearYield->exponent, cal.nearYield->exponentError);
+        insertQuality(m, cal.nearYield->quality);
+        t.insert("near_yield", std::move(m));
     }
-    if (!cal.notes.empty()) {
-        t += "\n# not fitted:\n";
-        for (const auto& n : cal.notes) t += "#   " + n + "\n";
-    }
-    writeFileAtomically((out / "calibration.toml").string(), t);
+    toml::array notes;
+    for (const auto& n : cal.notes) notes.push_back(n);
+    t.insert("not_fitted", std::move(notes));
+    writeFileAtomically((out / "calibration.toml").string(),
+                        formatToml(t, "dem2d calibration: reduced units (d, P_w, t0); errors one standard deviation"));
 
     // model curves for the plots
     std::string curves = "# calibration model curves; I and Y reduced, ell in d\nI,mu_model,phi_model\n";
@@ -301,10 +314,13 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
     const auto gd = run.column("gammadot_per_t0"), p = run.column("P_Pw"), phi = run.column("phi");
     const std::vector<double> y = yieldProfile(run, muC);
 
-    std::string t = fmt::format("# dem2d analysis of {}: reduced units (d, P_w, t0)\n", run.dir.string());
-    t += fmt::format("kind = \"{}\"\nmu_c = {:.6g}\nmu_source = \"{}\"\nnu = {}\nnu_source = \"{}\"\n",
-                     run.hasBand() ? "micro_rheometer" : "shear_cell", muC, cal.muSource,
-                     cal.nu ? fmt::format("{:.6g}", cal.nu->nu) : "nan", cal.nuSource);
+    toml::table t, measured, linear, solver;
+    auto value = [](toml::table& into, const char* key, double v) { into.insert_or_assign(key, significant(v, 6)); };
+    t.insert("kind", run.hasBand() ? "micro_rheometer" : "shear_cell");
+    value(t, "mu_c", muC);
+    t.insert("mu_source", cal.muSource);
+    value(t, "nu", cal.nu ? cal.nu->nu : c_nan);
+    t.insert("nu_source", cal.nuSource);
 
     // measured: where Y crosses 1 on each side, gammadot there, the bulk/band Y
     const double top = z.back(), bottom = z.front();
@@ -315,8 +331,10 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
     const double gammadotB = 0.5 * (std::abs(gbTop) + std::abs(gbBottom));
     const double scale = sc.muC / muC;  // the run's Y used its profile mu_c
     const double yb = run.requireNumber("yield_bulk_measured") * scale;
-    t += fmt::format("\n[measured]\nyield_bulk = {:.6g}\nbulk_boundary_top_d = {:.6g}\nbulk_boundary_bottom_d = {:.6g}\n"
-                     "gammadot_b_per_t0 = {:.6g}\n", yb, zTop, zBottom, gammadotB);
+    value(measured, "yield_bulk", yb);
+    value(measured, "bulk_boundary_top_d", zTop);
+    value(measured, "bulk_boundary_bottom_d", zBottom);
+    value(measured, "gammadot_b_per_t0", gammadotB);
     const double window = sc.hB + sc.hM - 1.0;
     const double hBMeasured = 0.5 * (std::abs(zTop) + std::abs(zBottom)) - sc.hM;
 
@@ -325,13 +343,17 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
     double gammadotM = c_nan;
     if (!run.hasBand()) {
         const SinhProfileFit fit = fitSinhProfile(z, ux, uxErr, -window, window);
-        if (fit.converged)
-            t += fmt::format("ell_d = {:.6g}\nell_d_err = {:.3g}\nell_fit_chi2_per_dof = {:.3g}\nell_fit_window_d = {:.4g}\n",
-                             fit.ell, fit.ellError, fit.chi2PerDof, window);
-        if (cal.nu && std::abs(yb) < 1)
-            t += fmt::format("\n[linear_prediction]\nell_d = {:.6g}  # d sqrt(nu / (1 - Y_b))\n", ellOf(*cal.nu, yb));
-        else if (cal.nu)
-            t += "\n# linear prediction: none, |Y_b| >= 1 (the bulk flows; ell diverges at yield)\n";
+        if (fit.converged) {
+            insertMeasured(measured, "ell_d", fit.ell, fit.ellError);
+            measured.insert("ell_fit_chi2_per_dof", significant(fit.chi2PerDof, 3));
+            value(measured, "ell_fit_window_d", window);
+        }
+        if (cal.nu && std::abs(yb) < 1) {
+            linear.insert("form", "ell = d sqrt(nu / (1 - Y_b))");
+            value(linear, "ell_d", ellOf(*cal.nu, yb));
+        } else if (cal.nu) {
+            linear.insert("none", "|Y_b| >= 1: the bulk flows (ell diverges at yield)");
+        }
     } else {
         const double ym = run.requireNumber("yield_band_measured") * scale;
         // each side's model fit of the measured shear rate (block errors of gammadot itself, which
@@ -373,46 +395,48 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
         double gammadotMError = c_nan;
         if (band.converged) std::tie(gammadotM, gammadotMError) = bandSlope(0.0);
         const bool resolved = std::abs(gammadotM) > 2 * gammadotMError;
-        t += fmt::format("yield_band = {:.6g}\nh_b_measured_d = {:.6g}  # |bulk boundary| - H_m\n"
-                         "gammadot_m_per_t0 = {:.6g}  # band fit of gammadot at z = 0 ({})\ngammadot_m_per_t0_err = {:.3g}\n"
-                         "gammadot_m_resolved = {}  # |gammadot_m| > 2 errors\n"
-                         "shear_rate_ratio = {:.6g}  # gammadot_b / |gammadot_m|\n",
-                         ym, hBMeasured, gammadotM,
-                         std::isfinite(ellM) ? fmt::format("cosh with ell_m = {:.4g} d", ellM) : "straight line, no nu",
-                         gammadotMError, resolved, gammadotB / std::abs(gammadotM));
+        value(measured, "yield_band", ym);
+        value(measured, "h_b_measured_d", hBMeasured);  // |bulk boundary| - H_m
+        insertMeasured(measured, "gammadot_m_per_t0", gammadotM, gammadotMError);
+        measured.insert("gammadot_m_method",
+                        "band fit of gammadot at z = 0 (" +
+                            (std::isfinite(ellM) ? fmt::format("cosh with ell_m = {:.4g} d", ellM)
+                                                 : std::string("straight line, no nu")) +
+                            ")");
+        measured.insert("gammadot_m_resolved", resolved);  // |gammadot_m| > 2 errors
+        value(measured, "shear_rate_ratio", gammadotB / std::abs(gammadotM));  // gammadot_b / |gammadot_m|
         const SideSlope outerTop = bulkSlopeAtEdge(+1, zTop), outerBottom = bulkSlopeAtEdge(-1, zBottom);
         if (band.converged && std::isfinite(outerTop.value) && std::isfinite(outerBottom.value)) {
             const auto [innerTop, innerTopErr] = bandSlope(sc.hM);
             const double rTop = std::abs(outerTop.value / innerTop), rBottom = std::abs(outerBottom.value / innerTop);
             auto rError = [&](double r, const SideSlope& o) { return r * std::hypot(o.error / o.value, innerTopErr / innerTop); };
-            t += fmt::format("# R = |gammadot|(H_m+) / |gammadot|(H_m-): outer (bulk) side over inner (band) side,\n"
-                             "# each from its side's fit (the paper quotes the reciprocal convention)\n"
-                             "R_top = {:.6g}\nR_top_err = {:.3g}\nR_bottom = {:.6g}\nR_bottom_err = {:.3g}\n",
-                             rTop, rError(rTop, outerTop), rBottom, rError(rBottom, outerBottom));
+            measured.insert("R_convention", "R = |gammadot|(H_m+) / |gammadot|(H_m-): outer (bulk) side over inner "
+                                            "(band) side, each from its side's fit (the paper quotes the reciprocal)");
+            insertMeasured(measured, "R_top", rTop, rError(rTop, outerTop));
+            insertMeasured(measured, "R_bottom", rBottom, rError(rBottom, outerBottom));
         } else {
-            t += "# R: a side's model fit failed (too few points in a zone)\n";
+            measured.insert("R_convention", "R not measured: a side's model fit failed (too few points in a zone)");
         }
         if (cal.nu && !(std::abs(yb) < 1 && std::abs(ym) < 1)) {
-            t += "\n# linear predictions: none, |Y_b| or |Y_m| >= 1 (outside the creeping regime)\n";
+            linear.insert("none", "|Y_b| or |Y_m| >= 1: outside the creeping regime");
         } else if (cal.nu) {
             geometry = {sc.hM, hBMeasured, ellOf(*cal.nu, ym), ellOf(*cal.nu, yb), ym, yb};
-            t += fmt::format("\n[linear_prediction]  # ell(Y) = d sqrt(nu / (1 - |Y|)); H_b as measured\n"
-                             "ell_band_d = {:.6g}\nell_bulk_d = {:.6g}\n"
-                             "shear_rate_ratio_eq5 = {:.6g}\nshear_rate_ratio_exact = {:.6g}\n"
-                             "shear_rate_ratio_exact_fluidity = {:.6g}\n"
-                             "R_gradient_expansion = {:.6g}  # outer / inner\nR_fluidity = {:.6g}  # Y_b / |Y_m|\n",
-                             geometry.ellBand, geometry.ellBulk, shearRateRatioEq5(geometry),
-                             shearRateRatioExact(geometry), shearRateRatioExact(geometry, JoinCondition::Fluidity),
-                             discontinuityRatio(geometry, JoinCondition::GradientExpansion),
-                             discontinuityRatio(geometry, JoinCondition::Fluidity));
+            linear.insert("form", "ell(Y) = d sqrt(nu / (1 - |Y|)); H_b as measured; R outer / inner");
+            value(linear, "ell_band_d", geometry.ellBand);
+            value(linear, "ell_bulk_d", geometry.ellBulk);
+            value(linear, "shear_rate_ratio_eq5", shearRateRatioEq5(geometry));
+            value(linear, "shear_rate_ratio_exact", shearRateRatioExact(geometry));
+            value(linear, "shear_rate_ratio_exact_fluidity", shearRateRatioExact(geometry, JoinCondition::Fluidity));
+            value(linear, "R_gradient_expansion", discontinuityRatio(geometry, JoinCondition::GradientExpansion));
+            value(linear, "R_fluidity", discontinuityRatio(geometry, JoinCondition::Fluidity));  // Y_b / |Y_m|
         }
     }
 
     // the full non-local model on the measured Y(z) and P(z), no adjustable parameter
     std::string csv;
     if (!cal.mu || !cal.nu) {
-        t += "\n[nonlocal_solver]\nstatus = \"not run: needs mu(I) and nu (Lees-Edwards and bulk shear-cell runs, "
-             "--calibration or --mu-c/--mu-2/--i0/--nu)\"\n";
+        solver.insert("status", "not run: needs mu(I) and nu (Lees-Edwards and bulk shear-cell runs, "
+                                "--calibration or --mu-c/--mu-2/--i0/--nu)");
         report += fmt::format("{}: non-local model not run (no mu(I) or nu)\n", run.dir.string());
     } else {
         // the contiguous free-grain region around the middle (phi > 0.5, Y and P measured)
@@ -434,12 +458,12 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
         const auto measuredI = run.column("I");
         std::string boundaryNote;
         for (auto [end, k] : {std::pair{&problem.bottom, lo}, std::pair{&problem.top, hi}}) {
-            double value = 0;
-            if (wallBoundary == "local") value = localInertialNumber(*cal.mu, y[k]);
-            else if (wallBoundary == "measured") value = measuredI[k];
-            if (std::isfinite(value) && value > 0) {
-                *end = {true, value};
-                boundaryNote += fmt::format("I({:.4g}) = {:.4g}; ", z[k], value);
+            double fixedI = 0;
+            if (wallBoundary == "local") fixedI = localInertialNumber(*cal.mu, y[k]);
+            else if (wallBoundary == "measured") fixedI = measuredI[k];
+            if (std::isfinite(fixedI) && fixedI > 0) {
+                *end = {true, fixedI};
+                boundaryNote += fmt::format("I({:.4g}) = {:.4g}; ", z[k], fixedI);
             } else {
                 boundaryNote += fmt::format("dI/dz = 0 at {:.4g}; ", z[k]);
             }
@@ -451,16 +475,20 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
         NonlocalSolverOptions options;
         options.points = 4 * (hi - lo) + 1;  // 4 grid points per slab
         const NonlocalSolution sol = solveNonlocal(problem, options);
-        t += fmt::format("\n[nonlocal_solver]  # Y(z), P(z) as measured; no adjustable parameter\n"
-                         "wall_boundary = \"{}\"\nboundaries = \"{}\"\n"
-                         "converged = {}\niterations = {}\nmax_residual = {:.3g}\nmessage = \"{}\"\n"
-                         "domain_bottom_d = {:.6g}\ndomain_top_d = {:.6g}\ngrid_points = {}\n",
-                         wallBoundary, boundaryNote, sol.converged, sol.iterations, sol.residual, sol.message,
-                         problem.zBottom, problem.zTop, options.points);
+        solver.insert("input", "Y(z), P(z) as measured; no adjustable parameter");
+        solver.insert("wall_boundary", wallBoundary);
+        solver.insert("boundaries", boundaryNote);
+        solver.insert("converged", sol.converged);
+        solver.insert("iterations", static_cast<std::int64_t>(sol.iterations));
+        solver.insert("max_residual", significant(sol.residual, 3));
+        solver.insert("message", sol.message);
+        value(solver, "domain_bottom_d", problem.zBottom);
+        value(solver, "domain_top_d", problem.zTop);
+        solver.insert("grid_points", static_cast<std::int64_t>(options.points));
         if (sol.converged) {
             const double mTop = valueAt(sol.z, sol.shearRate, zTop), mBottom = valueAt(sol.z, sol.shearRate, zBottom);
             const double modelB = 0.5 * (std::abs(mTop) + std::abs(mBottom));
-            t += fmt::format("gammadot_b_per_t0 = {:.6g}  # at the measured bulk boundaries\n", modelB);
+            value(solver, "gammadot_b_per_t0", modelB);  // at the measured bulk boundaries
             // grid check: the same problem on a grid twice as fine
             NonlocalSolverOptions fine = options;
             fine.points = 2 * (options.points - 1) + 1;
@@ -472,19 +500,19 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
                 for (std::size_t k = 0; k < sol.z.size(); ++k)
                     if (sol.inertialNumber[k] > 0)
                         worst = std::max(worst, std::abs(refined.inertialNumber[2 * k] / sol.inertialNumber[k] - 1));
-                t += fmt::format("grid_check_gammadot_b_change = {:.3g}  # relative, on a grid twice as fine\n"
-                                 "grid_check_max_I_change = {:.3g}\n",
-                                 std::abs(fineB / modelB - 1), worst);
+                // relative changes on a grid twice as fine
+                solver.insert("grid_check_gammadot_b_change", significant(std::abs(fineB / modelB - 1), 3));
+                solver.insert("grid_check_max_I_change", significant(worst, 3));
             } else {
-                t += fmt::format("grid_check = \"the finer grid did not converge: {}\"\n", refined.message);
+                solver.insert("grid_check", "the finer grid did not converge: " + refined.message);
             }
             if (run.hasBand()) {
                 const double modelM = valueAt(sol.z, sol.shearRate, 0.0);
-                t += fmt::format("gammadot_m_per_t0 = {:.6g}\nshear_rate_ratio = {:.6g}\n", modelM,
-                                 modelB / std::abs(modelM));
+                value(solver, "gammadot_m_per_t0", modelM);
+                value(solver, "shear_rate_ratio", modelB / std::abs(modelM));
             } else {
                 const SinhProfileFit fit = fitSinhProfile(sol.z, sol.velocity, {}, -window, window);
-                if (fit.converged) t += fmt::format("ell_d = {:.6g}  # sinh fit of the model u_x, same window\n", fit.ell);
+                if (fit.converged) value(solver, "ell_d", fit.ell);  // sinh fit of the model u_x, same window
             }
             report += fmt::format("{}: non-local model converged in {} iterations\n", run.dir.string(), sol.iterations);
             csv = "# dem2d non-local model on the measured Y(z) and P(z); z from the cell middle; linear-model shear "
@@ -505,9 +533,13 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
             report += fmt::format("{}: non-local model did NOT converge: {}\n", run.dir.string(), sol.message);
         }
     }
-    writeFileAtomically((run.dir / "analysis.toml").string(), t);
+    t.insert("measured", std::move(measured));
+    if (!linear.empty()) t.insert("linear_prediction", std::move(linear));
+    t.insert("nonlocal_solver", std::move(solver));
+    const std::string text = formatToml(t, "dem2d analysis of " + run.dir.string() + ": reduced units (d, P_w, t0)");
+    writeFileAtomically((run.dir / "analysis.toml").string(), text);
     if (!csv.empty()) writeFileAtomically((run.dir / "model_profiles.csv").string(), csv);
-    return t;
+    return text;
 }
 
 void plot(const std::string& mode, const fs::path& target, bool enabled) {
