@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "core/contact_params.hpp"
+#include "io/toml_output.hpp"
 #include "kernels/kernel_table.hpp"
 
 namespace dem2d {
@@ -378,9 +379,8 @@ RunProfile loadProfileFromString(const std::string& text, const std::string& sou
     RunProfile profile = toProfile(builder);
     validate(builder, profile);
     builder.throwIfErrors();
-    std::ostringstream os;
-    os << "# resolved dem2d profile (from " << sourceName << ", all defaults filled in)\n" << builder.resolved() << "\n";
-    profile.resolvedToml = os.str();
+    profile.resolvedToml = formatToml(builder.resolved(), "resolved dem2d profile (from " + sourceName +
+                                                              ", all defaults filled in)");
     profile.source = sourceName;
     return profile;
 }

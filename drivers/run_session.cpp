@@ -305,6 +305,18 @@ std::string RunSession::summary(const std::string& status) const {
         t.insert("shear_stress_second_half_Pw", significant(second.mean, 6));
     }
     scene_->summarize(sim, m, t);
+    // the derived contact law, as another code needs it (LAMMPS' gamma_n is eta_n per unit m_eff)
+    const ContactParams& c = sim.contact();
+    const double pairMass = 0.5 * profile_.scene.grainMass;  // m_eff of two free grains
+    toml::table law;
+    law.insert("kn_Pw", c.kn);
+    law.insert("kt_Pw", c.kt);
+    law.insert("friction", c.friction);
+    law.insert("damping_ratio", c.zeta);
+    law.insert("eta_n_free_pair_m_per_t0", c.dampingPrefactor * std::sqrt(pairMass));
+    law.insert("lammps_gamma_n_per_t0", c.dampingPrefactor / std::sqrt(pairMass));
+    law.insert("collision_time_t0", c.collisionTime);
+    t.insert("contact", std::move(law));
     return formatToml(t, "dem2d run summary: reduced units (d, m, P_w, t0); errors are standard errors over blocks");
 }
 

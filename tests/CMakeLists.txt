@@ -15,7 +15,9 @@ add_executable(dem_tests
   test_output_files.cpp
   test_kernel_variants.cpp
   test_rheology_analysis.cpp
-  test_analyze_command.cpp)
+  test_analyze_command.cpp
+  test_starting_states.cpp
+  test_servos.cpp)
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest OpenMP::OpenMP_CXX)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -55,3 +57,9 @@ set_tests_properties(driver.analyze PROPERTIES LABELS driver-smoke
 add_test(NAME driver.analyze-bad-boundary
          COMMAND dem2d analyze ${CMAKE_SOURCE_DIR}/docs/results/shear_cell_Yb0.9 --wall-boundary sticky --no-plots)
 set_tests_properties(driver.analyze-bad-boundary PROPERTIES LABELS driver-smoke WILL_FAIL TRUE)
+
+# LAMMPS reads what dem2d writes and dem2d reads what LAMMPS writes (installs Debian's lammps if
+# missing; skipped, saying why, where it cannot)
+add_test(NAME lammps.roundtrip
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lammps_roundtrip.sh $<TARGET_FILE:dem2d> ${CMAKE_CURRENT_BINARY_DIR}/lammps-roundtrip)
+set_tests_properties(lammps.roundtrip PROPERTIES LABELS lammps SKIP_RETURN_CODE 77)

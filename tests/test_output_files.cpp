@@ -113,7 +113,7 @@ TEST_SUITE("unit") {
             CHECK(b.omega == a.omega);
             CHECK(b.radius == a.radius);
             CHECK(b.kind == a.kind);
-            // mass travels as a 2D density m / (pi r^2): exact to one rounding each way
+            // mass travels as the density LAMMPS turns back into it, m / (4/3 pi r^3): one rounding each way
             CHECK(b.mass == doctest::Approx(a.mass).epsilon(4e-16));
         }
         // written again, positions and velocities are the same text (only densities may move by an ulp)
@@ -122,6 +122,55 @@ TEST_SUITE("unit") {
         CHECK_THROWS_WITH_AS(parseLammpsData("title\n\n3 atoms\n0 5 xlo xhi\n0 5 ylo yhi\n\nAtoms\n\n1 1 1.0 1.27 1 1 0\n",
                                              "bad.data"),
                              doctest::Contains("header declares 3 atoms, found 1"), std::runtime_error);
+    }
+
+    TEST_CASE("a Lees-Edwards image offset is written as a tilt LAMMPS accepts and read back modulo lx") {
+        ParticleStore s;
+        for (int k = 0; k < 4; ++k) {
+            GrainState g;
+            g.x = 1.0 + 2.5 * k;
+            g.z = 0.5 + 2.0 * k;
+            s.add(g);
+        }
+        for (const double offset : {0.3, 6.0, 9.9}) {
+            CAPTURE(offset);
+            PeriodicBox box{10.0, 8.0, true};
+            box.shearOffset = offset;
+            box.shearVelocity = 0.5;
+            const std::string text = formatLammpsData(s, box);
+            const auto at = text.find(" 0 0 xy xz yz");
+            REQUIRE(at != std::string::npos);
+            const double tilt = std::stod(text.substr(text.rfind('\n', at) + 1));
+            CHECK(tilt >= -5.0);
+            CHECK(tilt < 5.0);
+            CHECK(std::abs(tilt - offset) == doctest::Approx(offset < 5 ? 0.0 : 10.0));
+            CHECK(parseLammpsData(text, "mem.data").box.shearOffset == doctest::Approx(offset).epsilon(1e-14));
+        }
+        CHECK(reducedTilt(-12.0, 10.0) == doctest::Approx(-2.0));
+        CHECK(reducedTilt(5.0, 10.0) == doctest::Approx(-5.0));
+    }
+
+    TEST_CASE("a data file as LAMMPS' write_data writes it is read: origin, image flags, any tilt") {
+        // LAMMPS: box origin anywhere, tilt beyond lx, image flags after each atom, 17-digit numbers
+        const std::string lammps =
+            "LAMMPS data file via write_data, version 29 Sep 2021, timestep = 2000\n\n2 atoms\n1 atom types\n\n"
+            "-1.5 8.5 xlo xhi\n2.0000000000000000e+00 1.0e+01 ylo yhi\n-0.5 0.5 zlo zhi\n-13 0 0 xy xz yz\n\n"
+            "Atoms # sphere\n\n2 1 0.9 2.6198 4.5 9.5 0 0 -1 0\n1 1 1.1 1.4349 -1.0 2.5 0 1 0 0\n\n"
+            "Velocities\n\n1 0.5 -0.25 0 0 0 2.0\n2 0 0 0 0 0 0\n";
+        const Configuration c = parseLammpsData(lammps, "lmp.data");
+        REQUIRE(c.store.size() == 2);
+        CHECK(c.box.periodicZ);
+        CHECK(c.box.lx == 10.0);
+        CHECK(c.box.lz == 8.0);
+        CHECK(c.box.shearOffset == doctest::Approx(7.0));  // -13 modulo 10
+        const GrainState first = c.store.grain(c.store.indexOfId(0));  // LAMMPS id 1
+        CHECK(first.x == doctest::Approx(0.5));
+        CHECK(first.z == doctest::Approx(0.5));
+        CHECK(first.vx == 0.5);
+        CHECK(first.omega == 2.0);
+        CHECK(first.mass == doctest::Approx(1.4349 * 4.0 / 3.0 * std::numbers::pi * 0.55 * 0.55 * 0.55));
+        CHECK_THROWS_WITH_AS(parseLammpsData("t\n\n1 atoms\n0 5 xlo xhi\n0 5 ylo yhi\n\nAtoms # atomic\n\n1 1 1 1 0\n", "a.data"),
+                             doctest::Contains("dem2d reads atom_style sphere"), std::runtime_error);
     }
 
     TEST_CASE("slab packing fractions sum to the total grain area to round-off") {

@@ -1,6 +1,7 @@
 // A profile and a seed determine a run: identical outputs for the same seed, different for another.
 #include <doctest/doctest.h>
 
+#include "profile_loader.hpp"
 #include "run_fixtures.hpp"
 
 using namespace dem2d;
@@ -103,6 +104,68 @@ TEST_SUITE("determinism") {
             CHECK(one.size() > 1000);
             CHECK(finalWithThreads(name, profile, threads) == one);
         }
+        omp_set_num_threads(threads);
+    }
+}
+
+#include "scenes/packing_preparation.hpp"
+#include "scenes/scene.hpp"
+
+namespace {
+
+// A dense sheared box of 16000 grains: a compressed packing of 1000 grains tiled 4 x 4.
+dem2d::Simulation largeShearedBox() {
+    using namespace dem2d;
+    static const std::pair<ParticleStore, PeriodicBox> packing = [] {
+        RunProfile profile = loadProfileFromString("[scene]\ngrains = 1000\nlx = 46.0\nlz = 46.0\n", "large");
+        PeriodicBox box{46.0, 46.0, true};
+        Random random(7);
+        const ContactParams contact = deriveContactParams(profile.contact, 1.0);
+        Simulation sim(insertRandomGrains(profile.scene, box, random), box, contact, stepSettingsOf(profile, contact));
+        PreparationSettings quick = profile.preparation;
+        quick.maxStrainRate = 0.2;
+        quick.maxTime = 8.0;
+        compressToPressure(sim, 1.0, quick);
+        PeriodicBox tiled = sim.box();
+        ParticleStore store = tilePeriodically(sim.store(), tiled, 4, 4);
+        return std::pair{std::move(store), tiled};
+    }();
+    RunProfile profile = loadProfileFromString("[numerics]\nkernel = \"simd\"\nparallel_min_grains = 0\n", "large");
+    const ContactParams contact = deriveContactParams(profile.contact, 1.0);
+    Simulation sim(packing.first, packing.second, contact, stepSettingsOf(profile, contact));
+    sim.setShearRate(0.05);
+    return sim;
+}
+
+std::string stateAfterSteps(int threads, std::size_t& phases, std::size_t& blocks) {
+    omp_set_num_threads(threads);
+    dem2d::Simulation sim = largeShearedBox();
+    sim.run(300);
+    phases = sim.neighborList().pairs().phases();
+    blocks = sim.neighborList().pairs().blocks();
+    const dem2d::ParticleStore& s = sim.store();
+    std::string bytes;
+    for (const auto* field : {&s.x, &s.z, &s.vx, &s.vz, &s.omega, &s.fx, &s.fz, &s.torque})
+        bytes.append(reinterpret_cast<const char*>(field->data()), s.size() * sizeof(double));
+    const auto& xi = sim.neighborList().pairs().xi;
+    bytes.append(reinterpret_cast<const char*>(xi.data()), xi.size() * sizeof(double));
+    return bytes;
+}
+
+}  // namespace
+
+TEST_SUITE("determinism") {
+    TEST_CASE("16000 grains in several phases and blocks step bitwise the same on any thread count") {
+        // The small systems above fit in one block of pairs; here the pair list spans >= 8 blocks in
+        // >= 2 phases, so blocks of a phase really run on different threads.
+        const int threads = std::max(2, omp_get_max_threads());
+        std::size_t phases = 0, blocks = 0;
+        const std::string one = stateAfterSteps(1, phases, blocks);
+        CAPTURE(phases);
+        CAPTURE(blocks);
+        CHECK(phases >= 2);
+        CHECK(blocks >= 8);
+        CHECK(stateAfterSteps(threads, phases, blocks) == one);
         omp_set_num_threads(threads);
     }
 }

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "io/checkpoint_file.hpp"
 #include "run_fixtures.hpp"
@@ -83,6 +84,17 @@ TEST_SUITE("physics") {
         // the preparation takes 9000 steps; pause in the measurement
         checkBitwiseContinuation("restart-le", c_shearBox, 15000);
     }
+
+    TEST_CASE("a shear cell without band and a periodic packing resumed from a checkpoint continue bitwise") {
+        auto replaced = [](std::string text, const std::string& from, const std::string& to) {
+            return text.replace(text.find(from), from.size(), to);
+        };
+        const std::string plainCell =
+            replaced(replaced(c_cell, "\"microrheometer\"", "\"shear_cell\""), "h_m = 1.5", "h_m = 0.0");
+        checkBitwiseContinuation("restart-plain-cell", plainCell.c_str(), 3000);
+        const std::string packing = replaced(c_shearBox, "\"lees_edwards\"", "\"periodic_packing\"");
+        checkBitwiseContinuation("restart-packing", packing.c_str(), 12000);
+    }
 }
 
 TEST_SUITE("unit") {
@@ -110,6 +122,27 @@ TEST_SUITE("unit") {
         otherVersion[8] = 7;  // the version field follows the 8-byte magic
         CHECK(refusal(otherVersion).find("format version 7") != std::string::npos);
         CHECK(refusal("hello").find("not a dem2d checkpoint") != std::string::npos);
+
+        // a build with another field layout: a renamed field, a field of another type, an extra field
+        auto withPayload = [&](const std::function<void(std::string&)>& edit) {
+            // container: 8-byte magic, u32 version, u64 length, payload, u64 FNV-1a checksum
+            std::string payload = good.substr(20, good.size() - 28);
+            edit(payload);
+            std::string file = good.substr(0, 12);
+            const auto length = static_cast<std::uint64_t>(payload.size());
+            const std::uint64_t sum = fnv1a64(payload.data(), payload.size());
+            file.append(reinterpret_cast<const char*>(&length), 8).append(payload).append(reinterpret_cast<const char*>(&sum), 8);
+            return refusal(file);
+        };
+        CHECK(withPayload([](std::string& p) { p.replace(p.find("walls.bottom.mass"), 17, "walls.bottom.masS"); })
+                  .find("checkpoint field 'walls.bottom.mass' is missing") != std::string::npos);
+        CHECK(withPayload([](std::string& p) { p[p.find("list.cutoff") + 11] = 'f'; })
+                  .find("checkpoint field 'list.cutoff' has type 'f' of 8 bytes, expected 'd' of 8") != std::string::npos);
+        CHECK(withPayload([](std::string& p) {
+                  FieldWriter extra;
+                  extra.put("walls.bottom.spring", 1.0);
+                  p.append(extra.bytes().begin(), extra.bytes().end());
+              }).find("checkpoint field 'walls.bottom.spring' is unknown to this build") != std::string::npos);
         CHECK(test::readText(dir / "final.config") == finalBefore);  // nothing overwritten
     }
 }

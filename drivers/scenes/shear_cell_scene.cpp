@@ -166,10 +166,10 @@ std::unique_ptr<Simulation> ShearCellScene::fromState(StartingState state) {
                                           state.source, c.box.lx, cell.lx));
     WallPair walls = wallsOfState(state);
     const double gap = walls.gap() - 2 * wallSurface(profile_.scene);
-    if (std::abs(gap / cell.gap() - 1) > 0.05)
+    if (std::abs(gap / cell.gap() - 1) > 0.1)
         throw SceneStateError(fmt::format(
             "{}: the state's gap between the wall surfaces is {:.4g} d, but this profile's 2 Delta + 2 (H_b + H_m) is "
-            "{:.4g} d (more than 5 % apart: set shear_cell.h_b, h_m, layer_thickness to the state's geometry)",
+            "{:.4g} d (more than 10 % apart: set shear_cell.h_b, h_m, layer_thickness to the state's geometry)",
             state.source, gap, cell.gap()));
     configureWalls(walls, profile_);
     c.box.lx = cell.lx;

@@ -36,7 +36,7 @@ public:
     // heights and z velocities, and the carried average wall shear stress (the controller starts
     // from it); sets the walls' drive, mass, damping and load, and the bands, from the profile.
     // Refuses a state without two walls, of another L_x, or whose gap differs from the profile's
-    // 2 Delta + 2 (H_b + H_m) by more than 5 %.
+    // 2 Delta + 2 (H_b + H_m) by more than 10 % (a freshly inserted cell is ~8 % dilated).
     std::unique_ptr<Simulation> fromState(StartingState state) override;
     std::string stateRule() const override;
     void afterStep(Simulation& sim, bool inTransient, bool transientEnds) override;

@@ -1,0 +1,235 @@
+// The scenes' servos and controllers do what they promise: the Lees-Edwards height servo brings
+// sigma_zz to the imposed P, the yield controller sets P_b and the line force from the averaged wall
+// shear stress and the cell reaches its targets, and a pressure-controlled wall pair answers a
+// load step as the damped oscillator its mass, damping and the packing's stiffness predict.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "analysis/profile_fits.hpp"
+#include "profile_loader.hpp"
+#include "run_fixtures.hpp"
+#include "scenes/scene.hpp"
+#include "scenes/shear_cell_scene.hpp"
+#include "scenes/yield_controller.hpp"
+
+using namespace dem2d;
+
+namespace {
+
+constexpr const char* c_packing = R"(
+[scene]
+type = "periodic_packing"
+grains = 150
+lx = 16.0
+lz = 16.0
+[preparation]
+max_time = 20.0
+max_strain_rate = 0.1
+[measure]
+transient = 0.0
+duration = 1.0
+[output]
+plots = false
+checkpoint_interval = 0
+)";
+
+constexpr const char* c_shearBox = R"(
+[scene]
+type = "lees_edwards"
+[lees_edwards]
+inertial_number = 0.05
+[measure]
+transient = 20.0
+duration = 60.0
+sample_interval = 20
+blocks = 10
+[output]
+plots = false
+checkpoint_interval = 0
+)";
+
+constexpr const char* c_micro = R"(
+[scene]
+type = "microrheometer"
+[shear_cell]
+lx = 12.0
+layer_thickness = 2.5
+h_b = 3.0
+h_m = 2.0
+line_width = 1.0
+yield_bulk = 0.8
+yield_band = -0.3
+controller_time = 4.0
+[measure]
+transient = 60.0
+duration = 60.0
+sample_interval = 20
+blocks = 10
+slab_width = 0.5
+[output]
+plots = false
+checkpoint_interval = 0
+)";
+
+double number(const toml::table& t, const char* key) { return t[key].value_or(std::nan("")); }
+
+}  // namespace
+
+TEST_SUITE("physics") {
+    TEST_CASE("the Lees-Edwards height servo brings sigma_zz to the imposed normal stress") {
+        // a packing made at P = 1 sheared at P = 2: the box must shrink until -sigma_zz = 2 (averaged
+        // over 60 t0 after a 20 t0 transient; 4 block errors)
+        REQUIRE(test::runText("servo-packing", c_packing) == 0);
+        const std::string state = (test::scratchDir("servo-packing") / "run" / "final.config").string();
+        REQUIRE(test::runText("servo-le", c_shearBox, {"scene.initial_configuration=" + state, "scene.pressure=2.0"}) == 0);
+        const toml::table s = test::readSummary("servo-le");
+        const double p = number(s, "pressure_box_Pw"), error = number(s, "pressure_box_Pw_err");
+        CAPTURE(p);
+        CAPTURE(error);
+        MESSAGE("height servo: -sigma_zz = " << p << " +- " << error << " P_w for P = 2");
+        CHECK(std::abs(p - 2.0) < 4 * error);
+        const Configuration before = readConfiguration(state);
+        const Configuration after = readConfiguration((test::scratchDir("servo-le") / "run" / "final.config").string());
+        CHECK(after.box.lz < before.box.lz);  // compressed to the higher stress
+        CHECK(after.box.lx == before.box.lx);  // only the height moves
+    }
+
+    TEST_CASE("the yield controller reaches the targets Y_b and Y_m in a micro-rheometer") {
+        // The controller freezes P_b = tau / (mu_c Y_b) and the line force at the end of the transient;
+        // the measured Y then moves only with the drift of tau after freezing. Tolerance: 4 errors of
+        // the measured Y plus the relative drift of tau between the frozen average and the
+        // measurement, times the target.
+        REQUIRE(test::runText("controller-run", c_micro) == 0);
+        const toml::table s = test::readSummary("controller-run");
+        const double tauMeasured = number(s, "wall_shear_stress_Pw");
+        const double frozenPb = number(s, "bulk_pressure_setpoint_Pw");
+        const double tauFrozen = frozenPb * 0.28 * 0.8;  // P_b = tau / (mu_c Y_b), mu_c = 0.28 (defaults)
+        const double drift = std::abs(tauMeasured / tauFrozen - 1);
+        CAPTURE(drift);
+        const double yb = number(s, "yield_bulk_measured"), ybErr = number(s, "yield_bulk_measured_err");
+        const double ym = number(s, "yield_band_measured"), ymErr = number(s, "yield_band_measured_err");
+        CAPTURE(yb);
+        CAPTURE(ybErr);
+        CAPTURE(ym);
+        CAPTURE(ymErr);
+        MESSAGE("controller: Y_b = " << yb << " +- " << ybErr << ", Y_m = " << ym << " +- " << ymErr << ", tau drift "
+                                     << drift);
+        CHECK(std::abs(yb - 0.8) < 4 * ybErr + 0.8 * drift);
+        CHECK(std::abs(ym + 0.3) < 4 * ymErr + 0.3 * drift + 0.8 * drift);
+        // the wall normal stress stays P_w: the layers' forces add up to zero
+        CHECK(std::abs(number(s, "wall_normal_stress_Pw") - 1.0) < 4 * number(s, "wall_normal_stress_Pw_err"));
+    }
+}
+
+TEST_SUITE("unit") {
+    TEST_CASE("the yield controller averages tau over controller_time and sets P_b, the layers and the lines") {
+        ShearCellSettings cell;
+        cell.lx = 10;
+        cell.muC = 0.28;
+        cell.yieldBulk = 0.9;
+        cell.yieldBand = -0.5;
+        cell.hM = 2;
+        cell.controllerTime = 2.0;
+        YieldController controller(cell, 1.0);
+        BodyForceBands bands;
+        bands.lines = true;
+        CHECK(controller.bulkPressure() == 1.0);  // starts where the bands exert nothing
+        const double tau = 0.35, dt = 0.01, start = controller.averagedShearStress();
+        for (int k = 0; k < 200; ++k) controller.update(tau, dt, bands);  // one controller time
+        // exponential average: (1 - dt / T)^(T / dt) of the initial mismatch is left, ~ e^-1
+        const double left = (controller.averagedShearStress() - tau) / (start - tau);
+        CHECK(left == doctest::Approx(std::pow(1 - dt / 2.0, 200)).epsilon(1e-12));
+        CHECK(left == doctest::Approx(std::exp(-1.0)).epsilon(0.01));
+        for (int k = 0; k < 4000; ++k) controller.update(tau, dt, bands);
+        const double pb = tau / (0.28 * 0.9);
+        CHECK(controller.bulkPressure() == doctest::Approx(pb).epsilon(1e-8));
+        CHECK(bands.layerForce == doctest::Approx((pb - 1.0) * 10).epsilon(1e-8));
+        CHECK(bands.lineForce == doctest::Approx((tau - (-0.5) * 0.28 * pb) * 10).epsilon(1e-8));
+        controller.freeze();
+        controller.update(2 * tau, dt, bands);
+        CHECK(controller.bulkPressure() == doctest::Approx(pb).epsilon(1e-8));  // frozen
+        // started from a carried average, P_b is already the target's
+        const YieldController carried(cell, 1.0, tau);
+        CHECK(carried.bulkPressure() == doctest::Approx(pb).epsilon(1e-12));
+    }
+}
+
+TEST_SUITE("physics") {
+    TEST_CASE("the walls answer a pressure step as a damped oscillator of the predicted period") {
+        // Exactly solvable: N columns, each a free grain between a bottom and a top wall grain, all
+        // contacts vertical, frictionless and elastic (e = 1). A symmetric load step moves the walls
+        // oppositely and leaves the grains at rest in the middle, so each wall of mass M hangs on N
+        // springs k_n: M z'' = -N k_n (z - z_inf) - c z'. The gap is a damped oscillator of angular
+        // frequency sqrt(N k_n / M - (c / 2M)^2), decay rate c / 2M and static change
+        // 2 dP L_x / (N k_n). Velocity Verlet at ~1400 steps per period errs by ~1e-6 on the spring;
+        // the dashpot, a velocity-dependent force, enters it at first order in gamma dt = 4e-4: the
+        // tolerances are 1e-3.
+        ContactSettings law;
+        law.kn = 1e4;
+        law.ktOverKn = 0.5;
+        law.restitution = 1.0;
+        law.friction = 0.0;
+        const ContactParams contact = deriveContactParams(law, 1.0);
+        const int columns = 10;
+        const double lx = 10.0, rWall = 0.5, rFree = 0.45, load = 1.0 * lx, loadStep = 0.2 * lx;
+        const double overlap0 = load / columns / law.kn;  // static overlap of each contact under the load
+        const double zFree = rWall + rFree - overlap0, zTop = 2 * zFree;
+        ParticleStore store;
+        WallPair walls;
+        for (int k = 0; k < columns; ++k) {
+            GrainState g;
+            g.x = k + 0.5;
+            g.radius = rWall;
+            g.mass = 0;
+            g.kind = GrainKind::Wall;
+            walls.bottom.grainIds.push_back(store.id[store.add(g)]);
+            g.z = zTop;
+            walls.top.grainIds.push_back(store.id[store.add(g)]);
+            g.z = zFree;
+            g.radius = rFree;
+            g.mass = 1;
+            g.kind = GrainKind::Free;
+            store.add(g);
+        }
+        const double mass = 1000, damping = 2000;
+        walls.top.z = zTop;
+        for (RigidWall* w : {&walls.bottom, &walls.top}) w->mass = mass, w->damping = damping;
+        walls.bottom.appliedFz = load + loadStep;  // the step: both walls pushed harder toward the grains
+        walls.top.appliedFz = -(load + loadStep);
+        StepSettings step;
+        step.dt = timeStep(contact, 50);
+        step.guards = GuardLimits{0.1, 1e3};
+        Simulation sim(std::move(store), PeriodicBox{lx, 10.0, false}, contact, step);
+        sim.attachWalls(walls);
+        std::vector<double> t, g;
+        const double g0 = sim.walls()->gap();
+        while (sim.time() < 3.0) {
+            sim.run(10);
+            t.push_back(sim.time());
+            g.push_back(sim.walls()->gap());
+        }
+        const double omega0 = std::sqrt(columns * law.kn / mass), gamma = damping / (2 * mass);
+        const double omegaPredicted = std::sqrt(omega0 * omega0 - gamma * gamma);
+        const double gInfPredicted = g0 - 2 * loadStep / (columns * law.kn);
+        // g(t) = g_inf + A exp(-gamma t) cos(omega t + phase)
+        const ModelFunction model = [](const Eigen::VectorXd& p, double x) {
+            return p[0] + p[1] * std::exp(-p[2] * x) * std::cos(p[3] * x + p[4]);
+        };
+        Eigen::VectorXd start(5);
+        start << gInfPredicted * (1 + 1e-6), (g0 - gInfPredicted) * 0.9, 1.2 * gamma, 0.9 * omegaPredicted, 0.0;
+        const FitResult fit = fitLevenbergMarquardt(model, t, g, {}, start);
+        REQUIRE(fit.converged);
+        const double omega = std::abs(fit.parameters[3]), decay = fit.parameters[2];
+        MESSAGE("walls: omega = " << omega << " (predicted " << omegaPredicted << ") 1/t0, decay " << decay
+                                  << " (predicted " << gamma << ") 1/t0, static gap change " << g0 - fit.parameters[0]
+                                  << " (predicted " << g0 - gInfPredicted << ") d");
+        CHECK(std::abs(omega / omegaPredicted - 1) < 1e-3);
+        CHECK(std::abs(decay / gamma - 1) < 1e-3);
+        CHECK(std::abs((g0 - fit.parameters[0]) / (g0 - gInfPredicted) - 1) < 1e-4);
+        // the grains stayed where they were (the antisymmetric mode does not move them)
+        for (std::size_t k = 0; k < sim.store().size(); ++k)
+            if (sim.store().kind[k] == GrainKind::Free) CHECK(std::abs(sim.store().z[k] - zFree) < 1e-9);
+    }
+}
