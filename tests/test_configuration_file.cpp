@@ -91,7 +91,7 @@ TEST_SUITE("unit") {
         CHECK(errorOf("hello\n").find("not a dem2d configuration file") != std::string::npos);
         CHECK(errorOf("dem2d-configuration 2\nbox 10 10 0 1 0\n").find("no Lees-Edwards images") != std::string::npos);
         CHECK(errorOf("dem2d-configuration 2\nbox 10 10 1 nan 0\n").find("bad.config:2") != std::string::npos);
-        CHECK(errorOf("dem2d-configuration 2\nbox 10 10 1 0 0\ngrains 1\n0 0 inf 1 0 0 0 0.5 1\n").find("finite") !=
+        CHECK(errorOf("dem2d-configuration 2\nbox 10 10 1 0 0\ngrains 1\n0 0 1e999 1 0 0 0 0.5 1\n").find("bad.config:4") !=
               std::string::npos);
         CHECK(errorOf("dem2d-configuration 2\nbox 10 10 1 0 0\ngrains 1\n0 1 1 1 0 0 0 0.5 1\n").find("mass 0") !=
               std::string::npos);
