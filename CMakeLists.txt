@@ -34,13 +34,6 @@ target_compile_options(dem2d_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
   $<$<BOOL:${DEM2D_WARNINGS_AS_ERRORS}>:-Werror>)
 
-execute_process(COMMAND git rev-parse --short HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE DEM2D_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT DEM2D_GIT_HASH)
-  set(DEM2D_GIT_HASH "unknown")
-endif()
-
 add_subdirectory(core)
 add_subdirectory(kernels)
 add_subdirectory(analysis)

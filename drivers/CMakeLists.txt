@@ -5,7 +5,12 @@
 #   scenes/  one file per scene, starting states (engine, io, analysis)
 file(READ ${CMAKE_SOURCE_DIR}/profiles/defaults.toml DEM2D_DEFAULTS_TOML)
 configure_file(profile_defaults.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/profile_defaults.cpp @ONLY)
-configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
+add_custom_target(dem2d_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/version.hpp.in -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/version.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/write_version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.hpp
+  COMMENT "version.hpp: the commit being built")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/profiles/defaults.toml)
 
 add_subdirectory(engine)
@@ -22,6 +27,7 @@ add_library(dem2d_drivers STATIC
   profile_sampling.cpp)
 target_include_directories(dem2d_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(dem2d_drivers PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(dem2d_drivers dem2d_version)
 target_link_libraries(dem2d_drivers PUBLIC dem2d_scenes dem2d_io dem2d_engine dem2d_analysis
                       tomlplusplus::tomlplusplus fmt::fmt OpenMP::OpenMP_CXX)
 
