@@ -1,5 +1,16 @@
 // Implementation of SimdContactKernel; included only by the per-architecture translation units.
+//
+// Two passes over each colour segment, so that the contact law runs on contacts, not on listed
+// pairs: about a quarter of the listed pairs touch, and once a list ages nearly every batch of
+// listed pairs holds one. Pass 1 gathers positions and radii only, finds the touching pairs and
+// compacts them (with their separation) into a per-thread buffer; the open pairs' springs are
+// zeroed, as the law would. Pass 2 evaluates the law on full batches of contacts. Inside one
+// colour no grain appears twice, so the order of its pairs changes no grain's summation order:
+// forces and springs equal the reference's bit for bit.
 #pragma once
+
+#include <bit>
+#include <immintrin.h>
 
 #include <xsimd/xsimd.hpp>
 
@@ -35,6 +46,44 @@ inline void accumulatePair(ParticleStore& s, std::int64_t i, std::int64_t j, dou
     }
 }
 
+// The touching pairs of one colour segment, compacted by pass 1: grain indices, pair index and
+// the separation (minimum image) with its z image. One per thread, grown as needed.
+struct ContactBuffer {
+    AlignedVector<std::int64_t> i, j, pair;
+    AlignedVector<double> dx, dz, image;
+    void reserve(std::size_t n) {
+        if (i.size() >= n) return;
+        for (auto* v : {&i, &j, &pair}) v->resize(n);
+        for (auto* v : {&dx, &dz, &image}) v->resize(n);
+    }
+};
+
+template <class Arch>
+ContactBuffer& threadContactBuffer() {
+    static thread_local ContactBuffer buffer;
+    return buffer;
+}
+
+// Bit l set where lane l of the mask is true.
+template <class Arch>
+std::uint32_t laneMask(const xsimd::batch_bool<double, Arch>& mask) {
+    if constexpr (std::is_same_v<Arch, xsimd::avx512f>) return static_cast<std::uint32_t>(static_cast<__mmask8>(mask));
+    else return static_cast<std::uint32_t>(_mm256_movemask_pd(mask));
+}
+
+// Appends the lanes of v whose bit is set in mask to out (packed, in lane order).
+template <class Arch, class T>
+void compressStore(const xsimd::batch<T, Arch>& v, std::uint32_t mask, T* out) {
+    if constexpr (std::is_same_v<Arch, xsimd::avx512f>) {
+        if constexpr (std::is_same_v<T, double>) _mm512_mask_compressstoreu_pd(out, static_cast<__mmask8>(mask), v);
+        else _mm512_mask_compressstoreu_epi64(out, static_cast<__mmask8>(mask), v);
+    } else {
+        alignas(64) T lanes[xsimd::batch<T, Arch>::size];
+        v.store_aligned(lanes);
+        for (std::size_t n = 0; mask != 0; mask &= mask - 1) out[n++] = lanes[std::countr_zero(mask)];
+    }
+}
+
 }  // namespace simd_detail
 
 template <class Arch, Friction friction, Precision precision>
@@ -44,25 +93,28 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
     using Real = xsimd::batch<double, Arch>;
     using Index = xsimd::batch<std::int64_t, Arch>;
     constexpr std::size_t c_lanes = Real::size;
+    constexpr std::uint32_t c_allLanes = (1u << c_lanes) - 1;
     const Real zero(0.0), one(1.0);
     const Real lx(box.lx), lz(box.lz), offset(box.shearOffset), shearVelocity(box.shearVelocity);
+    alignas(64) std::int64_t laneOffsets[c_lanes];
+    for (std::size_t l = 0; l < c_lanes; ++l) laneOffsets[l] = static_cast<std::int64_t>(l);
+    const Index lane = Index::load_aligned(laneOffsets);
 
-    // diagnostics accumulated lane-wise over the range, reduced once at the end
-    Real contacts(0.0), virialXX(0.0), virialZZ(0.0), virialXZ(0.0), virialZX(0.0);
-    Real bestFraction(0.0), bestPair(-1.0);
-    alignas(64) double pairIndex[c_lanes];
+    simd_detail::ContactBuffer& buffer = simd_detail::threadContactBuffer<Arch>();
+    buffer.reserve(range.end - range.begin + c_lanes);
+    std::size_t contacts = 0;
 
+    // ---- pass 1: which listed pairs touch, and their separation --------------------------------
     std::size_t p = range.begin;
     for (; p + c_lanes <= range.end; p += c_lanes) {
         const Index i = Index::load_unaligned(&pairs.i[p]);
         const Index j = Index::load_unaligned(&pairs.j[p]);
-        const Real xI = Real::gather(s.x.data(), i), xJ = Real::gather(s.x.data(), j);
-        const Real zI = Real::gather(s.z.data(), i), zJ = Real::gather(s.z.data(), j);
         const Real ri = Real::gather(s.radius.data(), i), rj = Real::gather(s.radius.data(), j);
         const Real sumR = ri + rj;
-
         // separation and minimum image, as PeriodicBox::minimumImage does it, in double
         // except for the float variant, which rounds the positions first
+        const Real xI = Real::gather(s.x.data(), i), xJ = Real::gather(s.x.data(), j);
+        const Real zI = Real::gather(s.z.data(), i), zJ = Real::gather(s.z.data(), j);
         Real dx, dz, image(0.0);
         if constexpr (precision == Precision::Float) {
             using Narrow = simd_detail::NarrowBatch<Arch>;
@@ -88,11 +140,46 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
             }
             dx = dx - lx * xsimd::nearbyint(dx / lx);
         }
-        // most listed pairs are within the skin but not touching: skip whole batches early
-        if (xsimd::none(dx * dx + dz * dz < sumR * sumR)) {
-            Real(0.0).store_unaligned(&pairs.xi[p]);  // what the law does to open contacts
-            continue;
+        // the law's own touching test (contactGeometry), on the same bits
+        const auto touching = dx * dx + dz * dz < sumR * sumR;
+        const std::uint32_t mask = simd_detail::laneMask<Arch>(touching);
+        if (mask != c_allLanes) {
+            // open pairs lose their spring, as the law does to them; touching ones are rewritten in pass 2
+            const Real xi = Real::load_unaligned(&pairs.xi[p]);
+            xsimd::select(touching, xi, zero).store_unaligned(&pairs.xi[p]);
         }
+        if (mask == 0) continue;
+        simd_detail::compressStore<Arch>(i, mask, &buffer.i[contacts]);
+        simd_detail::compressStore<Arch>(j, mask, &buffer.j[contacts]);
+        simd_detail::compressStore<Arch>(Index(static_cast<std::int64_t>(p)) + lane, mask, &buffer.pair[contacts]);
+        simd_detail::compressStore<Arch>(dx, mask, &buffer.dx[contacts]);
+        simd_detail::compressStore<Arch>(dz, mask, &buffer.dz[contacts]);
+        simd_detail::compressStore<Arch>(image, mask, &buffer.image[contacts]);
+        contacts += static_cast<std::size_t>(std::popcount(mask));
+    }
+
+    // the range's tail, fewer pairs than lanes: the same law on scalars, in double whatever the variant
+    for (; p < range.end; ++p) {
+        const auto i = pairs.i[p], j = pairs.j[p];
+        const PairState<double> pair = gatherPair(s, box, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+        const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[p], dt);
+        simd_detail::accumulatePair(s, i, j, pair.dx, pair.dz, pair.ri, pair.rj, f.fx, f.fz, f.torqueI, f.torqueJ,
+                                    f.overlap, diag);
+    }
+
+    // ---- pass 2: the law on full batches of contacts --------------------------------------------
+    // diagnostics accumulated lane-wise, reduced once at the end
+    Real contactCount(0.0), virialXX(0.0), virialZZ(0.0), virialXZ(0.0), virialZX(0.0);
+    Real bestFraction(0.0), bestPair(-1.0);
+    alignas(64) double pairIndex[c_lanes];
+    std::size_t c = 0;
+    for (; c + c_lanes <= contacts; c += c_lanes) {
+        const Index i = Index::load_aligned(&buffer.i[c]);
+        const Index j = Index::load_aligned(&buffer.j[c]);
+        const Index pair = Index::load_aligned(&buffer.pair[c]);
+        const Real dx = Real::load_aligned(&buffer.dx[c]), dz = Real::load_aligned(&buffer.dz[c]);
+        const Real image = Real::load_aligned(&buffer.image[c]);
+        const Real ri = Real::gather(s.radius.data(), i), rj = Real::gather(s.radius.data(), j);
         const Real dvx = Real::gather(s.vx.data(), i) - Real::gather(s.vx.data(), j) - image * shearVelocity;
         const Real dvz = Real::gather(s.vz.data(), i) - Real::gather(s.vz.data(), j);
         Real omegai = zero, omegaj = zero;
@@ -102,7 +189,7 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
         }
         const Real invMassSum = Real::gather(s.invMass.data(), i) + Real::gather(s.invMass.data(), j);
 
-        Real xi = Real::load_unaligned(&pairs.xi[p]);
+        Real xi = Real::gather(pairs.xi.data(), pair);
         PairForce<Real> f;
         if constexpr (precision == Precision::Double) {
             const PairState<Real> st{dx, dz, dvx, dvz, ri, rj, omegai, omegaj, invMassSum};
@@ -127,10 +214,10 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
             xi = widen(nxi);
             f = {widen(nf.fx), widen(nf.fz), widen(nf.torqueI), widen(nf.torqueJ), widen(nf.overlap)};
         }
-        xi.store_unaligned(&pairs.xi[p]);
+        xi.scatter(pairs.xi.data(), pair);
 
-        // conflict-free scatter: within a colour every grain sits in one lane at most;
-        // non-touching lanes add exactly zero, as the reference skips them
+        // conflict-free scatter: within a colour every grain sits in one lane at most; a lane
+        // whose float overlap rounded to zero adds exactly zero, as the reference skips it
         (Real::gather(s.fx.data(), i) + f.fx).scatter(s.fx.data(), i);
         (Real::gather(s.fz.data(), i) + f.fz).scatter(s.fz.data(), i);
         (Real::gather(s.fx.data(), j) - f.fx).scatter(s.fx.data(), j);
@@ -141,18 +228,18 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
         }
 
         const auto touching = f.overlap > zero;
-        contacts = contacts + xsimd::select(touching, one, zero);
+        contactCount = contactCount + xsimd::select(touching, one, zero);
         virialXX = virialXX + dx * f.fx;
         virialZZ = virialZZ + dz * f.fz;
         virialXZ = virialXZ + dx * f.fz;
         virialZX = virialZX + dz * f.fx;
-        const Real fraction = f.overlap / sumR;
-        for (std::size_t l = 0; l < c_lanes; ++l) pairIndex[l] = static_cast<double>(p + l);
+        const Real fraction = f.overlap / (ri + rj);
+        for (std::size_t l = 0; l < c_lanes; ++l) pairIndex[l] = static_cast<double>(buffer.pair[c + l]);
         const auto better = fraction > bestFraction;
         bestFraction = xsimd::select(better, fraction, bestFraction);
         bestPair = xsimd::select(better, Real::load_aligned(pairIndex), bestPair);
     }
-    diag.contacts += static_cast<std::size_t>(xsimd::hadd(contacts));
+    diag.contacts += static_cast<std::size_t>(xsimd::hadd(contactCount));
     diag.virialXX += xsimd::hadd(virialXX);
     diag.virialZZ += xsimd::hadd(virialZZ);
     diag.virialXZ += xsimd::hadd(virialXZ);
@@ -168,11 +255,12 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
             diag.maxOverlapIdJ = s.id[pairs.j[q]];
         }
 
-    // the tail, fewer pairs than lanes: the same law on scalars, in double whatever the variant
-    for (; p < range.end; ++p) {
-        const auto i = pairs.i[p], j = pairs.j[p];
+    // the last contacts, fewer than lanes: the scalar law, in double whatever the variant
+    for (; c < contacts; ++c) {
+        const auto i = buffer.i[c], j = buffer.j[c];
+        const auto q = static_cast<std::size_t>(buffer.pair[c]);
         const PairState<double> pair = gatherPair(s, box, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
-        const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[p], dt);
+        const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[q], dt);
         simd_detail::accumulatePair(s, i, j, pair.dx, pair.dz, pair.ri, pair.rj, f.fx, f.fz, f.torqueI, f.torqueJ,
                                     f.overlap, diag);
     }

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <string>
 
+#include "kernels/contact_law.hpp"
 #include "kernels/kernel_table.hpp"
 #include "scenes/packing_preparation.hpp"
 #include "scene_fixtures.hpp"
 #include "profile_loader.hpp"
+#include "run_fixtures.hpp"
 #include "scenes/shear_cell_scene.hpp"
 
 using namespace dem2d;
@@ -31,8 +33,10 @@ Fixture densePacking(double friction) {
     f.params = deriveContactParams(test::paperContact(0.9, friction), 1.0);
     const PeriodicBox box{14, 14, true};
     Simulation sim(test::randomGas(101, box, 9, 2.0), box, f.params, test::stepSettings(f.params, 50));
-    PreparationSettings squeeze{0.05, 0.02, 1e-9, 16.0};
+    PreparationSettings squeeze{0.2, 0.02, 1e-9, 40.0};
     compressToPressure(sim, 1.0, squeeze);
+    // dense: a contact network spans the box (a frictionless packing at P = 1 has ~2 contacts per grain)
+    REQUIRE(sim.forces().contacts >= sim.store().size());
     f.store = sim.store();
     f.box = sim.box();
     f.list = sim.neighborList();
@@ -51,7 +55,8 @@ Fixture shearCell() {
     f.params = deriveContactParams(profile.contact, 1.0);
     Simulation sim(std::move(cell.store), cell.box, f.params, test::stepSettings(f.params, 50));
     sim.attachWalls(cell.walls);
-    sim.run(6000);
+    sim.run(45000);  // 20 t0: the walls close in on the grains
+    REQUIRE(2 * sim.forces().contacts >= cell.freeGrains);  // a sheared cell: ~1 contact per grain
     f.store = sim.store();
     f.box = sim.box();
     f.list = sim.neighborList();
@@ -111,17 +116,30 @@ void runKernel(const ContactKernel& k, Fixture& f, std::size_t chunkSize, ForceD
             k.compute(f.params, f.store, pairs, f.box, f.dt, {a, std::min(pairs.colourStart[c + 1], a + chunkSize)}, diag);
 }
 
-// The worst force or torque difference of a kernel from the reference, relative to the largest
-// reference force or torque, over all grains.
+// The largest contact force (normal and tangential) of the fixture's pairs: the scale of rounding
+// errors. A grain's net force is not: near equilibrium it is a small residue of its contact forces.
+double largestContactForce(const Fixture& f) {
+    double largest = 1e-300;
+    const PairList& pairs = f.list.pairs();
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+        double xi = pairs.xi[p];
+        const auto pair = gatherPair(f.store, f.box, static_cast<std::uint32_t>(pairs.i[p]), static_cast<std::uint32_t>(pairs.j[p]));
+        const PairForce<double> c = f.params.friction > 0 ? hookeContact<Friction::Coulomb>(f.params, pair, xi, 0.0)
+                                                          : hookeContact<Friction::Off>(f.params, pair, xi, 0.0);
+        largest = std::max(largest, std::hypot(c.fx, c.fz));
+    }
+    return largest;
+}
+
+// The worst force or torque difference of a kernel from the reference over all grains, relative
+// to the largest contact force (torques over the largest contact force times a radius, 0.6 d).
 double worstRelativeDifference(const Fixture& got, const Fixture& expected) {
-    double scale = 1e-300, worst = 0;
-    for (std::size_t g = 0; g < got.store.size(); ++g)
-        scale = std::max({scale, std::abs(expected.store.fx[g]), std::abs(expected.store.fz[g]),
-                          std::abs(expected.store.torque[g])});
+    const double scale = largestContactForce(expected);
+    double worst = 0;
     for (std::size_t g = 0; g < got.store.size(); ++g)
         worst = std::max({worst, std::abs(got.store.fx[g] - expected.store.fx[g]) / scale,
                           std::abs(got.store.fz[g] - expected.store.fz[g]) / scale,
-                          std::abs(got.store.torque[g] - expected.store.torque[g]) / scale});
+                          std::abs(got.store.torque[g] - expected.store.torque[g]) / (0.6 * scale)});
     return worst;
 }
 
@@ -170,10 +188,10 @@ void compareWithReference(Fixture base) {
 // Mixed and float variants against the reference, within bounds derived from float rounding
 // (eps_f = 2^-24 relative per operation):
 //  - mixed: the geometry is double, so only the force arithmetic rounds: a few tens of eps_f
-//    of the largest force; bound 100 eps_f. The contact set is the double one, exactly.
+//    of the largest contact force; bound 100 eps_f. The contact set is the double one, exactly.
 //  - float: positions are rounded to float first, an error up to eps_f |x| per coordinate,
 //    so the separation can be off by 2 eps_f max|x| and a normal force by kn times that;
-//    bound 4 kn eps_f max|x| of the largest force (and 100 eps_f, whichever is larger).
+//    bound 4 kn eps_f max|x| of the largest contact force (and 100 eps_f, whichever is larger).
 //    Contacts this close to touching may open or close: at most 1 % of them.
 void compareReducedPrecision(Fixture base) {
     const Friction friction = base.params.friction > 0 ? Friction::Coulomb : Friction::Off;
@@ -181,11 +199,10 @@ void compareReducedPrecision(Fixture base) {
     ForceDiagnostics expectedDiag;
     runKernel(selectKernel(Backend::Reference, friction), expected, 0, expectedDiag);
     const double epsF = std::ldexp(1.0, -24);
-    double maxAbsPosition = 0, largestForce = 1e-300;
+    double maxAbsPosition = 0;
+    const double largestForce = largestContactForce(base);
     for (std::size_t g = 0; g < base.store.size(); ++g) {
         maxAbsPosition = std::max({maxAbsPosition, std::abs(base.store.x[g]), std::abs(base.store.z[g])});
-        largestForce = std::max({largestForce, std::abs(expected.store.fx[g]), std::abs(expected.store.fz[g]),
-                                 std::abs(expected.store.torque[g])});
     }
     int variants = 0;
     for (const ContactKernel& k : contactKernels()) {
@@ -205,13 +222,15 @@ void compareReducedPrecision(Fixture base) {
             CAPTURE(chunk);
             CAPTURE(bound);
             CHECK(worst <= bound);
-            CHECK(worst > 0);  // the arithmetic really is reduced (a double kernel would give 0)
+            // the arithmetic really is reduced (a double kernel would give 0); a range with fewer
+            // contacts than lanes runs the double tail only, so this holds for whole colours
+            if (chunk > 11) CHECK(worst > 0);
             if (k.precision == Precision::Mixed) CHECK(diag.contacts == expectedDiag.contacts);
             else
                 CHECK(std::abs(static_cast<double>(diag.contacts) - static_cast<double>(expectedDiag.contacts)) <=
                       0.01 * static_cast<double>(expectedDiag.contacts) + 1);
             MESSAGE(base.name << ", " << k.name << ", chunk " << chunk << ": worst relative difference " << worst
-                              << " (bound " << bound << ")");
+                              << " (bound " << bound << "), " << diag.contacts << " contacts");
             ++variants;
         }
     }
@@ -283,8 +302,6 @@ TEST_SUITE("variant") {
         CHECK(first.pairs().colourStart == second.pairs().colourStart);
     }
 }
-
-#include "run_fixtures.hpp"
 
 TEST_SUITE("variant") {
     TEST_CASE("a shear-cell run with the SIMD kernel reproduces the reference run and its profiles") {
