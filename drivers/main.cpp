@@ -8,6 +8,7 @@
 #include "analyze_command.hpp"
 #include "io/checkpoint_file.hpp"
 #include "scenes/starting_state.hpp"
+#include "kernels/kernel_choice.hpp"
 #include "kernels/kernel_table.hpp"
 #include "profile_loader.hpp"
 #include "run_command.hpp"
@@ -96,6 +97,17 @@ int main(int argc, char** argv) {
             for (const auto& k : dem2d::contactKernels())
                 fmt::print("{:36} precision={:6} runs here: {}\n", k.name, dem2d::precisionName(k.precision),
                            dem2d::runsHere(k) ? "yes" : "no");
+            fmt::print("\nkernel = \"simd\" picks the fastest variant on this CPU, measured at start-up (ns per listed "
+                       "pair, one sweep of a synthetic 8192-grain packing, best of 15):\n");
+            for (const auto friction : {dem2d::Friction::Coulomb, dem2d::Friction::Off})
+                for (const auto precision : {dem2d::Precision::Double, dem2d::Precision::Mixed, dem2d::Precision::Float}) {
+                    const auto timings = dem2d::timeSimdKernels(friction, precision);
+                    const auto& chosen = dem2d::fastestSimdKernel(friction, precision);
+                    std::string line;
+                    for (const auto& t : timings) line += fmt::format("  {} {:.2f}", t.kernel->name, t.nsPerPair);
+                    fmt::print("{:5} {:6}{}  -> {}\n", friction == dem2d::Friction::Coulomb ? "f > 0" : "f = 0",
+                               dem2d::precisionName(precision), line, chosen.name);
+                }
             return 0;
         }
     } catch (const dem2d::CheckpointError& e) {

@@ -10,7 +10,16 @@
 #include "core/periodic_box.hpp"
 #include "variant_axes.hpp"
 
+// Each translation unit compiled with an instruction set of its own (simd_kernel_<arch>.cpp sets
+// DEM2D_KERNEL_ARCH) sees the law in an inline namespace named after it. Its out-of-line copies
+// (at -O0 nothing is inlined) then have names of their own and can never stand in, at link time,
+// for the portable copies the reference kernel uses.
+#ifndef DEM2D_KERNEL_ARCH
+#define DEM2D_KERNEL_ARCH portable
+#endif
+
 namespace dem2d {
+inline namespace DEM2D_KERNEL_ARCH {
 
 // Scalar counterparts of the SIMD operations the law uses, found by overload
 // resolution for double and by argument-dependent lookup for SIMD batches.
@@ -26,13 +35,26 @@ struct PairState {
     T invMassSum;      // 1/m_i + 1/m_j (reduced, 1/m)
 };
 
+// PeriodicBox::minimumImage, the same operations in the same order (tested bit for bit), in this
+// namespace so that every instruction set has its own copy.
+inline int minimumImage(const PeriodicBox& box, double& dx, double& dz) {
+    int k = 0;
+    if (box.periodicZ && std::abs(dz) > 0.5 * box.lz) {
+        k = static_cast<int>(std::nearbyint(dz / box.lz));
+        dz -= k * box.lz;
+        dx -= k * box.shearOffset;
+    }
+    if (std::abs(dx) > 0.5 * box.lx) dx -= box.lx * std::nearbyint(dx / box.lx);
+    return k;
+}
+
 // The relative state of grains i and j of the store: minimum image, and the
 // Lees-Edwards velocity of j's image when the pair crosses a sheared boundary.
 inline PairState<double> gatherPair(const ParticleStore& s, const PeriodicBox& box, std::uint32_t i, std::uint32_t j) {
     PairState<double> pair{};
     pair.dx = s.x[i] - s.x[j];
     pair.dz = s.z[i] - s.z[j];
-    const int image = box.minimumImage(pair.dx, pair.dz);
+    const int image = minimumImage(box, pair.dx, pair.dz);
     pair.dvx = s.vx[i] - s.vx[j] - image * box.shearVelocity;
     pair.dvz = s.vz[i] - s.vz[j];
     pair.ri = s.radius[i];
@@ -128,4 +150,5 @@ inline PairForce<T> hookeContact(const ContactParams& p, const PairState<T>& s, 
     return contactForce<friction>(p, s, contactGeometry(s), xi, dt);
 }
 
+}  // namespace DEM2D_KERNEL_ARCH
 }  // namespace dem2d

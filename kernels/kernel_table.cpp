@@ -7,6 +7,7 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include "kernel_choice.hpp"
 #include "reference_kernel.hpp"
 #include "simd_kernel.hpp"
 
@@ -66,11 +67,14 @@ const std::array<ContactKernel, 14> c_kernels{{
 std::span<const ContactKernel> contactKernels() { return c_kernels; }
 
 bool runsHere(const ContactKernel& kernel) {
-    const auto available = xsimd::available_architectures();
+    // every instruction-set flag its translation unit is compiled with (kernels/CMakeLists.txt)
     switch (kernel.arch) {
         case SimdArch::None: return true;
-        case SimdArch::Avx2: return available.avx2 != 0;
-        case SimdArch::Avx512: return available.avx512f != 0 && available.avx512dq != 0;
+        case SimdArch::Avx2: return __builtin_cpu_supports("avx2");
+        case SimdArch::Avx512:
+            return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                   __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512bw") &&
+                   __builtin_cpu_supports("avx512vl");
     }
     return false;
 }
@@ -79,14 +83,11 @@ const ContactKernel& selectKernel(Backend backend, Friction friction, Precision 
     if (backend == Backend::Reference && precision != Precision::Double)
         throw std::invalid_argument("the reference kernel is double precision only: use kernel = \"simd\" for "
                                     "precision = \"" + std::string(precisionName(precision)) + "\"");
+    if (backend == Backend::Simd) return fastestSimdKernel(friction, precision);
     const ContactKernel* best = nullptr;
     for (const auto& k : c_kernels)
-        if (k.backend == backend && k.friction == friction && k.precision == precision && runsHere(k))
-            if (!best || static_cast<int>(k.arch) > static_cast<int>(best->arch)) best = &k;
-    if (!best)
-        throw std::invalid_argument(backend == Backend::Simd
-                                        ? "no SIMD kernel runs on this CPU (needs AVX2 or AVX-512): use kernel = \"reference\""
-                                        : "no contact kernel built for the requested backend and friction");
+        if (k.backend == backend && k.friction == friction && k.precision == precision && runsHere(k)) best = &k;
+    if (!best) throw std::invalid_argument("no contact kernel built for the requested backend and friction");
     return *best;
 }
 

@@ -35,8 +35,8 @@ std::span<const ContactKernel> contactKernels();
 // Whether this CPU can run the variant.
 bool runsHere(const ContactKernel& kernel);
 
-// The variant for these axes (for Simd, the widest architecture this CPU runs);
-// throws std::invalid_argument if none is usable (the reference is double only).
+// The variant for these axes (for Simd, the fastest this CPU runs, measured once per process:
+// kernel_choice.hpp); throws std::invalid_argument if none is usable (the reference is double only).
 const ContactKernel& selectKernel(Backend backend, Friction friction, Precision precision = Precision::Double);
 
 // A variant by its name; throws std::invalid_argument listing the names.

@@ -21,6 +21,7 @@
 namespace dem2d {
 
 namespace simd_detail {
+inline namespace DEM2D_KERNEL_ARCH {
 
 // The diagnostics and scatter of one pair, exactly as the reference kernel does them.
 inline void accumulatePair(ParticleStore& s, std::int64_t i, std::int64_t j, double dx, double dz, double ri,
@@ -64,6 +65,9 @@ ContactBuffer& threadContactBuffer() {
     return buffer;
 }
 
+// (Gathers and scatters are xsimd's element-wise ones: measured on this project's AMD EPYC,
+// the hardware vgatherqpd / vscatterqpd make the kernel about 1.5x slower.)
+
 // Bit l set where lane l of the mask is true.
 template <class Arch>
 std::uint32_t laneMask(const xsimd::batch_bool<double, Arch>& mask) {
@@ -71,19 +75,37 @@ std::uint32_t laneMask(const xsimd::batch_bool<double, Arch>& mask) {
     else return static_cast<std::uint32_t>(_mm256_movemask_pd(mask));
 }
 
-// Appends the lanes of v whose bit is set in mask to out (packed, in lane order).
+// For AVX2: the permutation (in 32-bit elements) that moves the 64-bit lanes selected by a
+// 4-bit mask to the front, in lane order, one row per mask.
+struct CompressTable {
+    alignas(32) std::int32_t rows[16][8];
+    constexpr CompressTable() : rows{} {
+        for (int mask = 0; mask < 16; ++mask) {
+            int n = 0;
+            for (int lane = 0; lane < 4; ++lane)
+                if (mask & (1 << lane)) rows[mask][2 * n] = 2 * lane, rows[mask][2 * n + 1] = 2 * lane + 1, ++n;
+        }
+    }
+};
+inline constexpr CompressTable c_compressTable{};
+
+// Writes the lanes of v whose bit is set in mask to out, packed in lane order. It may write
+// garbage up to a whole batch past the packed lanes: out must have a batch of room.
 template <class Arch, class T>
 void compressStore(const xsimd::batch<T, Arch>& v, std::uint32_t mask, T* out) {
     if constexpr (std::is_same_v<Arch, xsimd::avx512f>) {
         if constexpr (std::is_same_v<T, double>) _mm512_mask_compressstoreu_pd(out, static_cast<__mmask8>(mask), v);
         else _mm512_mask_compressstoreu_epi64(out, static_cast<__mmask8>(mask), v);
     } else {
-        alignas(64) T lanes[xsimd::batch<T, Arch>::size];
-        v.store_aligned(lanes);
-        for (std::size_t n = 0; mask != 0; mask &= mask - 1) out[n++] = lanes[std::countr_zero(mask)];
+        const __m256i permutation = _mm256_load_si256(reinterpret_cast<const __m256i*>(c_compressTable.rows[mask]));
+        if constexpr (std::is_same_v<T, double>)
+            _mm256_storeu_pd(out, _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(v), permutation)));
+        else
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), _mm256_permutevar8x32_epi32(v, permutation));
     }
 }
 
+}  // namespace DEM2D_KERNEL_ARCH
 }  // namespace simd_detail
 
 template <class Arch, Friction friction, Precision precision>

@@ -2,16 +2,19 @@
 // for the mixed- and float-precision SIMD kernels.
 //
 // Include only from a translation unit compiled for the architecture it uses: the
-// conversions are intrinsics of that instruction set. Each float batch type is used by one
-// translation unit only (sse4_2 floats by the AVX2 one, avx2 floats by the AVX-512 one), so
-// no inline xsimd function is compiled under two different sets of flags.
+// conversions are intrinsics of that instruction set; like the law, they live in the
+// translation unit's DEM2D_KERNEL_ARCH namespace. Each float batch type is used by one
+// translation unit only (sse4_2 floats by the AVX2 one, avx2 floats by the AVX-512 one).
 #pragma once
 
 #include <immintrin.h>
 
 #include <xsimd/xsimd.hpp>
 
+#include "contact_law.hpp"  // DEM2D_KERNEL_ARCH
+
 namespace dem2d::simd_detail {
+inline namespace DEM2D_KERNEL_ARCH {
 
 template <class Arch>
 struct NarrowArch;  // the architecture whose float batch has the lanes of batch<double, Arch>
@@ -52,4 +55,5 @@ inline auto narrowMask(const xsimd::batch_bool<double, Arch>& mask) {
     return narrow(xsimd::select(mask, Wide(1.0), Wide(0.0))) > NarrowBatch<Arch>(0.0f);
 }
 
+}  // namespace DEM2D_KERNEL_ARCH
 }  // namespace dem2d::simd_detail

@@ -335,3 +335,23 @@ checkpoint_interval = 0
         }
     }
 }
+
+TEST_SUITE("unit") {
+    TEST_CASE("the law's minimum image is PeriodicBox's, bit for bit") {
+        // the kernels keep their own copy (per instruction set, contact_law.hpp): it must not drift
+        Random random(5);
+        for (const bool periodicZ : {false, true}) {
+            PeriodicBox box{13.7, 9.1, periodicZ};
+            box.shearOffset = periodicZ ? 4.3 : 0.0;
+            for (int k = 0; k < 100000; ++k) {
+                double dx = random.uniform(-30, 30), dz = random.uniform(-20, 20);
+                double ex = dx, ez = dz;
+                const int a = box.minimumImage(dx, dz);
+                const int b = minimumImage(box, ex, ez);
+                REQUIRE(a == b);
+                REQUIRE(dx == ex);
+                REQUIRE(dz == ez);
+            }
+        }
+    }
+}
