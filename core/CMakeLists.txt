@@ -10,3 +10,7 @@ add_library(dem2d_core STATIC
   stability_guard.cpp)
 target_include_directories(dem2d_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(dem2d_core PUBLIC dem2d_options)
+# the integrator's wrap and the rebuild test select instead of branching; GCC if-converts (and so
+# vectorises) such loops only when it may assume that floating-point operations do not trap,
+# which dem2d never asks them to do (results are unchanged: the same IEEE operations)
+set_source_files_properties(velocity_verlet.cpp neighbor_list.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

@@ -29,6 +29,40 @@ bool NeighborList::needsRebuild(const ParticleStore& store, const PeriodicBox& b
     return movedTooFar(store, box, 0, n);
 }
 
+namespace {
+
+// PeriodicBox::minimumImage's number of periods, without a branch (0 inside half a period).
+inline double imagePeriods(double d, double period) {
+    const double periods = std::nearbyint(d / period);
+    return std::abs(d) > 0.5 * period ? periods : 0.0;
+}
+
+// How many grains of [begin, end) moved (from the affine flow) by more than sqrt(limit2) since
+// the build: the same arithmetic as minimumImage and the affine correction, written without
+// branches and counted rather than stopped at the first (restrict arrays, an AVX2 clone chosen at
+// load time) so that the loop vectorises. A list is usually still valid: the whole range is read.
+template <bool periodicZ>
+__attribute__((target_clones("avx2", "default"))) std::size_t countMovedTooFar(
+    const double* __restrict x, const double* __restrict z, const double* __restrict x0,
+    const double* __restrict z0, const PeriodicBox box, double offsetChange, double limit2, std::size_t begin,
+    std::size_t end) {
+    std::size_t over = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+        double dx = x[k] - x0[k], dz = z[k] - z0[k];
+        if constexpr (periodicZ) {
+            const double periods = imagePeriods(dz, box.lz);
+            dz -= periods * box.lz;
+            dx -= periods * box.shearOffset;
+        }
+        dx -= box.lx * imagePeriods(dx, box.lx);
+        dx -= offsetChange * (z0[k] + 0.5 * dz - 0.5 * box.lz) / box.lz;  // 0 without shear
+        over += dx * dx + dz * dz > limit2 ? 1 : 0;
+    }
+    return over;
+}
+
+}  // namespace
+
 bool NeighborList::movedTooFar(const ParticleStore& store, const PeriodicBox& box, std::size_t begin,
                                std::size_t end) const {
     // Under Lees-Edwards shear, displacements are measured from the affine flow
@@ -40,14 +74,12 @@ bool NeighborList::movedTooFar(const ParticleStore& store, const PeriodicBox& bo
     const double budget = 0.5 * (skin_ - std::abs(offsetChange) * cutoff_ / box.lz);
     if (budget <= 0) return true;
     const double limit2 = budget * budget;
-    for (std::size_t k = begin; k < end; ++k) {
-        double dx = store.x[k] - x0_[k];
-        double dz = store.z[k] - z0_[k];
-        box.minimumImage(dx, dz);
-        if (offsetChange != 0) dx -= offsetChange * (z0_[k] + 0.5 * dz - 0.5 * box.lz) / box.lz;
-        if (dx * dx + dz * dz > limit2) return true;
-    }
-    return false;
+    const std::size_t over =
+        box.periodicZ ? countMovedTooFar<true>(store.x.data(), store.z.data(), x0_.data(), z0_.data(), box,
+                                               offsetChange, limit2, begin, end)
+                      : countMovedTooFar<false>(store.x.data(), store.z.data(), x0_.data(), z0_.data(), box,
+                                                offsetChange, limit2, begin, end);
+    return over > 0;
 }
 
 void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {

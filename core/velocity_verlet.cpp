@@ -1,32 +1,90 @@
 // Velocity-Verlet half kicks and drift over the SoA store.
 #include "velocity_verlet.hpp"
 
+#include <cmath>
+
 namespace dem2d {
+
+namespace {
+
+// restrict parameters (no aliasing tests) and an AVX2 clone chosen at load time
+template <Rotation rotation>
+__attribute__((target_clones("avx2", "default"))) void halfKickLoop(
+    double* __restrict vx, double* __restrict vz, double* __restrict omega, const double* __restrict fx,
+    const double* __restrict fz, const double* __restrict torque, const double* __restrict invMass,
+    const double* __restrict invInertia, double dt, std::size_t begin, std::size_t end) {
+    const double h = 0.5 * dt;
+    for (std::size_t k = begin; k < end; ++k) {
+        vx[k] += h * fx[k] * invMass[k];
+        vz[k] += h * fz[k] * invMass[k];
+        if constexpr (rotation == Rotation::On) omega[k] += h * torque[k] * invInertia[k];
+    }
+}
+
+}  // namespace
 
 template <Rotation rotation>
 void halfKick(ParticleStore& s, double dt, GrainRange range) {
-    const double h = 0.5 * dt;
-    for (std::size_t k = range.begin; k < range.end; ++k) {
-        s.vx[k] += h * s.fx[k] * s.invMass[k];
-        s.vz[k] += h * s.fz[k] * s.invMass[k];
-        if constexpr (rotation == Rotation::On) s.omega[k] += h * s.torque[k] * s.invInertia[k];
-    }
+    halfKickLoop<rotation>(s.vx.data(), s.vz.data(), s.omega.data(), s.fx.data(), s.fz.data(), s.torque.data(),
+                           s.invMass.data(), s.invInertia.data(), dt, range.begin, range.end);
 }
 
 template void halfKick<Rotation::Off>(ParticleStore&, double, GrainRange);
 template void halfKick<Rotation::On>(ParticleStore&, double, GrainRange);
 
+namespace {
+
+// PeriodicBox::wrap written without branches, for a vectorisable loop: the number of periods is
+// computed for every grain and kept only where the grain left the box, so a grain inside it
+// removes exactly 0 periods. The same operations on the same values: the same bits.
+inline double periodsOutside(double v, double period) {
+    const double periods = std::floor(v / period);
+    return (v < 0) | (v >= period) ? periods : 0.0;  // | not ||: no branch
+}
+
+// The loop takes the arrays as restrict parameters, so that it needs no aliasing tests.
+// target_clones: an AVX2 copy of the loop for CPUs that have it (chosen at load time), as the
+// portable build's SSE2 has no vector floor; the arithmetic is the same either way.
+template <Rotation rotation, bool periodicZ>
+__attribute__((target_clones("avx2", "default"))) void kickAndDriftLoop(
+    double* __restrict x, double* __restrict z, double* __restrict vx, double* __restrict vz,
+    double* __restrict omega, const double* __restrict fx, const double* __restrict fz,
+    const double* __restrict torque, const double* __restrict invMass, const double* __restrict invInertia,
+    const PeriodicBox box, double dt, std::size_t begin, std::size_t end) {
+    const double h = 0.5 * dt;
+    const double lx = box.lx, lz = box.lz, offset = box.shearOffset, shearVelocity = box.shearVelocity;
+    for (std::size_t k = begin; k < end; ++k) {
+        double u = vx[k] + h * fx[k] * invMass[k];
+        const double w = vz[k] + h * fz[k] * invMass[k];
+        if constexpr (rotation == Rotation::On) omega[k] += h * torque[k] * invInertia[k];
+        double xk = x[k] + dt * u, zk = z[k] + dt * w;
+        if constexpr (periodicZ) {
+            const double periods = periodsOutside(zk, lz);
+            zk -= periods * lz;
+            xk -= periods * offset;
+            u -= periods * shearVelocity;
+        }
+        xk -= lx * periodsOutside(xk, lx);
+        vx[k] = u;
+        vz[k] = w;
+        x[k] = xk;
+        z[k] = zk;
+    }
+}
+
+template <Rotation rotation, bool periodicZ>
+void kickAndDriftLoop(ParticleStore& s, const PeriodicBox& box, double dt, GrainRange range) {
+    kickAndDriftLoop<rotation, periodicZ>(s.x.data(), s.z.data(), s.vx.data(), s.vz.data(), s.omega.data(),
+                                          s.fx.data(), s.fz.data(), s.torque.data(), s.invMass.data(),
+                                          s.invInertia.data(), box, dt, range.begin, range.end);
+}
+
+}  // namespace
+
 template <Rotation rotation>
 void kickAndDrift(ParticleStore& s, const PeriodicBox& box, double dt, GrainRange range) {
-    const double h = 0.5 * dt;
-    for (std::size_t k = range.begin; k < range.end; ++k) {
-        s.vx[k] += h * s.fx[k] * s.invMass[k];
-        s.vz[k] += h * s.fz[k] * s.invMass[k];
-        if constexpr (rotation == Rotation::On) s.omega[k] += h * s.torque[k] * s.invInertia[k];
-        s.x[k] += dt * s.vx[k];
-        s.z[k] += dt * s.vz[k];
-        box.wrap(s.x[k], s.z[k], s.vx[k]);
-    }
+    if (box.periodicZ) kickAndDriftLoop<rotation, true>(s, box, dt, range);
+    else kickAndDriftLoop<rotation, false>(s, box, dt, range);
 }
 
 template void kickAndDrift<Rotation::Off>(ParticleStore&, const PeriodicBox&, double, GrainRange);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 
 #include "core/particle_store.hpp"
 
@@ -14,7 +15,9 @@ struct ForceBand {
     double totalFx = 0, totalFz = 0;    // (reduced, P_w d)
 };
 
-// Adds the band's force to the store's accumulators; returns the number of grains loaded.
-std::size_t applyBandForce(ParticleStore& store, const ForceBand& band);
+// Adds every band's force to the store's accumulators in two passes over the grains (count,
+// then share), whatever the number of bands; counts[b] receives the grains band b loaded. A
+// grain in several bands gets their shares in band order.
+void applyBandForces(ParticleStore& store, std::span<const ForceBand> bands, std::span<std::size_t> counts);
 
 }  // namespace dem2d

@@ -91,7 +91,7 @@ void Simulation::bodyAndWallForces() {
         lastBands_[2] = {low - w, low + w, b.lines ? b.lineForce : 0, 0};
         lastBands_[3] = {high - w, high + w, b.lines ? -b.lineForce : 0, 0};
         const int bandsInUse = b.lines ? 4 : 2;
-        for (int k = 0; k < bandsInUse; ++k) bandCounts_[k] = applyBandForce(store_, lastBands_[k]);
+        applyBandForces(store_, {lastBands_, static_cast<std::size_t>(bandsInUse)}, bandCounts_);
     }
 }
 
