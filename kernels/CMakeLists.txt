@@ -18,3 +18,6 @@ set_source_files_properties(simd_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
   "-mavx512f;-mavx512dq;-mavx512cd;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized;-Wno-uninitialized"
   COMPILE_DEFINITIONS "DEM2D_KERNEL_ARCH=avx512")
 target_link_libraries(dem2d_kernels PUBLIC dem2d_core xsimd)
+# the band loops select instead of branching: GCC vectorises them only when it may assume that
+# floating-point operations do not trap (dem2d never enables traps; results are unchanged)
+set_source_files_properties(body_forces.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

@@ -1,35 +1,60 @@
 // Band body forces: count every band's grains in one pass, then share the totals in a second.
 #include "body_forces.hpp"
 
-#include <algorithm>
 #include <stdexcept>
 
 namespace dem2d {
 
-void applyBandForces(ParticleStore& s, std::span<const ForceBand> bands, std::span<std::size_t> counts) {
-    constexpr std::size_t c_maxBands = 8;
-    if (bands.size() > c_maxBands || counts.size() < bands.size()) throw std::invalid_argument("applyBandForces: bad band count");
-    const std::size_t n = s.size(), m = bands.size();
-    std::size_t count[c_maxBands] = {};
+namespace {
+
+// Both passes without branches, for a fixed number of bands, so that they vectorise: a grain's
+// membership of band b is a 0/1 number, and a grain outside a band adds 0 (the same sums, in
+// band order, as adding only where it belongs).
+template <std::size_t m>
+__attribute__((target_clones("avx2", "default"))) void bandLoops(
+    const double* __restrict z, const GrainKind* __restrict kind, double* __restrict fx, double* __restrict fz,
+    std::size_t n, const ForceBand* bands, std::size_t* counts) {
+    double zLow[m], zHigh[m];
+    for (std::size_t b = 0; b < m; ++b) zLow[b] = bands[b].zLow, zHigh[b] = bands[b].zHigh;
+    std::size_t count[m] = {};
     for (std::size_t k = 0; k < n; ++k) {
-        if (s.kind[k] != GrainKind::Free) continue;
-        const double z = s.z[k];
-        for (std::size_t b = 0; b < m; ++b) count[b] += z >= bands[b].zLow && z < bands[b].zHigh ? 1 : 0;
+        const bool free = kind[k] == GrainKind::Free;
+        for (std::size_t b = 0; b < m; ++b) count[b] += free & (z[k] >= zLow[b]) & (z[k] < zHigh[b]) ? 1 : 0;
     }
-    double fx[c_maxBands], fz[c_maxBands];
+    double shareX[m], shareZ[m];
     for (std::size_t b = 0; b < m; ++b) {
         counts[b] = count[b];
-        fx[b] = count[b] > 0 ? bands[b].totalFx / static_cast<double>(count[b]) : 0.0;
-        fz[b] = count[b] > 0 ? bands[b].totalFz / static_cast<double>(count[b]) : 0.0;
+        shareX[b] = count[b] > 0 ? bands[b].totalFx / static_cast<double>(count[b]) : 0.0;
+        shareZ[b] = count[b] > 0 ? bands[b].totalFz / static_cast<double>(count[b]) : 0.0;
     }
     for (std::size_t k = 0; k < n; ++k) {
-        if (s.kind[k] != GrainKind::Free) continue;
-        const double z = s.z[k];
-        for (std::size_t b = 0; b < m; ++b)
-            if (z >= bands[b].zLow && z < bands[b].zHigh) {
-                s.fx[k] += fx[b];
-                s.fz[k] += fz[b];
-            }
+        const bool free = kind[k] == GrainKind::Free;
+        double x = fx[k], y = fz[k];
+        for (std::size_t b = 0; b < m; ++b) {
+            const double inside = free & (z[k] >= zLow[b]) & (z[k] < zHigh[b]) ? 1.0 : 0.0;
+            x += inside * shareX[b];
+            y += inside * shareZ[b];
+        }
+        fx[k] = x;
+        fz[k] = y;
+    }
+}
+
+}  // namespace
+
+void applyBandForces(ParticleStore& s, std::span<const ForceBand> bands, std::span<std::size_t> counts) {
+    if (counts.size() < bands.size()) throw std::invalid_argument("applyBandForces: fewer counts than bands");
+    auto run = [&](auto bandCount) {
+        bandLoops<decltype(bandCount)::value>(s.z.data(), s.kind.data(), s.fx.data(), s.fz.data(), s.size(),
+                                               bands.data(), counts.data());
+    };
+    switch (bands.size()) {
+        case 0: return;
+        case 1: return run(std::integral_constant<std::size_t, 1>{});
+        case 2: return run(std::integral_constant<std::size_t, 2>{});
+        case 3: return run(std::integral_constant<std::size_t, 3>{});
+        case 4: return run(std::integral_constant<std::size_t, 4>{});
+        default: throw std::invalid_argument("applyBandForces: at most 4 bands");
     }
 }
 

@@ -15,7 +15,7 @@ struct ForceBand {
     double totalFx = 0, totalFz = 0;    // (reduced, P_w d)
 };
 
-// Adds every band's force to the store's accumulators in two passes over the grains (count,
+// Adds every band's force (at most 4) to the store's accumulators in two passes over the grains (count,
 // then share), whatever the number of bands; counts[b] receives the grains band b loaded. A
 // grain in several bands gets their shares in band order.
 void applyBandForces(ParticleStore& store, std::span<const ForceBand> bands, std::span<std::size_t> counts);
