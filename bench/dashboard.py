@@ -42,38 +42,48 @@ def best(rows, pattern):
     return min(found) if found else (None, None)
 
 
-def targets(rows):
-    """The issue-4 targets against the latest run: (quantity, target, reached, met)."""
+def side_by_side():
+    """bench/results/lammps_compare.json and throughput.json, where they exist."""
+    out = {}
+    for name in ("lammps_compare", "throughput"):
+        path = os.path.join(ROOT, "bench", "results", name + ".json")
+        if os.path.exists(path):
+            with open(path) as f:
+                out[name] = json.load(f)
+    return out
+
+
+def targets(rows, extra):
+    """The issue-10 targets against the latest run: (quantity, target, reached, by, met)."""
     out = []
     double_simd = r"hooke\.coulomb\.simd-avx(2|512)"
     cell, cell_name = best(rows, rf"BM_step_cell/{double_simd}/threads:1")
-    out.append(("double, friction, 1 thread, paper's cell", "<= 10 ns", cell, cell_name, cell is not None and cell <= 10))
+    out.append(("paper's cell, double, friction, 1 thread (ns/particle-step)", "<= 15", cell, cell_name,
+                cell is not None and cell <= 15))
+    lammps = extra.get("lammps_compare")
+    if lammps:
+        ratio = lammps["speedup_simd_vs_lammps_1"]
+        out.append((f"2000-grain sheared LE, SIMD 1 thread vs LAMMPS 1 rank ({lammps['date']}, {lammps['cpu']})",
+                    ">= 3x", ratio, "bench/lammps_compare.sh", ratio >= 3))
     k32, k32_name = best(rows, rf"BM_step/{double_simd}/32000/threads:1")
-    out.append(("double, friction, 1 thread, 32k", "<= 10 ns", k32, k32_name, k32 is not None and k32 <= 10))
-    low, low_name = best(rows, r"BM_step(_cell)?/hooke\.coulomb\.simd-avx(2|512)\.(mixed|float)(/32000)?/threads:1")
-    out.append(("float or mixed, friction, 1 thread", "<= 6 ns", low, low_name, low is not None and low <= 6))
-    for n, goal in (("32000", 1.8), ("512000", 1.8), ("2048000", 1.8)):
-        for arch in ("avx2", "avx512"):
-            one = ns(rows, f"BM_step/hooke.coulomb.simd-{arch}/{n}/threads:1")
-            two = ns(rows, f"BM_step/hooke.coulomb.simd-{arch}/{n}/threads:2")
-            if one and two:
-                out.append((f"2 threads / 1 thread, {n} grains", f">= {goal}x", one / two,
-                            f"simd-{arch}", one / two >= goal))
+    out.append(("32k, double, friction, 1 thread (ns/particle-step)", "<= 20", k32, k32_name, k32 is not None and k32 <= 20))
     for arch in ("avx2", "avx512"):
-        one = ns(rows, f"BM_step_cell/hooke.coulomb.simd-{arch}/threads:1")
-        two = ns(rows, f"BM_step_cell/hooke.coulomb.simd-{arch}/threads:2")
-        if one and two:
-            out.append(("2 threads / 1 thread, paper's cell", ">= 1.4x", one / two, f"simd-{arch}", one / two >= 1.4))
         small = ns(rows, f"BM_step/hooke.coulomb.simd-{arch}/32000/threads:1")
         large = ns(rows, f"BM_step/hooke.coulomb.simd-{arch}/2048000/threads:1")
         if small and large:
-            out.append(("2M / 32k ns per particle-step", "<= 1.5x", large / small, f"simd-{arch}", large / small <= 1.5))
-        fl = ns(rows, f"BM_step/hooke.frictionless.simd-{arch}/32000/threads:1")
-        if fl and small:
-            out.append(("frictionless / friction, 32k", "< 1", fl / small, f"simd-{arch}", fl / small < 1))
+            out.append(("2M / 32k ns per particle-step", "<= 1.3x", large / small, f"simd-{arch}", large / small <= 1.3))
     sizes = [b["bytes_per_grain"] for b in rows.values() if "bytes_per_grain" in b]
     if sizes:
-        out.append(("bytes per grain (largest)", "<= 400", max(sizes), "", max(sizes) <= 400))
+        out.append(("bytes per grain (largest)", "<= 250", max(sizes), "", max(sizes) <= 250))
+    throughput = extra.get("throughput")
+    if throughput:
+        for case in ("paper's cell (2000 grains)", "32k sheared grains"):
+            r = throughput.get(case)
+            if r:
+                out.append((f"two concurrent single-thread runs / one, {case} ({throughput['date']})", ">= 1.8x",
+                            r["concurrent_over_one"], "bench/throughput.sh", r["concurrent_over_one"] >= 1.8))
+                out.append((f"one run on 2 threads / 1 thread, {case}", ">= 1.7x (32k)", r["two_threads_over_one"],
+                            "bench/throughput.sh", r["two_threads_over_one"] >= 1.7))
     return out
 
 
@@ -94,12 +104,22 @@ def main():
             return format(b[key], spec) if key in b else ""
         lines.append(f"| `{bench_name}` | {b.get('real_time', 0):.1f} | {fmt('ns_per_particle_step', '.2f')} | "
                      f"{fmt('contacts_per_s', '.3g')} | {fmt('bytes_per_grain', '.0f')} |")
-    block = ["## Targets (issue 4) against this run", "",
+    extra = side_by_side()
+    block = ["## Targets (issue 10) against this run", "",
              "| quantity | target | reached | by | met |", "| --- | --- | ---: | --- | --- |"]
-    for quantity, goal, value, by, met in targets(latest):
+    for quantity, goal, value, by, met in targets(latest, extra):
         shown = "not measured" if value is None else f"{value:.3g}"
         block.append(f"| {quantity} | {goal} | {shown} | `{by or ''}` | {'yes' if met else 'no'} |")
-    block += ["", "Where the time goes and why targets are missed (perf profile, gathers, task overhead): "
+    lammps = extra.get("lammps_compare")
+    if lammps:
+        block += ["", f"### Side by side with LAMMPS ({lammps['date']}, {lammps['cpu']}, git {lammps['git']})", "",
+                  f"{lammps['state']}; {lammps['steps']} steps, {lammps['repetitions']} alternating repetitions, "
+                  f"medians; LAMMPS {lammps['lammps']}.", "",
+                  "| code | ns/particle-step | LAMMPS 1 rank / code |", "| --- | ---: | ---: |"]
+        base = lammps["median"]["LAMMPS 1 rank"]
+        for code, value in lammps["median"].items():
+            block.append(f"| {code} | {value:.1f} | {base / value:.2f} |")
+    block += ["", "Where the time goes and why targets are missed (perf profile): "
               "[performance.md](performance.md).", "", "## All benchmarks", ""]
     lines[4:4] = block
     lines += ["", "## History (ns/particle-step of BM_step)", ""]

@@ -48,15 +48,19 @@ inline double periodsOutside(double v, double period) {
 template <Rotation rotation, bool periodicZ>
 __attribute__((target_clones("avx2", "default"))) void kickAndDriftLoop(
     double* __restrict x, double* __restrict z, double* __restrict vx, double* __restrict vz,
-    double* __restrict omega, const double* __restrict fx, const double* __restrict fz,
-    const double* __restrict torque, const double* __restrict invMass, const double* __restrict invInertia,
-    const PeriodicBox box, double dt, std::size_t begin, std::size_t end) {
+    double* __restrict omega, double* __restrict fx, double* __restrict fz, double* __restrict torque,
+    const double* __restrict invMass, const double* __restrict invInertia, const PeriodicBox box, double dt,
+    std::size_t begin, std::size_t end) {
     const double h = 0.5 * dt;
     const double lx = box.lx, lz = box.lz, offset = box.shearOffset, shearVelocity = box.shearVelocity;
     for (std::size_t k = begin; k < end; ++k) {
         double u = vx[k] + h * fx[k] * invMass[k];
         const double w = vz[k] + h * fz[k] * invMass[k];
         if constexpr (rotation == Rotation::On) omega[k] += h * torque[k] * invInertia[k];
+        // the forces are consumed: cleared for the next evaluation while they are in cache
+        fx[k] = 0;
+        fz[k] = 0;
+        torque[k] = 0;
         double xk = x[k] + dt * u, zk = z[k] + dt * w;
         if constexpr (periodicZ) {
             const double periods = periodsOutside(zk, lz);

@@ -21,7 +21,8 @@ extern template void halfKick<Rotation::Off>(ParticleStore&, double, GrainRange)
 extern template void halfKick<Rotation::On>(ParticleStore&, double, GrainRange);
 
 // halfKick then drift for each grain in one pass over memory (the same arithmetic, so the
-// same bits as the two calls one after the other). Wall grains' velocities must be set first.
+// same bits as the two calls one after the other), clearing the forces it consumed (for the
+// next force evaluation). Wall grains' velocities must be set first.
 template <Rotation rotation>
 void kickAndDrift(ParticleStore& store, const PeriodicBox& box, double dt, GrainRange range);
 extern template void kickAndDrift<Rotation::Off>(ParticleStore&, const PeriodicBox&, double, GrainRange);

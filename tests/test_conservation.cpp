@@ -84,7 +84,7 @@ TEST_SUITE("physics") {
 }
 
 TEST_SUITE("unit") {
-    TEST_CASE("the fused kick and drift equals a half kick then a drift bit for bit") {
+    TEST_CASE("the fused kick and drift equals a half kick then a drift bit for bit, and clears the forces") {
         // sheared Lees-Edwards box, so that wrapping also shifts velocities
         PeriodicBox box{10, 10, true};
         box.shearVelocity = 0.7;
@@ -106,7 +106,7 @@ TEST_SUITE("unit") {
         int crossedZ = 0;
         for (std::size_t k = 0; k < a.size(); ++k) {
             same = same && a.x[k] == b.x[k] && a.z[k] == b.z[k] && a.vx[k] == b.vx[k] && a.vz[k] == b.vz[k] &&
-                   a.omega[k] == b.omega[k];
+                   a.omega[k] == b.omega[k] && b.fx[k] == 0 && b.fz[k] == 0 && b.torque[k] == 0;
             const double zFree = before.z[k] + dt * (before.vz[k] + 0.5 * dt * before.fz[k] * before.invMass[k]);
             crossedZ += zFree < 0 || zFree >= box.lz;
         }

@@ -70,6 +70,10 @@ void Simulation::refreshForces() {
 
 void Simulation::computeForces(double springDt) {
     store_.clearForces();
+    evaluateForces(springDt);
+}
+
+void Simulation::evaluateForces(double springDt) {
     diagnostics_.clear();
     contactForcesByColour(springDt);
     bodyAndWallForces();
@@ -113,25 +117,32 @@ void Simulation::kickAndDriftGrains(GrainRange range) {
     else kickAndDrift<Rotation::Off>(store_, box_, settings_.dt, range);
 }
 
+PeriodicBox Simulation::boxAfterStep() const {
+    PeriodicBox after = box_;
+    if (after.sheared()) after.advanceShear(settings_.dt);
+    return after;
+}
+
 void Simulation::stepSequential() {
     const std::size_t n = store_.size();
     // the walls first: their grains' velocities are set before the grains drift
     kickWalls();
-    // kick, drift and the rebuild test chunk by chunk, while the chunk is in cache
+    // kick, drift (clearing the forces) and the rebuild test chunk by chunk, while the chunk is in
+    // cache; the test measures against the box as it is after this step (its images advanced)
+    const PeriodicBox after = boxAfterStep();
     bool moved = false;
     for (std::size_t begin = 0; begin < n; begin += c_grainChunk) {
         const GrainRange r{begin, std::min(n, begin + c_grainChunk)};
         kickAndDriftGrains(r);
-        if (!moved && !box_.sheared()) moved = neighbors_.movedTooFar(store_, box_, r.begin, r.end);
+        if (!moved) moved = neighbors_.movedTooFar(store_, after, r.begin, r.end);
     }
     if (walls_) {
         walls_->bottom.z += settings_.dt * walls_->bottom.vz;
         walls_->top.z += settings_.dt * walls_->top.vz;
     }
-    if (box_.sheared()) box_.advanceShear(settings_.dt);
-    // the drift measured displacements before the offset advanced: test again when sheared
-    if (box_.sheared() ? neighbors_.needsRebuild(store_, box_) : moved) neighbors_.rebuild(store_, box_);
-    computeForces(settings_.dt);
+    box_ = after;
+    if (moved) neighbors_.rebuild(store_, box_);
+    evaluateForces(settings_.dt);
     kickGrains({0, n});
     kickWalls();
 }

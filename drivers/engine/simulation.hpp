@@ -114,7 +114,12 @@ private:
     void kickWalls();
     Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
                const StepSettings& settings);
+    // Forces from scratch (cleared first); evaluateForces expects them cleared (the step's fused
+    // kick and drift does it).
     void computeForces(double springDt);
+    void evaluateForces(double springDt);
+    // The box at the end of this step: Lees-Edwards images advanced by one dt.
+    PeriodicBox boxAfterStep() const;
 
     ParticleStore store_;
     PeriodicBox box_;

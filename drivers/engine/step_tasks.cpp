@@ -56,20 +56,21 @@ void Simulation::stepTasks() {
         }
     };
     std::vector<char> moved(static_cast<std::size_t>(grainChunks), 0);
+    const PeriodicBox after = boxAfterStep();  // the rebuild test measures against it
 #pragma omp parallel default(shared)
 #pragma omp single
     {
         // the walls first: their grains' velocities are set before the grains drift
 #pragma omp task depend(in: forces) depend(inout: velocities, walls)
         kickWalls();
-#pragma omp task depend(in: forces, walls) depend(inout: velocities, positions)
-        {
+#pragma omp task depend(in: walls) depend(inout: velocities, positions, forces)
+        {  // kick, drift, clear the forces, rebuild test
 #pragma omp taskloop default(shared) grainsize(1)
             for (long k = 0; k < grainChunks; ++k) {
                 const GrainRange r{static_cast<std::size_t>(k) * c_grainChunk,
                                    std::min(n, static_cast<std::size_t>(k + 1) * c_grainChunk)};
                 kickAndDriftGrains(r);
-                moved[static_cast<std::size_t>(k)] = neighbors_.movedTooFar(store_, box_, r.begin, r.end) ? 1 : 0;
+                moved[static_cast<std::size_t>(k)] = neighbors_.movedTooFar(store_, after, r.begin, r.end) ? 1 : 0;
             }
         }
 #pragma omp task depend(inout: walls, positions)
@@ -78,19 +79,15 @@ void Simulation::stepTasks() {
                 walls_->bottom.z += dt * walls_->bottom.vz;
                 walls_->top.z += dt * walls_->top.vz;
             }
-            if (box_.sheared()) box_.advanceShear(dt);
+            box_ = after;
         }
 #pragma omp task depend(inout: positions, pairs)
         {
-            // the drift measured displacements before the offset advanced: test again when sheared
-            bool rebuild = box_.sheared() ? neighbors_.needsRebuild(store_, box_)
-                                          : std::find(moved.begin(), moved.end(), 1) != moved.end();
-            if (rebuild) neighbors_.rebuild(store_, box_);
+            if (std::find(moved.begin(), moved.end(), 1) != moved.end()) neighbors_.rebuild(store_, box_);
         }
 #pragma omp task depend(in: positions) depend(inout: pairs, forces)
         {
-            store_.clearForces();
-            diagnostics_.clear();
+            diagnostics_.clear();  // the forces were cleared by the kick and drift
             contactForcesByColour(dt);
         }
 #pragma omp task depend(in: positions) depend(inout: forces, walls)
