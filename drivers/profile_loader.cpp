@@ -236,6 +236,7 @@ RunProfile toProfile(ProfileBuilder& b) {
     sc.controllerTime = b.number("shear_cell.controller_time");
     p.leesEdwards.inertialNumber = b.number("lees_edwards.inertial_number");
     p.leesEdwards.heightServoRate = b.number("lees_edwards.height_servo_rate");
+    p.leesEdwards.heightServoInterval = b.integer("lees_edwards.height_servo_interval");
     p.measure.transient = b.number("measure.transient");
     p.measure.duration = b.number("measure.duration");
     p.measure.sampleInterval = b.integer("measure.sample_interval");
@@ -343,6 +344,7 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
                   "cell period must be at least twice (diameter_max + skin)");
     b.require(p.leesEdwards.inertialNumber >= 0, "lees_edwards.inertial_number", "must be non-negative");
     b.require(p.leesEdwards.heightServoRate > 0, "lees_edwards.height_servo_rate", "must be positive");
+    b.require(p.leesEdwards.heightServoInterval >= 1, "lees_edwards.height_servo_interval", "must be at least 1");
     const auto& m = p.measure;
     b.require(m.transient >= 0, "measure.transient", "must be non-negative");
     b.require(m.duration >= 0, "measure.duration", "must be non-negative");

@@ -42,6 +42,7 @@ struct ShearCellSettings {
 struct LeesEdwardsSettings {
     double inertialNumber = 0;
     double heightServoRate = 0;
+    std::int64_t heightServoInterval = 1;  // steps between corrections
 };
 
 struct MeasureSettings {

@@ -65,8 +65,39 @@ ContactBuffer& threadContactBuffer() {
     return buffer;
 }
 
-// (Gathers and scatters are xsimd's element-wise ones: measured on this project's AMD EPYC,
-// the hardware vgatherqpd / vscatterqpd make the kernel about 1.5x slower.)
+// Gathers and scatters with the indices read from memory (where the pair and contact lists keep
+// them): scalar loads and stores paired into 128-bit halves. Measured on this project's AMD
+// EPYC, the hardware vgatherqpd / vscatterqpd make the kernel ~1.5x slower, and xsimd 8.1's
+// batch::gather (which never reaches them for doubles) inserts lane by lane through a chain of
+// broadcasts and blends.
+template <class Arch>
+xsimd::batch<double, Arch> gather(const double* base, const std::int64_t* index) {
+    auto pair = [&](int l) { return _mm_loadh_pd(_mm_load_sd(base + index[l]), base + index[l + 1]); };
+    const __m256d low = _mm256_insertf128_pd(_mm256_castpd128_pd256(pair(0)), pair(2), 1);
+    if constexpr (std::is_same_v<Arch, xsimd::avx512f>) {
+        const __m256d high = _mm256_insertf128_pd(_mm256_castpd128_pd256(pair(4)), pair(6), 1);
+        return _mm512_insertf64x4(_mm512_castpd256_pd512(low), high, 1);
+    } else {
+        return low;
+    }
+}
+
+template <class Arch>
+void scatter(const xsimd::batch<double, Arch>& v, double* base, const std::int64_t* index) {
+    auto store = [&](__m256d quarter, int l) {
+        const __m128d a = _mm256_castpd256_pd128(quarter), b = _mm256_extractf128_pd(quarter, 1);
+        _mm_store_sd(base + index[l], a);
+        _mm_storeh_pd(base + index[l + 1], a);
+        _mm_store_sd(base + index[l + 2], b);
+        _mm_storeh_pd(base + index[l + 3], b);
+    };
+    if constexpr (std::is_same_v<Arch, xsimd::avx512f>) {
+        store(_mm512_castpd512_pd256(v), 0);
+        store(_mm512_extractf64x4_pd(v, 1), 4);
+    } else {
+        store(v, 0);
+    }
+}
 
 // Bit l set where lane l of the mask is true.
 template <class Arch>
@@ -131,12 +162,15 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
     for (; p + c_lanes <= range.end; p += c_lanes) {
         const Index i = Index::load_unaligned(&pairs.i[p]);
         const Index j = Index::load_unaligned(&pairs.j[p]);
-        const Real ri = Real::gather(s.radius.data(), i), rj = Real::gather(s.radius.data(), j);
+        using simd_detail::gather;
+        const std::int64_t* pi = &pairs.i[p];
+        const std::int64_t* pj = &pairs.j[p];
+        const Real ri = gather<Arch>(s.radius.data(), pi), rj = gather<Arch>(s.radius.data(), pj);
         const Real sumR = ri + rj;
         // separation and minimum image, as PeriodicBox::minimumImage does it, in double
         // except for the float variant, which rounds the positions first
-        const Real xI = Real::gather(s.x.data(), i), xJ = Real::gather(s.x.data(), j);
-        const Real zI = Real::gather(s.z.data(), i), zJ = Real::gather(s.z.data(), j);
+        const Real xI = gather<Arch>(s.x.data(), pi), xJ = gather<Arch>(s.x.data(), pj);
+        const Real zI = gather<Arch>(s.z.data(), pi), zJ = gather<Arch>(s.z.data(), pj);
         Real dx, dz, image(0.0);
         if constexpr (precision == Precision::Float) {
             using Narrow = simd_detail::NarrowBatch<Arch>;
@@ -196,22 +230,24 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
     alignas(64) double pairIndex[c_lanes];
     std::size_t c = 0;
     for (; c + c_lanes <= contacts; c += c_lanes) {
-        const Index i = Index::load_aligned(&buffer.i[c]);
-        const Index j = Index::load_aligned(&buffer.j[c]);
-        const Index pair = Index::load_aligned(&buffer.pair[c]);
+        using simd_detail::gather;
+        using simd_detail::scatter;
+        const std::int64_t* i = &buffer.i[c];
+        const std::int64_t* j = &buffer.j[c];
+        const std::int64_t* pair = &buffer.pair[c];
         const Real dx = Real::load_aligned(&buffer.dx[c]), dz = Real::load_aligned(&buffer.dz[c]);
         const Real image = Real::load_aligned(&buffer.image[c]);
-        const Real ri = Real::gather(s.radius.data(), i), rj = Real::gather(s.radius.data(), j);
-        const Real dvx = Real::gather(s.vx.data(), i) - Real::gather(s.vx.data(), j) - image * shearVelocity;
-        const Real dvz = Real::gather(s.vz.data(), i) - Real::gather(s.vz.data(), j);
+        const Real ri = gather<Arch>(s.radius.data(), i), rj = gather<Arch>(s.radius.data(), j);
+        const Real dvx = gather<Arch>(s.vx.data(), i) - gather<Arch>(s.vx.data(), j) - image * shearVelocity;
+        const Real dvz = gather<Arch>(s.vz.data(), i) - gather<Arch>(s.vz.data(), j);
         Real omegai = zero, omegaj = zero;
         if constexpr (friction == Friction::Coulomb) {
-            omegai = Real::gather(s.omega.data(), i);
-            omegaj = Real::gather(s.omega.data(), j);
+            omegai = gather<Arch>(s.omega.data(), i);
+            omegaj = gather<Arch>(s.omega.data(), j);
         }
-        const Real invMassSum = Real::gather(s.invMass.data(), i) + Real::gather(s.invMass.data(), j);
+        const Real invMassSum = gather<Arch>(s.invMass.data(), i) + gather<Arch>(s.invMass.data(), j);
 
-        Real xi = Real::gather(pairs.xi.data(), pair);
+        Real xi = gather<Arch>(pairs.xi.data(), pair);
         PairForce<Real> f;
         if constexpr (precision == Precision::Double) {
             const PairState<Real> st{dx, dz, dvx, dvz, ri, rj, omegai, omegaj, invMassSum};
@@ -236,17 +272,17 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
             xi = widen(nxi);
             f = {widen(nf.fx), widen(nf.fz), widen(nf.torqueI), widen(nf.torqueJ), widen(nf.overlap)};
         }
-        xi.scatter(pairs.xi.data(), pair);
+        scatter<Arch>(xi, pairs.xi.data(), pair);
 
         // conflict-free scatter: within a colour every grain sits in one lane at most; a lane
         // whose float overlap rounded to zero adds exactly zero, as the reference skips it
-        (Real::gather(s.fx.data(), i) + f.fx).scatter(s.fx.data(), i);
-        (Real::gather(s.fz.data(), i) + f.fz).scatter(s.fz.data(), i);
-        (Real::gather(s.fx.data(), j) - f.fx).scatter(s.fx.data(), j);
-        (Real::gather(s.fz.data(), j) - f.fz).scatter(s.fz.data(), j);
+        scatter<Arch>(gather<Arch>(s.fx.data(), i) + f.fx, s.fx.data(), i);
+        scatter<Arch>(gather<Arch>(s.fz.data(), i) + f.fz, s.fz.data(), i);
+        scatter<Arch>(gather<Arch>(s.fx.data(), j) - f.fx, s.fx.data(), j);
+        scatter<Arch>(gather<Arch>(s.fz.data(), j) - f.fz, s.fz.data(), j);
         if constexpr (friction == Friction::Coulomb) {
-            (Real::gather(s.torque.data(), i) + f.torqueI).scatter(s.torque.data(), i);
-            (Real::gather(s.torque.data(), j) + f.torqueJ).scatter(s.torque.data(), j);
+            scatter<Arch>(gather<Arch>(s.torque.data(), i) + f.torqueI, s.torque.data(), i);
+            scatter<Arch>(gather<Arch>(s.torque.data(), j) + f.torqueJ, s.torque.data(), j);
         }
 
         const auto touching = f.overlap > zero;

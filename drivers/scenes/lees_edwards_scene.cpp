@@ -28,9 +28,13 @@ void LeesEdwardsScene::begin(Simulation& sim) {
 }
 
 void LeesEdwardsScene::beforeStep(Simulation& sim) {
+    // every height_servo_interval steps, the strain of that many steps at the servo's rate:
     // expand when over-pressed
+    const auto interval = static_cast<std::uint64_t>(profile_.leesEdwards.heightServoInterval);
+    if (sim.steps() % interval != 0) return;
     const double mismatch = -sim.stress().zz / profile_.scene.pressure - 1;
-    sim.deformAffinely(1.0, 1.0 + profile_.leesEdwards.heightServoRate * std::tanh(mismatch) * sim.dt());
+    sim.deformAffinely(1.0, 1.0 + profile_.leesEdwards.heightServoRate * std::tanh(mismatch) * sim.dt() *
+                                      static_cast<double>(interval));
 }
 
 void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const {

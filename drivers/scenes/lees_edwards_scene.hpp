@@ -16,7 +16,7 @@ public:
     // state's own mean flow removed by fromState).
     void begin(Simulation& sim) override;
     // Height servo: the box height follows sigma_zz toward P (strain rate at most
-    // lees_edwards.height_servo_rate).
+    // lees_edwards.height_servo_rate), corrected every lees_edwards.height_servo_interval steps.
     void beforeStep(Simulation& sim) override;
     double strainRate(const Simulation& sim) const override { return sim.shearRate(); }
     void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const override;
