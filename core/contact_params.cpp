@@ -58,6 +58,7 @@ ContactParams deriveContactParams(const ContactSettings& s, double grainMass) {
     ContactParams p;
     p.kn = s.kn;
     p.kt = s.ktOverKn * s.kn;
+    p.invKt = p.kt > 0 ? 1 / p.kt : 0;
     p.friction = s.friction;
     p.zeta = dampingRatioForRestitution(s.restitution);
     p.dampingPrefactor = 2 * p.zeta * std::sqrt(s.kn);

@@ -30,6 +30,7 @@ double dampingRatioForRestitution(double restitution);
 // Everything the kernels need, derived once from ContactSettings.
 struct ContactParams {
     double kn = 0, kt = 0;
+    double invKt = 0;                   // 1 / kt (0 without a tangential spring): the law multiplies
     double friction = 0;
     double zeta = 0;                    // damping ratio
     double dampingPrefactor = 0;        // eta_n = dampingPrefactor * sqrt(m_eff) = 2 zeta sqrt(k_n m_eff)

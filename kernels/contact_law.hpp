@@ -95,7 +95,8 @@ inline ContactGeometry<T> contactGeometry(const PairState<T>& s) {
     const T sumR = s.ri + s.rj;
     const auto touching = dist2 < sumR * sumR;
     const T dist = sqrt(dist2);
-    return {touching, s.dx / dist, s.dz / dist, select(touching, sumR - dist, zero)};
+    const T invDist = T(1.0) / dist;  // one division for both components of the normal
+    return {touching, s.dx * invDist, s.dz * invDist, select(touching, sumR - dist, zero)};
 }
 
 // The force half of the law for a known geometry. xi is the pair's tangential spring,
@@ -132,7 +133,7 @@ inline PairForce<T> contactForce(const ContactParams& p, const PairState<T>& s, 
         const auto slips = abs(ftTrial) > limit;
         const T ftCapped = select(ftTrial < zero, -limit, limit);
         const T ft = select(touching, select(slips, ftCapped, ftTrial), zero);
-        const T xiSlid = -(ftCapped + etaT * vt) / T(p.kt);
+        const T xiSlid = -(ftCapped + etaT * vt) * T(p.invKt);
         xi = select(touching, select(slips, xiSlid, xiTrial), zero);
         out.fx = out.fx - ft * nz;
         out.fz = out.fz + ft * nx;

@@ -99,6 +99,15 @@ void scatter(const xsimd::batch<double, Arch>& v, double* base, const std::int64
     }
 }
 
+// The lanes of a where the double mask is true, else of b (64-bit integers).
+template <class Arch>
+xsimd::batch<std::int64_t, Arch> selectIndex(const xsimd::batch_bool<double, Arch>& mask,
+                                             const xsimd::batch<std::int64_t, Arch>& a,
+                                             const xsimd::batch<std::int64_t, Arch>& b) {
+    if constexpr (std::is_same_v<Arch, xsimd::avx512f>) return _mm512_mask_blend_epi64(static_cast<__mmask8>(mask), b, a);
+    else return _mm256_castpd_si256(_mm256_blendv_pd(_mm256_castsi256_pd(b), _mm256_castsi256_pd(a), mask));
+}
+
 // Bit l set where lane l of the mask is true.
 template <class Arch>
 std::uint32_t laneMask(const xsimd::batch_bool<double, Arch>& mask) {
@@ -149,6 +158,7 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
     constexpr std::uint32_t c_allLanes = (1u << c_lanes) - 1;
     const Real zero(0.0), one(1.0);
     const Real lx(box.lx), lz(box.lz), offset(box.shearOffset), shearVelocity(box.shearVelocity);
+    const Real halfLx(0.5 * box.lx), halfLz(0.5 * box.lz);
     alignas(64) std::int64_t laneOffsets[c_lanes];
     for (std::size_t l = 0; l < c_lanes; ++l) laneOffsets[l] = static_cast<std::int64_t>(l);
     const Index lane = Index::load_aligned(laneOffsets);
@@ -187,14 +197,16 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
             dx = simd_detail::widen(ndx);
             dz = simd_detail::widen(ndz);
         } else {
+            // as minimumImage, work is skipped where no lane is beyond half a period (an image
+            // of 0 subtracts exactly nothing): few batches cross a boundary
             dx = xI - xJ;
             dz = zI - zJ;
-            if (box.periodicZ) {
+            if (box.periodicZ && xsimd::any(xsimd::abs(dz) > halfLz)) {
                 image = xsimd::nearbyint(dz / lz);
                 dz = dz - image * lz;
                 dx = dx - image * offset;
             }
-            dx = dx - lx * xsimd::nearbyint(dx / lx);
+            if (xsimd::any(xsimd::abs(dx) > halfLx)) dx = dx - lx * xsimd::nearbyint(dx / lx);
         }
         // the law's own touching test (contactGeometry), on the same bits
         const auto touching = dx * dx + dz * dz < sumR * sumR;
@@ -226,8 +238,8 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
     // ---- pass 2: the law on full batches of contacts --------------------------------------------
     // diagnostics accumulated lane-wise, reduced once at the end
     Real contactCount(0.0), virialXX(0.0), virialZZ(0.0), virialXZ(0.0), virialZX(0.0);
-    Real bestFraction(0.0), bestPair(-1.0);
-    alignas(64) double pairIndex[c_lanes];
+    Real bestFraction(0.0);
+    Index bestPair(std::int64_t{-1});
     std::size_t c = 0;
     for (; c + c_lanes <= contacts; c += c_lanes) {
         using simd_detail::gather;
@@ -292,17 +304,17 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
         virialXZ = virialXZ + dx * f.fz;
         virialZX = virialZX + dz * f.fx;
         const Real fraction = f.overlap / (ri + rj);
-        for (std::size_t l = 0; l < c_lanes; ++l) pairIndex[l] = static_cast<double>(buffer.pair[c + l]);
         const auto better = fraction > bestFraction;
         bestFraction = xsimd::select(better, fraction, bestFraction);
-        bestPair = xsimd::select(better, Real::load_aligned(pairIndex), bestPair);
+        bestPair = simd_detail::selectIndex<Arch>(better, Index::load_aligned(pair), bestPair);
     }
     diag.contacts += static_cast<std::size_t>(xsimd::hadd(contactCount));
     diag.virialXX += xsimd::hadd(virialXX);
     diag.virialZZ += xsimd::hadd(virialZZ);
     diag.virialXZ += xsimd::hadd(virialXZ);
     diag.virialZX += xsimd::hadd(virialZX);
-    alignas(64) double fractions[c_lanes], bestPairs[c_lanes];
+    alignas(64) double fractions[c_lanes];
+    alignas(64) std::int64_t bestPairs[c_lanes];
     bestFraction.store_aligned(fractions);
     bestPair.store_aligned(bestPairs);
     for (std::size_t l = 0; l < c_lanes; ++l)

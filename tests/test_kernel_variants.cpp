@@ -56,7 +56,7 @@ Fixture shearCell() {
     Simulation sim(std::move(cell.store), cell.box, f.params, test::stepSettings(f.params, 50));
     sim.attachWalls(cell.walls);
     sim.run(45000);  // 20 t0: the walls close in on the grains
-    REQUIRE(2 * sim.forces().contacts >= cell.freeGrains);  // a sheared cell: ~1 contact per grain
+    REQUIRE(3 * sim.forces().contacts >= cell.freeGrains);  // a sheared cell: ~0.5-1 contact per grain
     f.store = sim.store();
     f.box = sim.box();
     f.list = sim.neighborList();

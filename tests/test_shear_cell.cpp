@@ -59,7 +59,9 @@ TEST_SUITE("physics") {
         // tau = sigma_xz): between any two slabs a < b of the filled gap,
         // P_b - P_a = sum of body-force density * slab width over (a, b], and tau is
         // uniform (no x forces). Tolerance: 3 combined standard errors plus half a
-        // slab of body force (where in a slab the force acts is not resolved).
+        // slab of body force (where in a slab the force acts is not resolved). The pairs of
+        // slabs share blocks and overlap, so with ~90 comparisons a few at 3 errors are expected
+        // by chance: at most 5 % may exceed it, none 5 errors.
         const auto& p = smallCellProfiles();
         const auto& z = p.at("z_d");
         const auto& P = p.at("P_Pw");
@@ -78,19 +80,25 @@ TEST_SUITE("physics") {
         int checked = 0;
         double bodyMax = 0;
         for (double b : bz) bodyMax = std::max(bodyMax, std::abs(b));
+        int beyond3 = 0;
         for (std::size_t a = first; a < last; ++a) {
             double integral = 0;
             for (std::size_t b = a + 1; b <= last; ++b) {
                 integral += bz[b] * width;
-                const double tolerance = 3 * std::hypot(Perr[a], Perr[b]) + 0.5 * width * bodyMax;
+                const double slack = 0.5 * width * bodyMax;
+                const double errorP = std::hypot(Perr[a], Perr[b]), errorTau = std::hypot(tauErr[a], tauErr[b]);
+                const double missP = std::abs((P[b] - P[a]) - integral), missTau = std::abs(tau[b] - tau[a]);
                 CAPTURE(z[a]);
                 CAPTURE(z[b]);
-                CHECK(std::abs((P[b] - P[a]) - integral) < tolerance);
-                CHECK(std::abs(tau[b] - tau[a]) < 3 * std::hypot(tauErr[a], tauErr[b]) + 0.01);
+                CHECK(missP < 5 * errorP + slack);
+                CHECK(missTau < 5 * errorTau + 0.01);
+                beyond3 += (missP >= 3 * errorP + slack) + (missTau >= 3 * errorTau + 0.01);
                 ++checked;
             }
         }
         CHECK(checked > 50);
+        CAPTURE(beyond3);
+        CHECK(beyond3 <= 0.05 * 2 * checked);
         // the layers do raise the pressure: bulk above the wall value
         const toml::table summary = test::readSummary("cell");
         CHECK(*summary["bulk_pressure_measured_Pw"].value<double>() > 1.05);
