@@ -20,9 +20,9 @@ declare -A ns
 for rep in $(seq "$reps"); do
   for case in "cell:BM_step_cell/$kernel/threads" "32k:BM_step/$kernel/32000/threads"; do
     name=${case%%:*}; filter=${case#*:}
-    run "$filter:1\$" 1 "$work/one.json"
-    run "$filter:1\$" 1 "$work/a.json" & run "$filter:1\$" 1 "$work/b.json" & wait
-    run "$filter:2\$" 2 "$work/two.json"
+    run "$filter:1/" 1 "$work/one.json"
+    run "$filter:1/" 1 "$work/a.json" & run "$filter:1/" 1 "$work/b.json" & wait
+    run "$filter:2/" 2 "$work/two.json"
     ns[$name]+=$(/usr/bin/python3 -c '
 import json, sys
 ns = [json.load(open(f))["benchmarks"][0]["ns_per_particle_step"] for f in sys.argv[1:]]
