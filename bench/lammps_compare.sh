@@ -73,7 +73,7 @@ kernel=$(/usr/bin/python3 -c 'import tomllib, sys; print(tomllib.load(open(sys.a
 import json, platform, statistics, subprocess, sys, datetime
 steps, reps, kernel = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 names = ["LAMMPS 1 rank", "LAMMPS 2 ranks", "dem2d reference 1 thread", f"dem2d simd 1 thread ({kernel})",
-         "dem2d simd 2 threads"]
+         "dem2d simd OMP_NUM_THREADS=2 (sequential below parallel_min_grains)"]
 runs = {n: [float(v) for v in s.split()] for n, s in zip(names, sys.argv[4:9])}
 cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
 version = subprocess.run(["lmp", "-h"], capture_output=True, text=True).stdout
@@ -84,7 +84,7 @@ result = {"date": datetime.date.today().isoformat(), "git": git, "cpu": cpu, "ho
           "lammps": version, "state": "2000 grains, f = 0.4, Lees-Edwards at I = 0.05, steady (strain 2)",
           "steps": steps, "repetitions": reps, "ns_per_particle_step": runs, "median": median,
           "speedup_simd_vs_lammps_1": median["LAMMPS 1 rank"] / median[names[3]],
-          "speedup_simd2_vs_lammps_2": median["LAMMPS 2 ranks"] / median["dem2d simd 2 threads"]}
+          "speedup_simd2_vs_lammps_2": median["LAMMPS 2 ranks"] / median[names[4]]}
 json.dump(result, open("bench/results/lammps_compare.json", "w"), indent=1)
 with open("bench/results/lammps_compare.txt", "w") as out:
     out.write(f"LAMMPS vs dem2d on {result['state']}, {steps} steps, {reps} alternating repetitions "
