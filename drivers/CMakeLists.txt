@@ -24,7 +24,11 @@ add_library(dem2d_drivers STATIC
   run_command.cpp
   analyze_command.cpp
   run_session.cpp
-  profile_sampling.cpp)
+  profile_sampling.cpp
+  campaign/campaign_plan.cpp
+  campaign/point_state.cpp
+  campaign/campaign_table.cpp
+  campaign/sweep_command.cpp)
 target_include_directories(dem2d_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(dem2d_drivers PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(dem2d_drivers dem2d_version)

@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include "analyze_command.hpp"
+#include "campaign/campaign_plan.hpp"
+#include "campaign/sweep_command.hpp"
 #include "io/checkpoint_file.hpp"
 #include "scenes/starting_state.hpp"
 #include "kernels/kernel_choice.hpp"
@@ -51,6 +53,22 @@ int main(int argc, char** argv) {
 
     auto* kernelsCommand = app.add_subcommand("kernels", "List the contact-force kernel variants built in");
 
+    dem2d::SweepOptions sweep;
+    auto* sweepCommand = app.add_subcommand(
+        "sweep", "Run a campaign (profiles/campaigns/*.toml): points N at a time, resumable; or emit it for GNU "
+                 "parallel / Slurm, or report a campaign directory");
+    sweepCommand->add_option("campaign", sweep.campaignFile, "TOML campaign file")->check(CLI::ExistingFile);
+    sweepCommand->add_option("--out", sweep.outDirectory, "Campaign directory (default: runs/<campaign name>)");
+    sweepCommand->add_option("--jobs,-j", sweep.jobs, "Points at a time (default: one per core)");
+    sweepCommand->add_option("--threads", sweep.threadsPerJob, "OpenMP threads of each point (default 1)");
+    sweepCommand->add_option("--set", sweep.overrides, "Override a value of every point: section.key=value (repeatable)");
+    sweepCommand->add_flag("--dry-run", sweep.dryRun, "Print the points and tasks; run nothing");
+    sweepCommand->add_option("--emit", sweep.emit, "Write a job file instead of running: parallel (GNU parallel) or slurm");
+    sweepCommand->add_option("--task", sweep.task, "Run only this task (a chain of points), as an emitted job does");
+    sweepCommand->add_option("--status", sweep.statusDirectory, "Report the points of this campaign directory")
+        ->check(CLI::ExistingDirectory);
+    sweepCommand->add_flag("--quiet,-q", sweep.quiet, "Print nothing but errors");
+
     dem2d::AnalyzeOptions analyze;
     double muC = 0, mu2 = 0, i0 = 0, nu = 0;
     auto* analyzeCommand = app.add_subcommand(
@@ -82,6 +100,11 @@ int main(int argc, char** argv) {
             return dem2d::runProfile(run);
         }
         if (*resumeCommand) return dem2d::resumeRun(resumeDirectory, resumeQuiet, resumeStop);
+        if (*sweepCommand) {
+            if (sweep.campaignFile.empty() && sweep.statusDirectory.empty())
+                throw std::invalid_argument("sweep: give a campaign file (or --status DIR)");
+            return dem2d::sweepCampaign(sweep);
+        }
         if (*profileCommand) {
             std::cout << dem2d::loadProfile(profilePath, overrides).resolvedToml;
             return 0;
@@ -112,6 +135,9 @@ int main(int argc, char** argv) {
         }
     } catch (const dem2d::CheckpointError& e) {
         fmt::print(stderr, "dem2d: refusing the checkpoint: {}\n(nothing was overwritten)\n", e.what());
+        return 1;
+    } catch (const dem2d::CampaignError& e) {
+        fmt::print(stderr, "dem2d: invalid campaign:\n{}\n", e.what());
         return 1;
     } catch (const dem2d::SceneStateError& e) {
         fmt::print(stderr, "dem2d: refusing the starting state: {}\n(nothing was written)\n", e.what());

@@ -242,6 +242,10 @@ RunProfile toProfile(ProfileBuilder& b) {
     p.measure.sampleInterval = b.integer("measure.sample_interval");
     p.measure.slabWidth = b.number("measure.slab_width");
     p.measure.blocks = b.integer("measure.blocks");
+    p.measure.targetObservable = b.text("measure.target_observable");
+    p.measure.targetRelativeError = b.number("measure.target_relative_error");
+    p.measure.minStrain = b.number("measure.min_strain");
+    p.measure.maxDuration = b.number("measure.max_duration");
     p.guards.maxOverlapFraction = b.number("guards.max_overlap_fraction");
     p.guards.maxKineticEnergyPerGrain = b.number("guards.max_kinetic_energy_per_grain");
     p.guardInterval = b.integer("guards.check_interval");
@@ -351,6 +355,13 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     b.require(m.sampleInterval >= 1, "measure.sample_interval", "must be at least 1");
     b.require(m.slabWidth > 0, "measure.slab_width", "must be positive");
     b.require(m.blocks >= 2, "measure.blocks", "must be at least 2 (error bars need blocks)");
+    b.require(m.targetRelativeError > 0, "measure.target_relative_error", "must be positive");
+    b.require(m.minStrain >= 0, "measure.min_strain", "must be non-negative");
+    if (m.adaptive()) {
+        b.require(m.maxDuration >= m.duration && m.maxDuration > 0, "measure.max_duration",
+                  "must be at least measure.duration when measure.target_observable is set");
+        b.require(m.duration > 0, "measure.duration", "must be positive for an adaptive run (the first window)");
+    }
     b.require(p.output.snapshotInterval >= 0, "output.snapshot_interval", "must be non-negative");
     b.require(p.output.checkpointInterval >= 0, "output.checkpoint_interval", "must be non-negative");
     b.require(p.guards.maxOverlapFraction > 0, "guards.max_overlap_fraction", "must be positive");

@@ -15,6 +15,8 @@ public:
 
     // Shows the accumulated strain too (strain rate in 1/t0; 0 hides it).
     void setStrainRate(double rate) { strainRate_ = rate; }
+    // A run of adaptive length moves its end.
+    void setTotal(std::uint64_t totalSteps) { total_ = totalSteps; }
     void update(std::uint64_t stepsDone);
     void finish();
 

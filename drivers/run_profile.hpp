@@ -50,6 +50,12 @@ struct MeasureSettings {
     std::int64_t sampleInterval = 0;
     double slabWidth = 0;
     std::int64_t blocks = 0;
+    // adaptive length (targetObservable empty: exactly `duration`)
+    std::string targetObservable;
+    double targetRelativeError = 0;
+    double minStrain = 0;
+    double maxDuration = 0;  // (reduced, t0)
+    bool adaptive() const { return !targetObservable.empty(); }
 };
 
 struct PreparationSettings {

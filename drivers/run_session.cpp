@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include "analysis/blocking_analysis.hpp"
 #include "core/observables.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
@@ -87,6 +88,8 @@ RunSession RunSession::start(const RunProfile& profile, const std::filesystem::p
     scene.begin(*session.sim_);
 
     const double dt = session.sim_->dt();
+    session.measured_.sampleTime = static_cast<double>(profile.measure.sampleInterval) * dt;
+    session.checkTargetObservable();
     session.transientEnd_ = session.sim_->steps() + stepsFor(profile.measure.transient, dt);
     session.measureEnd_ = session.transientEnd_ + stepsFor(profile.measure.duration, dt);
     session.timeseries_ =
@@ -166,15 +169,40 @@ void RunSession::sample() {
     sampleContacts(sim, contacts);
     sampleBodyForces(sim, bodies);
     m.profiles->addSample(sim.store(), zOrigin(), sim.box().periodicZ ? sim.box().lz : 0.0, contacts, bodies);
-    if (sim.walls()) {
-        m.wallNormal.push_back(sim.walls()->normalStress(sim.box().lx));
-        m.wallShear.push_back(sim.walls()->shearStress(sim.box().lx));
-        m.gap.push_back(sim.walls()->gap());
-    }
-    const StressTensor s = sim.stress();
-    m.pressure.push_back(-s.zz);
-    m.shear.push_back(s.xz);
-    m.packing.push_back(packingFraction(sim.store(), sim.box()));
+    scene_->sample(sim, m);
+}
+
+void RunSession::checkTargetObservable() const {
+    const std::string& target = profile_.measure.targetObservable;
+    if (target.empty()) return;
+    Measurements probe;
+    scene_->sample(*sim_, probe);
+    if (probe.series.count(target)) return;
+    std::string names;
+    for (const auto& [name, values] : probe.series) names += (names.empty() ? "" : ", ") + name;
+    throw std::invalid_argument("measure.target_observable = '" + target + "': the " + std::string(scene_->name()) +
+                                " scene has no such observable (it has: " + names + ")");
+}
+
+std::string RunSession::adaptiveVerdict(bool& met) const {
+    // met: the target is reached (precision, steadiness, strain); the text says what is missing
+    const MeasureSettings& ms = profile_.measure;
+    const std::vector<double>& series = measured_.at(ms.targetObservable);
+    const BlockingEstimate b = blockingAnalysis(series);
+    const double relative = b.error / std::abs(b.mean);
+    const std::size_t half = series.size() / 2;
+    const BlockingEstimate first = blockingAnalysis(std::span(series).first(half));
+    const BlockingEstimate second = blockingAnalysis(std::span(series).subspan(half));
+    const bool steady = std::abs(first.mean - second.mean) < 3 * std::hypot(first.error, second.error);
+    const double strain = scene_->regionStrain(*sim_, measured_);
+    std::string missing;
+    if (!b.converged) missing += "too few samples for a blocking error; ";
+    if (!(relative <= ms.targetRelativeError))
+        missing += fmt::format("relative error {:.3g} > {:.3g}; ", relative, ms.targetRelativeError);
+    if (!steady) missing += fmt::format("halves differ ({:.4g} vs {:.4g}); ", first.mean, second.mean);
+    if (strain < ms.minStrain) missing += fmt::format("region strain {:.3g} < {:.3g}; ", strain, ms.minStrain);
+    met = missing.empty();
+    return missing.empty() ? "target met" : missing.substr(0, missing.size() - 2);
 }
 
 int RunSession::run(std::uint64_t stopAfterStep) {
@@ -194,11 +222,25 @@ int RunSession::run(std::uint64_t stopAfterStep) {
         ProgressMeter meter("run", measureEnd_, sim.dt(), !quiet_);
         meter.setStrainRate(scene_->strainRate(sim));
         try {
+            const MeasureSettings& ms = profile_.measure;
+            const std::uint64_t blockSteps =
+                std::max<std::uint64_t>(static_cast<std::uint64_t>(ms.sampleInterval),
+                                        stepsFor(ms.duration / static_cast<double>(ms.blocks), sim.dt()));
+            const std::uint64_t longest = transientEnd_ + stepsFor(ms.maxDuration, sim.dt());
             while (sim.steps() < measureEnd_) {
                 scene_->beforeStep(sim);
                 sim.step();
                 afterStep();
                 meter.update(sim.steps());
+                // adaptive length: at the end of the window, one more block unless the target is met
+                if (ms.adaptive() && sim.steps() == measureEnd_ && measureEnd_ + blockSteps <= longest) {
+                    bool met = false;
+                    adaptiveVerdict(met);
+                    if (!met) {
+                        measureEnd_ += blockSteps;
+                        meter.setTotal(measureEnd_);
+                    }
+                }
                 if (g_stopSignal != 0 || (stopAfterStep > 0 && sim.steps() >= stopAfterStep)) break;
             }
         } catch (const InstabilityError& e) {
@@ -291,9 +333,10 @@ std::string RunSession::summary(const std::string& status) const {
     t.insert("dt_t0", sim.dt());
     t.insert("wall_time_s", significant(wallSeconds_, 6));
     t.insert("ns_per_particle_step", significant(particleSteps > 0 ? sessionSeconds_ * 1e9 / particleSteps : 0.0, 4));
-    // steady state: the shear stress of the first and second half of the measurement agree within 3 sigma
+    // steady state: the scene's steadiness observable (a shear stress) agrees between the first and
+    // second half of the measurement within 3 sigma
     const Measurements& m = measured_;
-    const std::vector<double>& shearSeries = sim.walls() ? m.wallShear : m.shear;
+    const std::vector<double>& shearSeries = m.at(scene_->steadyObservable());
     if (shearSeries.size() >= 2 * m.blocks) {
         const std::size_t half = shearSeries.size() / 2;
         const std::size_t halfBlocks = std::max<std::size_t>(2, m.blocks / 2);
@@ -305,6 +348,30 @@ std::string RunSession::summary(const std::string& status) const {
         t.insert("shear_stress_second_half_Pw", significant(second.mean, 6));
     }
     scene_->summarize(sim, m, t);
+    // every observable with its blocking error (honest for correlated samples; the block errors
+    // above use measure.blocks fixed blocks), correlation time and whether the blocking converged
+    toml::table blocking;
+    for (const auto& [name, values] : m.series) {
+        const BlockingEstimate b = blockingAnalysis(values);
+        if (b.samples == 0) continue;
+        insertMeasured(blocking, name, b.mean, b.error);
+        blocking.insert(name + "_correlation_time_t0", significant(b.correlationTime * m.sampleTime, 3));
+        blocking.insert(name + "_reliable", b.converged);
+    }
+    t.insert("blocking", std::move(blocking));
+    if (profile_.measure.adaptive() && !m.at(profile_.measure.targetObservable).empty()) {
+        bool met = false;
+        toml::table adaptive;
+        adaptive.insert("observable", profile_.measure.targetObservable);
+        adaptive.insert("verdict", adaptiveVerdict(met));
+        adaptive.insert("met", met);
+        adaptive.insert("target_relative_error", profile_.measure.targetRelativeError);
+        const BlockingEstimate b = blockingAnalysis(m.at(profile_.measure.targetObservable));
+        adaptive.insert("relative_error", significant(b.error / std::abs(b.mean), 3));
+        adaptive.insert("region_strain", significant(scene_->regionStrain(sim, m), 4));
+        adaptive.insert("measured_time_t0", significant(m.measuredTime(), 6));
+        t.insert("adaptive", std::move(adaptive));
+    }
     // the derived contact law, as another code needs it (LAMMPS' gamma_n is eta_n per unit m_eff)
     const ContactParams& c = sim.contact();
     const double pairMass = 0.5 * profile_.scene.grainMass;  // m_eff of two free grains
@@ -333,12 +400,7 @@ void RunSession::writeCheckpoint() const {
     w.putString("run.timeseries", timeseries_);
     w.put("run.wall_seconds", wallSeconds_);
     const Measurements& m = measured_;
-    w.putArray("samples.wall_normal", m.wallNormal);
-    w.putArray("samples.wall_shear", m.wallShear);
-    w.putArray("samples.gap", m.gap);
-    w.putArray("samples.pressure", m.pressure);
-    w.putArray("samples.shear", m.shear);
-    w.putArray("samples.packing", m.packing);
+    for (const auto& [name, values] : m.series) w.putArray("samples." + name, values);
     w.put("profiles.present", m.profiles.has_value());
     if (m.profiles) {
         const SlabProfiles& p = *m.profiles;
@@ -377,12 +439,9 @@ void RunSession::loadCheckpoint() {
     timeseries_ = r.getString("run.timeseries");
     wallSeconds_ = r.get<double>("run.wall_seconds");
     Measurements& m = measured_;
-    r.getArray("samples.wall_normal", m.wallNormal);
-    r.getArray("samples.wall_shear", m.wallShear);
-    r.getArray("samples.gap", m.gap);
-    r.getArray("samples.pressure", m.pressure);
-    r.getArray("samples.shear", m.shear);
-    r.getArray("samples.packing", m.packing);
+    m.sampleTime = static_cast<double>(profile_.measure.sampleInterval) * sim_->dt();
+    for (const std::string& name : r.namesWithPrefix("samples."))
+        r.getArray(name, m.series[name.substr(std::string("samples.").size())]);
     if (r.get<bool>("profiles.present")) {
         const double zMin = r.get<double>("profiles.z_min"), width = r.get<double>("profiles.slab_width");
         const auto count = r.get<std::uint64_t>("profiles.slab_count");

@@ -34,6 +34,11 @@ private:
     RunSession() = default;
     void afterStep();
     void sample();
+    // Refuses (std::invalid_argument) a measure.target_observable the scene does not sample.
+    void checkTargetObservable() const;
+    // Whether an adaptive run's target is met (precision, steady halves, region strain), and the
+    // text of what is missing.
+    std::string adaptiveVerdict(bool& met) const;
     void writeCheckpoint() const;
     void loadCheckpoint();
     void writeOutputs(const std::string& status) const;

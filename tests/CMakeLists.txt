@@ -18,10 +18,12 @@ add_executable(dem_tests
   test_analyze_command.cpp
   test_starting_states.cpp
   test_servos.cpp
-  test_blocking_analysis.cpp)
+  test_blocking_analysis.cpp
+  test_campaign.cpp)
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest OpenMP::OpenMP_CXX)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DEM2D_BINARY="$<TARGET_FILE:dem2d>")
+add_dependencies(dem_tests dem2d)  # the sweep tests run the program
 # passive waiting: OpenMP threads must not spin on a 2-core machine shared by parallel tests
 doctest_discover_tests(dem_tests ADD_LABELS 1 PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 
@@ -64,3 +66,19 @@ set_tests_properties(driver.analyze-bad-boundary PROPERTIES LABELS driver-smoke 
 add_test(NAME lammps.roundtrip
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lammps_roundtrip.sh $<TARGET_FILE:dem2d> ${CMAKE_CURRENT_BINARY_DIR}/lammps-roundtrip)
 set_tests_properties(lammps.roundtrip PROPERTIES LABELS lammps SKIP_RETURN_CODE 77)
+
+# campaigns: a sweep stopped by SIGTERM resumes to the same campaign.csv; the emitted plan runs
+# under GNU parallel and under a single-node Slurm (each installs what it needs, or is skipped
+# saying why)
+add_test(NAME sweep.sigterm-resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_signal.sh $<TARGET_FILE:dem2d>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/sweep-signal)
+set_tests_properties(sweep.sigterm-resume PROPERTIES LABELS driver-smoke)
+add_test(NAME sweep.gnu-parallel
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_engines.sh parallel $<TARGET_FILE:dem2d>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/sweep-parallel)
+set_tests_properties(sweep.gnu-parallel PROPERTIES LABELS parallel SKIP_RETURN_CODE 77)
+add_test(NAME sweep.slurm
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_engines.sh slurm $<TARGET_FILE:dem2d>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/sweep-slurm)
+set_tests_properties(sweep.slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -37,17 +37,20 @@ void LeesEdwardsScene::beforeStep(Simulation& sim) {
                                       static_cast<double>(interval));
 }
 
+void LeesEdwardsScene::sample(const Simulation& sim, Measurements& m) const {
+    PeriodicPackingScene::sample(sim, m);
+    m.add("mu", m.at("shear_stress_box_Pw").back() / m.at("pressure_box_Pw").back());
+}
+
 void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const {
     PeriodicPackingScene::summarize(sim, m, summary);
-    const MeanError p = blockAverage(m.pressure, m.blocks);
-    std::vector<double> mu(m.shear.size());
-    for (std::size_t k = 0; k < mu.size(); ++k) mu[k] = m.shear[k] / m.pressure[k];
-    const MeanError muMean = blockAverage(mu, m.blocks);
+    const MeanError p = m.blockMean("pressure_box_Pw");
+    const MeanError muMean = m.blockMean("mu");
     insertMeasured(summary, "mu", muMean.mean, muMean.error);
     const double rho = profile_.scene.grainMass / (std::numbers::pi / 4);
     summary.insert("shear_rate_per_t0", sim.shearRate());
     summary.insert("inertial_number", significant(sim.shearRate() / std::sqrt(p.mean / rho), 6));
-    summary.insert("strain_measured", significant(sim.shearRate() * m.duration, 6));
+    summary.insert("strain_measured", significant(sim.shearRate() * m.measuredTime(), 6));
 }
 
 }  // namespace dem2d

@@ -19,6 +19,8 @@ public:
     // lees_edwards.height_servo_rate), corrected every lees_edwards.height_servo_interval steps.
     void beforeStep(Simulation& sim) override;
     double strainRate(const Simulation& sim) const override { return sim.shearRate(); }
+    // the periodic packing's observables and mu (sigma_xz / -sigma_zz of the sample)
+    void sample(const Simulation& sim, Measurements& m) const override;
     void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const override;
 
 private:

@@ -1,9 +1,12 @@
-// What a run measures during its averaging window: per-sample scalars (for block errors) and
-// the slab profiles. The run session fills it; scenes summarise it.
+// What a run measures during its averaging window: per-sample observables by name (for block
+// and blocking errors, and the adaptive stopping rule) and the slab profiles. The run session
+// samples; scenes say which observables they have and summarise them.
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "analysis/block_average.hpp"
@@ -12,13 +15,26 @@
 namespace dem2d {
 
 struct Measurements {
-    std::vector<double> wallNormal, wallShear, gap;  // walls' stresses (P_w) and gap (d), when there are walls
-    std::vector<double> pressure, shear, packing;    // box stress -sigma_zz, sigma_xz (P_w), packing fraction
+    // one value per sample, by name; the unit follows the last underscore (Pw = P_w, d, t0)
+    std::map<std::string, std::vector<double>> series;
     std::optional<SlabProfiles> profiles;
     std::size_t blocks = 10;  // block averages for the errors
     double duration = 0;      // averaging time asked for (t0)
+    double sampleTime = 0;    // time between samples (t0)
 
     bool profilesReady() const { return profiles && profiles->completedBlocks() >= 2; }
+    // The series of that name (empty if the scene has none).
+    const std::vector<double>& at(const std::string& name) const {
+        static const std::vector<double> c_none;
+        const auto it = series.find(name);
+        return it == series.end() ? c_none : it->second;
+    }
+    void add(const std::string& name, double value) { series[name].push_back(value); }
+    MeanError blockMean(const std::string& name) const { return blockAverage(at(name), blocks); }
+    // averaged time so far (t0)
+    double measuredTime() const {
+        return series.empty() ? 0.0 : static_cast<double>(series.begin()->second.size()) * sampleTime;
+    }
 };
 
 }  // namespace dem2d

@@ -13,6 +13,7 @@ public:
 
 protected:
     bool hasBand() const override { return true; }
+    const char* regionObservable() const override { return "gammadot_band_per_t0"; }
     // yield_band_measured (inside the lines) and gammadot_m (at the middle).
     void summarizeBand(const std::vector<double>& z, const ProfileColumn& Y, const ProfileColumn& gammadot,
                        toml::table& summary) const override;

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include "core/observables.hpp"
 #include "io/toml_output.hpp"
 
 namespace dem2d {
@@ -34,11 +35,18 @@ std::string PeriodicPackingScene::stateRule() const {
            "removed from the velocities";
 }
 
+void PeriodicPackingScene::sample(const Simulation& sim, Measurements& m) const {
+    const StressTensor s = sim.stress();
+    m.add("pressure_box_Pw", -s.zz);
+    m.add("shear_stress_box_Pw", s.xz);
+    m.add("packing_fraction", packingFraction(sim.store(), sim.box()));
+}
+
 void PeriodicPackingScene::summarize(const Simulation&, const Measurements& m, toml::table& summary) const {
-    auto put = [&](const char* key, const MeanError& v) { insertMeasured(summary, key, v.mean, v.error); };
-    put("pressure_box_Pw", blockAverage(m.pressure, m.blocks));
-    put("shear_stress_box_Pw", blockAverage(m.shear, m.blocks));
-    put("packing_fraction", blockAverage(m.packing, m.blocks));
+    for (const char* key : {"pressure_box_Pw", "shear_stress_box_Pw", "packing_fraction"}) {
+        const MeanError v = m.blockMean(key);
+        insertMeasured(summary, key, v.mean, v.error);
+    }
 }
 
 }  // namespace dem2d

@@ -18,6 +18,12 @@ public:
     // does not move. Refuses a state with walls.
     std::unique_ptr<Simulation> fromState(StartingState state) override;
     std::string stateRule() const override;
+    // pressure_box_Pw (-sigma_zz), shear_stress_box_Pw (sigma_xz), packing_fraction
+    void sample(const Simulation& sim, Measurements& m) const override;
+    std::string steadyObservable() const override { return "shear_stress_box_Pw"; }
+    double regionStrain(const Simulation& sim, const Measurements& m) const override {
+        return sim.shearRate() * m.measuredTime();
+    }
     void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const override;
 };
 

@@ -51,6 +51,14 @@ public:
     // The strain rate the progress meter reports (1/t0); 0 if the scene has none.
     virtual double strainRate(const Simulation&) const { return 0; }
 
+    // One sample of the scene's observables into m.series (every sample_interval steps).
+    virtual void sample(const Simulation& sim, Measurements& m) const = 0;
+    // The observable whose two halves must agree for the run to count as steady.
+    virtual std::string steadyObservable() const = 0;
+    // The strain accumulated so far in the region that matters (the box, the bulk's middle, the
+    // band), for measure.min_strain (reduced).
+    virtual double regionStrain(const Simulation& sim, const Measurements& m) const = 0;
+
     // The scene's own exact state in a checkpoint, and back.
     virtual void save(FieldWriter&) const {}
     virtual void load(FieldReader&, Simulation&) {}

@@ -3,6 +3,7 @@
 #include "shear_cell_scene.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -189,6 +190,39 @@ void ShearCellScene::afterStep(Simulation& sim, bool inTransient, bool transient
     sim.setBodyForces(bands_);
 }
 
+namespace {
+
+double meanShearRate(const Simulation& sim, double halfWidth) {
+    // least-squares slope of u_x against z over the free grains within halfWidth of mid-gap
+    const ParticleStore& s = sim.store();
+    const double middle = 0.5 * (sim.walls()->bottom.z + sim.walls()->top.z);
+    double n = 0, sz = 0, szz = 0, sv = 0, szv = 0;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        const double z = s.z[k] - middle;
+        if (s.kind[k] != GrainKind::Free || std::abs(z) >= halfWidth) continue;
+        n += 1, sz += z, szz += z * z, sv += s.vx[k], szv += z * s.vx[k];
+    }
+    const double variance = szz - sz * sz / std::max(n, 1.0);
+    return n >= 2 && variance > 0 ? (szv - sz * sv / n) / variance : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+void ShearCellScene::sample(const Simulation& sim, Measurements& m) const {
+    const WallPair& w = *sim.walls();
+    const ShearCellSettings& cell = profile_.shearCell;
+    m.add("wall_normal_stress_Pw", w.normalStress(sim.box().lx));
+    m.add("wall_shear_stress_Pw", w.shearStress(sim.box().lx));
+    m.add("gap_d", w.gap());
+    m.add("gammadot_mid_per_t0", meanShearRate(sim, 0.5 * (cell.hB + cell.hM)));
+    if (hasBand()) m.add("gammadot_band_per_t0", meanShearRate(sim, cell.hM - 0.5 * cell.lineWidth));
+}
+
+double ShearCellScene::regionStrain(const Simulation&, const Measurements& m) const {
+    const MeanError rate = m.blockMean(regionObservable());
+    return std::isfinite(rate.mean) ? std::abs(rate.mean) * m.measuredTime() : 0.0;
+}
+
 double ShearCellScene::strainRate(const Simulation& sim) const {
     const WallPair& w = *sim.walls();
     return std::abs(w.top.vx - w.bottom.vx) / w.gap();
@@ -228,11 +262,14 @@ SceneState ShearCellScene::carriedState() const { return {{c_carriedShearStress,
 
 void ShearCellScene::summarize(const Simulation&, const Measurements& m, toml::table& out) const {
     const ShearCellSettings& cell = profile_.shearCell;
-    auto put = [&](const std::string& key, const MeanError& v) { insertMeasured(out, key, v.mean, v.error); };
+    auto put = [&](const std::string& key) {
+        const MeanError v = m.blockMean(key);
+        insertMeasured(out, key, v.mean, v.error);
+    };
     auto value = [&](const std::string& key, double v) { out.insert(key, significant(v, 6)); };
-    put("wall_normal_stress_Pw", blockAverage(m.wallNormal, m.blocks));
-    put("wall_shear_stress_Pw", blockAverage(m.wallShear, m.blocks));
-    put("gap_d", blockAverage(m.gap, m.blocks));
+    put("wall_normal_stress_Pw");
+    put("wall_shear_stress_Pw");
+    put("gap_d");
     value("bulk_pressure_setpoint_Pw", controller_.bulkPressure());
     value("line_force_Pw_d", bands_.lineForce);
     out.insert("yield_bulk_target", cell.yieldBulk);

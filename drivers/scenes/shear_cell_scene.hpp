@@ -41,6 +41,12 @@ public:
     std::string stateRule() const override;
     void afterStep(Simulation& sim, bool inTransient, bool transientEnds) override;
     double strainRate(const Simulation& sim) const override;
+    // wall_normal_stress_Pw, wall_shear_stress_Pw, gap_d, and the shear rate of the middle of the
+    // bulk (gammadot_mid_per_t0: least-squares slope of u_x(z) over the grains within
+    // (H_b + H_m) / 2 of mid-gap; the micro-rheometer adds its band's)
+    void sample(const Simulation& sim, Measurements& m) const override;
+    std::string steadyObservable() const override { return "wall_shear_stress_Pw"; }
+    double regionStrain(const Simulation& sim, const Measurements& m) const override;
     void save(FieldWriter& w) const override;
     void load(FieldReader& r, Simulation& sim) override;
     SceneState carriedState() const override;
@@ -57,6 +63,8 @@ public:
 protected:
     // The micro-rheometer's band: lines of grains at mid-gap +- H_m.
     virtual bool hasBand() const { return false; }
+    // The observable of regionStrain: the bulk's middle here, the band in the micro-rheometer.
+    virtual const char* regionObservable() const { return "gammadot_mid_per_t0"; }
     // Entries of the band (micro-rheometer) from the measured profiles.
     virtual void summarizeBand(const std::vector<double>& /*z*/, const ProfileColumn& /*Y*/,
                                const ProfileColumn& /*gammadot*/, toml::table&) const {}

@@ -1,0 +1,303 @@
+// Reading, checking and expanding campaign files.
+#include "campaign_plan.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "io/checkpoint_file.hpp"
+#include "profile_loader.hpp"
+
+namespace dem2d {
+
+namespace {
+
+// A value as the profile loader's --set reads it back: shortest round-trip numbers, quoted strings.
+std::string overrideText(const toml::node& node) {
+    if (const auto* f = node.as_floating_point()) {
+        std::string text = fmt::format("{}", f->get());
+        if (text.find_first_of(".en") == std::string::npos) text += ".0";
+        return text;
+    }
+    std::ostringstream os;
+    node.visit([&](const auto& v) { os << v; });
+    return os.str();
+}
+
+// The value as a directory name part: the override text without quotes, safe characters only.
+std::string nameText(const std::string& text) {
+    std::string out;
+    for (char c : text)
+        if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+') out += c;
+        else if (c != '"' && c != '\'') out += '-';
+    return out;
+}
+
+std::string shortKey(const std::string& key) { return key.substr(key.rfind('.') + 1); }
+
+class CampaignReader {
+public:
+    explicit CampaignReader(std::filesystem::path file) : file_(std::move(file)) {}
+
+    void error(const toml::node* at, const std::string& message) {
+        const int line = at ? static_cast<int>(at->source().begin.line) : 0;
+        errors_.push_back(fmt::format("{}:{}: {}", file_.string(), line, message));
+    }
+    void error(const std::string& message) { errors_.push_back(file_.string() + ": " + message); }
+    bool failed() const { return !errors_.empty(); }
+    std::size_t errorCount() const { return errors_.size(); }
+    [[noreturn]] void fail() const {
+        std::string all;
+        for (const auto& e : errors_) all += e + "\n";
+        all.pop_back();
+        throw CampaignError(all);
+    }
+
+    // Keys of a table other than the allowed ones are errors.
+    void onlyKeys(const toml::table& t, std::initializer_list<const char*> allowed, const std::string& where) {
+        for (auto&& [key, value] : t) {
+            const std::string k(key.str());
+            if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; })) {
+                std::string list;
+                for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+                error(&value, "unknown key '" + k + "' in " + where + " (allowed: " + list + ")");
+            }
+        }
+    }
+
+    // section.key=value overrides of a table of "section.key" = value, in file order.
+    std::vector<std::string> overridesOf(const toml::node* node, const std::string& where) {
+        std::vector<std::string> out;
+        if (!node) return out;
+        const toml::table* t = node->as_table();
+        if (!t) {
+            error(node, where + " must be a table of \"section.key\" = value");
+            return out;
+        }
+        std::vector<std::pair<int, std::string>> ordered;
+        for (auto&& [key, value] : *t) {
+            const std::string k(key.str());
+            if (k.find('.') == std::string::npos) error(&value, where + ": '" + k + "' is not section.key");
+            if (value.is_table() || value.is_array()) error(&value, where + ": '" + k + "' must be a single value");
+            ordered.emplace_back(static_cast<int>(value.source().begin.line), k + "=" + overrideText(value));
+        }
+        std::stable_sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        for (auto& [line, o] : ordered) out.push_back(std::move(o));
+        return out;
+    }
+
+    std::filesystem::path file_;
+    std::vector<std::string> errors_;
+};
+
+struct Axis {
+    std::string key;
+    std::vector<std::string> values;  // override texts
+    int line = 0;
+};
+
+}  // namespace
+
+CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<std::string>& extraOverrides) {
+    CampaignReader reader(file);
+    toml::table root;
+    try {
+        root = toml::parse_file(file.string());
+    } catch (const toml::parse_error& e) {
+        throw CampaignError(fmt::format("{}:{}: TOML syntax error: {}", file.string(), e.source().begin.line,
+                                        e.description()));
+    }
+    CampaignPlan plan;
+    plan.source = file;
+    reader.onlyKeys(root, {"campaign", "group"}, "the campaign file");
+    const toml::table* campaign = root["campaign"].as_table();
+    if (!campaign) {
+        reader.error("no [campaign] table");
+        reader.fail();
+    }
+    reader.onlyKeys(*campaign, {"name", "set", "observables"}, "[campaign]");
+    plan.name = (*campaign)["name"].value_or(file.stem().string());
+    if (const toml::array* obs = (*campaign)["observables"].as_array())
+        for (const auto& o : *obs) plan.observables.push_back(o.value_or(std::string()));
+    const std::vector<std::string> campaignSet = reader.overridesOf(campaign->get("set"), "[campaign] set");
+
+    const toml::array* groups = root["group"].as_array();
+    if (!groups || groups->empty()) reader.error("no [[group]]: a campaign needs at least one group of points");
+    std::set<std::string> groupNames;
+    for (std::size_t g = 0; groups && g < groups->size(); ++g) {
+        const toml::table* group = groups->get(g)->as_table();
+        if (!group) continue;
+        const std::string where = fmt::format("[[group]] {}", g + 1);
+        const std::size_t errorsBefore = reader.errorCount();
+        reader.onlyKeys(*group, {"name", "base", "mode", "seeds", "continue_along", "axes", "set", "point"}, where);
+        const std::string name = (*group)["name"].value_or(fmt::format("group{}", g + 1));
+        if (!groupNames.insert(name).second) reader.error(group, "two groups are named '" + name + "'");
+        const std::optional<std::string> base = (*group)["base"].value<std::string>();
+        if (!base) {
+            reader.error(group, where + " has no base profile (base = \"path\", relative to the campaign file)");
+            continue;
+        }
+        const std::filesystem::path basePath = file.parent_path() / *base;
+        if (!std::filesystem::exists(basePath)) reader.error(group->get("base"), "base profile " + basePath.string() + " does not exist");
+        const std::string mode = (*group)["mode"].value_or(std::string("crossed"));
+        if (mode != "crossed" && mode != "zipped") reader.error(group->get("mode"), "mode must be 'crossed' or 'zipped'");
+        std::vector<std::uint64_t> seeds;
+        bool seedsGiven = false;
+        if (const toml::node* s = group->get("seeds")) {
+            seedsGiven = true;
+            const toml::array* a = s->as_array();
+            if (!a || a->empty()) reader.error(s, "seeds must be a non-empty array of integers");
+            else
+                for (const auto& v : *a) {
+                    const auto seed = v.value<std::int64_t>();
+                    if (!seed || *seed < 0) reader.error(&v, "a seed must be a non-negative integer");
+                    else seeds.push_back(static_cast<std::uint64_t>(*seed));
+                }
+        }
+        if (seeds.empty()) seeds.push_back(1);
+        // axes, in file order
+        std::vector<Axis> axes;
+        if (const toml::node* a = group->get("axes")) {
+            if (const toml::table* t = a->as_table()) {
+                for (auto&& [key, value] : *t) {
+                    Axis axis{std::string(key.str()), {}, static_cast<int>(value.source().begin.line)};
+                    const toml::array* values = value.as_array();
+                    if (axis.key.find('.') == std::string::npos) reader.error(&value, "axis '" + axis.key + "' is not section.key");
+                    if (!values || values->empty()) {
+                        reader.error(&value, "axis '" + axis.key + "' must be a non-empty array of values");
+                        continue;
+                    }
+                    for (const auto& v : *values) axis.values.push_back(overrideText(v));
+                    axes.push_back(std::move(axis));
+                }
+            } else {
+                reader.error(a, where + ": axes must be a table of \"section.key\" = [values]");
+            }
+        }
+        std::sort(axes.begin(), axes.end(), [](const Axis& a, const Axis& b) { return a.line < b.line; });
+        if (mode == "zipped")
+            for (const Axis& axis : axes)
+                if (axis.values.size() != axes.front().values.size())
+                    reader.error(fmt::format("{}: zipped axes must have equal lengths ('{}' has {}, '{}' has {})", where,
+                                             axes.front().key, axes.front().values.size(), axis.key, axis.values.size()));
+        const std::string along = (*group)["continue_along"].value_or(std::string());
+        if (!along.empty() && std::none_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == along; }))
+            reader.error(group->get("continue_along"), "continue_along = '" + along + "' is not one of the group's axes");
+        // the continuation axis varies fastest, so that a chain's points are consecutive
+        if (mode == "crossed" && !along.empty())
+            std::stable_partition(axes.begin(), axes.end(), [&](const Axis& a) { return a.key != along; });
+        const std::vector<std::string> groupSet = reader.overridesOf(group->get("set"), where + " set");
+        struct PointRule {
+            std::map<std::string, std::string> where;
+            std::vector<std::string> set;
+        };
+        std::vector<PointRule> rules;
+        if (const toml::array* pts = (*group)["point"].as_array())
+            for (const auto& p : *pts) {
+                const toml::table* pt = p.as_table();
+                if (!pt) continue;
+                reader.onlyKeys(*pt, {"where", "set"}, where + " [[group.point]]");
+                PointRule rule;
+                if (const toml::table* w = (*pt)["where"].as_table())
+                    for (auto&& [key, value] : *w) rule.where[std::string(key.str())] = overrideText(value);
+                else reader.error(pt, "[[group.point]] needs where = { \"section.key\" = value, ... }");
+                rule.set = reader.overridesOf(pt->get("set"), "[[group.point]] set");
+                for (const auto& [key, value] : rule.where)
+                    if (std::none_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == key; }))
+                        reader.error(pt, "[[group.point]] where names '" + key + "', not an axis of the group");
+                rules.push_back(std::move(rule));
+            }
+        if (reader.errorCount() > errorsBefore) continue;  // this group cannot expand; the others still do
+
+        // expand: crossed = cartesian product (last axis fastest), zipped = the k-th value of each
+        std::vector<std::vector<std::size_t>> combinations;
+        if (axes.empty()) combinations.push_back({});
+        else if (mode == "zipped")
+            for (std::size_t k = 0; k < axes.front().values.size(); ++k) combinations.push_back(std::vector<std::size_t>(axes.size(), k));
+        else {
+            std::vector<std::size_t> index(axes.size(), 0);
+            while (true) {
+                combinations.push_back(index);
+                std::size_t a = axes.size();
+                while (a > 0 && ++index[a - 1] == axes[a - 1].values.size()) index[--a] = 0;
+                if (a == 0) break;
+            }
+        }
+        for (const std::uint64_t seed : seeds) {
+            std::size_t chainStart = plan.points.size();
+            for (std::size_t c = 0; c < combinations.size(); ++c) {
+                CampaignPoint point;
+                point.group = name;
+                point.seed = seed;
+                std::vector<std::string> parts;
+                std::map<std::string, std::string> values;
+                for (std::size_t a = 0; a < axes.size(); ++a) {
+                    const std::string& v = axes[a].values[combinations[c][a]];
+                    point.parameters.emplace_back(axes[a].key, v);
+                    values[axes[a].key] = v;
+                }
+                // directory names keep the file's axis order, whatever the run order
+                std::vector<std::pair<std::string, std::string>> named = point.parameters;
+                std::sort(named.begin(), named.end(), [&](const auto& x, const auto& y) {
+                    auto line = [&](const std::string& k) {
+                        return std::find_if(axes.begin(), axes.end(), [&](const Axis& ax) { return ax.key == k; })->line;
+                    };
+                    return line(x.first) < line(y.first);
+                });
+                for (const auto& [key, v] : named) parts.push_back(shortKey(key) + nameText(v));
+                if (seedsGiven || seeds.size() > 1) parts.push_back(fmt::format("seed{}", seed));
+                for (const std::string& p : parts) point.name += (point.name.empty() ? "" : "_") + p;
+                if (point.name.empty()) point.name = "point";
+                point.overrides = campaignSet;
+                point.overrides.insert(point.overrides.end(), groupSet.begin(), groupSet.end());
+                for (const auto& [key, v] : point.parameters) point.overrides.push_back(key + "=" + v);
+                for (const PointRule& rule : rules)
+                    if (std::all_of(rule.where.begin(), rule.where.end(),
+                                    [&](const auto& w) { return values[w.first] == w.second; }))
+                        point.overrides.insert(point.overrides.end(), rule.set.begin(), rule.set.end());
+                point.overrides.push_back(fmt::format("numerics.seed={}", seed));
+                // a chain: the points of one combination of the other axes, along the continuation axis
+                const bool newChain = along.empty() || c == 0 ||
+                                      (mode == "crossed" && combinations[c].back() == 0);
+                if (newChain) chainStart = plan.points.size();
+                if (!along.empty() && !newChain) {
+                    const CampaignPoint& previous = plan.points.back();
+                    point.previous = previous.path();
+                    point.overrides.push_back("scene.initial_configuration=" + previous.path() + "/final.config");
+                }
+                point.overrides.insert(point.overrides.end(), extraOverrides.begin(), extraOverrides.end());
+                try {
+                    point.profile = loadProfile(basePath.string(), point.overrides);
+                } catch (const ProfileError& e) {
+                    reader.error(fmt::format("point {}/{} has an invalid profile:\n  {}", name, point.name, e.what()));
+                }
+                if (newChain) plan.tasks.push_back({});
+                plan.tasks.back().points.push_back(plan.points.size());
+                plan.points.push_back(std::move(point));
+                (void)chainStart;
+            }
+        }
+    }
+    std::set<std::string> paths;
+    for (const auto& p : plan.points)
+        if (!paths.insert(p.path()).second) reader.error("two points share the directory " + p.path());
+    if (reader.failed()) reader.fail();
+    // the plan's identity: point paths and resolved profiles (without their comment lines, which
+    // name the file they came from), so that a campaign moved elsewhere is the same campaign
+    std::string identity = plan.name;
+    for (const auto& p : plan.points) {
+        identity += "\n" + p.path() + "\n";
+        std::istringstream lines(p.profile.resolvedToml);
+        for (std::string line; std::getline(lines, line);)
+            if (!line.starts_with("#")) identity += line + "\n";
+    }
+    plan.fingerprint = fmt::format("{:016x}", fnv1a64(identity.data(), identity.size()));
+    return plan;
+}
+
+}  // namespace dem2d

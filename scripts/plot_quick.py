@@ -1,0 +1,89 @@
+#!/usr/bin/python3
+"""The quick start's table and figure, from a finished `dem2d sweep profiles/campaigns/quick.toml`
+directory analysed by `dem2d analyze` (scripts/run-default.sh does both):
+
+    plot_quick.py CAMPAIGN_DIR
+
+prints mu(I) and phi(I) (Lees-Edwards), ell(Y_b) (shear cells) and the micro-rheometer ladder
+(gammadot_m measured against Eq. 5 with the calibrated ell(Y), no adjustable parameter), and
+draws CAMPAIGN_DIR/quick.png: |gammadot_m| / gammadot_b against Y_m, measured and predicted."""
+import glob
+import math
+import os
+import sys
+import tomllib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def load(path):
+    with open(path, "rb") as f:
+        return tomllib.load(f)
+
+
+def eq5(y_b, y_m, h_b, h_m, nu):
+    """Eq. 5 of the paper: gammadot_b / |gammadot_m| with ell(Y) = d sqrt(nu / (1 - |Y|))."""
+    ell, ell_m = math.sqrt(nu / (1 - abs(y_b))), math.sqrt(nu / (1 - abs(y_m)))
+    return 0.5 * math.exp(h_b / ell) * (math.cosh(h_m / ell_m) + ell / ell_m * math.sinh(h_m / ell_m))
+
+
+def main(directory):
+    calibration = load(os.path.join(directory, "analysis", "calibration.toml"))
+    mu = calibration.get("mu_of_I", {})
+    nu = calibration.get("chi_of_kappa", {}).get("nu")
+    print("\n== Lees-Edwards: mu(I) and phi(I) (reduced) ==")
+    print(f"{'I':>8} {'mu':>16} {'phi':>18}")
+    for run in sorted(glob.glob(os.path.join(directory, "mu_of_I", "*", "summary.toml"))):
+        s = load(run)
+        print(f"{s['inertial_number']:8.3g} {s['mu']:8.4f} +- {s['mu_err']:.4f} {s['packing_fraction']:9.4f} +- "
+              f"{s['packing_fraction_err']:.4f}")
+    if mu:
+        print(f"fit mu(I) = mu_c + (mu_2 - mu_c) / (1 + I_0 / I): mu_c = {mu['mu_c']:.3f} +- {mu['mu_c_err']:.3f}, "
+              f"mu_2 = {mu['mu_2']:.3f}, I_0 = {mu['I_0']:.3g}")
+    print("\n== Shear cells: relaxation length ell(Y_b) ==")
+    for run in sorted(glob.glob(os.path.join(directory, "ell_of_Y", "*", "analysis.toml"))):
+        a = load(run)["measured"]
+        if "ell_d" in a:
+            print(f"Y_b = {a['yield_bulk']:.3f}: ell = {a['ell_d']:.2f} +- {a['ell_d_err']:.2f} d")
+    if nu is not None:
+        print(f"nu = {nu:.2f} (chi(kappa) = nu kappa, from these cells; the paper quotes ~8)")
+    points = []
+    for run in sorted(glob.glob(os.path.join(directory, "ladder", "*", "analysis.toml"))):
+        a = load(run)
+        m = a["measured"]
+        points.append((m["yield_band"], m["yield_bulk"], m["gammadot_m_per_t0"], m["gammadot_m_per_t0_err"],
+                       m["gammadot_b_per_t0"], m["h_b_measured_d"],
+                       a.get("linear_prediction", {}).get("shear_rate_ratio_eq5")))
+    points.sort()
+    print("\n== Micro-rheometer ladder: the band's shear rate against Eq. 5 (no adjustable parameter) ==")
+    print(f"{'Y_m':>7} {'Y_b':>6} {'gammadot_m (1/t0)':>24} {'|gdm|/gdb measured':>20} {'Eq. 5':>8}")
+    for y_m, y_b, g_m, g_err, g_b, h_b, ratio in points:
+        predicted = f"{1 / ratio:8.3g}" if ratio else "     n/a"
+        print(f"{y_m:7.3f} {y_b:6.3f} {g_m:12.3g} +- {g_err:8.2g} {abs(g_m) / g_b:20.3g} {predicted}")
+    if not points:
+        return
+    hm = load(glob.glob(os.path.join(directory, "ladder", "*", "profile.toml"))[0])["shear_cell"]["h_m"]
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ax.errorbar([p[0] for p in points], [abs(p[2]) / p[4] for p in points], yerr=[p[3] / p[4] for p in points],
+                fmt="o", color="C0", label="DEM (this campaign)")
+    if nu is not None:
+        y_b, h_b = sum(p[1] for p in points) / len(points), sum(p[5] for p in points) / len(points)
+        ys = [-0.95 + 1.9 * k / 200 for k in range(201)]
+        ax.plot(ys, [1 / eq5(y_b, y, h_b, hm, nu) for y in ys], "-", color="C1",
+                label=f"Eq. 5, $\\nu$ = {nu:.2f}, $Y_b$ = {y_b:.2f}, $H_b$ = {h_b:.1f} d")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$Y_m$ (band yield parameter, reduced)")
+    ax.set_ylabel(r"$|\dot\gamma_m| / \dot\gamma_b$")
+    ax.set_title("micro-rheometer: the band creeps non-locally")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, "quick.png"), dpi=110)
+    print(f"\nfigure: {os.path.join(directory, 'quick.png')}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "runs/quick")

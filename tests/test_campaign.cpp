@@ -1,0 +1,199 @@
+// Campaigns: expansion (crossed, zipped, seeds, continuation chains, per-point overrides), bad
+// campaigns refused whole with file and line, the adaptive stopping rule on short runs, a tiny
+// sweep end to end with a damaged point redone and a refused foreign directory.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "campaign/campaign_plan.hpp"
+#include "campaign/sweep_command.hpp"
+#include "run_fixtures.hpp"
+
+using namespace dem2d;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path c_campaigns = fs::path(DEM2D_SOURCE_DIR) / "tests" / "campaigns";
+
+// A campaign file in a scratch directory next to copies of the test base profiles.
+fs::path campaignFile(const std::string& name, const std::string& text) {
+    const fs::path dir = test::scratchDir(name);
+    fs::create_directories(dir);
+    for (const char* base : {"le.toml", "cell.toml"}) fs::copy_file(c_campaigns / base, dir / base, fs::copy_options::overwrite_existing);
+    std::ofstream(dir / "campaign.toml") << text;
+    return dir / "campaign.toml";
+}
+
+std::string refusal(const fs::path& file) {
+    try {
+        loadCampaign(file);
+    } catch (const CampaignError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_SUITE("unit") {
+    TEST_CASE("a campaign expands crossed and zipped axes, seeds, chains and per-point overrides") {
+        const fs::path file = campaignFile("expand", R"(
+[campaign]
+name = "expand"
+set = { "measure.blocks" = 5 }
+[[group]]
+name = "crossed"
+base = "le.toml"
+seeds = [3, 4]
+continue_along = "lees_edwards.inertial_number"
+[group.axes]
+"lees_edwards.inertial_number" = [0.2, 0.1, 0.05]
+"contact.friction" = [0.4, 0.0]
+[[group.point]]
+where = { "lees_edwards.inertial_number" = 0.05 }
+set = { "measure.duration" = 20.0 }
+[[group]]
+name = "zipped"
+base = "cell.toml"
+mode = "zipped"
+[group.axes]
+"shear_cell.yield_bulk" = [0.7, 0.8]
+"shear_cell.h_b" = [3.0, 4.0]
+)");
+        const CampaignPlan plan = loadCampaign(file);
+        REQUIRE(plan.points.size() == 3 * 2 * 2 + 2);
+        // chains along I: one per (friction, seed), the I values consecutive
+        REQUIRE(plan.tasks.size() == 4 + 2);
+        const CampaignTask& chain = plan.tasks.front();
+        REQUIRE(chain.points.size() == 3);
+        const CampaignPoint& first = plan.points[chain.points[0]];
+        const CampaignPoint& second = plan.points[chain.points[1]];
+        CHECK(first.previous.empty());
+        CHECK(second.previous == first.path());
+        CHECK(second.profile.scene.initialConfiguration == first.path() + "/final.config");
+        CHECK(first.name == "inertial_number0.2_friction0.4_seed3");
+        CHECK(first.profile.numerics.seed == 3);
+        CHECK(first.profile.measure.blocks == 5);  // the campaign's set
+        CHECK(plan.points[chain.points[2]].profile.measure.duration == 20.0);  // the point rule
+        CHECK(first.profile.measure.duration == 8.0);
+        // zipped: the k-th values together, each point its own task
+        const CampaignPoint& z = plan.points[plan.tasks.back().points[0]];
+        CHECK(z.group == "zipped");
+        CHECK(z.name == "yield_bulk0.8_h_b4.0");
+        CHECK(z.profile.shearCell.hB == 4.0);
+        CHECK(z.profile.shearCell.yieldBulk == 0.8);
+        CHECK(plan.fingerprint.size() == 16);
+        CHECK(loadCampaign(file).fingerprint == plan.fingerprint);  // the same plan every time
+    }
+
+    TEST_CASE("bad campaigns are refused whole, every problem with the file and line") {
+        const std::string message = refusal(campaignFile("bad", R"(
+[campaign]
+name = "bad"
+colour = "red"
+[[group]]
+name = "a"
+base = "le.toml"
+mode = "zipped"
+continue_along = "contact.kn"
+[group.axes]
+"lees_edwards.inertial_number" = [0.2, 0.1]
+"contact.friction" = [0.4]
+"measure.duration" = []
+[[group]]
+name = "b"
+base = "le.toml"
+[group.axes]
+"contact.kn" = [1e4, -1.0]
+[[group]]
+name = "c"
+base = "le.toml"
+[group.axes]
+"contact.frction" = [0.4]
+)"));
+        CAPTURE(message);
+        CHECK(message.find("campaign.toml:4: unknown key 'colour' in [campaign]") != std::string::npos);
+        CHECK(message.find("axis 'measure.duration' must be a non-empty array") != std::string::npos);
+        CHECK(message.find("zipped axes must have equal lengths") != std::string::npos);
+        CHECK(message.find("continue_along = 'contact.kn' is not one of the group's axes") != std::string::npos);
+        CHECK(message.find("point b/kn-1.0 has an invalid profile") != std::string::npos);
+        CHECK(message.find("contact.kn = -1: must be positive") != std::string::npos);
+        CHECK(message.find("unknown key 'contact.frction' (did you mean 'friction'?)") != std::string::npos);
+        CHECK(refusal(campaignFile("nogroup", "[campaign]\nname = \"x\"\n")).find("no [[group]]") != std::string::npos);
+        CHECK(refusal(campaignFile("syntax", "[campaign\n")).find("TOML syntax error") != std::string::npos);
+    }
+}
+
+TEST_SUITE("physics") {
+    TEST_CASE("the adaptive stopping rule stops when the error target is met, or at max_duration") {
+        const std::string le = test::readText(c_campaigns / "le.toml");
+        // a loose target is met after the first window (8 t0): the run stops there
+        REQUIRE(test::runText("adaptive-met", le,
+                              {"measure.target_observable=mu", "measure.target_relative_error=0.5",
+                               "measure.max_duration=40.0", "output.plots=false"}) == 0);
+        const toml::table met = test::readSummary("adaptive-met");
+        CHECK(met["adaptive"]["met"].value_or(false));
+        CHECK(met["adaptive"]["measured_time_t0"].value_or(0.0) == doctest::Approx(8.0).epsilon(0.01));
+        // a target it cannot reach: block after block up to max_duration, then reported as not met
+        REQUIRE(test::runText("adaptive-unmet", le,
+                              {"measure.target_observable=mu", "measure.target_relative_error=1e-6",
+                               "measure.max_duration=16.0", "output.plots=false"}) == 0);
+        const toml::table unmet = test::readSummary("adaptive-unmet");
+        CHECK_FALSE(unmet["adaptive"]["met"].value_or(true));
+        CHECK(unmet["adaptive"]["verdict"].value_or(std::string()).find("relative error") != std::string::npos);
+        CHECK(unmet["adaptive"]["measured_time_t0"].value_or(0.0) == doctest::Approx(16.0).epsilon(0.01));
+        // a minimum strain the box has not reached by the first window keeps it going
+        REQUIRE(test::runText("adaptive-strain", le,
+                              {"measure.target_observable=mu", "measure.target_relative_error=0.5",
+                               "measure.min_strain=2.5", "measure.max_duration=40.0", "output.plots=false"}) == 0);
+        const toml::table strained = test::readSummary("adaptive-strain");
+        const double strain = strained["adaptive"]["region_strain"].value_or(0.0);
+        CHECK(strain >= 2.5);
+        CHECK(strain < 2.5 + 0.2 * 8.0 * 0.177 + 1e-9);  // stopped within one block (2 t0 at gammadot 0.177)
+        CHECK_THROWS_WITH_AS(test::runText("adaptive-bad", le,
+                                           {"measure.target_observable=ell", "measure.max_duration=16.0"}),
+                             doctest::Contains("has no such observable (it has: mu, packing_fraction"), std::invalid_argument);
+    }
+
+    TEST_CASE("a tiny sweep runs every point, continues chains, redoes a damaged point, refuses a foreign directory") {
+        ::setenv("DEM2D_EXECUTABLE", DEM2D_BINARY, 1);
+        const fs::path out = test::scratchDir("sweep-tiny");
+        fs::remove_all(out);
+        SweepOptions o;
+        o.campaignFile = (c_campaigns / "tiny.toml").string();
+        o.outDirectory = out.string();
+        o.jobs = 2;
+        o.quiet = true;
+        REQUIRE(sweepCampaign(o) == 0);
+        const std::string table = test::readText(out / "campaign.csv");
+        CHECK(table.find("le,inertial_number0.05,0.05,,1,done") != std::string::npos);
+        CHECK(std::count(table.begin(), table.end(), '\n') == 1 + 3 + 2);
+        // the chain: the second point started from the first one's final state
+        CHECK(test::readText(out / "le" / "inertial_number0.1" / "run.log").find("le/inertial_number0.2/final.config") !=
+              std::string::npos);
+        // a damaged point (its summary lost, no checkpoint) is redone; finished ones are not touched
+        const fs::path damaged = out / "cell" / "yield_bulk0.8_seed2";
+        fs::remove(damaged / "summary.toml");
+        fs::remove(damaged / "checkpoint.dem2d");
+        const auto before = fs::last_write_time(out / "le" / "inertial_number0.2" / "summary.toml");
+        REQUIRE(sweepCampaign(o) == 0);
+        CHECK(fs::exists(damaged / "summary.toml"));
+        CHECK(fs::last_write_time(out / "le" / "inertial_number0.2" / "summary.toml") == before);
+        // aggregation is idempotent: the same table again (but for the redone point's timings)
+        const std::string again = test::readText(out / "campaign.csv");
+        CHECK(again.substr(0, again.find("\ncell,")) == table.substr(0, table.find("\ncell,")));
+        // another campaign into the same directory is refused, nothing changed
+        SweepOptions other = o;
+        other.overrides = {"measure.duration=9.0"};
+        CHECK_THROWS_WITH_AS(sweepCampaign(other), doctest::Contains("holds another campaign"), std::runtime_error);
+        CHECK(test::readText(out / "campaign.csv") == again);
+        // --status reads the directory whatever ran it
+        SweepOptions status;
+        status.statusDirectory = out.string();
+        CHECK(sweepCampaign(status) == 0);
+    }
+}
