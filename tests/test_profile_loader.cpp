@@ -84,7 +84,7 @@ TEST_SUITE("unit") {
             {"[numerics]\nkernel = \"fast\"\n", "bad.toml:2: numerics.kernel = 'fast': unknown kernel 'fast'"},
             {"[scene]\ntype = \"hourglass\"\n", "bad.toml:2: scene.type = 'hourglass': unknown scene"},
             {"[numerics]\nprecision = \"quad\"\n", "numerics.precision = 'quad': unknown precision 'quad'"},
-            {"[numerics]\nprecision = \"mixed\"\n", "the reference kernel is double precision only"},
+            {"[numerics]\nkernel = \"reference\"\nprecision = \"mixed\"\n", "the reference kernel is double precision only"},
             {"[numerics]\nkernel = \"hooke.coulomb.simd-avx2.float\"\n",
              "its precision is float but numerics.precision is double"},
         };

@@ -153,7 +153,7 @@ TEST_SUITE("physics") {
         REQUIRE(test::runText("frictionless", c_smallCell, {"contact.friction=0.0", "measure.transient=2.0",
                                                            "measure.duration=2.0"}) == 0);
         const toml::table summary = test::readSummary("frictionless");
-        CHECK(*summary["kernel"].value<std::string>() == "hooke.frictionless.reference");
+        CHECK(summary["kernel"].value_or(std::string()).starts_with("hooke.frictionless."));
         const std::string final = test::readText(test::scratchDir("frictionless") / "run" / "final.config");
         CHECK(final.find("contacts 0\n") != std::string::npos);  // no tangential history kept
     }
