@@ -83,8 +83,8 @@ struct Child {
 
 class Sweep {
 public:
-    Sweep(CampaignPlan plan, fs::path out, SweepOptions options)
-        : plan_(std::move(plan)), out_(std::move(out)), options_(std::move(options)), exe_(dem2dExecutable()) {}
+    Sweep(CampaignPlan plan, const fs::path& out, SweepOptions options)
+        : plan_(std::move(plan)), out_(fs::absolute(out)), options_(std::move(options)), exe_(dem2dExecutable()) {}
 
     int runTasks(const std::vector<std::size_t>& tasks, int jobs) {
         std::vector<std::size_t> queue(tasks.rbegin(), tasks.rend());  // back = next
@@ -184,17 +184,19 @@ private:
         if (resume) args.insert(args.end(), {"resume", p.path(), "--quiet"});
         else args.insert(args.end(), {"run", p.path() + "/point.toml", "--out", p.path(), "--quiet"});
         const std::string log = (dir / "run.log").string();
+        std::fflush(stdout);
+        std::fflush(stderr);
         const pid_t pid = ::fork();
         if (pid < 0) throw std::runtime_error("sweep: fork failed");
         if (pid == 0) {
-            // the child: in the campaign directory (relative paths of the plan), one thread by default
-            if (::chdir(out_.c_str()) != 0) ::_exit(126);
+            // the child: its output in the point's run.log, in the campaign directory (the plan's
+            // paths are relative to it), one thread by default
             const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-            if (fd >= 0) {
-                ::dup2(fd, 1);
-                ::dup2(fd, 2);
-                ::close(fd);
-            }
+            if (fd < 0) ::_exit(125);
+            ::dup2(fd, 1);
+            ::dup2(fd, 2);
+            ::close(fd);
+            if (::chdir(out_.c_str()) != 0) ::_exit(126);
             ::setenv("OMP_NUM_THREADS", std::to_string(options_.threadsPerJob).c_str(), 1);
             ::signal(SIGINT, SIG_IGN);  // the driver forwards SIGTERM: one checkpoint per point, not two signals
             std::vector<char*> argv;
