@@ -172,6 +172,21 @@ void RunSession::sample() {
     scene_->sample(sim, m);
 }
 
+void RunSession::reportProgress(std::chrono::steady_clock::time_point begin, std::uint64_t firstStep) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - lastProgress_ < std::chrono::seconds(2)) return;
+    lastProgress_ = now;
+    const double seconds = std::chrono::duration<double>(now - begin).count();
+    const double particleSteps = static_cast<double>(sim_->store().size()) * static_cast<double>(sim_->steps() - firstStep);
+    toml::table t;
+    t.insert("step", static_cast<std::int64_t>(sim_->steps()));
+    t.insert("end_step", static_cast<std::int64_t>(measureEnd_));
+    t.insert("grains", static_cast<std::int64_t>(sim_->store().size()));
+    t.insert("ns_per_particle_step", significant(particleSteps > 0 ? seconds * 1e9 / particleSteps : 0.0, 4));
+    writeFileAtomically((dir_ / "progress.toml").string(),
+                        formatToml(t, "dem2d run in progress (an adaptive run may move end_step)"));
+}
+
 void RunSession::checkTargetObservable() const {
     const std::string& target = profile_.measure.targetObservable;
     if (target.empty()) return;
@@ -232,6 +247,7 @@ int RunSession::run(std::uint64_t stopAfterStep) {
                 sim.step();
                 afterStep();
                 meter.update(sim.steps());
+                if ((sim.steps() & 255) == 0) reportProgress(begin, firstStep);
                 // adaptive length: at the end of the window, one more block unless the target is met
                 if (ms.adaptive() && sim.steps() == measureEnd_ && measureEnd_ + blockSteps <= longest) {
                     bool met = false;

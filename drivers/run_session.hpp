@@ -2,6 +2,7 @@
 // scene's controllers, measurement), periodic outputs, checkpoints, and resumption.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -34,6 +35,8 @@ private:
     RunSession() = default;
     void afterStep();
     void sample();
+    // progress.toml (step, end step, speed) at most every 2 s, for `dem2d sweep`'s progress view
+    void reportProgress(std::chrono::steady_clock::time_point begin, std::uint64_t firstStep);
     // Refuses (std::invalid_argument) a measure.target_observable the scene does not sample.
     void checkTargetObservable() const;
     // Whether an adaptive run's target is met (precision, steady halves, region strain), and the
@@ -56,6 +59,7 @@ private:
     Measurements measured_;
     std::string timeseries_;
     double wallSeconds_ = 0;  // compute time spent so far, all sessions (s)
+    std::chrono::steady_clock::time_point lastProgress_{};
     std::uint64_t stepsThisSession_ = 0;
     double sessionSeconds_ = 0;
     std::string preparationFailure_;  // a guard tripped while preparing

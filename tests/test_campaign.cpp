@@ -191,6 +191,14 @@ TEST_SUITE("physics") {
         other.overrides = {"measure.duration=9.0"};
         CHECK_THROWS_WITH_AS(sweepCampaign(other), doctest::Contains("holds another campaign"), std::runtime_error);
         CHECK(test::readText(out / "campaign.csv") == again);
+        // a point written by another dem2d version is neither continued nor overwritten
+        const fs::path foreign = out / "le" / "inertial_number0.2" / "summary.toml";
+        std::string text = test::readText(foreign);
+        text.replace(text.find("version = '"), std::string("version = '0.1.0'").size(), "version = '0.0.9'");
+        std::ofstream(foreign) << text;
+        fs::remove(out / "le" / "inertial_number0.1" / "summary.toml");  // something left to do
+        CHECK_THROWS_WITH_AS(sweepCampaign(o), doctest::Contains("was written by dem2d 0.0.9"), std::runtime_error);
+        CHECK(test::readText(foreign) == text);
         // --status reads the directory whatever ran it
         SweepOptions status;
         status.statusDirectory = out.string();

@@ -16,6 +16,7 @@
 
 #include "campaign_plan.hpp"
 #include "campaign_table.hpp"
+#include "core/contact_params.hpp"
 #include "io/atomic_file.hpp"
 #include "io/toml_output.hpp"
 #include "point_state.hpp"
@@ -121,7 +122,7 @@ public:
                 ++k;
             }
             if (std::chrono::steady_clock::now() - lastView > std::chrono::seconds(2)) {
-                view(running.size(), queue.size());
+                view(running, queue.size());
                 lastView = std::chrono::steady_clock::now();
             }
             std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -247,10 +248,46 @@ private:
         std::fflush(stdout);
     }
 
-    void view(std::size_t running, std::size_t queuedTasks) const {
+    // One line for the whole campaign: points done, running, queued, and an ETA from the measured
+    // ns/particle-step (progress.toml of the running points, summaries of the finished ones).
+    void view(const std::vector<Child>& running, std::size_t queuedTasks) const {
         if (options_.quiet || ::isatty(STDERR_FILENO) != 1) return;
-        fmt::print(stderr, "\r[sweep {}] points done {} / {}, running {}, tasks queued {}, failed {}   ", plan_.name,
-                   done_, plan_.points.size(), running, queuedTasks, failures_);
+        double nsSum = 0, nsCount = 0, remaining = 0;  // remaining grain-steps
+        auto estimate = [&](const CampaignPoint& p) {  // grain-steps a point will take (adaptive: at least)
+            const ContactParams c = deriveContactParams(p.profile.contact, p.profile.scene.grainMass);
+            const double steps = (p.profile.measure.transient + p.profile.measure.duration) /
+                                 timeStep(c, p.profile.numerics.stepsPerCollision);
+            return steps * static_cast<double>(p.profile.scene.grains);
+        };
+        std::vector<bool> counted(plan_.points.size(), false);
+        for (const Child& c : running) {
+            const std::size_t k = plan_.tasks[c.task].points[c.position];
+            counted[k] = true;
+            const fs::path progress = out_ / plan_.points[k].path() / "progress.toml";
+            try {
+                const toml::table t = toml::parse_file(progress.string());
+                const double ns = t["ns_per_particle_step"].value_or(0.0);
+                if (ns > 0) nsSum += ns, nsCount += 1;
+                remaining += (t["end_step"].value_or(0.0) - t["step"].value_or(0.0)) * t["grains"].value_or(0.0);
+            } catch (const std::exception&) {
+                remaining += estimate(plan_.points[k]);
+            }
+        }
+        for (std::size_t k = 0; k < plan_.points.size(); ++k) {
+            if (counted[k]) continue;
+            const PointState s = inspectPoint(out_ / plan_.points[k].path());
+            if (s.status == PointStatus::Done) {
+                const double ns = s.summary["ns_per_particle_step"].value_or(0.0);
+                if (ns > 0) nsSum += ns, nsCount += 1;
+            } else if (s.status != PointStatus::Failed) {
+                remaining += estimate(plan_.points[k]);
+            }
+        }
+        const double jobs = std::max<double>(1.0, static_cast<double>(running.size()));
+        const double eta = nsCount > 0 ? remaining * nsSum / nsCount * 1e-9 / jobs : 0.0;
+        fmt::print(stderr, "\r[sweep {}] done {} / {}, running {}, tasks queued {}, failed {}; ETA {}   ", plan_.name,
+                   done_, plan_.points.size(), running.size(), queuedTasks, failures_,
+                   nsCount > 0 ? fmt::format("{:.0f} min", eta / 60) : std::string("(measuring)"));
     }
 
     CampaignPlan plan_;
@@ -282,7 +319,14 @@ void printStatus(const fs::path& dir) {
     const CampaignPlan plan = loadCampaign(source);
     std::map<std::string, int> counts;
     for (const CampaignPoint& p : plan.points) {
-        const PointState s = inspectPoint(dir / p.path());
+        PointState s;
+        try {
+            s = inspectPoint(dir / p.path());
+        } catch (const std::exception& e) {
+            ++counts["foreign"];
+            fmt::print("{:50} {:13} {}\n", p.path(), "foreign", e.what());
+            continue;
+        }
         const bool locked = fs::exists(dir / p.path() / "run.log") && s.status == PointStatus::Checkpointed;
         ++counts[statusName(s.status)];
         fmt::print("{:50} {:13} {}\n", p.path(), statusName(s.status),
