@@ -1,6 +1,7 @@
 // Energies, momenta and packing fraction of the grain store.
 #include "observables.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -27,6 +28,24 @@ double elasticEnergy(const ParticleStore& s, const PairList& pairs, const Period
         if (delta > 0) e += 0.5 * params.kn * delta * delta + 0.5 * params.kt * pairs.xi[p] * pairs.xi[p];
     }
     return e;
+}
+
+OverlapStatistics contactOverlaps(const ParticleStore& s, const PairList& pairs, const PeriodicBox& box) {
+    OverlapStatistics o;
+    double sum = 0;
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+        const auto i = pairs.i[p], j = pairs.j[p];
+        double dx = s.x[i] - s.x[j], dz = s.z[i] - s.z[j];
+        box.minimumImage(dx, dz);
+        const double reach = s.radius[i] + s.radius[j];
+        const double delta = reach - std::sqrt(dx * dx + dz * dz);
+        if (delta <= 0) continue;
+        sum += delta / reach;
+        o.max = std::max(o.max, delta / reach);
+        ++o.contacts;
+    }
+    o.mean = o.contacts > 0 ? sum / static_cast<double>(o.contacts) : 0.0;
+    return o;
 }
 
 Momentum momentum(const ParticleStore& s) {

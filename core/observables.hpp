@@ -24,6 +24,14 @@ double elasticEnergy(const ParticleStore& store, const PairList& pairs, const Pe
 // stored, so it is meaningful only while no grain crosses a periodic boundary.
 Momentum momentum(const ParticleStore& store);
 
+// Overlaps delta / (R_i + R_j) of the touching pairs of a list (reduced; the guard's measure).
+struct OverlapStatistics {
+    double mean = 0;  // over touching pairs
+    double max = 0;
+    std::size_t contacts = 0;
+};
+OverlapStatistics contactOverlaps(const ParticleStore& store, const PairList& pairs, const PeriodicBox& box);
+
 // Total disk area over the box area.
 double packingFraction(const ParticleStore& store, const PeriodicBox& box);
 

@@ -2,6 +2,7 @@
 // checkpoints and resumption.
 #include "run_session.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -71,6 +72,8 @@ RunSession RunSession::start(const RunProfile& profile, const std::filesystem::p
             });
         } catch (const InstabilityError& e) {
             session.preparationFailure_ = e.what();  // reported by run(), with the state at the stop
+            session.stoppedBy_ = e.quantity();
+            session.stoppedAtStep_ = e.step();
         }
         meter.finish();
         if (!session.preparationFailure_.empty()) return session;
@@ -133,6 +136,7 @@ void RunSession::afterStep() {
     Simulation& sim = *sim_;
     const std::uint64_t step = sim.steps();
     scene_->afterStep(sim, step <= transientEnd_, step == transientEnd_);
+    if (step == transientEnd_) sim.resetOverlapPeak();  // each sample's peak covers its own interval
     if (step > transientEnd_ && step <= measureEnd_ &&
         (step - transientEnd_) % static_cast<std::uint64_t>(profile_.measure.sampleInterval) == 0)
         sample();
@@ -170,6 +174,10 @@ void RunSession::sample() {
     sampleBodyForces(sim, bodies);
     m.profiles->addSample(sim.store(), zOrigin(), sim.box().periodicZ ? sim.box().lz : 0.0, contacts, bodies);
     scene_->sample(sim, m);
+    // every scene: the overlaps now (mean over contacts) and the largest at any step since the last sample
+    m.add("overlap_mean", contactOverlaps(sim.store(), sim.neighborList().pairs(), sim.box()).mean);
+    m.add("overlap_max", sim.overlapPeak().fraction);
+    sim_->resetOverlapPeak();
 }
 
 void RunSession::reportProgress(std::chrono::steady_clock::time_point begin, std::uint64_t firstStep) {
@@ -261,6 +269,8 @@ int RunSession::run(std::uint64_t stopAfterStep) {
             }
         } catch (const InstabilityError& e) {
             status = std::string("stopped: ") + e.what();
+            stoppedBy_ = e.quantity();
+            stoppedAtStep_ = e.step();
             fmt::print(stderr, "dem2d: {}\n", e.what());
             code = 3;
         }
@@ -349,6 +359,15 @@ std::string RunSession::summary(const std::string& status) const {
     t.insert("dt_t0", sim.dt());
     t.insert("wall_time_s", significant(wallSeconds_, 6));
     t.insert("ns_per_particle_step", significant(particleSteps > 0 ? sessionSeconds_ * 1e9 / particleSteps : 0.0, 4));
+    // what a campaign pays: wall time per unit of simulated time (this session's steps)
+    const double sessionTime = static_cast<double>(stepsThisSession_) * sim.dt();
+    t.insert("wall_seconds_per_t0", significant(sessionTime > 0 ? sessionSeconds_ / sessionTime : 0.0, 4));
+    if (!stoppedBy_.empty()) {
+        t.insert("stopped_by", stoppedBy_);
+        t.insert("stopped_at_step", static_cast<std::int64_t>(stoppedAtStep_));
+    }
+    if (const std::vector<double>& peaks = measured_.at("overlap_max"); !peaks.empty())
+        t.insert("overlap_peak", significant(*std::max_element(peaks.begin(), peaks.end()), 6));
     // steady state: the scene's steadiness observable (a shear stress) agrees between the first and
     // second half of the measurement within 3 sigma
     const Measurements& m = measured_;

@@ -63,6 +63,8 @@ private:
     std::uint64_t stepsThisSession_ = 0;
     double sessionSeconds_ = 0;
     std::string preparationFailure_;  // a guard tripped while preparing
+    std::string stoppedBy_;           // the guard that stopped the run (its quantity), if one did
+    std::uint64_t stoppedAtStep_ = 0;
 };
 
 }  // namespace dem2d

@@ -151,8 +151,18 @@ void Simulation::step() {
     if (threads() > 1 && kernel_->colourParallel() && store_.size() >= settings_.parallelMinGrains) stepTasks();
     else stepSequential();
     ++steps_;
-    if (steps_ % static_cast<std::uint64_t>(settings_.guardInterval) == 0)
-        checkStability(store_, diagnostics_, settings_.guards, steps_);
+    // one comparison per step: the guard judges the largest overlap of its whole interval
+    const ForceDiagnostics& d = diagnostics_;
+    if (d.maxOverlapFraction > guardPeak_.fraction) guardPeak_ = {d.maxOverlapFraction, d.maxOverlapIdI, d.maxOverlapIdJ};
+    if (d.maxOverlapFraction > samplePeak_.fraction) samplePeak_ = {d.maxOverlapFraction, d.maxOverlapIdI, d.maxOverlapIdJ};
+    if (steps_ % static_cast<std::uint64_t>(settings_.guardInterval) == 0) {
+        ForceDiagnostics judged = diagnostics_;
+        judged.maxOverlapFraction = guardPeak_.fraction;
+        judged.maxOverlapIdI = guardPeak_.idI;
+        judged.maxOverlapIdJ = guardPeak_.idJ;
+        guardPeak_ = {};
+        checkStability(store_, judged, settings_.guards, steps_);
+    }
 }
 
 void Simulation::run(std::uint64_t steps) {

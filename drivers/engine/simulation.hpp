@@ -38,6 +38,12 @@ struct StepSettings {
     std::int64_t guardInterval = 50;  // steps between guard checks
 };
 
+// The largest overlap delta / (R_i + R_j) seen at any step of an interval, and its pair.
+struct OverlapPeak {
+    double fraction = 0;
+    std::uint32_t idI = 0, idJ = 0;
+};
+
 class Simulation {
 public:
     // Everything beyond the grain store that the next step depends on, for checkpoints.
@@ -79,6 +85,11 @@ public:
     const ContactParams& contact() const { return contact_; }
     const ContactKernel& kernel() const { return *kernel_; }
     const ForceDiagnostics& forces() const { return diagnostics_; }
+    // Largest overlap over every step since the last resetOverlapPeak() (not checkpointed: a
+    // resumed run starts a new interval). The guard keeps its own interval, so that an overlap
+    // between two guard checks is not missed.
+    const OverlapPeak& overlapPeak() const { return samplePeak_; }
+    void resetOverlapPeak() { samplePeak_ = {}; }
     const std::optional<WallPair>& walls() const { return walls_; }
     std::optional<WallPair>& walls() { return walls_; }
     const std::optional<BodyForceBands>& bodyForces() const { return bands_; }
@@ -134,6 +145,7 @@ private:
     std::size_t bandCounts_[4] = {0, 0, 0, 0};
     ForceBand lastBands_[4] = {};
     std::vector<ForceDiagnostics> chunkDiagnostics_;
+    OverlapPeak guardPeak_, samplePeak_;
     std::uint64_t steps_ = 0;
 };
 
