@@ -5,3 +5,7 @@ target_link_libraries(bench_step PRIVATE dem2d_drivers benchmark::benchmark xsim
 add_test(NAME bench.step-smoke COMMAND bench_step --sizes=200 --threads=1,2 --benchmark_min_time=0.01
          --benchmark_filter=-BM_step_cell)
 set_tests_properties(bench.step-smoke PROPERTIES LABELS bench-smoke ENVIRONMENT OMP_WAIT_POLICY=passive)
+
+# the time step's accuracy where the answer is exact (binary restitution, elastic-gas energy)
+add_executable(numerics_accuracy numerics_accuracy.cpp)
+target_link_libraries(numerics_accuracy PRIVATE dem2d_drivers fmt::fmt)

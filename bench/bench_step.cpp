@@ -3,11 +3,14 @@
 //   BM_step_cell/<kernel>/threads:<t> full step of the paper's shear cell (walls, body forces, ~2000 grains)
 //   BM_pairs/<kernel>/<N>             the contact kernel alone over the whole pair list
 //   BM_rebuild/<N>                    neighbour-list rebuild (Morton sort, cell search, colouring, history)
+//   BM_stages/<scene>                 one thread, the fastest kernel: each stage of the step per scene
+//                                     (what a scene pays for the physics it uses)
 // Counters: ns_per_particle_step, contacts_per_s, bytes_per_grain.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -94,6 +97,56 @@ void cellBenchmark(benchmark::State& state, const ContactKernel* kernel, int thr
     for (auto _ : state) sim.step();
     setCounters(state, sim, static_cast<double>(sim.store().size()));
     state.counters["threads"] = threads;
+}
+
+// The stages of the sequential step (Simulation's stage timing) for a scene-like simulation.
+void setStageCounters(benchmark::State& state, const Simulation& sim) {
+    const StageTimes& t = sim.stageTimes();
+    const double particleSteps = static_cast<double>(t.steps) * static_cast<double>(sim.store().size());
+    auto ns = [&](double seconds) { return seconds * 1e9 / particleSteps; };
+    state.counters["ns_kick_drift"] = ns(t.kickDrift);
+    state.counters["ns_rebuild"] = ns(t.rebuild);
+    state.counters["ns_contacts"] = ns(t.contacts);
+    state.counters["ns_walls_bodies"] = ns(t.wallsBodies);
+    state.counters["ns_kick"] = ns(t.kick);
+    state.counters["ns_guards"] = ns(t.guards);
+    state.counters["ns_per_particle_step"] = ns(t.kickDrift + t.rebuild + t.contacts + t.wallsBodies + t.kick + t.guards);
+    state.counters["bytes_per_grain"] = bytesPerGrain(sim);
+}
+
+// Scenes as the engine sees them: which stages each attaches.
+enum class StageScene { PackingAtRest, LeesEdwardsFrictionless, LeesEdwards, ShearCell };
+
+void stagesBenchmark(benchmark::State& state, StageScene scene) {
+    omp_set_num_threads(1);
+    std::unique_ptr<Simulation> sim;
+    if (scene == StageScene::ShearCell) {
+        RunProfile profile = loadProfileFromString("[scene]\ntype = \"shear_cell\"\n", "bench");
+        Random random(profile.numerics.seed);
+        GeneratedShearCell cell = buildShearCell(profile, random);
+        const ContactParams contact = deriveContactParams(profile.contact, 1.0);
+        StepSettings step = bench::benchStep(contact);
+        step.backend = Backend::Simd;
+        sim = std::make_unique<Simulation>(std::move(cell.store), cell.box, contact, step);
+        sim->attachWalls(cell.walls);
+        sim->setBodyForces(cell.bands);
+        sim->run(20000);  // the walls close in on the grains
+    } else {
+        const Friction friction = scene == StageScene::LeesEdwardsFrictionless ? Friction::Off : Friction::Coulomb;
+        const bench::Packing& packing = bench::packings().get(2000, friction);
+        const ContactParams contact = deriveContactParams(bench::benchContact(friction), 1.0);
+        ParticleStore store = packing.store;
+        const double gammadot = scene == StageScene::PackingAtRest ? 0.0 : 0.0886;
+        for (std::size_t k = 0; k < store.size(); ++k) store.vx[k] = gammadot * (store.z[k] - 0.5 * packing.box.lz);
+        StepSettings step = bench::benchStep(contact);
+        step.backend = Backend::Simd;
+        sim = std::make_unique<Simulation>(std::move(store), packing.box, contact, step);
+        if (gammadot > 0) sim->setShearRate(gammadot);
+        sim->run(200);
+    }
+    sim->setStageTiming(true);
+    for (auto _ : state) sim->step();
+    setStageCounters(state, *sim);
 }
 
 void pairsBenchmark(benchmark::State& state, const ContactKernel* kernel, std::size_t n) {
@@ -197,6 +250,15 @@ int main(int argc, char** argv) {
     for (const std::size_t n : sizes)
         benchmark::RegisterBenchmark(fmt::format("BM_rebuild/{}", n).c_str(),
                                      [n](benchmark::State& s) { rebuildBenchmark(s, n); })
+            ->UseRealTime()
+            ->Unit(benchmark::kMicrosecond);
+
+    for (const auto& [name, scene] : {std::pair{"packing_at_rest", StageScene::PackingAtRest},
+                                      std::pair{"lees_edwards_frictionless", StageScene::LeesEdwardsFrictionless},
+                                      std::pair{"lees_edwards", StageScene::LeesEdwards},
+                                      std::pair{"shear_cell", StageScene::ShearCell}})
+        benchmark::RegisterBenchmark(fmt::format("BM_stages/{}", name).c_str(),
+                                     [scene = scene](benchmark::State& s) { stagesBenchmark(s, scene); })
             ->UseRealTime()
             ->Unit(benchmark::kMicrosecond);
 

@@ -14,6 +14,7 @@
 #include "kernels/kernel_table.hpp"
 #include "profile_loader.hpp"
 #include "run_command.hpp"
+#include "tier_profile.hpp"
 #include "version.hpp"
 
 int main(int argc, char** argv) {
@@ -25,6 +26,10 @@ int main(int argc, char** argv) {
     auto* runCommand = app.add_subcommand("run", "Run a profile and write its run directory");
     runCommand->add_option("profile", run.profilePath, "TOML run profile")->required()->check(CLI::ExistingFile);
     runCommand->add_option("--set", run.overrides, "Override a profile value: section.key=value (repeatable)");
+    runCommand->add_option("--tier", run.tierPath,
+                           "Speed/accuracy tier laid over the profile, under --set: profiles/tiers/{fast,default,reference}.toml "
+                           "(docs/speed_accuracy.md)")
+        ->check(CLI::ExistingFile);
     runCommand->add_option("--out", run.outDirectory, "Run directory (default: the profile's output.directory)");
     runCommand->add_flag("--quiet,-q", run.quiet, "No progress line on stderr");
     runCommand->add_option("--stop-after-step", run.stopAfterStep,
@@ -50,6 +55,9 @@ int main(int argc, char** argv) {
     auto* profileCommand = app.add_subcommand("profile", "Print a profile with every default filled in");
     profileCommand->add_option("profile", profilePath, "TOML run profile")->required()->check(CLI::ExistingFile);
     profileCommand->add_option("--set", overrides, "Override a profile value: section.key=value (repeatable)");
+    std::string profileTier;
+    profileCommand->add_option("--tier", profileTier, "Speed/accuracy tier laid over the profile, under --set")
+        ->check(CLI::ExistingFile);
 
     auto* kernelsCommand = app.add_subcommand("kernels", "List the contact-force kernel variants built in");
 
@@ -106,7 +114,10 @@ int main(int argc, char** argv) {
             return dem2d::sweepCampaign(sweep);
         }
         if (*profileCommand) {
-            std::cout << dem2d::loadProfile(profilePath, overrides).resolvedToml;
+            std::vector<std::string> all;
+            if (!profileTier.empty()) all = dem2d::tierOverrides(profileTier);
+            all.insert(all.end(), overrides.begin(), overrides.end());
+            std::cout << dem2d::loadProfile(profilePath, all).resolvedToml;
             return 0;
         }
         if (*analyzeCommand) {

@@ -13,6 +13,7 @@
 #include "core/contact_params.hpp"
 #include "io/toml_output.hpp"
 #include "kernels/kernel_table.hpp"
+#include "stability_bounds.hpp"
 
 namespace dem2d {
 
@@ -392,6 +393,7 @@ RunProfile loadProfileFromString(const std::string& text, const std::string& sou
     RunProfile profile = toProfile(builder);
     validate(builder, profile);
     builder.throwIfErrors();
+    profile.warnings = stabilityWarnings(profile);
     profile.resolvedToml = formatToml(builder.resolved(), "resolved dem2d profile (from " + sourceName +
                                                               ", all defaults filled in)");
     profile.source = sourceName;

@@ -3,11 +3,15 @@
 
 #include "profile_loader.hpp"
 #include "run_session.hpp"
+#include "tier_profile.hpp"
 
 namespace dem2d {
 
 int runProfile(const RunOptions& options) {
-    const RunProfile profile = loadProfile(options.profilePath, options.overrides);
+    std::vector<std::string> overrides;
+    if (!options.tierPath.empty()) overrides = tierOverrides(options.tierPath);
+    overrides.insert(overrides.end(), options.overrides.begin(), options.overrides.end());
+    const RunProfile profile = loadProfile(options.profilePath, overrides);
     const std::filesystem::path dir(options.outDirectory.empty() ? profile.output.directory : options.outDirectory);
     RunSession session = RunSession::start(profile, dir, options.quiet);
     return session.run(options.stopAfterStep);

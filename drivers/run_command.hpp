@@ -10,6 +10,7 @@ namespace dem2d {
 
 struct RunOptions {
     std::string profilePath;
+    std::string tierPath;                // a tier profile (profiles/tiers/*.toml) laid under the overrides; "" = none
     std::vector<std::string> overrides;  // "section.key=value"
     std::string outDirectory;            // empty: the profile's output.directory
     bool quiet = false;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/contact_params.hpp"
 #include "core/stability_guard.hpp"
@@ -97,6 +98,7 @@ struct RunProfile {
 
     std::string resolvedToml;  // the whole profile, every default filled in
     std::string source;        // the file it was read from
+    std::vector<std::string> warnings;  // settings outside the stability map's stable region (stability_bounds)
 };
 
 }  // namespace dem2d

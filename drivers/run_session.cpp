@@ -60,6 +60,7 @@ RunSession RunSession::start(const RunProfile& profile, const std::filesystem::p
     }
     std::filesystem::create_directories(directory);
     writeFileAtomically((directory / "profile.toml").string(), profile.resolvedToml);
+    for (const std::string& warning : profile.warnings) fmt::print(stderr, "dem2d: warning: {}\n", warning);
 
     if (statePath.empty()) {
         Random random(profile.numerics.seed);
@@ -362,6 +363,11 @@ std::string RunSession::summary(const std::string& status) const {
     // what a campaign pays: wall time per unit of simulated time (this session's steps)
     const double sessionTime = static_cast<double>(stepsThisSession_) * sim.dt();
     t.insert("wall_seconds_per_t0", significant(sessionTime > 0 ? sessionSeconds_ / sessionTime : 0.0, 4));
+    if (!profile_.warnings.empty()) {
+        toml::array warnings;
+        for (const std::string& w : profile_.warnings) warnings.push_back(w);
+        t.insert("warnings", std::move(warnings));
+    }
     if (!stoppedBy_.empty()) {
         t.insert("stopped_by", stoppedBy_);
         t.insert("stopped_at_step", static_cast<std::int64_t>(stoppedAtStep_));

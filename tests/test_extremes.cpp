@@ -115,5 +115,9 @@ TEST_SUITE("physics") {
         CHECK(stopped.message.starts_with("stopped: instability at step"));
         CHECK(stopped.message.find("overlap of grains") != std::string::npos);
         CHECK(std::filesystem::exists(scratchDir("overlap") / "run" / "crash.config"));
+        // the summary names the guard and the step, for campaigns and the stability map
+        const toml::table summary = toml::parse(readText(scratchDir("overlap") / "run" / "summary.toml"));
+        CHECK(summary["stopped_by"].value_or(std::string()) == "overlap");
+        CHECK(summary["stopped_at_step"].value_or(std::int64_t{0}) > 0);
     }
 }

@@ -115,3 +115,46 @@ TEST_SUITE("unit") {
         CHECK(count >= 2);
     }
 }
+
+TEST_SUITE("unit") {
+    TEST_CASE("settings outside the stability map's stable region are warned about with the map's numbers") {
+        // One case each side of every bound of drivers/stability_bounds.hpp (the numbers of
+        // docs/results/stability/stability_map.csv).
+        auto warnings = [](const std::vector<std::string>& overrides) {
+            return loadProfileFromString("[scene]\ntype = \"lees_edwards\"\n", "map.toml", overrides).warnings;
+        };
+        auto joined = [](const std::vector<std::string>& w) {
+            std::string all;
+            for (const auto& s : w) all += s + "\n";
+            return all;
+        };
+        // the default (k_n/P = 1e4, I = 0.1) is inside
+        CHECK(warnings({}).empty());
+        // k_n/P <= 30: every mapped run stopped
+        CHECK(contains(joined(warnings({"contact.kn=30.0"})), "at or below 30 the overlap guard stopped every mapped run"));
+        CHECK_FALSE(contains(joined(warnings({"contact.kn=31.0"})), "every mapped run"));
+        // the bound is on k_n / P, not on k_n
+        CHECK(contains(joined(warnings({"contact.kn=60.0", "scene.pressure=2.0"})), "every mapped run"));
+        // below the rigid limit 1e3
+        CHECK(contains(joined(warnings({"contact.kn=999.0"})), "below the rigid limit 1000"));
+        CHECK(warnings({"contact.kn=1000.0"}).empty());
+        // k_n/P <= 100 from I = 0.3
+        CHECK(contains(joined(warnings({"contact.kn=100.0", "lees_edwards.inertial_number=0.3"})),
+                       "k_n/P <= 100 the overlap guard stopped the mapped runs from I = 0.3"));
+        CHECK_FALSE(contains(joined(warnings({"contact.kn=100.0", "lees_edwards.inertial_number=0.29"})), "from I = 0.3"));
+        CHECK_FALSE(contains(joined(warnings({"contact.kn=101.0", "lees_edwards.inertial_number=0.3"})), "from I = 0.3"));
+        // k_n/P <= 1000 from I = 1
+        CHECK(contains(joined(warnings({"contact.kn=1000.0", "lees_edwards.inertial_number=1.0", "measure.transient=50.0"})),
+                       "k_n/P <= 1000 the overlap guard stopped the mapped runs from I = 1"));
+        CHECK(warnings({"contact.kn=1001.0", "lees_edwards.inertial_number=1.0", "measure.transient=50.0"}).empty());
+        // I >= 1 needs a transient of 20 t0 for the height servo
+        CHECK(contains(joined(warnings({"lees_edwards.inertial_number=1.0", "measure.transient=19.0"})),
+                       "the height servo had not reached the imposed pressure after 20 t0"));
+        CHECK(warnings({"lees_edwards.inertial_number=1.0", "measure.transient=20.0"}).empty());
+        CHECK(warnings({"lees_edwards.inertial_number=0.99", "measure.transient=1.0"}).empty());
+        // the Lees-Edwards bounds do not apply to the walled scenes
+        CHECK(loadProfileFromString("[scene]\ntype = \"shear_cell\"\n", "map.toml",
+                                    {"lees_edwards.inertial_number=1.0", "measure.transient=1.0"})
+                  .warnings.empty());
+    }
+}

@@ -11,24 +11,15 @@
 #include <toml++/toml.h>
 
 #include "io/checkpoint_file.hpp"
+#include "override_text.hpp"
 #include "profile_loader.hpp"
+#include "tier_profile.hpp"
 
 namespace dem2d {
 
 namespace {
 
 // A value as the profile loader's --set reads it back: shortest round-trip numbers, quoted strings.
-std::string overrideText(const toml::node& node) {
-    if (const auto* f = node.as_floating_point()) {
-        std::string text = fmt::format("{}", f->get());
-        if (text.find_first_of(".en") == std::string::npos) text += ".0";
-        return text;
-    }
-    std::ostringstream os;
-    node.visit([&](const auto& v) { os << v; });
-    return os.str();
-}
-
 // The value as a directory name part: the override text without quotes, safe characters only.
 std::string nameText(const std::string& text) {
     std::string out;
@@ -120,11 +111,26 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
         reader.error("no [campaign] table");
         reader.fail();
     }
-    reader.onlyKeys(*campaign, {"name", "set", "observables"}, "[campaign]");
+    reader.onlyKeys(*campaign, {"name", "tier", "set", "observables"}, "[campaign]");
     plan.name = (*campaign)["name"].value_or(file.stem().string());
     if (const toml::array* obs = (*campaign)["observables"].as_array())
         for (const auto& o : *obs) plan.observables.push_back(o.value_or(std::string()));
-    const std::vector<std::string> campaignSet = reader.overridesOf(campaign->get("set"), "[campaign] set");
+    // a tier (profiles/tiers/*.toml, relative to the campaign file) lays its numerics under the sets
+    auto tierOf = [&](const toml::table& table) {
+        std::vector<std::string> overrides;
+        if (const auto tier = table["tier"].value<std::string>()) {
+            try {
+                overrides = tierOverrides(file.parent_path() / *tier);
+            } catch (const ProfileError& e) {
+                reader.error(table.get("tier"), std::string("tier: ") + e.what());
+            }
+        } else if (table.get("tier")) {
+            reader.error(table.get("tier"), "tier must be a path to a tier profile (profiles/tiers/*.toml)");
+        }
+        return overrides;
+    };
+    std::vector<std::string> campaignSet = tierOf(*campaign);
+    for (auto& o : reader.overridesOf(campaign->get("set"), "[campaign] set")) campaignSet.push_back(std::move(o));
 
     const toml::array* groups = root["group"].as_array();
     if (!groups || groups->empty()) reader.error("no [[group]]: a campaign needs at least one group of points");
@@ -134,7 +140,7 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
         if (!group) continue;
         const std::string where = fmt::format("[[group]] {}", g + 1);
         const std::size_t errorsBefore = reader.errorCount();
-        reader.onlyKeys(*group, {"name", "base", "mode", "seeds", "continue_along", "axes", "set", "point"}, where);
+        reader.onlyKeys(*group, {"name", "base", "tier", "mode", "seeds", "continue_along", "axes", "set", "point"}, where);
         const std::string name = (*group)["name"].value_or(fmt::format("group{}", g + 1));
         if (!groupNames.insert(name).second) reader.error(group, "two groups are named '" + name + "'");
         const std::optional<std::string> base = (*group)["base"].value<std::string>();
@@ -191,7 +197,8 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
         // the continuation axis varies fastest, so that a chain's points are consecutive
         if (mode == "crossed" && !along.empty())
             std::stable_partition(axes.begin(), axes.end(), [&](const Axis& a) { return a.key != along; });
-        const std::vector<std::string> groupSet = reader.overridesOf(group->get("set"), where + " set");
+        std::vector<std::string> groupSet = tierOf(*group);
+        for (auto& o : reader.overridesOf(group->get("set"), where + " set")) groupSet.push_back(std::move(o));
         struct PointRule {
             std::map<std::string, std::string> where;
             std::vector<std::string> set;

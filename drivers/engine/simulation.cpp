@@ -2,6 +2,7 @@
 #include "simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 #include "core/velocity_verlet.hpp"
@@ -123,8 +124,30 @@ PeriodicBox Simulation::boxAfterStep() const {
     return after;
 }
 
+namespace {
+
+// Adds the time since the previous lap to a stage's total; does nothing when timing is off.
+class StageClock {
+public:
+    explicit StageClock(bool on) : on_(on), last_(on ? std::chrono::steady_clock::now() : Clock::time_point{}) {}
+    void lap(double& total) {
+        if (!on_) return;
+        const auto now = Clock::now();
+        total += std::chrono::duration<double>(now - last_).count();
+        last_ = now;
+    }
+
+private:
+    using Clock = std::chrono::steady_clock;
+    bool on_;
+    Clock::time_point last_;
+};
+
+}  // namespace
+
 void Simulation::stepSequential() {
     const std::size_t n = store_.size();
+    StageClock clock(timing_);
     // the walls first: their grains' velocities are set before the grains drift
     kickWalls();
     // kick, drift (clearing the forces) and the rebuild test chunk by chunk, while the chunk is in
@@ -141,15 +164,24 @@ void Simulation::stepSequential() {
         walls_->top.z += settings_.dt * walls_->top.vz;
     }
     box_ = after;
+    clock.lap(stageTimes_.kickDrift);
     if (moved) neighbors_.rebuild(store_, box_);
-    evaluateForces(settings_.dt);
+    clock.lap(stageTimes_.rebuild);
+    diagnostics_.clear();
+    contactForcesByColour(settings_.dt);
+    clock.lap(stageTimes_.contacts);
+    bodyAndWallForces();
+    clock.lap(stageTimes_.wallsBodies);
     kickGrains({0, n});
     kickWalls();
+    clock.lap(stageTimes_.kick);
 }
 
 void Simulation::step() {
-    if (threads() > 1 && kernel_->colourParallel() && store_.size() >= settings_.parallelMinGrains) stepTasks();
-    else stepSequential();
+    const bool sequential = !(threads() > 1 && kernel_->colourParallel() && store_.size() >= settings_.parallelMinGrains);
+    if (sequential) stepSequential();
+    else stepTasks();
+    StageClock clock(timing_ && sequential);
     ++steps_;
     // one comparison per step: the guard judges the largest overlap of its whole interval
     const ForceDiagnostics& d = diagnostics_;
@@ -163,6 +195,8 @@ void Simulation::step() {
         guardPeak_ = {};
         checkStability(store_, judged, settings_.guards, steps_);
     }
+    clock.lap(stageTimes_.guards);
+    if (timing_ && sequential) ++stageTimes_.steps;
 }
 
 void Simulation::run(std::uint64_t steps) {

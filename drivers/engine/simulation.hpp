@@ -44,6 +44,17 @@ struct OverlapPeak {
     std::uint32_t idI = 0, idJ = 0;
 };
 
+// Wall time spent in each stage of the sequential step, when timing is on (seconds).
+struct StageTimes {
+    double kickDrift = 0;    // first half kick, drift, rebuild test
+    double rebuild = 0;      // neighbour-list rebuilds
+    double contacts = 0;     // contact forces (the kernel)
+    double wallsBodies = 0;  // wall sums and body-force bands
+    double kick = 0;         // second half kick (grains and walls)
+    double guards = 0;       // overlap peak and the guard checks
+    std::uint64_t steps = 0;
+};
+
 class Simulation {
 public:
     // Everything beyond the grain store that the next step depends on, for checkpoints.
@@ -110,6 +121,11 @@ public:
     // outside). The springs are not advanced: the forces are those of the state as it is.
     void refreshForces();
 
+    // Times each stage of the sequential step (two clock reads per stage: off by default; the
+    // task pipeline is not timed). For the benchmarks' stage breakdown.
+    void setStageTiming(bool on) { timing_ = on; }
+    const StageTimes& stageTimes() const { return stageTimes_; }
+
     // Threads the step pipeline uses (OpenMP); 1 runs the sequential path.
     static int threads();
 
@@ -146,6 +162,8 @@ private:
     ForceBand lastBands_[4] = {};
     std::vector<ForceDiagnostics> chunkDiagnostics_;
     OverlapPeak guardPeak_, samplePeak_;
+    bool timing_ = false;
+    StageTimes stageTimes_;
     std::uint64_t steps_ = 0;
 };
 

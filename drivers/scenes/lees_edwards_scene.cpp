@@ -1,9 +1,11 @@
 // The Lees-Edwards scene.
 #include "lees_edwards_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "analysis/blocking_analysis.hpp"
 #include "io/toml_output.hpp"
 
 namespace dem2d {
@@ -51,6 +53,12 @@ void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, t
     summary.insert("shear_rate_per_t0", sim.shearRate());
     summary.insert("inertial_number", significant(sim.shearRate() / std::sqrt(p.mean / rho), 6));
     summary.insert("strain_measured", significant(sim.shearRate() * m.measuredTime(), 6));
+    // the height servo holds the imposed normal stress: if the averaged pressure is off by more than
+    // 5 % and 2 blocking errors (honest for a drifting series, unlike the fixed blocks' error), the
+    // run did not measure the state it was asked for (its transient was too short)
+    const double imposed = profile_.scene.pressure;
+    const BlockingEstimate pb = blockingAnalysis(m.at("pressure_box_Pw"));
+    summary.insert("pressure_settled", std::abs(pb.mean - imposed) < std::max(0.05 * imposed, 2 * pb.error));
 }
 
 }  // namespace dem2d

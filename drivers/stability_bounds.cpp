@@ -1,0 +1,38 @@
+// The stability map's warnings.
+#include "stability_bounds.hpp"
+
+#include <fmt/format.h>
+
+namespace dem2d {
+
+std::vector<std::string> stabilityWarnings(const RunProfile& p) {
+    std::vector<std::string> warnings;
+    const double stiffness = p.contact.kn / p.scene.pressure;
+    const bool leesEdwards = p.scene.type == "lees_edwards";
+    const double inertial = p.leesEdwards.inertialNumber;
+    const std::string where = "(stability map, docs/results/stability/README.md)";
+    if (stiffness <= StabilityMap::c_stiffnessAlwaysStopped)
+        warnings.push_back(fmt::format("contact.kn / scene.pressure = {:g}: at or below {:g} the overlap guard stopped "
+                                       "every mapped run, at every inertial number {}",
+                                       stiffness, StabilityMap::c_stiffnessAlwaysStopped, where));
+    else if (stiffness < StabilityMap::c_rigidStiffness)
+        warnings.push_back(fmt::format("contact.kn / scene.pressure = {:g} is below the rigid limit {:g} the model is "
+                                       "meant for (PHYSICS.md)",
+                                       stiffness, StabilityMap::c_rigidStiffness));
+    for (const auto& l : StabilityMap::c_stiffnessLimits)
+        if (leesEdwards && stiffness > StabilityMap::c_stiffnessAlwaysStopped && stiffness <= l.stiffness &&
+            inertial >= l.inertial) {
+            warnings.push_back(fmt::format("contact.kn / scene.pressure = {:g} at lees_edwards.inertial_number = {:g}: at "
+                                           "k_n/P <= {:g} the overlap guard stopped the mapped runs from I = {:g} {}",
+                                           stiffness, inertial, l.stiffness, l.inertial, where));
+            break;
+        }
+    if (leesEdwards && inertial >= StabilityMap::c_fastInertial && p.measure.transient < StabilityMap::c_fastServoTime)
+        warnings.push_back(fmt::format("lees_edwards.inertial_number = {:g} with measure.transient = {:g} t0: at I >= {:g} "
+                                       "the height servo had not reached the imposed pressure after {:g} t0 {}",
+                                       inertial, p.measure.transient, StabilityMap::c_fastInertial,
+                                       StabilityMap::c_fastServoTime, where));
+    return warnings;
+}
+
+}  // namespace dem2d

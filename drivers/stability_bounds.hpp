@@ -1,0 +1,36 @@
+// Where runs stop being trustworthy, from the measured stability map
+// (scripts/stability_map.py -> docs/results/stability/): the profile loader warns about a
+// setting outside the map's stable region, naming the map's numbers. The hard time-step bound
+// (n_c below half the velocity-Verlet critical step) is a refusal in the loader itself; the
+// map found every n_c at or above it stable for e in [0.01, 1] and f in [0, 10].
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "run_profile.hpp"
+
+namespace dem2d {
+
+// The map's numbers (default guards, 400-grain Lees-Edwards cells started from a packing
+// relaxed at k_n/P = 1e4, 20 t0 or strain 2 each).
+struct StabilityMap {
+    // the overlap guard stopped every cell at or below this stiffness, at every I tested (0.01 ... 1)
+    static constexpr double c_stiffnessAlwaysStopped = 30;
+    // ... and, up to each stiffness, the cells from this inertial number on
+    struct StiffnessLimit {
+        double stiffness;  // k_n / P at or below which ...
+        double inertial;   // ... runs at I >= this were stopped by the overlap guard
+    };
+    static constexpr StiffnessLimit c_stiffnessLimits[] = {{100, 0.3}, {1000, 1.0}};
+    // the rigid limit the model is meant for (PHYSICS.md)
+    static constexpr double c_rigidStiffness = 1e3;
+    // at I >= 1 the height servo had not reached the imposed pressure after 20 t0 (P 5.8 to 8 P_w)
+    static constexpr double c_fastInertial = 1.0;
+    static constexpr double c_fastServoTime = 20;
+};
+
+// The warnings a profile earns from the map (empty when it is inside the stable region).
+std::vector<std::string> stabilityWarnings(const RunProfile& profile);
+
+}  // namespace dem2d
