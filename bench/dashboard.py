@@ -87,6 +87,30 @@ def targets(rows, extra):
     return out
 
 
+STAGES = [("ns_kick_drift", "kick + drift"), ("ns_rebuild", "rebuild"), ("ns_contacts", "contact forces"),
+          ("ns_walls_bodies", "walls + body forces"), ("ns_kick", "second kick"), ("ns_guards", "guards")]
+
+
+def stage_table(runs):
+    """What each scene pays per stage (BM_stages of the newest run that has them)."""
+    for name, context, rows in reversed(runs):
+        stages = {n: b for n, b in rows.items() if n.startswith("BM_stages/")}
+        if stages:
+            break
+    else:
+        return []
+    out = ["", f"## What each scene pays, by stage ({name}, 1 thread, ns/particle-step)", "",
+           "A stage a scene does not use costs nothing: no walls or bands, no body-force pass; no shear, "
+           "no image arithmetic; f = 0, no tangential history or spin update.", "",
+           "| scene | " + " | ".join(label for _, label in STAGES) + " | total | bytes/grain |",
+           "| --- |" + " ---: |" * (len(STAGES) + 2)]
+    for n, b in sorted(stages.items()):
+        cells = [f"{b[k]:.2f}" if k in b else "" for k, _ in STAGES]
+        out.append(f"| `{n.split('/', 1)[1]}` | " + " | ".join(cells) +
+                   f" | {b.get('ns_per_particle_step', 0):.2f} | {b.get('bytes_per_grain', 0):.0f} |")
+    return out
+
+
 def main():
     files = sorted(glob.glob(os.path.join(ROOT, "bench", "results", "*.json")), key=os.path.getmtime)
     if not files:
@@ -119,6 +143,7 @@ def main():
         base = lammps["median"]["LAMMPS 1 rank"]
         for code, value in lammps["median"].items():
             block.append(f"| {code} | {value:.1f} | {base / value:.2f} |")
+    block += stage_table(runs)
     block += ["", "Where the time goes and why targets are missed (perf profile): "
               "[performance.md](performance.md).", "", "## All benchmarks", ""]
     lines[4:4] = block

@@ -10,6 +10,8 @@
 
 #include "campaign/campaign_plan.hpp"
 #include "campaign/sweep_command.hpp"
+#include "profile_loader.hpp"
+#include "tier_profile.hpp"
 #include "run_fixtures.hpp"
 
 using namespace dem2d;
@@ -203,5 +205,55 @@ TEST_SUITE("physics") {
         SweepOptions status;
         status.statusDirectory = out.string();
         CHECK(sweepCampaign(status) == 0);
+    }
+}
+
+TEST_SUITE("unit") {
+    TEST_CASE("a tier lays its numerics under the campaign's and the group's sets, and may set nothing else") {
+        const fs::path file = campaignFile("tier", R"(
+[campaign]
+name = "tiered"
+tier = "fast.toml"
+[[group]]
+name = "plain"
+base = "le.toml"
+[[group]]
+name = "overridden"
+base = "le.toml"
+tier = "reference.toml"
+set = { "numerics.n_c" = 77 }
+)");
+        std::ofstream(file.parent_path() / "fast.toml") << "[numerics]\nn_c = 12\n[contact]\nkn = 2e3\n";
+        std::ofstream(file.parent_path() / "reference.toml") << "[numerics]\nn_c = 150\n[contact]\nkn = 1e5\n";
+        const CampaignPlan plan = loadCampaign(file);
+        REQUIRE(plan.points.size() == 2);
+        CHECK(plan.points[0].profile.numerics.stepsPerCollision == 12);
+        CHECK(plan.points[0].profile.contact.kn == 2e3);
+        // the group's tier over the campaign's, the group's set over both
+        CHECK(plan.points[1].profile.contact.kn == 1e5);
+        CHECK(plan.points[1].profile.numerics.stepsPerCollision == 77);
+        // a tier that reaches beyond the numerics is refused, naming the key and the line
+        std::ofstream(file.parent_path() / "fast.toml") << "[numerics]\nn_c = 12\n[scene]\ngrains = 10\n";
+        const std::string why = refusal(file);
+        CHECK(why.find("a tier may not set scene.grains") != std::string::npos);
+        CAPTURE(why);
+        CHECK(why.find("fast.toml:4") != std::string::npos);
+    }
+
+    TEST_CASE("the committed tiers load over every scene profile and change only the numerics") {
+        const fs::path root(DEM2D_SOURCE_DIR);
+        for (const char* tier : {"fast", "default", "reference"}) {
+            CAPTURE(tier);
+            const std::vector<std::string> overrides = tierOverrides(root / "profiles" / "tiers" / (std::string(tier) + ".toml"));
+            CHECK_FALSE(overrides.empty());
+            for (const char* profile : {"lees_edwards", "shear_cell", "microrheometer", "default"}) {
+                CAPTURE(profile);
+                const RunProfile plain = loadProfile((root / "profiles" / (std::string(profile) + ".toml")).string());
+                const RunProfile tiered = loadProfile((root / "profiles" / (std::string(profile) + ".toml")).string(), overrides);
+                CHECK(tiered.scene.type == plain.scene.type);
+                CHECK(tiered.measure.duration == plain.measure.duration);
+                CHECK(tiered.contact.restitution == plain.contact.restitution);
+            }
+        }
     }
 }

@@ -207,10 +207,9 @@ void Simulation::deformAffinely(double sx, double sz) {
     box_.lx *= sx;
     box_.lz *= sz;
     box_.shearVelocity *= sz;
-    for (std::size_t k = 0; k < store_.size(); ++k) {
-        store_.x[k] *= sx;
-        store_.z[k] *= sz;
-    }
+    if (sx != 1.0)
+        for (std::size_t k = 0; k < store_.size(); ++k) store_.x[k] *= sx;
+    for (std::size_t k = 0; k < store_.size(); ++k) store_.z[k] *= sz;
 }
 
 StressTensor Simulation::stress() const {

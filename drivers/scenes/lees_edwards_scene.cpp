@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "analysis/blocking_analysis.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/toml_output.hpp"
 
 namespace dem2d {
@@ -30,13 +31,23 @@ void LeesEdwardsScene::begin(Simulation& sim) {
 }
 
 void LeesEdwardsScene::beforeStep(Simulation& sim) {
-    // every height_servo_interval steps, the strain of that many steps at the servo's rate:
-    // expand when over-pressed
+    // sigma_zz is measured every height_servo_interval steps (it costs a pass over the grains); the
+    // strain rate it asks for (expand when over-pressed) is applied at every step. Applied as one
+    // jump per interval instead, each jump strains every contact at once by up to ten steps' worth,
+    // which pumps a stiff packing: the speed/accuracy study measured mu 24 % and phi 0.007 too high
+    // at I = 0.01 with n_c = 10 that way (docs/speed_accuracy.md).
     const auto interval = static_cast<std::uint64_t>(profile_.leesEdwards.heightServoInterval);
-    if (sim.steps() % interval != 0) return;
-    const double mismatch = -sim.stress().zz / profile_.scene.pressure - 1;
-    sim.deformAffinely(1.0, 1.0 + profile_.leesEdwards.heightServoRate * std::tanh(mismatch) * sim.dt() *
-                                      static_cast<double>(interval));
+    if (sim.steps() % interval == 0) {
+        const double mismatch = -sim.stress().zz / profile_.scene.pressure - 1;
+        servoStrainRate_ = profile_.leesEdwards.heightServoRate * std::tanh(mismatch);
+    }
+    sim.deformAffinely(1.0, 1.0 + servoStrainRate_ * sim.dt());
+}
+
+void LeesEdwardsScene::save(FieldWriter& w) const { w.put("lees_edwards.servo_strain_rate", servoStrainRate_); }
+
+void LeesEdwardsScene::load(FieldReader& r, Simulation&) {
+    servoStrainRate_ = r.get<double>("lees_edwards.servo_strain_rate");
 }
 
 void LeesEdwardsScene::sample(const Simulation& sim, Measurements& m) const {

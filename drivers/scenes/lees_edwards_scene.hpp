@@ -16,8 +16,11 @@ public:
     // state's own mean flow removed by fromState).
     void begin(Simulation& sim) override;
     // Height servo: the box height follows sigma_zz toward P (strain rate at most
-    // lees_edwards.height_servo_rate), corrected every lees_edwards.height_servo_interval steps.
+    // lees_edwards.height_servo_rate), the rate set every lees_edwards.height_servo_interval
+    // steps and applied at every step.
     void beforeStep(Simulation& sim) override;
+    void save(FieldWriter& w) const override;
+    void load(FieldReader& r, Simulation& sim) override;
     double strainRate(const Simulation& sim) const override { return sim.shearRate(); }
     // the periodic packing's observables and mu (sigma_xz / -sigma_zz of the sample)
     void sample(const Simulation& sim, Measurements& m) const override;
@@ -25,6 +28,7 @@ public:
 
 private:
     double shearRate() const;
+    double servoStrainRate_ = 0;  // the servo's current strain rate of the height (1/t0)
 };
 
 }  // namespace dem2d
