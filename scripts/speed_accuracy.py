@@ -33,7 +33,7 @@ OBSERVABLES = {
     "overlap_mean": ("blocking.overlap_mean", "blocking.overlap_mean_err", "mean overlap / d"),
     "overlap_peak": ("overlap_peak", None, "largest overlap / d"),
     "ell": ("ell_d", "ell_d_err", "ell (d)"),
-    "gammadot_m": ("gammadot_m_per_t0", "gammadot_m_per_t0_err", "gammadot_m (1/t0)"),
+    "gammadot_m": ("blocking.gammadot_band_per_t0", "blocking.gammadot_band_per_t0_err", "gammadot_m in the band (1/t0)"),
 }
 
 
@@ -99,6 +99,11 @@ def find(points, like, **knobs):
     return None
 
 
+def work(p):
+    """Particle-steps per t0 against the default tier's: dt = t_c / n_c and t_c ~ k_n^-1/2 (exact)."""
+    return p["n_c"] / DEFAULT["n_c"] * math.sqrt(p["kn"] / DEFAULT["kn"])
+
+
 def comparisons(points):
     rows = []
     for p in points:
@@ -140,6 +145,7 @@ def comparisons(points):
                     "measurable": bool(sigma is not None and abs(d) >= 2 * sigma),
                     "cost_per_t0_vs_default": (p["wall_seconds_per_t0"] / default["wall_seconds_per_t0"]
                                                if default and default["wall_seconds_per_t0"] else None),
+                    "work_per_t0_vs_default": work(p),
                 })
     return rows
 
@@ -170,15 +176,17 @@ def tables(points, rows):
     out.append("")
     out.append("Differences from each knob's reference (d ± s; **bold** where |d| >= 2 s):")
     out.append("")
-    out.append("| family | f | I | knob | value | observable | d | s | d / reference | bound | cost per t0 / default |")
-    out.append("|" + "---|" * 11)
+    out.append("| family | f | I | knob | value | observable | d | s | d / reference | bound | work per t0 / default | "
+               "measured wall time per t0 / default |")
+    out.append("|" + "---|" * 12)
     for r in rows:
         if r["against"] != "knob" or r["observable"] == "overlap_peak":
             continue
         d = fmt(r["difference"], 2)
         out.append(f"| {r['family']} | {r['f']:g} | {fmt(r['I'])} | {r['knob']} | {fmt(r['value'])} | "
                    f"{r['observable']} | {'**' + d + '**' if r['measurable'] else d} | {fmt(r['difference_err'], 2)} | "
-                   f"{fmt(r['relative'], 2)} | {fmt(r['bound'], 2)} | {fmt(r['cost_per_t0_vs_default'], 3)} |")
+                   f"{fmt(r['relative'], 2)} | {fmt(r['bound'], 2)} | {fmt(r['work_per_t0_vs_default'], 3)} | "
+                   f"{fmt(r['cost_per_t0_vs_default'], 3)} |")
     return "\n".join(out) + "\n"
 
 
@@ -187,23 +195,25 @@ def plot(rows, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     panels = [("mu", "le"), ("phi", "le"), ("ell", "cell"), ("gammadot_m", "band")]
+    # precision, skin and sampling do not change the work per t0: spread them sideways to be seen
+    offsets = {"precision": 1.12, "skin": 0.9, "sample_interval": 0.8}
     knobs = {"n_c": ("o", "#1b9e77"), "kn": ("s", "#d95f02"), "precision": ("^", "#7570b3"),
              "skin": ("v", "#e7298a"), "sample_interval": ("D", "#66a61e"), "default": ("*", "#000000")}
     fig, axes = plt.subplots(1, len(panels), figsize=(4.6 * len(panels), 4.2))
     for ax, (obs, family) in zip(axes, panels):
         for knob, (marker, colour) in knobs.items():
             sel = [r for r in rows if r["observable"] == obs and r["family"] == family and r["knob"] == knob
-                   and r["against"] == "knob" and r["cost_per_t0_vs_default"]]
+                   and r["against"] == "knob"]
             if not sel:
                 continue
-            xs = [r["cost_per_t0_vs_default"] for r in sel]
+            xs = [r["work_per_t0_vs_default"] * offsets.get(knob, 1.0) * (1.04 if r["f"] == 0 else 1.0) for r in sel]
             ys = [abs(r["relative"]) if r["relative"] is not None else 0 for r in sel]
             es = [r["difference_err"] / abs(r["reference"]) if r["difference_err"] else 0 for r in sel]
             ax.errorbar(xs, ys, yerr=es, fmt=marker, color=colour, label=knob, ms=5, capsize=2, lw=0.8)
             for r, x, y in zip(sel, xs, ys):
                 ax.annotate(fmt(r["value"]), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points")
         ax.set_xscale("log")
-        ax.set_xlabel("cost: wall time per t0 / default tier's")
+        ax.set_xlabel("cost: particle-steps per t0 / default tier's")
         ax.set_ylabel(f"|relative error| of {OBSERVABLES[obs][2]}")
         ax.set_title({"le": "Lees-Edwards (all f, I)", "cell": "shear cell, Y_b = 0.9",
                       "band": "micro-rheometer, Y_m = 0.5"}[family] + f": {obs}", fontsize=9)

@@ -1,7 +1,8 @@
-// The speed/accuracy tiers keep their stated error budgets (docs/speed_accuracy.md): each tier's
-// mu at I = 0.1 (f = 0.4, 1000 grains) against the reference tier's value measured by the study.
-// Label slow: each run is strain 1 + 4 of a 1000-grain Lees-Edwards cell (the reference tier's
-// takes minutes).
+// The speed/accuracy tiers keep their stated error budgets (docs/speed_accuracy.md): the fast and
+// default tiers' mu and phi against the reference tier's, all three run here on the same scene:
+// 1000-grain Lees-Edwards at I = 0.01, f = 0.4 (the quasi-static regime, where the study found the
+// time step and the stiffness matter), strain 0.6 + 2.5. Label slow: the reference tier's run
+// takes a few minutes.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -15,36 +16,43 @@ using namespace dem2d;
 
 namespace {
 
-// From docs/results/speed_accuracy/points.csv: the reference tier (n_c = 200, k_n/P = 1e5) at
-// I = 0.1, f = 0.4, strain 8 of averaging, its blocking error.
-constexpr double c_referenceMu = MU_REFERENCE_VALUE;
-constexpr double c_referenceMuError = MU_REFERENCE_ERROR;
-
-struct TierBudget {
-    const char* tier;
-    double muBudget;  // |mu - mu_reference| the tier promises (docs/speed_accuracy.md), reduced
+struct Measured {
+    double mu, muError, phi, phiError;
 };
+
+Measured runTier(const std::string& tier) {
+    const std::filesystem::path root(DEM2D_SOURCE_DIR);
+    std::vector<std::string> overrides = tierOverrides(root / "profiles" / "tiers" / (tier + ".toml"));
+    for (const char* o : {"lees_edwards.inertial_number=0.01", "contact.friction=0.4", "measure.transient=68.0",
+                          "measure.duration=282.0", "output.plots=false", "output.lammps_data=false"})
+        overrides.emplace_back(o);
+    const std::string name = "tier-" + tier;
+    REQUIRE(test::runText(name, test::readText(root / "profiles" / "lees_edwards.toml"), overrides) == 0);
+    const toml::table s = test::readSummary(name);
+    return {s["blocking"]["mu"].value_or(0.0), s["blocking"]["mu_err"].value_or(1.0),
+            s["blocking"]["packing_fraction"].value_or(0.0), s["blocking"]["packing_fraction_err"].value_or(1.0)};
+}
 
 }  // namespace
 
 TEST_SUITE("slow") {
-    TEST_CASE("each tier's mu at I = 0.1 stays inside its stated budget") {
-        const std::filesystem::path root(DEM2D_SOURCE_DIR);
-        for (const TierBudget& t : TIER_BUDGETS) {
-            CAPTURE(t.tier);
-            std::vector<std::string> overrides = tierOverrides(root / "profiles" / "tiers" / (std::string(t.tier) + ".toml"));
-            for (const char* o : {"lees_edwards.inertial_number=0.1", "contact.friction=0.4", "measure.transient=113.0",
-                                  "measure.duration=452.0", "output.plots=false", "output.lammps_data=false"})
-                overrides.emplace_back(o);
-            const std::string name = std::string("tier-") + t.tier;
-            REQUIRE(test::runText(name, test::readText(root / "profiles" / "lees_edwards.toml"), overrides) == 0);
-            const toml::table summary = test::readSummary(name);
-            const double mu = summary["blocking"]["mu"].value_or(0.0);
-            const double error = summary["blocking"]["mu_err"].value_or(1.0);
-            CAPTURE(mu);
-            CAPTURE(error);
-            // tolerance: the budget plus 3 combined standard errors of this short run and the reference
-            CHECK(std::abs(mu - c_referenceMu) < t.muBudget + 3 * std::hypot(error, c_referenceMuError));
+    TEST_CASE("the fast and default tiers stay inside their stated budgets against the reference tier") {
+        const Measured reference = runTier("reference");
+        // the budgets of docs/speed_accuracy.md's tier table at I = 0.01, f = 0.4 (bounds |d| + 2 s)
+        struct Budget {
+            const char* tier;
+            double mu, phi;
+        };
+        for (const Budget& b : {Budget{"fast", 0.011, 0.0023}, Budget{"default", 0.0079, 0.0015}}) {
+            CAPTURE(b.tier);
+            const Measured m = runTier(b.tier);
+            CAPTURE(m.mu);
+            CAPTURE(reference.mu);
+            CAPTURE(m.phi);
+            CAPTURE(reference.phi);
+            // the budget plus 3 combined standard errors of these short runs
+            CHECK(std::abs(m.mu - reference.mu) < b.mu + 3 * std::hypot(m.muError, reference.muError));
+            CHECK(std::abs(m.phi - reference.phi) < b.phi + 3 * std::hypot(m.phiError, reference.phiError));
         }
     }
 }
