@@ -112,11 +112,14 @@ def stage_table(runs):
 
 
 def main():
-    files = sorted(glob.glob(os.path.join(ROOT, "bench", "results", "*.json")), key=os.path.getmtime)
+    # Google Benchmark runs: bench_step-<commit>.json (the suite), bench_stages-<commit>.json (stages only)
+    files = glob.glob(os.path.join(ROOT, "bench", "results", "bench_*.json"))
     if not files:
         sys.exit("no benchmark results under bench/results/ (run bench/run_benchmarks.sh)")
-    runs = [(os.path.basename(f), *load(f)) for f in files]
-    name, context, latest = runs[-1]
+    # in the order they were measured (the run's own date: a fresh clone's file times are all alike)
+    runs = sorted(((os.path.basename(f), *load(f)) for f in files), key=lambda r: r[1].get("date", ""))
+    suites = [r for r in runs if any(n.startswith("BM_step") for n in r[2])]
+    name, context, latest = suites[-1] if suites else runs[-1]
     lines = ["# dem2d benchmarks", "",
              f"Latest: `{name}` (git {context.get('git_hash', '?')}, {context.get('simd_architectures', '?')}, "
              f"{context.get('num_cpus', '?')} CPUs, host {context.get('host_name', '?')}). Medians of the repetitions; "
@@ -148,12 +151,12 @@ def main():
               "[performance.md](performance.md).", "", "## All benchmarks", ""]
     lines[4:4] = block
     lines += ["", "## History (ns/particle-step of BM_step)", ""]
-    step_names = sorted({n for _, _, rows in runs for n in rows if n.startswith("BM_step")})
-    lines.append("| benchmark | " + " | ".join(r[0].replace(".json", "") for r in runs) + " |")
-    lines.append("| --- |" + " ---: |" * len(runs))
+    step_names = sorted({n for _, _, rows in suites for n in rows if n.startswith("BM_step")})
+    lines.append("| benchmark | " + " | ".join(r[0].replace(".json", "") for r in suites) + " |")
+    lines.append("| --- |" + " ---: |" * len(suites))
     for n in step_names:
         cells = [f"{rows[n]['ns_per_particle_step']:.1f}" if n in rows and "ns_per_particle_step" in rows[n] else ""
-                 for _, _, rows in runs]
+                 for _, _, rows in suites]
         lines.append(f"| `{n}` | " + " | ".join(cells) + " |")
     os.makedirs(os.path.join(ROOT, "docs"), exist_ok=True)
     with open(os.path.join(ROOT, "docs", "benchmarks.md"), "w") as f:
