@@ -20,15 +20,17 @@
 #include "core/observables.hpp"
 #include "core/random.hpp"
 #include "engine/simulation.hpp"
+#include "profile_loader.hpp"
+#include "scenes/packing_preparation.hpp"
 
 using namespace dem2d;
 
 namespace {
 
+// The defaults' contact law (profiles/defaults.toml) with the restitution, friction and stiffness asked.
 ContactSettings contactLaw(double restitution, double friction, double kn) {
-    ContactSettings c;
+    ContactSettings c = loadProfileFromString("", "numerics_accuracy").contact;
     c.kn = kn;
-    c.ktOverKn = 0.5;
     c.restitution = restitution;
     c.friction = friction;
     return c;
@@ -69,24 +71,20 @@ double binaryRestitution(const ContactSettings& law, double stepsPerCollision, d
     return after / approach;
 }
 
+// Random sequential insertion (the packing scenes' own), then random velocities of order 1 d/t0.
 ParticleStore elasticGas(std::size_t n, const PeriodicBox& box, std::uint64_t seed) {
+    PackingSceneSettings scene;
+    scene.grains = static_cast<std::int64_t>(n);
+    scene.lx = box.lx;
+    scene.lz = box.lz;
+    scene.diameterMin = 0.8;
+    scene.diameterMax = 1.2;
+    scene.grainMass = 1.0;
     Random random(seed);
-    ParticleStore store;
-    while (store.size() < n) {
-        GrainState g;
-        g.radius = 0.5 * random.uniform(0.8, 1.2);
-        g.x = random.uniform(0, box.lx);
-        g.z = random.uniform(0, box.lz);
-        bool free = true;
-        for (std::size_t k = 0; k < store.size() && free; ++k) {
-            double dx = g.x - store.x[k], dz = g.z - store.z[k];
-            box.minimumImage(dx, dz);
-            free = dx * dx + dz * dz >= (g.radius + store.radius[k]) * (g.radius + store.radius[k]);
-        }
-        if (!free) continue;
-        g.vx = random.uniform(-1, 1);
-        g.vz = random.uniform(-1, 1);
-        store.add(g);
+    ParticleStore store = insertRandomGrains(scene, box, random);
+    for (std::size_t k = 0; k < store.size(); ++k) {
+        store.vx[k] = random.uniform(-1, 1);
+        store.vz[k] = random.uniform(-1, 1);
     }
     return store;
 }
