@@ -44,8 +44,9 @@ TEST_SUITE("slow") {
             double mu, phi;
         };
         for (const Budget& b : {Budget{"fast", 0.011, 0.0023}, Budget{"default", 0.0079, 0.0015}}) {
-            CAPTURE(b.tier);
-            const Measured m = runTier(b.tier);
+            const std::string tier = b.tier;
+            CAPTURE(tier);
+            const Measured m = runTier(tier);
             CAPTURE(m.mu);
             CAPTURE(reference.mu);
             CAPTURE(m.phi);
