@@ -74,10 +74,29 @@ void Simulation::computeForces(double springDt) {
     evaluateForces(springDt);
 }
 
-void Simulation::evaluateForces(double springDt) {
+// Adds the time since the previous lap to a stage's total; does nothing when timing is off.
+class StageClock {
+public:
+    explicit StageClock(bool on) : on_(on), last_(on ? std::chrono::steady_clock::now() : Clock::time_point{}) {}
+    void lap(double& total) {
+        if (!on_) return;
+        const auto now = Clock::now();
+        total += std::chrono::duration<double>(now - last_).count();
+        last_ = now;
+    }
+
+private:
+    using Clock = std::chrono::steady_clock;
+    bool on_;
+    Clock::time_point last_;
+};
+
+void Simulation::evaluateForces(double springDt, StageClock* clock) {
     diagnostics_.clear();
     contactForcesByColour(springDt);
+    if (clock) clock->lap(stageTimes_.contacts);
     bodyAndWallForces();
+    if (clock) clock->lap(stageTimes_.wallsBodies);
 }
 
 void Simulation::bodyAndWallForces() {
@@ -124,27 +143,6 @@ PeriodicBox Simulation::boxAfterStep() const {
     return after;
 }
 
-namespace {
-
-// Adds the time since the previous lap to a stage's total; does nothing when timing is off.
-class StageClock {
-public:
-    explicit StageClock(bool on) : on_(on), last_(on ? std::chrono::steady_clock::now() : Clock::time_point{}) {}
-    void lap(double& total) {
-        if (!on_) return;
-        const auto now = Clock::now();
-        total += std::chrono::duration<double>(now - last_).count();
-        last_ = now;
-    }
-
-private:
-    using Clock = std::chrono::steady_clock;
-    bool on_;
-    Clock::time_point last_;
-};
-
-}  // namespace
-
 void Simulation::stepSequential() {
     const std::size_t n = store_.size();
     StageClock clock(timing_);
@@ -167,11 +165,7 @@ void Simulation::stepSequential() {
     clock.lap(stageTimes_.kickDrift);
     if (moved) neighbors_.rebuild(store_, box_);
     clock.lap(stageTimes_.rebuild);
-    diagnostics_.clear();
-    contactForcesByColour(settings_.dt);
-    clock.lap(stageTimes_.contacts);
-    bodyAndWallForces();
-    clock.lap(stageTimes_.wallsBodies);
+    evaluateForces(settings_.dt, &clock);
     kickGrains({0, n});
     kickWalls();
     clock.lap(stageTimes_.kick);

@@ -55,6 +55,8 @@ struct StageTimes {
     std::uint64_t steps = 0;
 };
 
+class StageClock;  // times the stages of the sequential step (simulation.cpp)
+
 class Simulation {
 public:
     // Everything beyond the grain store that the next step depends on, for checkpoints.
@@ -144,7 +146,8 @@ private:
     // Forces from scratch (cleared first); evaluateForces expects them cleared (the step's fused
     // kick and drift does it).
     void computeForces(double springDt);
-    void evaluateForces(double springDt);
+    // With a clock, the contact and the wall/body-force stages are timed (the sequential step).
+    void evaluateForces(double springDt, StageClock* clock = nullptr);
     // The box at the end of this step: Lees-Edwards images advanced by one dt.
     PeriodicBox boxAfterStep() const;
 
