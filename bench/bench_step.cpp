@@ -32,7 +32,8 @@ namespace {
 double bytesPerGrain(const Simulation& sim) {
     const ParticleStore& s = sim.store();
     const PairList& p = sim.neighborList().pairs();
-    const double store = static_cast<double>(s.x.capacity()) * 11 * sizeof(double) +
+    const double doubleArrays = s.hasRotation() ? 11 : 8;  // x z vx vz fx fz radius 1/m (+ omega torque 1/I)
+    const double store = static_cast<double>(s.x.capacity()) * doubleArrays * sizeof(double) +
                          static_cast<double>(s.id.capacity()) * (sizeof(std::uint32_t) * 2 + sizeof(GrainKind));
     const double list = static_cast<double>(p.i.capacity() + p.j.capacity()) * sizeof(std::int64_t) +
                         static_cast<double>(p.xi.capacity()) * sizeof(double) +

@@ -12,7 +12,7 @@ double kineticEnergy(const ParticleStore& s) {
     for (std::size_t k = 0; k < s.size(); ++k) {
         if (s.invMass[k] == 0) continue;
         e += 0.5 * (s.vx[k] * s.vx[k] + s.vz[k] * s.vz[k]) / s.invMass[k];
-        e += 0.5 * s.omega[k] * s.omega[k] / s.invInertia[k];
+        if (s.hasRotation()) e += 0.5 * s.omega[k] * s.omega[k] / s.invInertia[k];
     }
     return e;
 }
@@ -56,7 +56,8 @@ Momentum momentum(const ParticleStore& s) {
         m.px += mass * s.vx[k];
         m.pz += mass * s.vz[k];
         // 2D cross product in the (x, z) plane, counter-clockwise positive
-        m.angular += mass * (s.x[k] * s.vz[k] - s.z[k] * s.vx[k]) + s.omega[k] / s.invInertia[k];
+        m.angular += mass * (s.x[k] * s.vz[k] - s.z[k] * s.vx[k]);
+        if (s.hasRotation()) m.angular += s.omega[k] / s.invInertia[k];
     }
     return m;
 }

@@ -12,6 +12,12 @@ std::size_t roundUp(std::size_t n, std::size_t multiple) {
     return (n + multiple - 1) / multiple * multiple;
 }
 
+// 1/I of a uniform disk of mass m and radius r: 8 / (m (2r)^2); 0 for an immovable grain (m = 0).
+double inverseDiskInertia(double mass, double radius) {
+    const double diameter = 2 * radius;
+    return mass > 0 ? 8 / (mass * diameter * diameter) : 0;
+}
+
 template <class T>
 void permuteArray(AlignedVector<T>& array, std::span<const std::uint32_t> order, std::size_t n) {
     AlignedVector<T> sorted(array.size());
@@ -25,8 +31,9 @@ void permuteArray(AlignedVector<T>& array, std::span<const std::uint32_t> order,
 
 void ParticleStore::resizePadded(std::size_t n) {
     const std::size_t padded = roundUp(std::max<std::size_t>(n, 1), c_lanePadding);
-    for (auto* a : {&x, &z, &vx, &vz, &omega, &fx, &fz, &torque, &radius, &invMass, &invInertia})
-        a->resize(padded, 0.0);
+    for (auto* a : {&x, &z, &vx, &vz, &fx, &fz, &radius, &invMass}) a->resize(padded, 0.0);
+    if (rotation_)
+        for (auto* a : {&omega, &torque, &invInertia}) a->resize(padded, 0.0);
     id.resize(padded, 0);
     kind.resize(padded, GrainKind::Free);
 }
@@ -40,12 +47,14 @@ std::size_t ParticleStore::add(const GrainState& grain) {
     z[i] = grain.z;
     vx[i] = grain.vx;
     vz[i] = grain.vz;
-    omega[i] = grain.omega;
-    fx[i] = fz[i] = torque[i] = 0;
+    fx[i] = fz[i] = 0;
     radius[i] = grain.radius;
-    const double diameter = 2 * grain.radius;
     invMass[i] = grain.mass > 0 ? 1 / grain.mass : 0;
-    invInertia[i] = grain.mass > 0 ? 8 / (grain.mass * diameter * diameter) : 0;
+    if (rotation_) {
+        omega[i] = grain.omega;
+        torque[i] = 0;
+        invInertia[i] = inverseDiskInertia(grain.mass, grain.radius);
+    }
     id[i] = static_cast<std::uint32_t>(indexOfId_.size());
     kind[i] = grain.kind;
     indexOfId_.push_back(static_cast<std::uint32_t>(i));
@@ -55,8 +64,9 @@ std::size_t ParticleStore::add(const GrainState& grain) {
 
 void ParticleStore::permute(std::span<const std::uint32_t> order) {
     if (order.size() != size_) throw std::invalid_argument("permutation size differs from grain count");
-    for (auto* a : {&x, &z, &vx, &vz, &omega, &fx, &fz, &torque, &radius, &invMass, &invInertia})
-        permuteArray(*a, order, size_);
+    for (auto* a : {&x, &z, &vx, &vz, &fx, &fz, &radius, &invMass}) permuteArray(*a, order, size_);
+    if (rotation_)
+        for (auto* a : {&omega, &torque, &invInertia}) permuteArray(*a, order, size_);
     permuteArray(id, order, size_);
     permuteArray(kind, order, size_);
     for (std::size_t k = 0; k < size_; ++k) indexOfId_[id[k]] = static_cast<std::uint32_t>(k);
@@ -68,11 +78,28 @@ GrainState ParticleStore::grain(std::size_t i) const {
     g.z = z[i];
     g.vx = vx[i];
     g.vz = vz[i];
-    g.omega = omega[i];
+    g.omega = spinOf(i);
     g.radius = radius[i];
     g.mass = invMass[i] > 0 ? 1 / invMass[i] : 0;
     g.kind = kind[i];
     return g;
+}
+
+void ParticleStore::setRotation(bool on) {
+    if (on == rotation_) return;
+    rotation_ = on;
+    if (!on) {
+        // swap with empty vectors: clear() would keep the memory
+        AlignedVector<double>().swap(omega);
+        AlignedVector<double>().swap(torque);
+        AlignedVector<double>().swap(invInertia);
+        return;
+    }
+    omega.assign(paddedSize(), 0.0);
+    torque.assign(paddedSize(), 0.0);
+    invInertia.assign(paddedSize(), 0.0);
+    for (std::size_t k = 0; k < size_; ++k)
+        invInertia[k] = inverseDiskInertia(invMass[k] > 0 ? 1 / invMass[k] : 0, radius[k]);
 }
 
 void ParticleStore::clearForces() {

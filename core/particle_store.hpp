@@ -26,27 +26,41 @@ struct GrainState {
 // c_lanePadding, so that a SIMD loop may read whole batches past the last grain.
 // Padding entries have zero radius and zero inverse mass.
 // Grains keep a stable id: re-ordering (permute) never loses identity.
+// The spin arrays (omega, torque, invInertia) exist only while rotation is on: without
+// friction no contact exerts a torque, so a frictionless scene stores no spin at all
+// (three doubles a grain less to allocate, permute, check and save).
 struct ParticleStore {
     // Widest SIMD batch the kernels use: AVX-512 with float lanes.
     static constexpr std::size_t c_lanePadding = 16;
 
-    AlignedVector<double> x, z, vx, vz, omega;
-    AlignedVector<double> fx, fz, torque;
-    AlignedVector<double> radius, invMass, invInertia;
+    AlignedVector<double> x, z, vx, vz;
+    AlignedVector<double> fx, fz;
+    AlignedVector<double> radius, invMass;
+    AlignedVector<double> omega, torque, invInertia;  // empty when !hasRotation()
     AlignedVector<std::uint32_t> id;
     AlignedVector<GrainKind> kind;
 
     std::size_t size() const { return size_; }
     std::size_t paddedSize() const { return x.size(); }
 
+    // Whether the store holds spins. Switching off frees the spin arrays (the grains' spins
+    // are dropped); switching on allocates them with the grains at rest in rotation.
+    bool hasRotation() const { return rotation_; }
+    void setRotation(bool on);
+
+    // Spin and torque of grain i, 0 without rotation (for output; kernels use the arrays).
+    double spinOf(std::size_t i) const { return rotation_ ? omega[i] : 0.0; }
+    double torqueOf(std::size_t i) const { return rotation_ ? torque[i] : 0.0; }
+
     // Appends a grain and returns its index; its id is the number of grains
-    // added before it. Moment of inertia of a uniform disk, m D^2 / 8.
+    // added before it. Moment of inertia of a uniform disk, m D^2 / 8; the grain's
+    // omega is dropped without rotation.
     std::size_t add(const GrainState& grain);
 
     // Reorders so that new index k holds the grain that was at order[k].
     void permute(std::span<const std::uint32_t> order);
 
-    // State of the grain at index i.
+    // State of the grain at index i (omega = 0 without rotation).
     GrainState grain(std::size_t i) const;
 
     // Index of each stable id (inverse of the id array), valid after any permute.
@@ -58,6 +72,7 @@ private:
     void resizePadded(std::size_t n);
 
     std::size_t size_ = 0;
+    bool rotation_ = true;
     AlignedVector<std::uint32_t> indexOfId_;
 };
 

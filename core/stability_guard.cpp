@@ -20,16 +20,17 @@ void checkStability(const ParticleStore& s, const ForceDiagnostics& forces, cons
                     std::uint64_t step) {
     double kinetic = 0;
     std::size_t free = 0;
+    const bool spin = s.hasRotation();
     for (std::size_t k = 0; k < s.size(); ++k) {
-        const double values[] = {s.x[k], s.z[k], s.vx[k], s.vz[k], s.omega[k], s.fx[k], s.fz[k], s.torque[k]};
-        static const char* names[] = {"x", "z", "vx", "vz", "omega", "fx", "fz", "torque"};
+        const double values[] = {s.x[k], s.z[k], s.vx[k], s.vz[k], s.fx[k], s.fz[k], s.spinOf(k), s.torqueOf(k)};
+        static const char* names[] = {"x", "z", "vx", "vz", "fx", "fz", "omega", "torque"};
         for (int q = 0; q < 8; ++q)
             if (!std::isfinite(values[q]))
                 fail(step, "non-finite", "grain " + std::to_string(s.id[k]) + " has " + names[q] + " = " +
                                              std::to_string(values[q]));
         if (s.invMass[k] > 0) {
-            kinetic += 0.5 * (s.vx[k] * s.vx[k] + s.vz[k] * s.vz[k]) / s.invMass[k] +
-                       0.5 * s.omega[k] * s.omega[k] / s.invInertia[k];
+            kinetic += 0.5 * (s.vx[k] * s.vx[k] + s.vz[k] * s.vz[k]) / s.invMass[k];
+            if (spin) kinetic += 0.5 * s.omega[k] * s.omega[k] / s.invInertia[k];
             ++free;
         }
     }

@@ -2,10 +2,18 @@
 #include "velocity_verlet.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace dem2d {
 
 namespace {
+
+// Rotation::On integrates the store's spins, which it must hold.
+template <Rotation rotation>
+void requireSpins(const ParticleStore& s) {
+    if constexpr (rotation == Rotation::On)
+        if (!s.hasRotation()) throw std::invalid_argument("Rotation::On needs a store that holds spins");
+}
 
 // restrict parameters (no aliasing tests) and an AVX2 clone chosen at load time
 template <Rotation rotation>
@@ -25,6 +33,7 @@ __attribute__((target_clones("avx2", "default"))) void halfKickLoop(
 
 template <Rotation rotation>
 void halfKick(ParticleStore& s, double dt, GrainRange range) {
+    requireSpins<rotation>(s);
     halfKickLoop<rotation>(s.vx.data(), s.vz.data(), s.omega.data(), s.fx.data(), s.fz.data(), s.torque.data(),
                            s.invMass.data(), s.invInertia.data(), dt, range.begin, range.end);
 }
@@ -60,7 +69,7 @@ __attribute__((target_clones("avx2", "default"))) void kickAndDriftLoop(
         // the forces are consumed: cleared for the next evaluation while they are in cache
         fx[k] = 0;
         fz[k] = 0;
-        torque[k] = 0;
+        if constexpr (rotation == Rotation::On) torque[k] = 0;
         double xk = x[k] + dt * u, zk = z[k] + dt * w;
         if constexpr (periodicZ) {
             const double periods = periodsOutside(zk, lz);
@@ -87,6 +96,7 @@ void kickAndDriftLoop(ParticleStore& s, const PeriodicBox& box, double dt, Grain
 
 template <Rotation rotation>
 void kickAndDrift(ParticleStore& s, const PeriodicBox& box, double dt, GrainRange range) {
+    requireSpins<rotation>(s);
     if (box.periodicZ) kickAndDriftLoop<rotation, true>(s, box, dt, range);
     else kickAndDriftLoop<rotation, false>(s, box, dt, range);
 }

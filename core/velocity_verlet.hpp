@@ -14,7 +14,9 @@ struct GrainRange {
     std::size_t begin = 0, end = 0;
 };
 
-// v += dt/2 F/m (and omega += dt/2 T/I with Rotation::On); grains of zero inverse mass do not move.
+// v += dt/2 F/m (and omega += dt/2 T/I with Rotation::On, which needs store.hasRotation(); with
+// Rotation::Off the spin arrays are not touched, and need not exist); grains of zero inverse mass
+// do not move.
 template <Rotation rotation>
 void halfKick(ParticleStore& store, double dt, GrainRange range);
 extern template void halfKick<Rotation::Off>(ParticleStore&, double, GrainRange);

@@ -59,8 +59,8 @@ inline PairState<double> gatherPair(const ParticleStore& s, const PeriodicBox& b
     pair.dvz = s.vz[i] - s.vz[j];
     pair.ri = s.radius[i];
     pair.rj = s.radius[j];
-    pair.omegai = s.omega[i];
-    pair.omegaj = s.omega[j];
+    pair.omegai = s.hasRotation() ? s.omega[i] : 0.0;  // a frictionless store holds no spin
+    pair.omegaj = s.hasRotation() ? s.omega[j] : 0.0;
     pair.invMassSum = s.invMass[i] + s.invMass[j];
     return pair;
 }

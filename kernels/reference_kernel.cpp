@@ -19,8 +19,10 @@ void referenceContactForces(const ContactParams& params, ParticleStore& s, PairL
         s.fz[i] += f.fz;
         s.fx[j] -= f.fx;
         s.fz[j] -= f.fz;
-        s.torque[i] += f.torqueI;
-        s.torque[j] += f.torqueJ;
+        if constexpr (friction == Friction::Coulomb) {  // no torque without friction (and no spin stored)
+            s.torque[i] += f.torqueI;
+            s.torque[j] += f.torqueJ;
+        }
 
         ++diag.contacts;
         diag.virialXX += pair.dx * f.fx;

@@ -25,7 +25,7 @@ void setWallGrainVelocities(ParticleStore& s, const RigidWall& wall) {
         const std::size_t k = s.indexOfId(grainId);
         s.vx[k] = wall.vx;
         s.vz[k] = wall.vz;
-        s.omega[k] = 0;
+        if (s.hasRotation()) s.omega[k] = 0;
     }
 }
 

@@ -24,6 +24,7 @@ namespace simd_detail {
 inline namespace DEM2D_KERNEL_ARCH {
 
 // The diagnostics and scatter of one pair, exactly as the reference kernel does them.
+template <Friction friction>
 inline void accumulatePair(ParticleStore& s, std::int64_t i, std::int64_t j, double dx, double dz, double ri,
                            double rj, double fx, double fz, double torqueI, double torqueJ, double overlap,
                            ForceDiagnostics& diag) {
@@ -32,8 +33,10 @@ inline void accumulatePair(ParticleStore& s, std::int64_t i, std::int64_t j, dou
     s.fz[i] += fz;
     s.fx[j] -= fx;
     s.fz[j] -= fz;
-    s.torque[i] += torqueI;
-    s.torque[j] += torqueJ;
+    if constexpr (friction == Friction::Coulomb) {
+        s.torque[i] += torqueI;
+        s.torque[j] += torqueJ;
+    }
     ++diag.contacts;
     diag.virialXX += dx * fx;
     diag.virialZZ += dz * fz;
@@ -231,7 +234,7 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
         const auto i = pairs.i[p], j = pairs.j[p];
         const PairState<double> pair = gatherPair(s, box, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
         const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[p], dt);
-        simd_detail::accumulatePair(s, i, j, pair.dx, pair.dz, pair.ri, pair.rj, f.fx, f.fz, f.torqueI, f.torqueJ,
+        simd_detail::accumulatePair<friction>(s, i, j, pair.dx, pair.dz, pair.ri, pair.rj, f.fx, f.fz, f.torqueI, f.torqueJ,
                                     f.overlap, diag);
     }
 
@@ -331,7 +334,7 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
         const auto q = static_cast<std::size_t>(buffer.pair[c]);
         const PairState<double> pair = gatherPair(s, box, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
         const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[q], dt);
-        simd_detail::accumulatePair(s, i, j, pair.dx, pair.dz, pair.ri, pair.rj, f.fx, f.fz, f.torqueI, f.torqueJ,
+        simd_detail::accumulatePair<friction>(s, i, j, pair.dx, pair.dz, pair.ri, pair.rj, f.fx, f.fz, f.torqueI, f.torqueJ,
                                     f.overlap, diag);
     }
 }

@@ -57,7 +57,7 @@ Outcome collide(const ContactSettings& settings, const Impact& impact, double st
     const std::size_t k = sim.store().indexOfId(0);
     out.vx = sim.store().vx[k];
     out.vz = sim.store().vz[k];
-    out.omega = sim.store().omega[k];
+    out.omega = sim.store().spinOf(k);
     return out;
 }
 

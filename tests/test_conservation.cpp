@@ -19,7 +19,9 @@ TEST_SUITE("physics") {
         const ContactParams params = deriveContactParams(test::paperContact(1.0, 0.0), 1.0);
         const PeriodicBox box{16, 16, true};
         Simulation sim(test::randomGas(150, box, 7), box, params, test::stepSettings(params, 500));
-        for (std::size_t k = 0; k < sim.store().size(); ++k) sim.store().omega[k] = 0;
+        // frictionless: the simulation keeps no spin (the gas's random ones are dropped), so the
+        // energy is translational and elastic only
+        REQUIRE(!sim.store().hasRotation());
         auto energy = [&] {
             return kineticEnergy(sim.store()) +
                    elasticEnergy(sim.store(), sim.neighborList().pairs(), sim.box(), sim.contact());

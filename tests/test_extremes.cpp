@@ -64,7 +64,7 @@ Result runCase(const std::string& name, const std::vector<std::string>& override
         for (std::size_t k = 0; k < final.store.size(); ++k) {
             REQUIRE(std::isfinite(final.store.x[k]));
             REQUIRE(std::isfinite(final.store.vx[k]));
-            REQUIRE(std::isfinite(final.store.omega[k]));
+            REQUIRE(std::isfinite(final.store.spinOf(k)));
         }
         return {Outcome::Completed, summary};
     } catch (const ProfileError& e) {

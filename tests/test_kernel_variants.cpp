@@ -139,7 +139,7 @@ double worstRelativeDifference(const Fixture& got, const Fixture& expected) {
     for (std::size_t g = 0; g < got.store.size(); ++g)
         worst = std::max({worst, std::abs(got.store.fx[g] - expected.store.fx[g]) / scale,
                           std::abs(got.store.fz[g] - expected.store.fz[g]) / scale,
-                          std::abs(got.store.torque[g] - expected.store.torque[g]) / (0.6 * scale)});
+                          std::abs(got.store.torqueOf(g) - expected.store.torqueOf(g)) / (0.6 * scale)});
     return worst;
 }
 
@@ -163,7 +163,7 @@ void compareWithReference(Fixture base) {
             bool bitwise = true;
             for (std::size_t g = 0; g < got.store.size(); ++g)
                 bitwise = bitwise && got.store.fx[g] == expected.store.fx[g] && got.store.fz[g] == expected.store.fz[g] &&
-                          got.store.torque[g] == expected.store.torque[g];
+                          got.store.torqueOf(g) == expected.store.torqueOf(g);
             double worstXi = 0;
             for (std::size_t p = 0; p < got.list.pairs().size(); ++p) {
                 const double a = got.list.pairs().xi[p], b = expected.list.pairs().xi[p];

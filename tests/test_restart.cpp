@@ -95,6 +95,12 @@ TEST_SUITE("physics") {
         const std::string packing = replaced(c_shearBox, "\"lees_edwards\"", "\"periodic_packing\"");
         checkBitwiseContinuation("restart-packing", packing.c_str(), 12000);
     }
+
+    TEST_CASE("a frictionless shear cell, which stores no spin, resumed from a checkpoint continues bitwise") {
+        // its checkpoint saves the spin fields empty, and the resumed store holds none either
+        const std::string frictionless = std::string(c_cell) + "[contact]\nfriction = 0.0\n";
+        checkBitwiseContinuation("restart-frictionless-cell", frictionless.c_str(), 3000);
+    }
 }
 
 TEST_SUITE("unit") {

@@ -34,6 +34,8 @@ Simulation::Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, 
     if ((kernel_->friction == Friction::Coulomb) != (contact.friction > 0))
         throw std::invalid_argument("kernel " + std::string(kernel_->name) + " does not match the friction coefficient");
     if (!runsHere(*kernel_)) throw std::invalid_argument("kernel " + std::string(kernel_->name) + " does not run on this CPU");
+    // a frictionless scene has no torques: it stores and integrates no spin
+    store_.setRotation(rotation_ == Rotation::On);
 }
 
 Simulation Simulation::restored(ParticleStore store, const PeriodicBox& box, const ContactParams& contact,

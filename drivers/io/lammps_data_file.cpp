@@ -56,7 +56,7 @@ std::string formatLammpsData(const ParticleStore& s, const PeriodicBox& box) {
     out += "\nVelocities\n\n";
     for (std::uint32_t grainId = 0; grainId < s.size(); ++grainId) {
         const std::size_t k = s.indexOfId(grainId);
-        out += fmt::format("{} {} {} 0 0 0 {}\n", grainId + 1, s.vx[k], s.vz[k], s.omega[k]);
+        out += fmt::format("{} {} {} 0 0 0 {}\n", grainId + 1, s.vx[k], s.vz[k], s.spinOf(k));
     }
     return out;
 }

@@ -19,8 +19,14 @@ auto storeDoubleFields(Store& s) {
                       std::pair{"store.inv_inertia", &s.invInertia}};
 }
 
+// The spin fields, saved empty by a store without rotation.
+bool isSpinField(const std::string& name) {
+    return name == "store.omega" || name == "store.torque" || name == "store.inv_inertia";
+}
+
 template <class T>
 std::vector<T> live(const AlignedVector<T>& a, std::size_t n) {
+    if (a.empty()) return {};  // a spin array of a store without rotation
     return std::vector<T>(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(n));
 }
 
@@ -43,11 +49,15 @@ ParticleStore readStore(FieldReader& r) {
         indexOfId[ids[k]] = static_cast<std::uint32_t>(k);
     }
     ParticleStore s;
+    // a store saved without rotation has empty spin fields (and n > 0 grains)
+    s.setRotation(n == 0 || !r.getArray<std::vector<double>>("store.omega").empty());
     for (std::size_t grainId = 0; grainId < n; ++grainId) s.add(GrainState{});
     s.permute(ids);
     for (const auto& [name, field] : storeDoubleFields(s)) {
         const auto values = r.getArray<std::vector<double>>(name);
-        if (values.size() != n) throw CheckpointError(std::string("checkpoint field '") + name + "' has the wrong length");
+        const std::size_t expected = isSpinField(name) && !s.hasRotation() ? 0 : n;
+        if (values.size() != expected)
+            throw CheckpointError(std::string("checkpoint field '") + name + "' has the wrong length");
         std::copy(values.begin(), values.end(), field->begin());
     }
     std::copy(kinds.begin(), kinds.end(), s.kind.begin());

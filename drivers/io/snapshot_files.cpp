@@ -31,9 +31,9 @@ std::string formatVtp(const ParticleStore& s, double time) {
     appendArray(out, "kind", 1, n, [&](std::size_t k) { return fmt::format("{}", static_cast<int>(s.kind[k])); });
     appendArray(out, "radius", 1, n, [&](std::size_t k) { return fmt::format("{}", s.radius[k]); });
     appendArray(out, "velocity", 3, n, [&](std::size_t k) { return fmt::format("{} {} 0", s.vx[k], s.vz[k]); });
-    appendArray(out, "omega", 1, n, [&](std::size_t k) { return fmt::format("{}", s.omega[k]); });
+    appendArray(out, "omega", 1, n, [&](std::size_t k) { return fmt::format("{}", s.spinOf(k)); });
     appendArray(out, "force", 3, n, [&](std::size_t k) { return fmt::format("{} {} 0", s.fx[k], s.fz[k]); });
-    appendArray(out, "torque", 1, n, [&](std::size_t k) { return fmt::format("{}", s.torque[k]); });
+    appendArray(out, "torque", 1, n, [&](std::size_t k) { return fmt::format("{}", s.torqueOf(k)); });
     out += "      </PointData>\n      <Points>\n";
     appendArray(out, "Points", 3, n, [&](std::size_t k) { return fmt::format("{} {} 0", s.x[k], s.z[k]); });
     out += "      </Points>\n      <Verts>\n";
@@ -55,7 +55,7 @@ std::string formatExtendedXyz(const ParticleStore& s, const PeriodicBox& box, do
     for (std::size_t k = 0; k < s.size(); ++k)
         out += fmt::format("{} {} {} {} {} 0 {} {} 0 {} {} {} 0 {}\n", s.id[k],
                            s.kind[k] == GrainKind::Wall ? "W" : "G", s.radius[k], s.x[k], s.z[k], s.vx[k], s.vz[k],
-                           s.omega[k], s.fx[k], s.fz[k], s.torque[k]);
+                           s.spinOf(k), s.fx[k], s.fz[k], s.torqueOf(k));
     return out;
 }
 
