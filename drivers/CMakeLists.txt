@@ -20,6 +20,7 @@ add_subdirectory(scenes)
 add_library(dem2d_drivers STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/profile_defaults.cpp
   profile_loader.cpp
+  key_ranges.cpp
   stability_bounds.cpp
   tier_profile.cpp
   progress_meter.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -12,6 +13,7 @@
 
 #include "core/contact_params.hpp"
 #include "io/toml_output.hpp"
+#include "key_ranges.hpp"
 #include "kernels/kernel_table.hpp"
 #include "stability_bounds.hpp"
 
@@ -178,6 +180,10 @@ private:
             error(loc, section + "." + key + " must be " + typeName(wanted->type()) + ", not " + typeName(value.type()));
             return;
         }
+        if (value.is_floating_point() && !std::isfinite(*value.value<double>())) {
+            error(loc, fmt::format("{}.{} = {}: must be a finite number", section, key, *value.value<double>()));
+            return;
+        }
         auto& target = *resolved_[section].as_table();
         if (wanted->type() == toml::node_type::floating_point)
             target.insert_or_assign(key, *value.value<double>());
@@ -259,19 +265,25 @@ RunProfile toProfile(ProfileBuilder& b) {
     return p;
 }
 
+// Every number within the range its line of profiles/defaults.toml states.
+void validateRanges(ProfileBuilder& b) {
+    for (const auto& [key, range] : profileKeyRanges()) {
+        const auto node = b.resolved().at_path(key);
+        const std::optional<double> v = node.value<double>();
+        if (!v) continue;  // a wrongly typed value was refused, and the default kept
+        b.require(range.contains(*v), key, "must be in " + range.text + " (profiles/defaults.toml)");
+    }
+}
+
+// The rules that involve more than one key, or a name.
 void validate(ProfileBuilder& b, const RunProfile& p) {
+    validateRanges(b);
     const auto& s = p.scene;
     b.require(s.type == "periodic_packing" || s.type == "shear_cell" || s.type == "lees_edwards" ||
                   s.type == "microrheometer",
               "scene.type", "unknown scene (available: periodic_packing, lees_edwards, shear_cell, microrheometer)");
     const bool walled = s.type == "shear_cell" || s.type == "microrheometer";
-    b.require(s.grains >= 1, "scene.grains", "must be at least 1");
-    b.require(s.lx > 0, "scene.lx", "must be positive");
-    b.require(s.lz > 0, "scene.lz", "must be positive");
-    b.require(s.diameterMin > 0, "scene.diameter_min", "must be positive");
     b.require(s.diameterMax >= s.diameterMin, "scene.diameter_max", "must be at least scene.diameter_min");
-    b.require(s.grainMass > 0, "scene.grain_mass", "must be positive");
-    b.require(s.pressure > 0, "scene.pressure", "must be positive");
     if (!walled && s.initialConfiguration.empty() && s.lx > 0 && s.lz > 0 && s.diameterMin > 0) {
         // random insertion jams near packing fraction 0.55: ask for at most 0.5
         const double dMin = s.diameterMin, dMax = std::max(s.diameterMax, dMin);
@@ -285,24 +297,12 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
         b.require(s.lz >= cutoff, "scene.lz", "box period must be at least twice (diameter_max + skin)");
     }
 
-    const auto& pr = p.preparation;
-    b.require(pr.maxStrainRate > 0, "preparation.max_strain_rate", "must be positive");
-    b.require(pr.pressureTolerance > 0 && pr.pressureTolerance < 1, "preparation.pressure_tolerance", "must be in (0, 1)");
-    b.require(pr.kineticEnergyPerGrain > 0, "preparation.kinetic_energy_per_grain", "must be positive");
-    b.require(pr.maxTime >= 0, "preparation.max_time", "must be non-negative");
 
     const auto& c = p.contact;
-    b.require(c.kn > 0, "contact.kn", "must be positive");
-    b.require(c.ktOverKn >= 0, "contact.kt_over_kn", "must be non-negative");
-    b.require(c.restitution > 0 && c.restitution <= 1, "contact.restitution", "must be in (0, 1]");
-    b.require(c.friction >= 0, "contact.friction", "must be non-negative");
     b.require(!(c.friction > 0 && !(c.ktOverKn > 0)), "contact.kt_over_kn",
               "must be positive when contact.friction > 0 (the tangential spring carries friction)");
-    b.require(c.tangentialDampingRatio >= 0, "contact.tangential_damping_ratio", "must be non-negative");
 
     const auto& n = p.numerics;
-    b.require(n.skin > 0, "numerics.skin", "must be positive");
-    b.require(n.parallelMinGrains >= 0, "numerics.parallel_min_grains", "must be non-negative");
     try {
         const Precision precision = precisionByName(n.precision);
         if (n.kernel == "reference" || n.kernel == "simd") {
@@ -322,53 +322,26 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
                   e.what());
     }
     const auto& sc = p.shearCell;
-    b.require(sc.lx > 0, "shear_cell.lx", "must be positive");
-    b.require(sc.layerThickness > 0, "shear_cell.layer_thickness", "must be positive");
-    b.require(sc.hB > 0, "shear_cell.h_b", "must be positive");
-    b.require(sc.hM >= 0, "shear_cell.h_m", "must be non-negative");
     if (s.type == "shear_cell")
         b.require(sc.hM == 0, "shear_cell.h_m",
                   "a shear cell has no band: set scene.type = 'microrheometer' for the band of half width H_m");
     if (s.type == "microrheometer") b.require(sc.hM > 0, "shear_cell.h_m", "the micro-rheometer's band needs H_m > 0");
     b.require(sc.lineWidth > 0 && (sc.hM == 0 || sc.lineWidth < sc.hM), "shear_cell.line_width",
               "must be positive and narrower than shear_cell.h_m");
-    b.require(sc.fillFraction > 0.5 && sc.fillFraction < 0.9, "shear_cell.fill_fraction", "must be in (0.5, 0.9)");
     b.require(sc.insertFraction > 0 && sc.insertFraction <= 0.5, "shear_cell.insert_fraction",
               "must be in (0, 0.5] (random insertion jams near 0.55)");
     const std::string drive = b.text("shear_cell.drive");
     b.require(drive == "velocity" || drive == "stress", "shear_cell.drive", "must be 'velocity' or 'stress'");
-    b.require(sc.wallSpeed >= 0, "shear_cell.wall_speed", "must be non-negative");
-    b.require(sc.wallMass >= 0, "shear_cell.wall_mass", "must be non-negative (0 = mass of the wall's grains)");
-    b.require(sc.wallDamping >= 0, "shear_cell.wall_damping", "must be non-negative");
-    b.require(sc.yieldBulk > 0, "shear_cell.yield_bulk", "must be positive");
     b.require(sc.yieldBand < sc.yieldBulk * 10 && sc.yieldBand > -10, "shear_cell.yield_band", "must be in (-10, 10 Y_b)");
-    b.require(sc.muC > 0, "shear_cell.mu_c", "must be positive");
-    b.require(sc.controllerTime > 0, "shear_cell.controller_time", "must be positive");
     if (walled)
         b.require(sc.lx >= 2 * (s.diameterMax + p.numerics.skin), "shear_cell.lx",
                   "cell period must be at least twice (diameter_max + skin)");
-    b.require(p.leesEdwards.inertialNumber >= 0, "lees_edwards.inertial_number", "must be non-negative");
-    b.require(p.leesEdwards.heightServoRate > 0, "lees_edwards.height_servo_rate", "must be positive");
-    b.require(p.leesEdwards.heightServoInterval >= 1, "lees_edwards.height_servo_interval", "must be at least 1");
     const auto& m = p.measure;
-    b.require(m.transient >= 0, "measure.transient", "must be non-negative");
-    b.require(m.duration >= 0, "measure.duration", "must be non-negative");
-    b.require(m.sampleInterval >= 1, "measure.sample_interval", "must be at least 1");
-    b.require(m.slabWidth > 0, "measure.slab_width", "must be positive");
-    b.require(m.blocks >= 2, "measure.blocks", "must be at least 2 (error bars need blocks)");
-    b.require(m.targetRelativeError > 0, "measure.target_relative_error", "must be positive");
-    b.require(m.minStrain >= 0, "measure.min_strain", "must be non-negative");
     if (m.adaptive()) {
         b.require(m.maxDuration >= m.duration && m.maxDuration > 0, "measure.max_duration",
                   "must be at least measure.duration when measure.target_observable is set");
         b.require(m.duration > 0, "measure.duration", "must be positive for an adaptive run (the first window)");
     }
-    b.require(p.output.snapshotInterval >= 0, "output.snapshot_interval", "must be non-negative");
-    b.require(p.output.checkpointInterval >= 0, "output.checkpoint_interval", "must be non-negative");
-    b.require(p.guards.maxOverlapFraction > 0, "guards.max_overlap_fraction", "must be positive");
-    b.require(p.guards.maxKineticEnergyPerGrain > 0, "guards.max_kinetic_energy_per_grain", "must be positive");
-    b.require(p.guardInterval >= 1, "guards.check_interval", "must be at least 1");
-    b.require(p.output.thermoInterval >= 1, "output.thermo_interval", "must be at least 1");
     b.require(!p.output.directory.empty(), "output.directory", "must not be empty");
 
     // the time-step bound depends on a valid contact law
@@ -389,7 +362,8 @@ RunProfile loadProfileFromString(const std::string& text, const std::string& sou
     ProfileBuilder builder(sourceName);
     builder.mergeFile(text);
     for (const auto& o : overrides) builder.applyOverride(o);
-    builder.throwIfErrors();
+    // every problem at once: keys refused while merging keep their defaults, so the checks of
+    // values below still see a complete profile
     RunProfile profile = toProfile(builder);
     validate(builder, profile);
     builder.throwIfErrors();

@@ -123,7 +123,7 @@ base = "le.toml"
         CHECK(message.find("zipped axes must have equal lengths") != std::string::npos);
         CHECK(message.find("continue_along = 'contact.kn' is not one of the group's axes") != std::string::npos);
         CHECK(message.find("point b/kn-1.0 has an invalid profile") != std::string::npos);
-        CHECK(message.find("contact.kn = -1: must be positive") != std::string::npos);
+        CHECK(message.find("contact.kn = -1: must be in (0, inf)") != std::string::npos);
         CHECK(message.find("unknown key 'contact.frction' (did you mean 'friction'?)") != std::string::npos);
         CHECK(refusal(campaignFile("nogroup", "[campaign]\nname = \"x\"\n")).find("no [[group]]") != std::string::npos);
         CHECK(refusal(campaignFile("syntax", "[campaign\n")).find("TOML syntax error") != std::string::npos);

@@ -1,10 +1,15 @@
 // Run profiles: defaults, overrides, and a clear message (key, file, line) for each kind of bad input.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
 #include "profile_loader.hpp"
+#include "key_ranges.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
 
 using namespace dem2d;
 
@@ -73,11 +78,11 @@ TEST_SUITE("unit") {
             std::string text, expected;
         };
         const Case cases[] = {
-            {"[contact]\nkn = 0\n", "bad.toml:2: contact.kn = 0: must be positive"},
-            {"[contact]\nkn = -5.0\n", "bad.toml:2: contact.kn = -5: must be positive"},
+            {"[contact]\nkn = 0\n", "bad.toml:2: contact.kn = 0: must be in (0, inf)"},
+            {"[contact]\nkn = -5.0\n", "bad.toml:2: contact.kn = -5: must be in (0, inf)"},
             {"[contact]\nrestitution = 1.5\n", "bad.toml:2: contact.restitution = 1.5: must be in (0, 1]"},
             {"[contact]\nrestitution = 0\n", "contact.restitution = 0: must be in (0, 1]"},
-            {"[contact]\nfriction = -0.1\n", "bad.toml:2: contact.friction = -0.1: must be non-negative"},
+            {"[contact]\nfriction = -0.1\n", "bad.toml:2: contact.friction = -0.1: must be in [0, inf)"},
             {"[numerics]\nn_c = 3\n", "bad.toml:2: numerics.n_c = 3: below the stability bound n_c >= 4"},
             {"[scene]\ngrains = 100000\n", "bad.toml:2: scene.grains = 100000: more grains than fit the box"},
             {"[scene]\ndiameter_min = 1.3\n", "scene.diameter_max = 1.2: must be at least scene.diameter_min"},
@@ -93,6 +98,70 @@ TEST_SUITE("unit") {
             const std::string e = errorOf(c.text);
             CAPTURE(e);
             CHECK(contains(e, c.expected));
+        }
+    }
+
+    TEST_CASE("values that used to run are refused: an infinite yield, an overlap fraction >= 1, a negative seed") {
+        CHECK(contains(errorOf("[shear_cell]\nyield_bulk = inf\n"), "bad.toml:2: shear_cell.yield_bulk = inf: must be a finite number"));
+        CHECK(contains(errorOf("[contact]\nkn = nan\n"), "contact.kn = nan: must be a finite number"));
+        CHECK(contains(errorOf("", {"measure.duration=-inf"}), "--set measure.duration=-inf: measure.duration = -inf: must be a finite number"));
+        CHECK(contains(errorOf("[guards]\nmax_overlap_fraction = 2.0\n"), "guards.max_overlap_fraction = 2: must be in (0, 1)"));
+        CHECK(contains(errorOf("[guards]\nmax_overlap_fraction = 1.0\n"), "guards.max_overlap_fraction = 1: must be in (0, 1)"));
+        CHECK(contains(errorOf("[numerics]\nseed = -1\n"), "numerics.seed = -1: must be in [0, inf)"));
+    }
+
+    TEST_CASE("every problem is reported at once, whatever phase finds it") {
+        // an unknown key and a wrong type (found while merging) no longer hide bad values
+        // (found when checking ranges and rules)
+        const std::string e = errorOf("[scene]\nbogus = 1\n[contact]\nkn = \"stiff\"\nfriction = -1.0\n[guards]\nmax_overlap_fraction = 3.0\n");
+        CHECK(contains(e, "bad.toml:2: unknown key 'scene.bogus'"));
+        CHECK(contains(e, "bad.toml:4: contact.kn must be a number, not a string"));
+        CHECK(contains(e, "bad.toml:5: contact.friction = -1: must be in [0, inf)"));
+        CHECK(contains(e, "bad.toml:7: guards.max_overlap_fraction = 3: must be in (0, 1)"));
+    }
+
+    TEST_CASE("every number of profiles/defaults.toml has a range, and the loader enforces each bound") {
+        // The range table is the defaults' comments; for each bound: a value on it is accepted
+        // iff the bound is closed, a value just outside is refused naming the range. Rules
+        // between keys can refuse a value the range allows, so each probe sets only its key
+        // and the message checked is the range's.
+        const toml::table defaults = toml::parse(defaultProfileText());
+        const auto& ranges = profileKeyRanges();
+        int numbers = 0;
+        for (auto&& [section, table] : defaults)
+            for (auto&& [key, value] : *table.as_table())
+                if (value.is_number()) {
+                    const std::string name = std::string(section.str()) + "." + std::string(key.str());
+                    CAPTURE(name);
+                    CHECK(ranges.count(name) == 1);
+                    ++numbers;
+                }
+        CHECK(numbers == static_cast<int>(ranges.size()));
+        CHECK(numbers >= 50);
+
+        auto rangeRefusal = [](const std::string& key, const std::string& valueText) {
+            try {
+                loadProfileFromString("", "range.toml", {key + "=" + valueText});
+                return std::string();
+            } catch (const ProfileError& e) {
+                const std::string m = e.what();
+                return m.find(key + " = ") != std::string::npos && m.find("must be in ") != std::string::npos ? m : std::string();
+            }
+        };
+        for (const auto& [key, range] : ranges) {
+            CAPTURE(key);
+            const bool integer = defaults.at_path(key).is_integer();
+            auto text = [&](double v) { return integer ? std::to_string(static_cast<long long>(v)) : fmt::format("{}", v); };
+            const double step = integer ? 1.0 : std::max(1e-9, 1e-6 * std::abs(range.lo));
+            if (std::isfinite(range.lo)) {
+                CHECK(rangeRefusal(key, text(range.lo)).empty() == range.loClosed);
+                CHECK_FALSE(rangeRefusal(key, text(range.lo - step)).empty());
+            }
+            if (std::isfinite(range.hi)) {
+                const double hiStep = integer ? 1.0 : std::max(1e-9, 1e-6 * std::abs(range.hi));
+                CHECK(rangeRefusal(key, text(range.hi)).empty() == range.hiClosed);
+                CHECK_FALSE(rangeRefusal(key, text(range.hi + hiStep)).empty());
+            }
         }
     }
 

@@ -4,6 +4,8 @@
 // a sheared state equal a brute-force all-pairs computation.
 #include <doctest/doctest.h>
 
+#include <map>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -154,6 +156,14 @@ std::string refusal(const std::string& name, const char* profile, const std::vec
     return "";
 }
 
+// Every file of a directory (name -> contents): what a refusal must leave as it was.
+std::map<std::string, std::string> directoryContents(const std::filesystem::path& dir) {
+    std::map<std::string, std::string> files;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir))
+        if (entry.is_regular_file()) files[entry.path().lexically_relative(dir).string()] = test::readText(entry.path());
+    return files;
+}
+
 }  // namespace
 
 TEST_SUITE("physics") {
@@ -227,6 +237,25 @@ TEST_SUITE("unit") {
         CHECK(refusal("refuse-6", c_cell, {"scene.initial_configuration=state.xyz"}).find("unknown state file") !=
               std::string::npos);
         CHECK_FALSE(std::filesystem::exists(runDir("refuse-2")));
+    }
+
+    TEST_CASE("a refused profile runs nothing and leaves an existing run directory as it was") {
+        REQUIRE(test::runText("refuse-profile", c_packing, {"measure.duration=1.0"}) == 0);
+        const auto before = directoryContents(runDir("refuse-profile"));
+        REQUIRE(before.count("summary.toml") == 1);
+        REQUIRE(before.size() >= 5);
+        // a non-finite value, a value out of its range, an unknown key: each refused before anything is written
+        struct Bad {
+            std::vector<std::string> overrides;
+            std::string expected;
+        };
+        for (const Bad& bad : {Bad{{"contact.kn=inf"}, "must be a finite number"},
+                               Bad{{"guards.max_overlap_fraction=1.5"}, "must be in (0, 1)"},
+                               Bad{{"numerics.seed=-1", "contact.frction=0.1"}, "unknown key 'contact.frction'"}}) {
+            CAPTURE(bad.expected);
+            CHECK(refusal("refuse-profile", c_packing, bad.overrides).find(bad.expected) != std::string::npos);
+            CHECK(directoryContents(runDir("refuse-profile")) == before);
+        }
     }
 }
 

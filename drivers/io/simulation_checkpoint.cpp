@@ -2,6 +2,7 @@
 #include "simulation_checkpoint.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace dem2d {
@@ -58,6 +59,8 @@ ParticleStore readStore(FieldReader& r) {
         const std::size_t expected = isSpinField(name) && !s.hasRotation() ? 0 : n;
         if (values.size() != expected)
             throw CheckpointError(std::string("checkpoint field '") + name + "' has the wrong length");
+        if (!std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); }))
+            throw CheckpointError(std::string("checkpoint field '") + name + "' holds a value that is not finite");
         std::copy(values.begin(), values.end(), field->begin());
     }
     std::copy(kinds.begin(), kinds.end(), s.kind.begin());
