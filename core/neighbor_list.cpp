@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "cell_grid.hpp"
+#include "load_time_clones.hpp"
 #include "pair_colouring.hpp"
 
 namespace dem2d {
@@ -42,7 +43,7 @@ inline double imagePeriods(double d, double period) {
 // branches and counted rather than stopped at the first (restrict arrays, an AVX2 clone chosen at
 // load time) so that the loop vectorises. A list is usually still valid: the whole range is read.
 template <bool periodicZ>
-__attribute__((target_clones("avx2", "default"))) std::size_t countMovedTooFar(
+DEM2D_AVX2_CLONE std::size_t countMovedTooFar(
     const double* __restrict x, const double* __restrict z, const double* __restrict x0,
     const double* __restrict z0, const PeriodicBox box, double offsetChange, double limit2, std::size_t begin,
     std::size_t end) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "load_time_clones.hpp"
+
 namespace dem2d {
 
 namespace {
@@ -17,7 +19,7 @@ void requireSpins(const ParticleStore& s) {
 
 // restrict parameters (no aliasing tests) and an AVX2 clone chosen at load time
 template <Rotation rotation>
-__attribute__((target_clones("avx2", "default"))) void halfKickLoop(
+DEM2D_AVX2_CLONE void halfKickLoop(
     double* __restrict vx, double* __restrict vz, double* __restrict omega, const double* __restrict fx,
     const double* __restrict fz, const double* __restrict torque, const double* __restrict invMass,
     const double* __restrict invInertia, double dt, std::size_t begin, std::size_t end) {
@@ -55,7 +57,7 @@ inline double periodsOutside(double v, double period) {
 // target_clones: an AVX2 copy of the loop for CPUs that have it (chosen at load time), as the
 // portable build's SSE2 has no vector floor; the arithmetic is the same either way.
 template <Rotation rotation, bool periodicZ>
-__attribute__((target_clones("avx2", "default"))) void kickAndDriftLoop(
+DEM2D_AVX2_CLONE void kickAndDriftLoop(
     double* __restrict x, double* __restrict z, double* __restrict vx, double* __restrict vz,
     double* __restrict omega, double* __restrict fx, double* __restrict fz, double* __restrict torque,
     const double* __restrict invMass, const double* __restrict invInertia, const PeriodicBox box, double dt,

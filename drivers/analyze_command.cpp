@@ -407,7 +407,8 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
         value(measured, "shear_rate_ratio", gammadotB / std::abs(gammadotM));  // gammadot_b / |gammadot_m|
         const SideSlope outerTop = bulkSlopeAtEdge(+1, zTop), outerBottom = bulkSlopeAtEdge(-1, zBottom);
         if (band.converged && std::isfinite(outerTop.value) && std::isfinite(outerBottom.value)) {
-            const auto [innerTop, innerTopErr] = bandSlope(sc.hM);
+            double innerTop = 0, innerTopErr = 0;  // named, not a structured binding: captured below
+            std::tie(innerTop, innerTopErr) = bandSlope(sc.hM);
             const double rTop = std::abs(outerTop.value / innerTop), rBottom = std::abs(outerBottom.value / innerTop);
             auto rError = [&](double r, const SideSlope& o) { return r * std::hypot(o.error / o.value, innerTopErr / innerTop); };
             measured.insert("R_convention", "R = |gammadot|(H_m+) / |gammadot|(H_m-): outer (bulk) side over inner "

@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "core/load_time_clones.hpp"
+
 namespace dem2d {
 
 namespace {
@@ -11,7 +13,7 @@ namespace {
 // membership of band b is a 0/1 number, and a grain outside a band adds 0 (the same sums, in
 // band order, as adding only where it belongs).
 template <std::size_t m>
-__attribute__((target_clones("avx2", "default"))) void bandLoops(
+DEM2D_AVX2_CLONE void bandLoops(
     const double* __restrict z, const GrainKind* __restrict kind, double* __restrict fx, double* __restrict fz,
     std::size_t n, const ForceBand* bands, std::size_t* counts) {
     double zLow[m], zHigh[m];

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs, from Debian's packages, whatever dem2d needs that is missing. Idempotent.
+# --fuzz: also what the fuzz targets need (clang, its libFuzzer and sanitizer runtimes, libomp).
 set -euo pipefail
 
 packages=(
@@ -9,6 +10,9 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev
   python3-numpy python3-matplotlib
 )
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang-14 libclang-rt-14-dev libomp-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

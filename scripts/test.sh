@@ -1,8 +1,15 @@
 #!/usr/bin/env bash
-# Quick start 2: set up, build (ci preset: warnings are errors) and run every test but the `slow` label.
+# Quick start 2: set up, build (ci preset: warnings are errors) and run every test but the `slow`
+# label; then build the fuzz targets (clang, libFuzzer, ASan + UBSan) and run each for a few
+# seconds over the committed corpus and regression inputs (scripts/fuzz.sh runs them longer).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/install_deps.sh
+./scripts/install_deps.sh --fuzz
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j "$(nproc)"
-exec ctest --preset ci -j "$(nproc)"
+status=0
+ctest --preset ci -j "$(nproc)" || status=1
+cmake --preset fuzz -DDEM2D_FUZZ_SECONDS=10 >/dev/null
+cmake --build --preset fuzz -j "$(nproc)"
+ctest --preset fuzz -j "$(nproc)" || status=1
+exit $status

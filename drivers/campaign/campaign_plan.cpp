@@ -214,9 +214,11 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
                     for (auto&& [key, value] : *w) rule.where[std::string(key.str())] = overrideText(value);
                 else reader.error(pt, "[[group.point]] needs where = { \"section.key\" = value, ... }");
                 rule.set = reader.overridesOf(pt->get("set"), "[[group.point]] set");
-                for (const auto& [key, value] : rule.where)
+                for (const auto& entry : rule.where) {
+                    const std::string& key = entry.first;  // a named reference: the lambda captures it
                     if (std::none_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == key; }))
                         reader.error(pt, "[[group.point]] where names '" + key + "', not an axis of the group");
+                }
                 rules.push_back(std::move(rule));
             }
         if (reader.errorCount() > errorsBefore) continue;  // this group cannot expand; the others still do

@@ -64,6 +64,14 @@ ParticleStore readStore(FieldReader& r) {
         std::copy(values.begin(), values.end(), field->begin());
     }
     std::copy(kinds.begin(), kinds.end(), s.kind.begin());
+    // what ParticleStore::add would have refused, and kinds this build does not know
+    for (std::size_t k = 0; k < n; ++k) {
+        if (!(s.radius[k] > 0) || s.invMass[k] < 0 || (s.hasRotation() && s.invInertia[k] < 0))
+            throw CheckpointError("checkpoint grain " + std::to_string(s.id[k]) +
+                                  " has a radius that is not positive or a negative inverse mass or inertia");
+        if (s.kind[k] != GrainKind::Free && s.kind[k] != GrainKind::Wall)
+            throw CheckpointError("checkpoint grain " + std::to_string(s.id[k]) + " has an unknown kind");
+    }
     return s;
 }
 

@@ -1,0 +1,23 @@
+# Fuzz targets, one per reader of untrusted input (libFuzzer, clang, ASan + UBSan: the `fuzz`
+# preset). ctest runs each for DEM2D_FUZZ_SECONDS over the committed seed corpus and the kept
+# regression inputs (label fuzz); scripts/fuzz.sh runs them for longer.
+set(DEM2D_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzz target runs under ctest")
+set(fuzz_targets profile campaign configuration lammps_data checkpoint profiles_csv)
+foreach(target ${fuzz_targets})
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE dem2d_drivers)
+  target_include_directories(fuzz_${target} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/drivers ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(fuzz_${target} PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  # new inputs go to the build tree; the committed corpus and regressions are only read
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${target})
+  file(MAKE_DIRECTORY ${work} ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+  add_test(NAME fuzz.${target}
+           COMMAND fuzz_${target} -max_total_time=${DEM2D_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+                   -malloc_limit_mb=1024 -print_final_stats=1
+                   -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${target}-
+                   ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
+  set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz
+                       ENVIRONMENT "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1;ASAN_OPTIONS=detect_leaks=1;OMP_WAIT_POLICY=passive")
+endforeach()
