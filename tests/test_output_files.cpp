@@ -124,6 +124,29 @@ TEST_SUITE("unit") {
                              doctest::Contains("header declares 3 atoms, found 1"), std::runtime_error);
     }
 
+    TEST_CASE("damaged LAMMPS data files are refused with the line and the reason") {
+        const std::string head = "title\n\n1 atoms\n0 5 xlo xhi\n0 5 ylo yhi\n\nAtoms # sphere\n\n";
+        auto refusal = [](const std::string& text) {
+            try {
+                parseLammpsData(text, "bad.data");
+            } catch (const std::runtime_error& e) {
+                return std::string(e.what());
+            }
+            return std::string();
+        };
+        CHECK(refusal(head + "1 1 1.0 1.27 1 1 0\n").empty());  // the good file
+        CHECK(refusal(head + "1 1 -1.0 1.27 1 1 0\n").find("bad.data:9: diameter must be positive and finite") != std::string::npos);
+        // inf and nan are not numbers to the reader's stream: refused as malformed
+        CHECK(refusal(head + "1 1 inf 1.27 1 1 0\n").find("bad.data:9: expected 'id type diameter density x y z'") != std::string::npos);
+        CHECK(refusal(head + "1 1 1.0 1.27 nan 1 0\n").find("bad.data:9: expected 'id type diameter density x y z'") != std::string::npos);
+        CHECK(refusal(head + "1 1 1.0 0 1 1 0\n").find("bad.data:9: density must be positive, positions finite") != std::string::npos);
+        CHECK(refusal(head + "1 1 1.0\n").find("bad.data:9: expected 'id type diameter density x y z'") != std::string::npos);
+        CHECK(refusal(head + "1 1 1.0 1.27 1 1 0\n\nVelocities\n\n1 nan 0 0 0 0 0\n").find("bad.data:13: expected") != std::string::npos);
+        CHECK(refusal("title\n\n1 atoms\n5 0 xlo xhi\n0 5 ylo yhi\n\nAtoms # sphere\n\n1 1 1.0 1.27 1 1 0\n").find("xhi must exceed xlo") != std::string::npos);
+        CHECK(refusal("title\n\n1 atoms\n0 5 xlo xhi\n0 5 ylo yhi\n\nAtoms # atomic\n").find("bad.data:7: Atoms section of style 'atomic'") != std::string::npos);
+        CHECK(refusal("title\n\n1 atoms\n0 5 xlo xhi\n0 5 ylo yhi\n\nBonds\n").find("bad.data:7: unsupported section 'Bonds'") != std::string::npos);
+    }
+
     TEST_CASE("a Lees-Edwards image offset is written as a tilt LAMMPS accepts and read back modulo lx") {
         ParticleStore s;
         for (int k = 0; k < 4; ++k) {
