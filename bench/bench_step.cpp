@@ -8,7 +8,9 @@
 // Counters: ns_per_particle_step, contacts_per_s, bytes_per_grain.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <fstream>
 #include <cstring>
 #include <memory>
 #include <sstream>
@@ -198,6 +200,25 @@ std::vector<std::size_t> parseList(int& argc, char** argv, const char* flag, std
 }
 
 // Removes a flag of ours from argv (so that Google Benchmark does not see it); whether it was there.
+// The CPU's model name (/proc/cpuinfo), so that a dashboard never mixes two machines silently.
+std::string cpuModel() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) {
+            const auto colon = line.find(':');
+            if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+        }
+    return "unknown";
+}
+
+// Each benchmark also reports the fastest and slowest repetition (the noise a dashboard shows).
+benchmark::internal::Benchmark* withSpread(benchmark::internal::Benchmark* b) {
+    auto lowest = [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); };
+    auto highest = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+    return b->UseRealTime()->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", lowest)->ComputeStatistics("max", highest);
+}
+
 bool takeFlag(int& argc, char** argv, std::string_view flag) {
     for (int a = 1; a < argc; ++a)
         if (argv[a] == flag) {
@@ -225,43 +246,33 @@ int main(int argc, char** argv) {
             if (kernel.precision != Precision::Double && n > 32000 && !allPrecisions) continue;
             for (const std::size_t t : threads) {
                 if (t > 1 && !kernel.colourParallel()) continue;  // the reference is sequential
-                benchmark::RegisterBenchmark(fmt::format("BM_step/{}/{}/threads:{}", kernel.name, n, t).c_str(),
+                withSpread(benchmark::RegisterBenchmark(fmt::format("BM_step/{}/{}/threads:{}", kernel.name, n, t).c_str(),
                                              [k = &kernel, n, t](benchmark::State& s) {
                                                  stepBenchmark(s, k, n, static_cast<int>(t));
-                                             })
-                    ->UseRealTime()
-                    ->Unit(benchmark::kMicrosecond);
+                                             }));
             }
-            benchmark::RegisterBenchmark(fmt::format("BM_pairs/{}/{}", kernel.name, n).c_str(),
-                                         [k = &kernel, n](benchmark::State& s) { pairsBenchmark(s, k, n); })
-                ->UseRealTime()
-                ->Unit(benchmark::kMicrosecond);
+            withSpread(benchmark::RegisterBenchmark(fmt::format("BM_pairs/{}/{}", kernel.name, n).c_str(),
+                                                    [k = &kernel, n](benchmark::State& s) { pairsBenchmark(s, k, n); }));
         }
         if (kernel.friction == Friction::Coulomb && withCell)
             for (const std::size_t t : threads) {
                 if (t > 1 && !kernel.colourParallel()) continue;
-                benchmark::RegisterBenchmark(fmt::format("BM_step_cell/{}/threads:{}", kernel.name, t).c_str(),
-                                             [k = &kernel, t](benchmark::State& s) {
-                                                 cellBenchmark(s, k, static_cast<int>(t));
-                                             })
-                    ->UseRealTime()
-                    ->Unit(benchmark::kMicrosecond);
+                withSpread(benchmark::RegisterBenchmark(fmt::format("BM_step_cell/{}/threads:{}", kernel.name, t).c_str(),
+                                                        [k = &kernel, t](benchmark::State& s) {
+                                                            cellBenchmark(s, k, static_cast<int>(t));
+                                                        }));
             }
     }
     for (const std::size_t n : sizes)
-        benchmark::RegisterBenchmark(fmt::format("BM_rebuild/{}", n).c_str(),
-                                     [n](benchmark::State& s) { rebuildBenchmark(s, n); })
-            ->UseRealTime()
-            ->Unit(benchmark::kMicrosecond);
+        withSpread(benchmark::RegisterBenchmark(fmt::format("BM_rebuild/{}", n).c_str(),
+                                                [n](benchmark::State& s) { rebuildBenchmark(s, n); }));
 
     for (const auto& [name, scene] : {std::pair{"packing_at_rest", StageScene::PackingAtRest},
                                       std::pair{"lees_edwards_frictionless", StageScene::LeesEdwardsFrictionless},
                                       std::pair{"lees_edwards", StageScene::LeesEdwards},
                                       std::pair{"shear_cell", StageScene::ShearCell}})
-        benchmark::RegisterBenchmark(fmt::format("BM_stages/{}", name).c_str(),
-                                     [scene = scene](benchmark::State& s) { stagesBenchmark(s, scene); })
-            ->UseRealTime()
-            ->Unit(benchmark::kMicrosecond);
+        withSpread(benchmark::RegisterBenchmark(fmt::format("BM_stages/{}", name).c_str(),
+                                                [scene = scene](benchmark::State& s) { stagesBenchmark(s, scene); }));
 
     const auto available = xsimd::available_architectures();
     benchmark::AddCustomContext("dem2d_version", c_version);
@@ -269,6 +280,11 @@ int main(int argc, char** argv) {
     benchmark::AddCustomContext("simd_architectures", fmt::format("avx2={} avx512f={}", available.avx2 != 0,
                                                                   available.avx512f != 0));
     benchmark::AddCustomContext("omp_max_threads", std::to_string(omp_get_max_threads()));
+    // what makes two runs comparable: the machine and the build
+    benchmark::AddCustomContext("cpu_model", cpuModel());
+    benchmark::AddCustomContext("compiler", DEM2D_COMPILER);
+    benchmark::AddCustomContext("compile_flags", DEM2D_COMPILE_FLAGS);
+    benchmark::AddCustomContext("build_type", DEM2D_BUILD_TYPE);
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::RunSpecifiedBenchmarks();

@@ -1,13 +1,20 @@
 #!/usr/bin/python3
 """Benchmark dashboard: reads every Google Benchmark JSON under bench/results/ (one file per
-commit, written by bench/run_benchmarks.sh) and writes docs/benchmarks.md (latest results and
-the history across commits of ns/particle-step) and docs/benchmarks.png (ns/particle-step
-against N, 1 and 2 threads, for each kernel)."""
+commit, written by bench/run_benchmarks.sh) and writes docs/dashboard/index.html (the page:
+summary, scaling, threads, stages, history, speed-accuracy; bench/dashboard_page.py),
+docs/benchmarks.md (the tables) and docs/benchmarks.png (ns/particle-step against N).
+
+Usage: bench/dashboard.py [--results DIR] [--out DIR]   (defaults: bench/results, docs)
+A file that is not valid JSON, or not a dem2d benchmark run, is refused with its name (exit 2)."""
+import argparse
 import glob
 import json
 import os
 import re
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dashboard_page  # noqa: E402
 
 import matplotlib
 
@@ -17,16 +24,43 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def load(path):
-    with open(path) as f:
-        data = json.load(f)
-    context = data.get("context", {})
-    rows = {}
-    for b in data.get("benchmarks", []):
-        if b.get("aggregate_name", "median") != "median":
-            continue
-        name = re.sub(r"(/real_time)?(_median)?$", "", b.get("run_name", b["name"]))
-        rows[name] = b
+class ResultsError(Exception):
+    pass
+
+
+def load(path, spreads=None):
+    """(context, {benchmark: median row}); spreads[(file, benchmark)] = (low, high, kind) with kind
+    'min-max' where the run recorded them, else 'stddev'."""
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except json.JSONDecodeError as e:
+        raise ResultsError(f"{path}: not valid JSON (line {e.lineno}: {e.msg})")
+    if not isinstance(data, dict) or not isinstance(data.get("context"), dict) or \
+            not isinstance(data.get("benchmarks"), list):
+        raise ResultsError(f"{path}: not a Google Benchmark result (needs 'context' and 'benchmarks')")
+    context = data["context"]
+    if "dem2d_version" not in context or "date" not in context:
+        raise ResultsError(f"{path}: not a dem2d benchmark run (its context has no dem2d_version or date)")
+    rows, stats = {}, {}
+    for b in data["benchmarks"]:
+        if not isinstance(b, dict) or "name" not in b:
+            raise ResultsError(f"{path}: a benchmark entry without a name")
+        if not str(b.get("run_name", b["name"])).startswith("BM_"):
+            raise ResultsError(f"{path}: benchmark '{b['name']}' is not one of dem2d's (BM_...)")
+        name = re.sub(r"(/real_time)?(_median|_mean|_stddev|_cv|_min|_max)?$", "", b.get("run_name", b["name"]))
+        aggregate = b.get("aggregate_name", "median")
+        if "ns_per_particle_step" in b:
+            stats.setdefault(name, {})[aggregate] = b["ns_per_particle_step"]
+        if aggregate == "median":
+            rows[name] = b
+    if spreads is not None:
+        base = os.path.basename(path)
+        for name, st in stats.items():
+            if "min" in st and "max" in st:
+                spreads[(base, name)] = (st["min"], st["max"], "min-max")
+            elif "median" in st and "stddev" in st:
+                spreads[(base, name)] = (st["median"] - st["stddev"], st["median"] + st["stddev"], "stddev")
     return context, rows
 
 
@@ -42,11 +76,11 @@ def best(rows, pattern):
     return min(found) if found else (None, None)
 
 
-def side_by_side():
-    """bench/results/lammps_compare.json and throughput.json, where they exist."""
+def side_by_side(results):
+    """lammps_compare.json and throughput.json of the results directory, where they exist."""
     out = {}
     for name in ("lammps_compare", "throughput"):
-        path = os.path.join(ROOT, "bench", "results", name + ".json")
+        path = os.path.join(results, name + ".json")
         if os.path.exists(path):
             with open(path) as f:
                 out[name] = json.load(f)
@@ -112,12 +146,22 @@ def stage_table(runs):
 
 
 def main():
+    parser = argparse.ArgumentParser(description="dem2d benchmark dashboard")
+    parser.add_argument("--results", default=os.path.join(ROOT, "bench", "results"))
+    parser.add_argument("--out", default=os.path.join(ROOT, "docs"))
+    args = parser.parse_args()
     # Google Benchmark runs: bench_step-<commit>.json (the suite), bench_stages-<commit>.json (stages only)
-    files = glob.glob(os.path.join(ROOT, "bench", "results", "bench_*.json"))
+    files = glob.glob(os.path.join(args.results, "bench_*.json"))
     if not files:
-        sys.exit("no benchmark results under bench/results/ (run bench/run_benchmarks.sh)")
+        print(f"dashboard: no benchmark results under {args.results} (run bench/run_benchmarks.sh)", file=sys.stderr)
+        sys.exit(2)
     # in the order they were measured (the run's own date: a fresh clone's file times are all alike)
-    runs = sorted(((os.path.basename(f), *load(f)) for f in files), key=lambda r: r[1].get("date", ""))
+    spreads = {}
+    try:
+        runs = sorted(((os.path.basename(f), *load(f, spreads)) for f in files), key=lambda r: r[1].get("date", ""))
+    except ResultsError as e:
+        print(f"dashboard: refused: {e}", file=sys.stderr)
+        sys.exit(2)
     suites = [r for r in runs if any(n.startswith("BM_step") for n in r[2])]
     name, context, latest = suites[-1] if suites else runs[-1]
     lines = ["# dem2d benchmarks", "",
@@ -131,7 +175,7 @@ def main():
             return format(b[key], spec) if key in b else ""
         lines.append(f"| `{bench_name}` | {b.get('real_time', 0):.1f} | {fmt('ns_per_particle_step', '.2f')} | "
                      f"{fmt('contacts_per_s', '.3g')} | {fmt('bytes_per_grain', '.0f')} |")
-    extra = side_by_side()
+    extra = side_by_side(args.results)
     block = ["## Targets (issue 10) against this run", "",
              "| quantity | target | reached | by | met |", "| --- | --- | ---: | --- | --- |"]
     for quantity, goal, value, by, met in targets(latest, extra):
@@ -158,8 +202,8 @@ def main():
         cells = [f"{rows[n]['ns_per_particle_step']:.1f}" if n in rows and "ns_per_particle_step" in rows[n] else ""
                  for _, _, rows in suites]
         lines.append(f"| `{n}` | " + " | ".join(cells) + " |")
-    os.makedirs(os.path.join(ROOT, "docs"), exist_ok=True)
-    with open(os.path.join(ROOT, "docs", "benchmarks.md"), "w") as f:
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, "benchmarks.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -180,8 +224,10 @@ def main():
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(ROOT, "docs", "benchmarks.png"), dpi=110)
-    print("wrote docs/benchmarks.md and docs/benchmarks.png")
+    fig.savefig(os.path.join(args.out, "benchmarks.png"), dpi=110)
+    page, panels = dashboard_page.render(ROOT, runs, suites, spreads, targets(latest, extra), extra,
+                                         os.path.join(args.out, "dashboard"))
+    print(f"wrote {page} ({len(panels)} panels), {args.out}/benchmarks.md and {args.out}/benchmarks.png")
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ packages=(
   doctest-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev
   python3-numpy python3-matplotlib
+  chromium  # the dashboard's browser test
 )
 if [ "${1:-}" = "--fuzz" ]; then
   packages+=(clang-14 libclang-rt-14-dev libomp-14-dev)

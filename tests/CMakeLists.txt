@@ -86,3 +86,9 @@ add_test(NAME sweep.slurm
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_engines.sh slurm $<TARGET_FILE:dem2d>
                  ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/sweep-slurm)
 set_tests_properties(sweep.slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# the benchmark dashboard in a real browser (headless Chromium): loads clean, every panel drawn,
+# summary numbers equal the JSON's, malformed or foreign JSON refused
+add_test(NAME dashboard.browser
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_browser.sh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dashboard-browser)
+set_tests_properties(dashboard.browser PROPERTIES LABELS browser)
