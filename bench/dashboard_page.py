@@ -51,8 +51,8 @@ def figure_png(fig):
     return base64.b64encode(buffer.getvalue()).decode("ascii")
 
 
-def scaling_panels(name, context, rows):
-    """ns/particle-step against N, one panel per (friction, precision), variant x threads."""
+def scaling_series(rows):
+    """{(friction, precision): {(variant, threads): [(N, ns/particle-step)]}} of one run."""
     series = {}
     for bench_name, b in rows.items():
         m = re.match(r"BM_step/([^/]+)/(\d+)/threads:(\d+)$", bench_name)
@@ -60,8 +60,18 @@ def scaling_panels(name, context, rows):
             friction, variant, precision = split_kernel(m.group(1))
             series.setdefault((friction, precision), {}).setdefault((variant, int(m.group(3))), []).append(
                 (int(m.group(2)), b["ns_per_particle_step"]))
+    return series
+
+
+def scaling_panels(suites):
+    """ns/particle-step against N, one panel per (friction, precision), variant x threads, each
+    from the newest run that measured it (named under the panel)."""
+    chosen = {}
+    for name, context, rows in reversed(suites):
+        for key, curves in scaling_series(rows).items():
+            chosen.setdefault(key, (name, context, curves))
     panels = []
-    for (friction, precision), curves in sorted(series.items()):
+    for (friction, precision), (name, context, curves) in sorted(chosen.items(), key=lambda kv: (kv[0][0], kv[0][1] != "double", kv[0][1])):
         fig, ax = plt.subplots(figsize=(8.5, 3.6))
         for (variant, threads), points in sorted(curves.items()):
             points.sort()
@@ -77,7 +87,8 @@ def scaling_panels(name, context, rows):
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
         fig.tight_layout()
         panels.append((f"scaling-{friction}-{precision}", f"Scaling: {friction}, {precision}",
-                       f"Run {name}, {machine_label(context)}. Medians of the repetitions.", figure_png(fig)))
+                       f"Run {name} ({context.get('date', '?')}), {machine_label(context)}. Medians of the repetitions.",
+                       figure_png(fig)))
     return panels
 
 
@@ -227,7 +238,7 @@ def summary_rows(name, context, target_rows, extra):
 
 def render(root, runs, suites, spreads, target_rows, extra, out_dir):
     name, context, latest = suites[-1] if suites else runs[-1]
-    panels = scaling_panels(name, context, latest)
+    panels = scaling_panels(suites or runs)
     history, _ = history_panel(suites, spreads)
     for p in (throughput_panel(extra), stages_panel(runs), history, speed_accuracy_panel(root)):
         if p:
