@@ -46,7 +46,7 @@ def split_kernel(kernel):
 
 def figure_png(fig):
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=100)
+    fig.savefig(buffer, format="png", dpi=85)
     plt.close(fig)
     return base64.b64encode(buffer.getvalue()).decode("ascii")
 
