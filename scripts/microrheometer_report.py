@@ -10,7 +10,10 @@ directory):
                   strain and steadiness, gammadot_b, gammadot_m, the measured ratio and the
                   model ratios (Eq. 5, the exact finite-H_b form, its fluidity variant, the
                   non-local solver on the measured Y(z) and P(z)), R, and the packing fraction of
-                  the band and of the bulk beside it;
+                  the band and of the bulk beside it; and the same ratio taken at the edge of the
+                  bulk's uniform Y (where the boundary layer's ramp to Y > 1 begins, H_b_uniform
+                  from the band's edge) with Eq. 5 at that H_b: the linear model assumes Y = Y_b
+                  up to the bulk boundary, which the ramp of the boundary layers does not give;
   ratio_vs_Ym.png gammadot_b / |gammadot_m| against Y_m per group, with the models.
 All quantities reduced (d, t0, P_w). The ratio's error is the band fit's error of gammadot_m
 alone (gammadot_b's is much smaller)."""
@@ -44,6 +47,49 @@ def slab_mean(profile, lo, hi):
     return sum(values) / n, math.sqrt(sum(e * e for e in errors)) / n
 
 
+def uniform_bulk_edge(prof, h_m, width, y_b):
+    """Where the bulk's uniform yield parameter ends: on each side, the last slab outward from the
+    band's line whose Y is within 0.02 of Y_b (beyond it, the boundary layer's ramp to Y > 1).
+    Returns (mean |z| of the two edges, mean |gammadot| over the 1 d inside each edge and its
+    error), or NaNs."""
+    z, y, g, ge = prof["z_d"], prof["Y"], prof["gammadot_per_t0"], prof["gammadot_per_t0_err"]
+    edges, rates, errors = [], [], []
+    for sign in (+1, -1):
+        side = sorted((k for k in range(len(z)) if sign * z[k] > h_m + 0.5 * width), key=lambda k: abs(z[k]))
+        last = None
+        for k in side:
+            if math.isfinite(y[k]) and abs(y[k] - y_b) < 0.02:
+                last = k
+            else:
+                break
+        if last is None:
+            return math.nan, math.nan, math.nan
+        edge = abs(z[last])
+        inside = [k for k in side if edge - 1.0 < abs(z[k]) <= edge and math.isfinite(g[k])]
+        edges.append(edge)
+        rates.append(sum(abs(g[k]) for k in inside) / len(inside))
+        errors.append(math.sqrt(sum(ge[k] ** 2 for k in inside)) / len(inside))
+    return sum(edges) / 2, sum(rates) / 2, math.sqrt(errors[0] ** 2 + errors[1] ** 2) / 2
+
+
+def eq5(h_b, h_m, ell, ell_m):
+    """The paper's Eq. 5, gammadot_b / |gammadot_m| (PHYSICS.md section 7)."""
+    return 0.5 * math.exp(h_b / ell) * (math.cosh(h_m / ell_m) + ell / ell_m * math.sinh(h_m / ell_m))
+
+
+def nu_error(analysis):
+    """nu's error from the calibration file the analysis names (where it does)."""
+    source = analysis.get("nu_source", "")
+    if source.startswith("file "):
+        path = source[len("file "):]
+        if os.path.exists(path):
+            cal = load(path)
+            for table in cal.values():
+                if isinstance(table, dict) and "nu_err" in table:
+                    return table["nu_err"]
+    return math.nan
+
+
 def point_row(directory, group):
     summary = load(os.path.join(directory, "summary.toml"))
     analysis = load(os.path.join(directory, "analysis.toml"))
@@ -59,6 +105,17 @@ def point_row(directory, group):
     phi_beside = slab_mean(prof, h_m + 0.5 * width, h_m + 5.0)
     gm, gm_err = measured.get("gammadot_m_per_t0", math.nan), measured.get("gammadot_m_per_t0_err", math.nan)
     ratio = measured.get("shear_rate_ratio", math.nan)
+    y_b = summary.get("yield_bulk_measured", cell["yield_bulk"])
+    edge, g_edge, g_edge_err = uniform_bulk_edge(prof, h_m, width, y_b)
+    ell_b, ell_m = linear.get("ell_bulk_d", math.nan), linear.get("ell_band_d", math.nan)
+    h_b_uniform = edge - h_m
+    ratio_uniform = g_edge / abs(gm) if gm else math.nan
+    ratio_uniform_err = ratio_uniform * math.hypot(g_edge_err / g_edge, gm_err / gm) if gm and g_edge else math.nan
+    eq5_uniform = eq5(h_b_uniform, h_m, ell_b, ell_m) if all(map(math.isfinite, (h_b_uniform, ell_b, ell_m))) else math.nan
+    # Eq. 5's range from nu's calibration error (ell ~ sqrt(nu) in both zones)
+    nu, dnu = analysis.get("nu", math.nan), nu_error(analysis)
+    eq5_range = [eq5(h_b_uniform, h_m, ell_b * math.sqrt(v / nu), ell_m * math.sqrt(v / nu))
+                 if math.isfinite(eq5_uniform) and math.isfinite(dnu) and v > 0 else math.nan for v in (nu + dnu, nu - dnu)]
     return {
         "group": group,
         "friction": profile["contact"]["friction"],
@@ -82,6 +139,13 @@ def point_row(directory, group):
         "ratio_exact": linear.get("shear_rate_ratio_exact", math.nan),
         "ratio_exact_fluidity": linear.get("shear_rate_ratio_exact_fluidity", math.nan),
         "ratio_nonlocal_solver": solver.get("shear_rate_ratio", math.nan),
+        "h_b_uniform_d": h_b_uniform,
+        "gammadot_uniform_edge_per_t0": g_edge,
+        "ratio_uniform_edge": ratio_uniform,
+        "ratio_uniform_edge_err": ratio_uniform_err,
+        "ratio_eq5_uniform_edge": eq5_uniform,
+        "ratio_eq5_uniform_edge_nu_plus": eq5_range[0],
+        "ratio_eq5_uniform_edge_nu_minus": eq5_range[1],
         "ell_bulk_d": linear.get("ell_bulk_d", math.nan),
         "ell_band_d": linear.get("ell_band_d", math.nan),
         "R_top": measured.get("R_top", math.nan),
@@ -123,23 +187,39 @@ def plot(rows, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4.8))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6), sharey=True)
     markers = {"f0.4": "o", "f0.0": "s", "rest": "^", "from_bulk": "v"}
-    for group in sorted({r["group"] for r in rows}):
-        pts = sorted((r for r in rows if r["group"] == group), key=lambda r: r["yield_band_measured"])
-        x = [r["yield_band_measured"] for r in pts]
-        ax.errorbar(x, [r["ratio_measured"] for r in pts], yerr=[r["ratio_measured_err"] for r in pts],
-                    fmt=markers.get(group, "o"), capsize=3, label=f"DEM, {group}")
-        ax.plot(x, [r["ratio_eq5"] for r in pts], "--", lw=1, label=f"Eq. 5 (calibrated ell), {group}")
-        ax.plot(x, [r["ratio_nonlocal_solver"] for r in pts], ":", marker="x", lw=1,
-                label=f"non-local solver on measured Y(z), {group}")
-    ax.set_yscale("log")
-    ax.set_xlabel("Y_m (measured, reduced)")
-    ax.set_ylabel("gammadot_b / |gammadot_m| (reduced)")
-    ax.set_title("Micro-rheometer, Y_b = 0.9, H_b = 19 d, 2H_m = 5 d")
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    colours = {"f0.4": "C0", "f0.0": "C1", "rest": "C2", "from_bulk": "C3"}
+    for ax, which in zip(axes, ("boundary", "uniform")):
+        for group in sorted({r["group"] for r in rows}):
+            pts = sorted((r for r in rows if r["group"] == group), key=lambda r: r["yield_band_measured"])
+            x = [r["yield_band_measured"] for r in pts]
+            c = colours.get(group, "C4")
+            if which == "boundary":
+                ax.errorbar(x, [r["ratio_measured"] for r in pts], yerr=[r["ratio_measured_err"] for r in pts],
+                            fmt=markers.get(group, "o"), color=c, capsize=3, label=f"DEM, {group}")
+                ax.plot(x, [r["ratio_eq5"] for r in pts], "--", color=c, lw=1, label=f"Eq. 5, {group}")
+                ax.plot(x, [r["ratio_nonlocal_solver"] for r in pts], ":", marker="x", color=c, lw=1,
+                        label=f"non-local solver on measured Y(z), {group}")
+            else:
+                ax.errorbar(x, [r["ratio_uniform_edge"] for r in pts], yerr=[r["ratio_uniform_edge_err"] for r in pts],
+                            fmt=markers.get(group, "o"), color=c, capsize=3, label=f"DEM, {group}")
+                lo = [min(r["ratio_eq5_uniform_edge_nu_plus"], r["ratio_eq5_uniform_edge_nu_minus"]) for r in pts]
+                hi = [max(r["ratio_eq5_uniform_edge_nu_plus"], r["ratio_eq5_uniform_edge_nu_minus"]) for r in pts]
+                ax.plot(x, [r["ratio_eq5_uniform_edge"] for r in pts], "--", color=c, lw=1, label=f"Eq. 5, {group}")
+                ax.fill_between(x, lo, hi, color=c, alpha=0.15, lw=0)
+        ax.set_yscale("log")
+        ax.set_xlabel("Y_m (measured, reduced)")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_ylabel("gammadot_b / |gammadot_m| (reduced)")
+    axes[0].set_title("gammadot_b at the bulk boundary (Y = 1)")
+    axes[1].set_title("gammadot_b at the uniform bulk's edge; band: nu +- 1 s.d.")
+    axes[1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    axes[0].text(0.02, 0.02, "dashed: Eq. 5 (calibrated ell); dotted x: non-local solver on the measured Y(z), P(z)",
+                 transform=axes[0].transAxes, fontsize=7)
+    fig.suptitle("Micro-rheometer, Y_b = 0.9, H_b = 19 d, 2H_m = 5 d (no adjustable parameter)")
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
+    fig.savefig(path, dpi=110)
 
 
 def main():
@@ -159,7 +239,9 @@ def main():
     for r in rows:
         print(f"{r['group']:10s} Y_m {r['yield_band_measured']:+.3f} Y_b {r['yield_bulk_measured']:.3f} "
               f"ratio {r['ratio_measured']:.1f} +- {r['ratio_measured_err']:.1f} eq5 {r['ratio_eq5']:.1f} "
-              f"solver {r['ratio_nonlocal_solver']:.1f} phi band {r['phi_band']:.4f} beside {r['phi_beside_band']:.4f} "
+              f"solver {r['ratio_nonlocal_solver']:.1f} | uniform edge: H_b {r['h_b_uniform_d']:.2f} ratio "
+              f"{r['ratio_uniform_edge']:.1f} +- {r['ratio_uniform_edge_err']:.1f} eq5 {r['ratio_eq5_uniform_edge']:.1f} "
+              f"[{r['ratio_eq5_uniform_edge_nu_plus']:.1f}, {r['ratio_eq5_uniform_edge_nu_minus']:.1f}] | phi band {r['phi_band']:.4f} beside {r['phi_beside_band']:.4f} "
               f"strain {r['band_strain']}")
 
 
