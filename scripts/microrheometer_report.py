@@ -14,6 +14,7 @@ directory):
                   bulk's uniform Y (where the boundary layer's ramp to Y > 1 begins, H_b_uniform
                   from the band's edge) with Eq. 5 at that H_b: the linear model assumes Y = Y_b
                   up to the bulk boundary, which the ramp of the boundary layers does not give;
+  table.md        the same, the columns a reader needs, as a Markdown table;
   ratio_vs_Ym.png gammadot_b / |gammadot_m| against Y_m per group, with the models.
 All quantities reduced (d, t0, P_w). The ratio's error is the band fit's error of gammadot_m
 alone (gammadot_b's is much smaller)."""
@@ -126,7 +127,8 @@ def point_row(directory, group):
         "yield_band_measured": summary.get("yield_band_measured", math.nan),
         "yield_band_measured_err": summary.get("yield_band_measured_err", math.nan),
         "started_from": summary.get("started_from", ""),
-        "averaged_t0": adaptive.get("measured_time_t0", summary.get("time_t0", math.nan)),
+        "averaged_t0": adaptive.get("measured_time_t0",
+                                    summary.get("time_t0", math.nan) - profile["measure"]["transient"]),
         "band_strain": adaptive.get("region_strain", math.nan),
         "adaptive_met": adaptive.get("met", ""),
         "h_b_measured_d": measured.get("h_b_measured_d", math.nan),
@@ -182,6 +184,29 @@ def write_csv(rows, path):
             writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
+def write_markdown(rows, path):
+    def num(v, spec=".3g"):
+        return "—" if not (isinstance(v, float) and math.isfinite(v)) else format(v, spec)
+
+    lines = ["| group | f | Y_m target | Y_m measured | Y_b measured | averaged (t0) | band strain | steady | "
+             "gammadot_b/|gammadot_m| at Y = 1 | Eq. 5 | solver | at the uniform edge | Eq. 5 there [nu +- s.d.] | "
+             "phi band | phi beside |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for r in sorted(rows, key=lambda r: (r["group"], -r["yield_band_target"])):
+        lo = min(r["ratio_eq5_uniform_edge_nu_plus"], r["ratio_eq5_uniform_edge_nu_minus"])
+        hi = max(r["ratio_eq5_uniform_edge_nu_plus"], r["ratio_eq5_uniform_edge_nu_minus"])
+        lines.append(
+            f"| {r['group']} | {r['friction']} | {r['yield_band_target']} | {num(r['yield_band_measured'], '.3f')} ± "
+            f"{num(r['yield_band_measured_err'], '.3f')} | {num(r['yield_bulk_measured'], '.3f')} | {num(r['averaged_t0'], '.0f')} | "
+            f"{num(r['band_strain'])} | {'yes' if r['adaptive_met'] is True else 'no'} | "
+            f"{num(r['ratio_measured'])} ± {num(r['ratio_measured_err'], '.2g')} | {num(r['ratio_eq5'])} | "
+            f"{num(r['ratio_nonlocal_solver'])} | {num(r['ratio_uniform_edge'])} ± {num(r['ratio_uniform_edge_err'], '.2g')} | "
+            f"{num(r['ratio_eq5_uniform_edge'])} [{num(lo)}, {num(hi)}] | {num(r['phi_band'], '.4f')} | "
+            f"{num(r['phi_beside_band'], '.4f')} |")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 def plot(rows, path):
     import matplotlib
     matplotlib.use("Agg")
@@ -234,6 +259,7 @@ def main():
     out = args.out or args.campaign
     os.makedirs(out, exist_ok=True)
     write_csv(rows, os.path.join(out, "points.csv"))
+    write_markdown(rows, os.path.join(out, "table.md"))
     if not args.no_plot:
         plot(rows, os.path.join(out, "ratio_vs_Ym.png"))
     for r in rows:
