@@ -16,7 +16,7 @@ cmake --build --preset fuzz -j "$(nproc)" >/dev/null
 failed=0
 for t in "${targets[@]}"; do
   log="build/fuzz/tests/fuzz/fuzz_${t}.log"
-  if ctest --test-dir build/fuzz -R "^fuzz\.${t}\$" --output-on-failure >"$log" 2>&1; then
+  if ctest --test-dir build/fuzz -R "^fuzz\.${t}\$" -V >"$log" 2>&1; then
     echo "fuzz ${t}: ${seconds} s, no finding ($(grep -ho 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?') runs)"
   else
     echo "fuzz ${t}: FINDING, see $log and build/fuzz/tests/fuzz/artifacts/"

@@ -72,9 +72,17 @@ public:
     T get(std::string_view name) {
         const Field& f = find(name, fieldTypeCode<T>(), sizeof(T));
         if (f.count != 1) throw CheckpointError(fieldMessage(name, "holds " + std::to_string(f.count) + " values, expected 1"));
-        T value;
-        std::memcpy(&value, bytes_.data() + f.offset, sizeof(T));
-        return value;
+        if constexpr (std::is_same_v<T, bool>) {
+            // a byte other than 0 or 1 is not a bool: loading it as one would be undefined
+            std::uint8_t byte = 0;
+            std::memcpy(&byte, bytes_.data() + f.offset, 1);
+            if (byte > 1) throw CheckpointError(fieldMessage(name, "holds the byte " + std::to_string(byte) + ", not a boolean"));
+            return byte == 1;
+        } else {
+            T value;
+            std::memcpy(&value, bytes_.data() + f.offset, sizeof(T));
+            return value;
+        }
     }
     template <class Vector>
     void getArray(std::string_view name, Vector& v) {
