@@ -44,6 +44,21 @@ def split_kernel(kernel):
     return friction, variant, precision
 
 
+def finish(fig, ax, xlabel, ylabel, title, log_x=False, log_y=True, grid=True):
+    """The styling every panel shares: labels, log axes, grid, the legend outside the axes."""
+    if log_x:
+        ax.set_xscale("log")
+    if log_y:
+        ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    if grid:
+        ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
+
+
 def figure_png(fig):
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=85)
@@ -78,14 +93,8 @@ def scaling_panels(suites):
             ax.plot([p[0] for p in points], [p[1] for p in points], "o-" if threads == 1 else "s--",
                     color=VARIANT_COLOURS.get(variant, "#8c564b"),
                     label=f"{variant}, {threads} thread{'s' if threads > 1 else ''}")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("grains N")
-        ax.set_ylabel("ns per particle-step")
-        ax.set_title(f"{friction}, {precision}: dense sheared packing, full step")
-        ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-        fig.tight_layout()
+        finish(fig, ax, "grains N", "ns per particle-step", f"{friction}, {precision}: dense sheared packing, full step",
+               log_x=True)
         panels.append((f"scaling-{friction}-{precision}", f"Scaling: {friction}, {precision}",
                        f"Run {name} ({context.get('date', '?')}), {machine_label(context)}. Medians of the repetitions.",
                        figure_png(fig)))
@@ -108,10 +117,8 @@ def throughput_panel(extra):
     ax.axhline(1.0, color="k", lw=0.8)
     ax.set_xticks(range(len(cases)))
     ax.set_xticklabels(cases)
-    ax.set_ylabel("throughput ratio (grain-steps/s)")
-    ax.set_title("Two cores: concurrent runs against threads")
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    fig.tight_layout()
+    finish(fig, ax, "", "throughput ratio (grain-steps/s)", "Two cores: concurrent runs against threads",
+           log_y=False, grid=False)
     return ("throughput", "Threads and concurrent runs",
             f"bench/throughput.sh, {t.get('date', '?')}, {t.get('cpu', '?')}, {t.get('cores', '?')} cores, "
             f"git {t.get('git', '?')}; ratios within one run.", figure_png(fig))
@@ -132,10 +139,7 @@ def stages_panel(runs):
         values = [stages[s].get(key, 0.0) for s in scenes]
         ax.barh(scenes, values, left=bottom, color=colours(k), label=label)
         bottom = [b + v for b, v in zip(bottom, values)]
-    ax.set_xlabel("ns per particle-step (1 thread)")
-    ax.set_title("What each scene pays, stage by stage")
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    fig.tight_layout()
+    finish(fig, ax, "ns per particle-step (1 thread)", "", "What each scene pays, stage by stage", log_y=False, grid=False)
     return ("stages", "Cost of each stage", f"Run {name}, {machine_label(context)}.", figure_png(fig))
 
 
@@ -182,13 +186,7 @@ def history_panel(suites, spreads):
                 bar.set_linestyle("--")
     ax.set_xticks(range(len(same)))
     ax.set_xticklabels([s[1].get("git_hash", s[0]) for s in same], rotation=30, fontsize=8)
-    ax.set_xlabel("commit (in the order measured)")
-    ax.set_ylabel("ns per particle-step")
-    ax.set_yscale("log")
-    ax.set_title("History of the headline benchmarks")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    fig.tight_layout()
+    finish(fig, ax, "commit (in the order measured)", "ns per particle-step", "History of the headline benchmarks")
     note = (f"Runs on {machine_label(suites[-1][1])} only. Bars: min-max of the repetitions where recorded, "
             "dashed: +-1 standard deviation (older runs kept aggregates only).")
     if left_out:
@@ -207,18 +205,13 @@ def speed_accuracy_panel(root):
     fig, ax = plt.subplots(figsize=(8.5, 3.8))
     markers = {"n_c": "o", "kn": "s", "precision": "^", "skin": "v", "sample_interval": "D"}
     for knob in sorted({r["knob"] for r in rows}):
-        pts = [(float(r["cost_per_t0_vs_default"]), abs(float(r["relative"])), float(r["bound"]) / max(1e-12, abs(float(r["reference"]))))
+        pts = [(float(r["cost_per_t0_vs_default"]), abs(float(r["relative"])))
                for r in rows if r["knob"] == knob and r["cost_per_t0_vs_default"] and r["relative"]]
         if pts:
-            ax.errorbar([p[0] for p in pts], [p[1] for p in pts], fmt=markers.get(knob, "o"), label=knob, alpha=0.8)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("cost per t0 of simulated time / default tier (measured)")
-    ax.set_ylabel("|relative error of mu| against the knob's converged value")
-    ax.set_title("Speed against accuracy (the trade-off study)")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    fig.tight_layout()
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], markers.get(knob, "o"), label=knob, alpha=0.8)
+    finish(fig, ax, "cost per t0 of simulated time / default tier (measured)",
+           "|relative error of mu|\n(vs the knob's converged value)", "Speed against accuracy (the trade-off study)",
+           log_x=True)
     return ("speed-accuracy", "Speed against accuracy",
             "docs/results/speed_accuracy/errors.csv (docs/speed_accuracy.md): every knob one at a time, "
             "Lees-Edwards mu at I = 0.1 and 0.01, f = 0.4 and 0.", figure_png(fig))
