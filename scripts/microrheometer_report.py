@@ -27,6 +27,7 @@ import tomllib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from dem2d_csv import read_csv  # noqa: E402
+from linear_model import eq5  # noqa: E402
 
 
 def load(path):
@@ -73,16 +74,14 @@ def uniform_bulk_edge(prof, h_m, width, y_b):
     return sum(edges) / 2, sum(rates) / 2, math.sqrt(errors[0] ** 2 + errors[1] ** 2) / 2
 
 
-def eq5(h_b, h_m, ell, ell_m):
-    """The paper's Eq. 5, gammadot_b / |gammadot_m| (PHYSICS.md section 7)."""
-    return 0.5 * math.exp(h_b / ell) * (math.cosh(h_m / ell_m) + ell / ell_m * math.sinh(h_m / ell_m))
-
-
-def nu_error(analysis):
-    """nu's error from the calibration file the analysis names (where it does)."""
+def nu_error(analysis, campaign):
+    """nu's error from the calibration file the analysis names (where it does): its path is as
+    `dem2d analyze` was given it, from the directory it ran in (the campaign's, or any)."""
     source = analysis.get("nu_source", "")
     if source.startswith("file "):
         path = source[len("file "):]
+        if not os.path.isabs(path) and not os.path.exists(path):
+            path = os.path.join(campaign, path)
         if os.path.exists(path):
             cal = load(path)
             for table in cal.values():
@@ -114,12 +113,15 @@ def point_row(directory, group):
     ratio_uniform_err = ratio_uniform * math.hypot(g_edge_err / g_edge, gm_err / gm) if gm and g_edge else math.nan
     eq5_uniform = eq5(h_b_uniform, h_m, ell_b, ell_m) if all(map(math.isfinite, (h_b_uniform, ell_b, ell_m))) else math.nan
     # Eq. 5's range from nu's calibration error (ell ~ sqrt(nu) in both zones)
-    nu, dnu = analysis.get("nu", math.nan), nu_error(analysis)
+    nu, dnu = analysis.get("nu", math.nan), nu_error(analysis, os.path.dirname(os.path.dirname(directory)))
     eq5_range = [eq5(h_b_uniform, h_m, ell_b * math.sqrt(v / nu), ell_m * math.sqrt(v / nu))
                  if math.isfinite(eq5_uniform) and math.isfinite(dnu) and v > 0 else math.nan for v in (nu + dnu, nu - dnu)]
     return {
         "group": group,
+        "point": os.path.basename(os.path.normpath(directory)),
         "friction": profile["contact"]["friction"],
+        "h_b_target_d": cell["h_b"],
+        "h_m_d": h_m,
         "yield_band_target": cell["yield_band"],
         "yield_bulk_target": cell["yield_bulk"],
         "yield_bulk_measured": summary.get("yield_bulk_measured", math.nan),

@@ -1,0 +1,420 @@
+#!/usr/bin/python3
+"""The paper's figures from the committed campaigns (issue 13): each as PNG + CSV, reduced units.
+
+Usage: /usr/bin/python3 scripts/paper_figures.py [--campaigns DIR] [--out DIR]
+
+Reads, under DIR (default docs/results/campaigns):
+  ell_of_Y/analysis_f*/ell_points.csv, ell_model.csv   Fig. 1c: ell(Y_b) and the nu law;
+  microrheometer_Ym/<group>/<point>/                    Figs. 3d, 4, 5 (points analysed by
+                                                        `dem2d analyze`: analysis.toml);
+  microrheometer_Hb/<group>/<point>/ (when present)     Fig. 3b with the H_b = 19 d ladder.
+Writes into --out (default docs/results/paper) fig1c_ell.{png,csv}, fig3d_rate_vs_Ym.{png,csv},
+fig3b_collapse.{png,csv}, fig4_profiles.{png,csv}, fig5_R.{png,csv}. Every CSV is long format
+(one row per plotted value: series, x, y, y_err) with a comment line naming the axes.
+
+Model curves have no adjustable parameter: ell(Y) = sqrt(nu / (1 - |Y|)) d with the calibrated nu
+of each friction (the calibration file each analysis names). Fig. 4's bulk curves are fits (the
+paper's dashed lines: gammadot_+- free, ell fixed), computed here as `dem2d analyze` computes them
+for R; the test `paper_figures.check` holds the two to the same numbers."""
+import argparse
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from dem2d_csv import read_csv  # noqa: E402
+from linear_model import collapsed_rate, ell_of, eq5, ratio_exact  # noqa: E402
+from microrheometer_report import collect, load, nu_error  # noqa: E402
+
+Y_B = 0.9  # the paper's bulk yield parameter (every campaign here targets it)
+
+
+class Figure:
+    """A figure's plotted values, written as one long-format CSV next to its PNG."""
+
+    def __init__(self, name, axes_note):
+        self.name, self.axes_note, self.rows = name, axes_note, []
+
+    def add(self, series, xs, ys, errors=None):
+        errors = errors if errors is not None else [math.nan] * len(xs)
+        for x, y, e in zip(xs, ys, errors):
+            self.rows.append((series, x, y, e))
+
+    def write_csv(self, out):
+        with open(os.path.join(out, self.name + ".csv"), "w") as f:
+            f.write(f"# {self.name} (scripts/paper_figures.py): {self.axes_note}; reduced units (d, t0, P_w)\n")
+            f.write("series,x,y,y_err\n")
+            for series, x, y, e in self.rows:
+                f.write(f"{series},{x:.6g},{y:.6g},{e:.6g}\n")
+
+
+def finite(*values):
+    return all(isinstance(v, float) and math.isfinite(v) or isinstance(v, int) for v in values)
+
+
+# --- the side fits of Fig. 4 (the same as dem2d analyze's, for R) -------------------------------
+
+def weighted_fit(basis, z, y, err, lo, hi):
+    """Linear least squares of y on the basis over lo <= z <= hi, weighted by 1/err where every
+    error is positive (else unweighted), covariance scaled by chi2/dof when that exceeds 1 or the
+    errors are not measured. Returns (coefficients, covariance) or None."""
+    rows = [k for k in range(len(z)) if lo <= z[k] <= hi and math.isfinite(y[k])]
+    measured = all(math.isfinite(err[k]) and err[k] > 0 for k in rows)
+    if len(rows) <= len(basis):
+        return None
+    w = np.array([1.0 / err[k] if measured else 1.0 for k in rows])
+    a = np.array([[f(z[k]) for f in basis] for k in rows]) * w[:, None]
+    b = np.array([y[k] for k in rows]) * w
+    coef, *_ = np.linalg.lstsq(a, b, rcond=None)
+    chi2 = float(np.sum((a @ coef - b) ** 2)) / (len(rows) - len(basis))
+    cov = np.linalg.inv(a.T @ a)
+    if not measured or chi2 > 1:
+        cov = cov * chi2
+    return coef, cov
+
+
+def side_fits(point):
+    """Band fit c cosh(z/ell_m) and per-side bulk fits a e^s + b e^-s, s = (|z| - H_m)/ell, of the
+    measured shear rate, with ell, ell_m of the analysis. Returns a dict with the fitted curves'
+    functions and R (outer/inner) per side with errors."""
+    prof, analysis, cell = point["profiles"], point["analysis"], point["cell"]
+    measured, linear = analysis["measured"], analysis["linear_prediction"]
+    z, g, ge = prof["z_d"], prof["gammadot_per_t0"], prof["gammadot_per_t0_err"]
+    h_m, edge = cell["h_m"], 0.5 * cell["line_width"]
+    ell_m, ell = linear["ell_band_d"], linear["ell_bulk_d"]
+    band = weighted_fit([lambda x: math.cosh(x / ell_m)], z, g, ge, -h_m + edge, h_m - edge)
+    c, c_err = band[0][0], math.sqrt(band[1][0, 0])
+    inner, inner_err = c * math.cosh(h_m / ell_m), c_err * math.cosh(h_m / ell_m)
+    out = {"band": lambda x: c * math.cosh(x / ell_m), "gammadot_m": c, "gammadot_m_err": c_err}
+    basis = [lambda x: math.exp((abs(x) - h_m) / ell), lambda x: math.exp(-(abs(x) - h_m) / ell)]
+    for side, lo, hi in (("top", h_m + edge, measured["bulk_boundary_top_d"]),
+                         ("bottom", measured["bulk_boundary_bottom_d"], -h_m - edge)):
+        coef, cov = weighted_fit(basis, z, g, ge, lo, hi)
+        outer = coef[0] + coef[1]
+        outer_err = math.sqrt(max(0.0, cov[0, 0] + cov[1, 1] + 2 * cov[0, 1]))
+        r = abs(outer / inner)
+        out[side] = (lambda a, b: lambda x: a * basis[0](x) + b * basis[1](x))(coef[0], coef[1])
+        out[side + "_range"] = (lo, hi)
+        out["R_" + side] = r
+        out["R_" + side + "_err"] = r * math.hypot(outer_err / outer, inner_err / inner)
+    return out
+
+
+# --- loading ------------------------------------------------------------------------------------
+
+def points_of(campaign):
+    """Every analysed point of a campaign directory: the report's row plus its raw files."""
+    if not os.path.isdir(campaign):
+        return []
+    points = []
+    for row in collect(campaign):
+        d = os.path.join(campaign, row["group"], row["point"])
+        analysis = load(os.path.join(d, "analysis.toml"))
+        points.append({"row": row, "dir": d, "analysis": analysis,
+                       "cell": load(os.path.join(d, "profile.toml"))["shear_cell"],
+                       "profiles": read_csv(os.path.join(d, "profiles.csv")),
+                       "nu": analysis["nu"], "nu_err": nu_error(analysis, campaign)})
+    return points
+
+
+def steady(row):
+    return row["adaptive_met"] is True
+
+
+def friction_nu(points, friction):
+    for p in points:
+        if p["row"]["friction"] == friction:
+            return p["nu"], p["nu_err"]
+    return math.nan, math.nan
+
+
+# --- figures ------------------------------------------------------------------------------------
+
+def fig1c(campaigns, out, plt):
+    fig = Figure("fig1c_ell", "x = Y_b (measured), y = ell (d); series data_f*/nu_law_f*")
+    ax = plt.figure(figsize=(5.2, 4.2)).gca()
+    for friction, colour, marker in (("0.0", "C3", "o"), ("0.4", "C2", "s")):
+        base = os.path.join(campaigns, "ell_of_Y", f"analysis_f{friction}")
+        pts, model = read_csv(os.path.join(base, "ell_points.csv"), True), read_csv(os.path.join(base, "ell_model.csv"), True)
+        if pts is None or model is None:
+            continue
+        keep = [k for k in range(len(pts["ell_d"])) if pts["ell_d_err"][k] < 0.5 * pts["ell_d"][k]]
+        x = [pts["Y_b"][k] for k in keep]
+        y = [pts["ell_d"][k] for k in keep]
+        e = [pts["ell_d_err"][k] for k in keep]
+        ax.errorbar(x, y, yerr=e, fmt=marker, color=colour, capsize=3, label=f"DEM, f = {friction}")
+        ax.plot(model["Y"], model["ell_nu_law_d"], "-", color=colour, lw=1, label=f"sqrt(nu / (1 - Y)), f = {friction}")
+        fig.add(f"data_f{friction}", x, y, e)
+        fig.add(f"nu_law_f{friction}", model["Y"], model["ell_nu_law_d"])
+    ax.set_xlabel("Y_b (reduced)")
+    ax.set_ylabel("ell (d)")
+    ax.set_ylim(0, 25)
+    ax.set_xlim(0.4, 1.0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title("Fig. 1c: relaxation length (cells with error < 50 %)", fontsize=9)
+    save(plt, fig, out)
+
+
+def model_curve(nu, h_b, h_m, y_ms, form):
+    ell = ell_of(nu, Y_B)
+    return [1.0 / form(h_b, h_m, ell, ell_of(nu, y)) for y in y_ms]
+
+
+def fig3d(points, out, plt):
+    fig = Figure("fig3d_rate_vs_Ym", "x = Y_m (measured), y = |gammadot_m| / gammadot_b; "
+                 "boundary: gammadot_b where Y = 1, uniform: at the uniform bulk's edge")
+    y_grid = [v / 100 for v in range(-85, 90)]
+    fig_, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
+    style = {0.4: ("C2", "s"), 0.0: ("C3", "o")}
+    for ax, which in zip(axes, ("boundary", "uniform")):
+        for friction, (colour, marker) in style.items():
+            pts = sorted((p for p in points if p["row"]["friction"] == friction and p["row"]["h_b_target_d"] == 19.0),
+                         key=lambda p: p["row"]["yield_band_measured"])
+            if not pts:
+                continue
+            ratio = "ratio_measured" if which == "boundary" else "ratio_uniform_edge"
+            for is_steady in (True, False):
+                sel = [p["row"] for p in pts if steady(p["row"]) == is_steady and finite(p["row"][ratio])]
+                x = [r["yield_band_measured"] for r in sel]
+                y = [1.0 / r[ratio] for r in sel]
+                e = [r[ratio + "_err"] / r[ratio] ** 2 for r in sel]
+                label = f"f = {friction}, {'steady' if is_steady else 'not steady'}"
+                ax.errorbar(x, y, yerr=e, fmt=marker, color=colour, mfc=colour if is_steady else "none", capsize=3,
+                            label=label)
+                fig.add(f"{which}_f{friction}_{'steady' if is_steady else 'not_steady'}", x, y, e)
+            # Eq. 5 at each point's own measured Y_b, Y_m and H_b (the curves below are at the targets)
+            own = "ratio_eq5" if which == "boundary" else "ratio_eq5_uniform_edge"
+            sel = [p["row"] for p in pts if finite(p["row"][own])]
+            x = [r["yield_band_measured"] for r in sel]
+            y = [1.0 / r[own] for r in sel]
+            ax.plot(x, y, "x", color=colour, ms=6, label=f"Eq. 5 at the point's measured Y_b, Y_m, H_b, f = {friction}")
+            fig.add(f"{which}_eq5_at_point_f{friction}", x, y)
+            nu, dnu = friction_nu(pts, friction)
+            h_b = (np.mean([p["row"]["h_b_measured_d"] for p in pts]) if which == "boundary"
+                   else np.mean([p["row"]["h_b_uniform_d"] for p in pts]))
+            h_m = pts[0]["cell"]["h_m"]
+            curve = model_curve(nu, h_b, h_m, y_grid, eq5)
+            ax.plot(y_grid, curve, "-", color=colour, lw=1, label=f"Eq. 5 at Y_b = 0.9, H_b = {h_b:.1f} d, f = {friction}")
+            fig.add(f"{which}_eq5_f{friction}", y_grid, curve)
+            exact = model_curve(nu, h_b, h_m, y_grid, ratio_exact)
+            ax.plot(y_grid, exact, ":", color=colour, lw=1)
+            fig.add(f"{which}_exact_f{friction}", y_grid, exact)
+            if math.isfinite(dnu):
+                lo, hi = model_curve(nu - dnu, h_b, h_m, y_grid, eq5), model_curve(nu + dnu, h_b, h_m, y_grid, eq5)
+                ax.fill_between(y_grid, lo, hi, color=colour, alpha=0.12, lw=0)
+                fig.add(f"{which}_eq5_nu_minus_sd_f{friction}", y_grid, lo)
+                fig.add(f"{which}_eq5_nu_plus_sd_f{friction}", y_grid, hi)
+        ax.set_yscale("log")
+        ax.set_xlabel("Y_m (measured, reduced)")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_ylabel("|gammadot_m| / gammadot_b (reduced)")
+    axes[0].set_title("gammadot_b where Y crosses 1 (the paper's definition)", fontsize=9)
+    axes[1].set_title("gammadot_b at the uniform bulk's edge (Eq. 5's assumption)", fontsize=9)
+    axes[0].legend(fontsize=6, loc="lower right")
+    axes[1].legend(fontsize=6, loc="lower right")
+    fig_.suptitle("Fig. 3d: Y_b = 0.9, H_b = 19 d, 2H_m = 5 d; lines: Eq. 5 (solid, band: nu +- s.d.), "
+                  "exact finite-H_b form (dotted); no adjustable parameter", fontsize=9)
+    fig_.tight_layout()
+    save(plt, fig, out, fig_)
+
+
+def fig3b(points, out, plt):
+    fig = Figure("fig3b_collapse", "x = Y_m (measured), y = |gammadot_m| / gammadot_B, "
+                 "gammadot_B = gammadot_b exp(-H_b/ell), H_b and gammadot_b where Y crosses 1; raw: |gammadot_m|/gammadot_b")
+    family = sorted({p["row"]["h_b_target_d"] for p in points if p["row"]["friction"] == 0.4})
+    if len(family) < 2:
+        return
+    fig_, axes = plt.subplots(1, 2, figsize=(11, 4.4))
+    for k, h_b in enumerate(family):
+        pts = sorted((p for p in points if p["row"]["friction"] == 0.4 and p["row"]["h_b_target_d"] == h_b
+                      and p["row"]["group"] not in ("rest", "from_bulk") and finite(p["row"]["ratio_measured"])),
+                     key=lambda p: p["row"]["yield_band_measured"])
+        for is_steady in (True, False):
+            sel = [p["row"] for p in pts if steady(p["row"]) == is_steady]
+            x = [r["yield_band_measured"] for r in sel]
+            raw = [1.0 / r["ratio_measured"] for r in sel]
+            raw_e = [r["ratio_measured_err"] / r["ratio_measured"] ** 2 for r in sel]
+            factor = [math.exp(-r["h_b_measured_d"] / r["ell_bulk_d"]) for r in sel]
+            y = [a / f for a, f in zip(raw, factor)]
+            e = [a / f for a, f in zip(raw_e, factor)]
+            tag = "steady" if is_steady else "not_steady"
+            kw = dict(fmt="o", color=f"C{k}", mfc=f"C{k}" if is_steady else "none", capsize=3)
+            axes[0].errorbar(x, raw, yerr=raw_e, label=f"H_b = {h_b:g} d, {tag.replace('_', ' ')}", **kw)
+            axes[1].errorbar(x, y, yerr=e, **kw)
+            fig.add(f"raw_Hb{h_b:g}_{tag}", x, raw, raw_e)
+            fig.add(f"collapsed_Hb{h_b:g}_{tag}", x, y, e)
+    nu, _ = friction_nu(points, 0.4)
+    h_m = points[0]["cell"]["h_m"]
+    y_grid = [v / 100 for v in range(-85, 90)]
+    curve = [collapsed_rate(h_m, ell_of(nu, Y_B), ell_of(nu, y)) for y in y_grid]
+    axes[1].plot(y_grid, curve, "-", color="k", lw=1, label="Eq. 5 without its H_b factor")
+    fig.add("eq5_collapsed", y_grid, curve)
+    for ax in axes:
+        ax.set_yscale("log")
+        ax.set_xlabel("Y_m (measured, reduced)")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_ylabel("|gammadot_m| / gammadot_b (reduced)")
+    axes[1].set_ylabel("|gammadot_m| / gammadot_B (reduced)")
+    axes[0].legend(fontsize=7)
+    axes[1].legend(fontsize=7)
+    fig_.suptitle("Fig. 3b: f = 0.4, Y_b = 0.9, 2H_m = 5 d; gammadot_B = gammadot_b exp(-H_b/ell), ell = ell(Y_b measured)",
+                  fontsize=9)
+    fig_.tight_layout()
+    save(plt, fig, out, fig_)
+
+
+def fig4_points(points):
+    """The Fig. 4 pair (f = 0.4, Y_m = 0.6 and -0.5): the ladder's points where done, else the
+    longest-averaged other protocol."""
+    chosen = []
+    for target in (0.6, -0.5):
+        cands = [p for p in points if p["row"]["friction"] == 0.4 and p["row"]["h_b_target_d"] == 19.0
+                 and p["row"]["yield_band_target"] == target]
+        if cands:
+            chosen.append(max(cands, key=lambda p: (p["row"]["group"] == "f0.4", p["row"]["averaged_t0"])))
+    return chosen
+
+
+def fig4(points, out, plt):
+    fig = Figure("fig4_profiles", "x = z (d, from the cell middle), y = gammadot (1/t0) or phi; series "
+                 "<point>_data, _band_model (Eq. 3, amplitude from the band fit), _bulk_fit_top/bottom (Eq. 4, "
+                 "gammadot_+- fitted, ell fixed), _phi")
+    chosen = fig4_points(points)
+    if not chosen:
+        return
+    fig_, axes = plt.subplots(2, len(chosen), figsize=(5.5 * len(chosen), 7.5), sharex=True, squeeze=False)
+    for col, p in enumerate(chosen):
+        prof, cell, row = p["profiles"], p["cell"], p["row"]
+        fits = side_fits(p)
+        tag = f"{row['group']}_Ym{row['yield_band_target']:g}"
+        z = prof["z_d"]
+        lo_b, hi_t = fits["bottom_range"][0], fits["top_range"][1]
+        keep = [k for k in range(len(z)) if lo_b - 3 <= z[k] <= hi_t + 3 and math.isfinite(prof["gammadot_per_t0"][k])]
+        zs = [z[k] for k in keep]
+        ax = axes[0][col]
+        g = [prof["gammadot_per_t0"][k] for k in keep]
+        ge = [prof["gammadot_per_t0_err"][k] for k in keep]
+        ax.errorbar(zs, g, yerr=ge, fmt=".", color="C0", ms=4, lw=0.6, label="DEM")
+        fig.add(f"{tag}_data", zs, g, ge)
+        h_m = cell["h_m"]
+        zb = list(np.linspace(-h_m, h_m, 41))
+        band = [fits["band"](x) for x in zb]
+        ax.plot(zb, band, "-", color="C1", lw=1.5, label=f"band model, ell_m = {p['analysis']['linear_prediction']['ell_band_d']:.2f} d")
+        fig.add(f"{tag}_band_model", zb, band)
+        for side in ("top", "bottom"):
+            lo, hi = fits[side + "_range"]
+            zz = list(np.linspace(lo, hi, 60))
+            yy = [fits[side](x) for x in zz]
+            ax.plot(zz, yy, "--", color="C2", lw=1.2,
+                    label=f"bulk fit, ell = {p['analysis']['linear_prediction']['ell_bulk_d']:.2f} d" if side == "top" else None)
+            fig.add(f"{tag}_bulk_fit_{side}", zz, yy)
+        ax.axhline(0, color="k", lw=0.5)
+        for s in (-1, 1):
+            ax.axvspan(s * h_m - 0.5 * cell["line_width"], s * h_m + 0.5 * cell["line_width"], color="0.85", lw=0)
+        ax.set_ylabel("gammadot (1/t0)")
+        ax.set_yscale("symlog", linthresh=max(1e-5, 2 * abs(fits["gammadot_m"])))
+        ax.set_title(f"Y_m = {row['yield_band_measured']:.2f} (target {row['yield_band_target']:g}, {row['group']}), "
+                     f"Y_b = {row['yield_bulk_measured']:.3f}; R top {fits['R_top']:.2g} +- {fits['R_top_err']:.1g}, "
+                     f"bottom {fits['R_bottom']:.2g} +- {fits['R_bottom_err']:.1g}", fontsize=8)
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+        ax = axes[1][col]
+        phi = [prof["phi"][k] for k in keep]
+        pe = [prof["phi_err"][k] for k in keep]
+        ax.errorbar(zs, phi, yerr=pe, fmt=".", color="C0", ms=4, lw=0.6)
+        fig.add(f"{tag}_phi", zs, phi, pe)
+        for s in (-1, 1):
+            ax.axvspan(s * h_m - 0.5 * cell["line_width"], s * h_m + 0.5 * cell["line_width"], color="0.85", lw=0)
+        ax.set_xlabel("z (d)")
+        ax.set_ylabel("phi")
+        ax.grid(alpha=0.3)
+    fig_.suptitle("Fig. 4: f = 0.4, Y_b = 0.9, H_b = 19 d, 2H_m = 5 d; grey: the force lines. R = outer / inner",
+                  fontsize=9)
+    fig_.tight_layout()
+    save(plt, fig, out, fig_)
+
+
+def fig5(points, out, plt):
+    fig = Figure("fig5_R", "x = Y_m (measured), y = R = |gammadot|(H_m+) / |gammadot|(H_m-) (outer over inner; "
+                 "the paper quotes the reciprocal), mean of the two sides weighted by their errors")
+    ax = plt.figure(figsize=(6, 4.4)).gca()
+    for friction, (colour, marker) in {0.4: ("C2", "s"), 0.0: ("C3", "o")}.items():
+        pts = sorted((p for p in points if p["row"]["friction"] == friction and p["row"]["h_b_target_d"] == 19.0
+                      and finite(p["row"]["R_top"], p["row"]["R_bottom"])), key=lambda p: p["row"]["yield_band_measured"])
+        for is_steady in (True, False):
+            sel = [p["row"] for p in pts if steady(p["row"]) == is_steady]
+            x, y, e = [], [], []
+            for r in sel:
+                w = [1 / r["R_top_err"] ** 2, 1 / r["R_bottom_err"] ** 2]
+                x.append(r["yield_band_measured"])
+                y.append((w[0] * r["R_top"] + w[1] * r["R_bottom"]) / sum(w))
+                e.append(1 / math.sqrt(sum(w)))
+            ax.errorbar(x, y, yerr=e, fmt=marker, color=colour, mfc=colour if is_steady else "none", capsize=3,
+                        label=f"f = {friction}, {'steady' if is_steady else 'not steady'}")
+            fig.add(f"f{friction}_{'steady' if is_steady else 'not_steady'}", x, y, e)
+    y_grid = [v / 100 for v in range(-85, 90) if v != 0]
+    ax.axhline(1, color="k", lw=2, label="gradient expansion: R = 1")
+    fluid = [Y_B / abs(y) for y in y_grid]
+    ax.plot(y_grid, fluid, ":", color="k", label="fluidity: R = Y_b / |Y_m|")
+    fig.add("gradient_expansion", [y_grid[0], y_grid[-1]], [1.0, 1.0])
+    fig.add("fluidity", y_grid, fluid)
+    ax.set_yscale("log")
+    ax.set_ylim(0.1, 30)
+    ax.set_xlabel("Y_m (measured, reduced)")
+    ax.set_ylabel("R (outer / inner)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    ax.set_title("Fig. 5: Y_b = 0.9, H_b = 19 d, 2H_m = 5 d", fontsize=9)
+    save(plt, fig, out)
+
+
+def save(plt, fig, out, handle=None):
+    fig.write_csv(out)
+    (handle or plt.gcf()).savefig(os.path.join(out, fig.name + ".png"), dpi=110, bbox_inches="tight")
+    plt.close("all")
+
+
+def main():
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--campaigns", default=os.path.join(root, "docs", "results", "campaigns"))
+    parser.add_argument("--out", default=os.path.join(root, "docs", "results", "paper"))
+    parser.add_argument("--check", action="store_true",
+                        help="compare the side fits (R, gammadot_m), Eq. 5 and the exact form with dem2d analyze's "
+                        "numbers of every point; exit 1 on a difference")
+    args = parser.parse_args()
+    points = points_of(os.path.join(args.campaigns, "microrheometer_Ym"))
+    points += points_of(os.path.join(args.campaigns, "microrheometer_Hb"))
+    if not points:
+        sys.exit(f"{args.campaigns}: no analysed micro-rheometer point")
+    if args.check:
+        worst = 0.0
+        for p in points:
+            fits, m, lin = side_fits(p), p["analysis"]["measured"], p["analysis"]["linear_prediction"]
+            args_ = (m["h_b_measured_d"], p["cell"]["h_m"], lin["ell_bulk_d"], lin["ell_band_d"])
+            pairs = [(fits["R_top"], m["R_top"]), (fits["R_bottom"], m["R_bottom"]),
+                     (fits["gammadot_m"], m["gammadot_m_per_t0"]),
+                     (eq5(*args_), lin["shear_rate_ratio_eq5"]), (ratio_exact(*args_), lin["shear_rate_ratio_exact"])]
+            worst = max([worst] + [abs(mine - theirs) / abs(theirs) for mine, theirs in pairs])
+        print(f"side fits, Eq. 5 and the exact form against dem2d analyze over {len(points)} points: "
+              f"largest relative difference {worst:.2e}")
+        # 1e-3: ell and the bulk boundaries come from analysis.toml at 6 significant digits, and a side
+        # whose two exponentials nearly cancel (R ~ 0.03) amplifies that rounding ~100-fold
+        sys.exit(0 if worst < 1e-3 else 1)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    os.makedirs(args.out, exist_ok=True)
+    fig1c(args.campaigns, args.out, plt)
+    fig3d(points, args.out, plt)
+    fig3b(points, args.out, plt)
+    fig4(points, args.out, plt)
+    fig5(points, args.out, plt)
+    print(f"figures of {len(points)} points written into {args.out}")
+
+
+if __name__ == "__main__":
+    main()
