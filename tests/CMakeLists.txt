@@ -99,3 +99,7 @@ set_tests_properties(dashboard.browser PROPERTIES LABELS browser)
 add_test(NAME paper.figures
          COMMAND sh -c "/usr/bin/python3 '${CMAKE_SOURCE_DIR}/scripts/paper_figures.py' --check && rm -rf '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/scripts/paper_figures.py' --out '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && for f in fig1c_ell fig3d_rate_vs_Ym fig4_profiles fig5_R; do test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.png && test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.csv || exit 1; done")
 set_tests_properties(paper.figures PROPERTIES LABELS paper)
+add_test(NAME paper.compact-campaign
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compact_campaign_check.py
+                 ${CMAKE_SOURCE_DIR}/scripts/compact_campaign.py ${CMAKE_CURRENT_BINARY_DIR}/compact-campaign)
+set_tests_properties(paper.compact-campaign PROPERTIES LABELS paper)
