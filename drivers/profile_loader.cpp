@@ -241,6 +241,7 @@ RunProfile toProfile(ProfileBuilder& b) {
     sc.yieldBand = b.number("shear_cell.yield_band");
     sc.muC = b.number("shear_cell.mu_c");
     sc.controllerTime = b.number("shear_cell.controller_time");
+    sc.measurementControllerTime = b.number("shear_cell.measurement_controller_time");
     p.leesEdwards.inertialNumber = b.number("lees_edwards.inertial_number");
     p.leesEdwards.heightServoRate = b.number("lees_edwards.height_servo_rate");
     p.leesEdwards.heightServoInterval = b.integer("lees_edwards.height_servo_interval");

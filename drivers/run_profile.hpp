@@ -36,6 +36,7 @@ struct ShearCellSettings {
     double yieldBulk = 0, yieldBand = 0;  // targets Y_b, Y_m
     double muC = 0;
     double controllerTime = 0;
+    double measurementControllerTime = 0;  // 0: frozen during the measurement
     bool hasBand() const { return hM > 0; }
     double gap() const { return 2 * layerThickness + 2 * (hB + hM); }  // between the wall surfaces
 };

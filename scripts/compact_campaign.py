@@ -4,8 +4,10 @@ docs/results/campaigns/), so that the sweep resumes from it and the analysis rer
 
 Usage: /usr/bin/python3 scripts/compact_campaign.py SOURCE DESTINATION
 
-Copied: plan.toml, campaign.csv, and for every point that campaign.csv lists as done (status
-"done": an interrupted or pending point is not a result) its point.toml, profile.toml,
+Copied: plan.toml, campaign.csv, and for every point of campaign.csv whose summary.toml says
+"completed" (the sweep's own test of done; campaign.csv is written when a sweep starts and ends, so
+a running sweep's table may be behind; an interrupted or pending point is not a result) its
+point.toml, profile.toml,
 profiles.csv and summary.toml; for the last done point of each group that still has points to
 run (where an unfinished continuation chain resumes from) its final.config too. Any other
 final.config left in DESTINATION by an earlier copy is removed (only an unfinished chain's end is
@@ -14,8 +16,17 @@ import csv
 import os
 import shutil
 import sys
+import tomllib
 
 POINT_FILES = ("point.toml", "profile.toml", "profiles.csv", "summary.toml")
+
+
+def completed(point_dir):
+    summary = os.path.join(point_dir, "summary.toml")
+    if not os.path.exists(summary):
+        return False
+    with open(summary, "rb") as f:
+        return tomllib.load(f).get("status") == "completed"
 
 
 def main():
@@ -32,10 +43,10 @@ def main():
         rows = list(csv.DictReader(f))
     last_done, unfinished, copied = {}, set(), 0
     for row in rows:
-        if row["status"] != "done":
+        src = os.path.join(source, row["group"], row["point"])
+        if not completed(src):
             unfinished.add(row["group"])
             continue
-        src = os.path.join(source, row["group"], row["point"])
         dst = os.path.join(destination, row["group"], row["point"])
         missing = [n for n in POINT_FILES if not os.path.exists(os.path.join(src, n))]
         if missing:

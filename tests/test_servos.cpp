@@ -157,8 +157,23 @@ TEST_SUITE("unit") {
         CHECK(bands.layerForce == doctest::Approx((pb - 1.0) * 10).epsilon(1e-8));
         CHECK(bands.lineForce == doctest::Approx((tau - (-0.5) * 0.28 * pb) * 10).epsilon(1e-8));
         controller.freeze();
+        const double lineBefore = bands.lineForce;
         controller.update(2 * tau, dt, bands);
         CHECK(controller.bulkPressure() == doctest::Approx(pb).epsilon(1e-8));  // frozen
+        CHECK(bands.lineForce == lineBefore);  // exactly: the frozen bands are recomputed, not moved
+        // with measurement_controller_time the frozen controller keeps averaging, over that time:
+        // after a step of tau, the mismatch left after n steps is (1 - dt/T_m)^n
+        cell.measurementControllerTime = 50.0;
+        YieldController measuring(cell, 1.0, tau);
+        measuring.freeze();
+        for (int k = 0; k < 5000; ++k) measuring.update(1.2 * tau, dt, bands);  // one T_m
+        const double leftMeasuring = (measuring.averagedShearStress() - 1.2 * tau) / (tau - 1.2 * tau);
+        CHECK(leftMeasuring == doctest::Approx(std::pow(1 - dt / 50.0, 5000)).epsilon(1e-10));
+        CHECK(measuring.bulkPressure() == doctest::Approx(measuring.averagedShearStress() / (0.28 * 0.9)).epsilon(1e-12));
+        // Y_m follows: tau - line force / L_x = Y_m mu_c P_b at every step
+        CHECK((measuring.averagedShearStress() - bands.lineForce / 10) ==
+              doctest::Approx(-0.5 * 0.28 * measuring.bulkPressure()).epsilon(1e-12));
+        cell.measurementControllerTime = 0.0;
         // started from a carried average, P_b is already the target's
         const YieldController carried(cell, 1.0, tau);
         CHECK(carried.bulkPressure() == doctest::Approx(pb).epsilon(1e-12));

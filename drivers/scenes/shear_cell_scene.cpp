@@ -184,8 +184,10 @@ std::string ShearCellScene::stateRule() const {
            "velocities, the averaged wall shear stress; set: walls' drive, mass, damping and load, the bands";
 }
 
-void ShearCellScene::afterStep(Simulation& sim, bool inTransient, bool transientEnds) {
-    if (inTransient) controller_.update(sim.walls()->shearStress(sim.box().lx), sim.dt(), bands_);
+void ShearCellScene::afterStep(Simulation& sim, bool /*inTransient*/, bool transientEnds) {
+    // after the transient the controller is frozen (the bands stay exactly as they were) unless
+    // measurement_controller_time keeps it acting
+    controller_.update(sim.walls()->shearStress(sim.box().lx), sim.dt(), bands_);
     if (transientEnds) controller_.freeze();
     sim.setBodyForces(bands_);
 }

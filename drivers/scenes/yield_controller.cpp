@@ -25,8 +25,9 @@ void YieldController::applyTo(BodyForceBands& bands) const {
 }
 
 void YieldController::update(double wallShearStress, double dt, BodyForceBands& bands) {
-    if (!frozen_) {
-        tauAverage_ += (wallShearStress - tauAverage_) * std::min(1.0, dt / cell_.controllerTime);
+    const double averaging = frozen_ ? cell_.measurementControllerTime : cell_.controllerTime;
+    if (averaging > 0) {
+        tauAverage_ += (wallShearStress - tauAverage_) * std::min(1.0, dt / averaging);
         bulkPressure_ = std::max(0.0, tauAverage_) / (cell_.muC * cell_.yieldBulk);
     }
     applyTo(bands);

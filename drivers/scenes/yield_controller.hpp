@@ -8,7 +8,10 @@ namespace dem2d {
 
 // Sets the body forces from the running average of the wall shear stress tau:
 // P_b = tau / (mu_c Y_b) and the line force (tau - tau_m) L_x with tau_m = Y_m mu_c P_b;
-// the average is exponential over controller_time. Frozen at the end of the transient.
+// the average is exponential over controller_time. At the end of the transient it freezes, or,
+// with measurement_controller_time > 0, goes on averaging over that (longer) time: a frozen force
+// is an absolute force, and a wall shear stress still drifting during the measurement then moves
+// Y_b and Y_m off their targets.
 class YieldController {
 public:
     YieldController() = default;
@@ -16,7 +19,8 @@ public:
     YieldController(const ShearCellSettings& cell, double wallPressure);
     YieldController(const ShearCellSettings& cell, double wallPressure, double shearStressAverage);
 
-    // One step of the running average and the resulting bands (unless frozen).
+    // One step of the running average (over controller_time, or after freeze() over
+    // measurement_controller_time, none when that is 0) and the resulting bands.
     void update(double wallShearStress, double dt, BodyForceBands& bands);
     void freeze() { frozen_ = true; }
     bool frozen() const { return frozen_; }
