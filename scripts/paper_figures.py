@@ -8,8 +8,10 @@ Reads, under DIR (default docs/results/campaigns):
   microrheometer_Ym/<group>/<point>/                    Figs. 3d, 4, 5 (points analysed by
                                                         `dem2d analyze`: analysis.toml);
   microrheometer_Hb/<group>/<point>/ (when present)     Fig. 3b with the H_b = 19 d ladder.
+  microrheometer_linearity/<group>/<point>/ (when present)  Fig. 3a.
 Writes into --out (default docs/results/paper) fig1c_ell.{png,csv}, fig3d_rate_vs_Ym.{png,csv},
-fig3b_collapse.{png,csv}, fig4_profiles.{png,csv}, fig5_R.{png,csv}. Every CSV is long format
+fig3b_collapse.{png,csv}, fig3a_linearity.{png,csv}, fig4_profiles.{png,csv}, fig5_R.{png,csv} and
+decay_fits.csv (property 3). Every CSV is long format
 (one row per plotted value: series, x, y, y_err) with a comment line naming the axes.
 
 Model curves have no adjustable parameter: ell(Y) = sqrt(nu / (1 - |Y|)) d with the calibrated nu
@@ -213,11 +215,11 @@ def fig3d(points, out, plt):
     axes[0].set_ylabel("|gammadot_m| / gammadot_b (reduced)")
     axes[0].set_title("gammadot_b where Y crosses 1 (the paper's definition)", fontsize=9)
     axes[1].set_title("gammadot_b at the uniform bulk's edge (Eq. 5's assumption)", fontsize=9)
-    axes[0].legend(fontsize=6, loc="lower right")
-    axes[1].legend(fontsize=6, loc="lower right")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig_.legend(handles, labels, fontsize=7, loc="lower center", ncol=4, bbox_to_anchor=(0.5, -0.02))
     fig_.suptitle("Fig. 3d: Y_b = 0.9, H_b = 19 d, 2H_m = 5 d; lines: Eq. 5 (solid, band: nu +- s.d.), "
                   "exact finite-H_b form (dotted); no adjustable parameter", fontsize=9)
-    fig_.tight_layout()
+    fig_.tight_layout(rect=(0, 0.1, 1, 1))
     save(plt, fig, out, fig_)
 
 
@@ -264,6 +266,78 @@ def fig3b(points, out, plt):
                   fontsize=9)
     fig_.tight_layout()
     save(plt, fig, out, fig_)
+
+
+def fig3a(points, out, plt):
+    """Linearity: |gammadot_m| against gammadot_b over the wall speeds of one geometry and Y_m."""
+    pts = sorted((p for p in points if p["row"]["group"].startswith("Hm")), key=lambda p: p["row"]["gammadot_b_per_t0"])
+    if len(pts) < 2:
+        return
+    fig = Figure("fig3a_linearity", "x = gammadot_b (1/t0, where Y crosses 1), y = |gammadot_m| (1/t0); "
+                 "series data_<steady|not_steady>, proportional (least squares through 0), eq5")
+    ax = plt.figure(figsize=(5.6, 4.4)).gca()
+    for is_steady in (True, False):
+        sel = [p["row"] for p in pts if steady(p["row"]) == is_steady]
+        x = [r["gammadot_b_per_t0"] for r in sel]
+        y = [abs(r["gammadot_m_per_t0"]) for r in sel]
+        e = [r["gammadot_m_per_t0_err"] for r in sel]
+        ax.errorbar(x, y, yerr=e, fmt="o", color="C0", mfc="C0" if is_steady else "none", capsize=3,
+                    label="DEM" + (", steady" if is_steady else ", not steady"))
+        fig.add("data_" + ("steady" if is_steady else "not_steady"), x, y, e)
+    rows = [p["row"] for p in pts]
+    w = [1 / r["gammadot_m_per_t0_err"] ** 2 for r in rows]
+    xs = [r["gammadot_b_per_t0"] for r in rows]
+    ys = [abs(r["gammadot_m_per_t0"]) for r in rows]
+    slope = sum(wi * x * y for wi, x, y in zip(w, xs, ys)) / sum(wi * x * x for wi, x in zip(w, xs))
+    chi2 = sum(wi * (y - slope * x) ** 2 for wi, x, y in zip(w, xs, ys)) / max(1, len(rows) - 1)
+    grid = [0, 1.1 * max(xs)]
+    ax.plot(grid, [slope * g for g in grid], "-", color="C0", lw=1,
+            label=f"proportional fit: |gammadot_m| = gammadot_b / {1 / slope:.3g} (chi2/dof {chi2:.2g})")
+    fig.add("proportional", grid, [slope * g for g in grid])
+    eq = sum(r["ratio_eq5"] for r in rows) / len(rows)
+    ax.plot(grid, [g / eq for g in grid], "--", color="k", lw=1, label=f"Eq. 5: gammadot_b / {eq:.3g}")
+    fig.add("eq5", grid, [g / eq for g in grid])
+    c = pts[0]["cell"]
+    ax.set_xlabel("gammadot_b (1/t0)")
+    ax.set_ylabel("|gammadot_m| (1/t0)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title(f"Fig. 3a: f = 0.4, Y_b = 0.9, Y_m = {c['yield_band']:g}, H_b = {c['h_b']:g} d, 2H_m = {2 * c['h_m']:g} d; "
+                 "wall speeds " + ", ".join(f"{p['cell']['wall_speed']:g}" for p in pts), fontsize=8)
+    save(plt, fig, out)
+
+
+def decay_fits(points, out):
+    """Property 3: |gammadot_m| / gammadot_b ~ exp(-k (1 - |Y_m|)) per friction and sign of Y_m
+    (Y_m = Y_b shared by both branches), from the points whose gammadot_m is resolved (> 2 errors),
+    weighted by their relative errors; Eq. 5 at the same points fitted the same way."""
+    rows = []
+    for friction in (0.4, 0.0):
+        for branch, sign in (("Y_m>0", 1), ("Y_m<0", -1)):
+            sel = [p["row"] for p in points if p["row"]["friction"] == friction and p["row"]["h_b_target_d"] == 19.0
+                   and p["row"]["group"] not in ("rest", "from_bulk")
+                   and (sign * p["row"]["yield_band_target"] > 0 or p["row"]["yield_band_target"] == Y_B)
+                   and abs(p["row"]["gammadot_m_per_t0"]) > 2 * p["row"]["gammadot_m_per_t0_err"]]
+            if len(sel) < 3:
+                continue
+            x = np.array([1 - abs(r["yield_band_measured"]) for r in sel])
+            y = np.log([1 / r["ratio_measured"] for r in sel])
+            w = np.array([(abs(r["gammadot_m_per_t0"]) / r["gammadot_m_per_t0_err"]) ** 2 for r in sel])
+            a = np.vstack([np.ones_like(x), -x]).T * np.sqrt(w)[:, None]
+            coef, *_ = np.linalg.lstsq(a, y * np.sqrt(w), rcond=None)
+            resid = a @ coef - y * np.sqrt(w)
+            dof = len(sel) - 2
+            cov = np.linalg.inv(a.T @ a) * max(1.0, float(resid @ resid) / dof if dof else 1.0)
+            model = np.polyfit(x, np.log([1 / r["ratio_eq5"] for r in sel]), 1)
+            rows.append((friction, branch, len(sel), coef[1], math.sqrt(cov[1, 1]), -model[0],
+                         float(resid @ resid) / dof if dof else math.nan, min(x), max(x)))
+    with open(os.path.join(out, "decay_fits.csv"), "w") as f:
+        f.write("# property 3: |gammadot_m|/gammadot_b ~ exp(-k (1 - |Y_m|)), H_b = 19 d, points with "
+                "|gammadot_m| > 2 errors (scripts/paper_figures.py); k_eq5: the same fit of Eq. 5 at those points\n")
+        f.write("friction,branch,points,k,k_err,k_eq5,chi2_per_dof,x_min,x_max\n")
+        for r in rows:
+            f.write(",".join(str(v) if isinstance(v, (int, str)) else f"{v:.4g}" for v in r) + "\n")
+    return rows
 
 
 def fig4_points(points):
@@ -388,6 +462,7 @@ def main():
     args = parser.parse_args()
     points = points_of(os.path.join(args.campaigns, "microrheometer_Ym"))
     points += points_of(os.path.join(args.campaigns, "microrheometer_Hb"))
+    points += points_of(os.path.join(args.campaigns, "microrheometer_linearity"))
     if not points:
         sys.exit(f"{args.campaigns}: no analysed micro-rheometer point")
     if args.check:
@@ -411,6 +486,9 @@ def main():
     fig1c(args.campaigns, args.out, plt)
     fig3d(points, args.out, plt)
     fig3b(points, args.out, plt)
+    fig3a(points, args.out, plt)
+    for r in decay_fits(points, args.out):
+        print(f"decay f = {r[0]} {r[1]}: k = {r[3]:.3g} +- {r[4]:.2g} over {r[2]} points (Eq. 5 there: {r[5]:.3g})")
     fig4(points, args.out, plt)
     fig5(points, args.out, plt)
     print(f"figures of {len(points)} points written into {args.out}")
