@@ -8,9 +8,10 @@ Reads, under DIR (default docs/results/campaigns):
   microrheometer_Ym/<group>/<point>/                    Figs. 3d, 4, 5 (points analysed by
                                                         `dem2d analyze`: analysis.toml);
   microrheometer_Hb/<group>/<point>/ (when present)     Fig. 3b with the H_b = 19 d ladder.
-  microrheometer_linearity/<group>/<point>/ (when present)  Fig. 3a.
+  microrheometer_linearity/<group>/<point>/ (when present)  Fig. 3a;
+  microrheometer_Hm/<group>/<point>/ (when present)  Fig. 3c with the H_m = 2.5 d ladder.
 Writes into --out (default docs/results/paper) fig1c_ell.{png,csv}, fig3d_rate_vs_Ym.{png,csv},
-fig3b_collapse.{png,csv}, fig3a_linearity.{png,csv}, fig4_profiles.{png,csv}, fig5_R.{png,csv} and
+fig3b_collapse.{png,csv}, fig3a_linearity.{png,csv}, fig3c_band_width.{png,csv}, fig4_profiles.{png,csv}, fig5_R.{png,csv} and
 decay_fits.csv (property 3). Every CSV is long format
 (one row per plotted value: series, x, y, y_err) with a comment line naming the axes.
 
@@ -114,11 +115,21 @@ def points_of(campaign):
     for row in collect(campaign):
         d = os.path.join(campaign, row["group"], row["point"])
         analysis = load(os.path.join(d, "analysis.toml"))
-        points.append({"row": row, "dir": d, "analysis": analysis,
+        points.append({"row": row, "dir": d, "analysis": analysis, "campaign": os.path.basename(os.path.normpath(campaign)),
                        "cell": load(os.path.join(d, "profile.toml"))["shear_cell"],
                        "profiles": read_csv(os.path.join(d, "profiles.csv")),
                        "nu": analysis["nu"], "nu_err": nu_error(analysis, campaign)})
     return points
+
+
+def of_ym(points):
+    """The Y_m campaign's points (Figs. 3d, 4, 5 and the decay fits: H_b = 19 d, 2H_m = 5 d)."""
+    return [p for p in points if p["campaign"] == "microrheometer_Ym"]
+
+
+def ladder_f04(points):
+    """The f = 0.4 ladder of the Y_m campaign: the H_b = 19 d, H_m = 2.5 d member of Figs. 3b, 3c."""
+    return [p for p in of_ym(points) if p["row"]["group"] == "f0.4"]
 
 
 def steady(row):
@@ -166,6 +177,7 @@ def model_curve(nu, h_b, h_m, y_ms, form):
 
 
 def fig3d(points, out, plt):
+    points = of_ym(points)
     fig = Figure("fig3d_rate_vs_Ym", "x = Y_m (measured), y = |gammadot_m| / gammadot_b; "
                  "boundary: gammadot_b where Y = 1, uniform: at the uniform bulk's edge")
     y_grid = [v / 100 for v in range(-85, 90)]
@@ -224,15 +236,15 @@ def fig3d(points, out, plt):
 
 
 def fig3b(points, out, plt):
+    points = ladder_f04(points) + [p for p in points if p["campaign"] == "microrheometer_Hb"]
     fig = Figure("fig3b_collapse", "x = Y_m (measured), y = |gammadot_m| / gammadot_B, "
                  "gammadot_B = gammadot_b exp(-H_b/ell), H_b and gammadot_b where Y crosses 1; raw: |gammadot_m|/gammadot_b")
-    family = sorted({p["row"]["h_b_target_d"] for p in points if p["row"]["friction"] == 0.4})
+    family = sorted({p["row"]["h_b_target_d"] for p in points})
     if len(family) < 2:
         return
     fig_, axes = plt.subplots(1, 2, figsize=(11, 4.4))
     for k, h_b in enumerate(family):
-        pts = sorted((p for p in points if p["row"]["friction"] == 0.4 and p["row"]["h_b_target_d"] == h_b
-                      and p["row"]["group"] not in ("rest", "from_bulk") and finite(p["row"]["ratio_measured"])),
+        pts = sorted((p for p in points if p["row"]["h_b_target_d"] == h_b and finite(p["row"]["ratio_measured"])),
                      key=lambda p: p["row"]["yield_band_measured"])
         for is_steady in (True, False):
             sel = [p["row"] for p in pts if steady(p["row"]) == is_steady]
@@ -270,7 +282,8 @@ def fig3b(points, out, plt):
 
 def fig3a(points, out, plt):
     """Linearity: |gammadot_m| against gammadot_b over the wall speeds of one geometry and Y_m."""
-    pts = sorted((p for p in points if p["row"]["group"].startswith("Hm")), key=lambda p: p["row"]["gammadot_b_per_t0"])
+    pts = sorted((p for p in points if p["campaign"] == "microrheometer_linearity"),
+                 key=lambda p: p["row"]["gammadot_b_per_t0"])
     if len(pts) < 2:
         return
     fig = Figure("fig3a_linearity", "x = gammadot_b (1/t0, where Y crosses 1), y = |gammadot_m| (1/t0); "
@@ -307,11 +320,47 @@ def fig3a(points, out, plt):
     save(plt, fig, out)
 
 
+def fig3c(points, out, plt):
+    """Band width at a fixed cell, 2 (H_b + H_m) = 43 d: |gammadot_m| / gammadot_b against Y_m per
+    H_m, with Eq. 5 at each (H_b, H_m) and the measured ell(Y_b)."""
+    family = ladder_f04(points) + [p for p in points if p["campaign"] == "microrheometer_Hm"]
+    widths = sorted({p["cell"]["h_m"] for p in family})
+    if len(widths) < 2:
+        return
+    fig = Figure("fig3c_band_width", "x = Y_m (measured), y = |gammadot_m| / gammadot_b (gammadot_b where Y "
+                 "crosses 1); series data_Hm<H_m>_<steady|not_steady>, eq5_Hm<H_m> (Y_b = 0.9, H_b as measured)")
+    ax = plt.figure(figsize=(6, 4.4)).gca()
+    nu, _ = friction_nu(family, 0.4)
+    for k, h_m in enumerate(widths):
+        pts = sorted((p for p in family if p["cell"]["h_m"] == h_m and p["row"]["yield_band_target"] >= 0.6
+                      and finite(p["row"]["ratio_measured"])), key=lambda p: p["row"]["yield_band_measured"])
+        for is_steady in (True, False):
+            sel = [p["row"] for p in pts if steady(p["row"]) == is_steady]
+            x = [r["yield_band_measured"] for r in sel]
+            y = [1.0 / r["ratio_measured"] for r in sel]
+            e = [r["ratio_measured_err"] / r["ratio_measured"] ** 2 for r in sel]
+            ax.errorbar(x, y, yerr=e, fmt="o", color=f"C{k}", mfc=f"C{k}" if is_steady else "none", capsize=3,
+                        label=f"H_m = {h_m:g} d (H_b = {pts[0]['cell']['h_b']:g} d), {'steady' if is_steady else 'not steady'}")
+            fig.add(f"data_Hm{h_m:g}_{'steady' if is_steady else 'not_steady'}", x, y, e)
+        h_b = np.mean([p["row"]["h_b_measured_d"] for p in pts])
+        grid = [v / 100 for v in range(55, 91)]
+        curve = model_curve(nu, h_b, h_m, grid, eq5)
+        ax.plot(grid, curve, "-", color=f"C{k}", lw=1)
+        fig.add(f"eq5_Hm{h_m:g}", grid, curve)
+    ax.set_yscale("log")
+    ax.set_xlabel("Y_m (measured, reduced)")
+    ax.set_ylabel("|gammadot_m| / gammadot_b (reduced)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    ax.set_title("Fig. 3c: f = 0.4, Y_b = 0.9, 2(H_b + H_m) = 43 d; lines: Eq. 5", fontsize=9)
+    save(plt, fig, out)
+
+
 def decay_fits(points, out):
     """Property 3: |gammadot_m| / gammadot_b ~ exp(-k (1 - |Y_m|)) per friction and sign of Y_m
     (Y_m = Y_b shared by both branches), from the points whose gammadot_m is resolved (> 2 errors),
     weighted by their relative errors; Eq. 5 at the same points fitted the same way."""
-    rows = []
+    rows, points = [], of_ym(points)
     for friction in (0.4, 0.0):
         for branch, sign in (("Y_m>0", 1), ("Y_m<0", -1)):
             sel = [p["row"] for p in points if p["row"]["friction"] == friction and p["row"]["h_b_target_d"] == 19.0
@@ -343,7 +392,7 @@ def decay_fits(points, out):
 def fig4_points(points):
     """The Fig. 4 pair (f = 0.4, Y_m = 0.6 and -0.5): the ladder's points where done, else the
     longest-averaged other protocol."""
-    chosen = []
+    chosen, points = [], of_ym(points)
     for target in (0.6, -0.5):
         cands = [p for p in points if p["row"]["friction"] == 0.4 and p["row"]["h_b_target_d"] == 19.0
                  and p["row"]["yield_band_target"] == target]
@@ -412,6 +461,7 @@ def fig4(points, out, plt):
 
 
 def fig5(points, out, plt):
+    points = of_ym(points)
     fig = Figure("fig5_R", "x = Y_m (measured), y = R = |gammadot|(H_m+) / |gammadot|(H_m-) (outer over inner; "
                  "the paper quotes the reciprocal), mean of the two sides weighted by their errors")
     ax = plt.figure(figsize=(6, 4.4)).gca()
@@ -463,6 +513,7 @@ def main():
     points = points_of(os.path.join(args.campaigns, "microrheometer_Ym"))
     points += points_of(os.path.join(args.campaigns, "microrheometer_Hb"))
     points += points_of(os.path.join(args.campaigns, "microrheometer_linearity"))
+    points += points_of(os.path.join(args.campaigns, "microrheometer_Hm"))
     if not points:
         sys.exit(f"{args.campaigns}: no analysed micro-rheometer point")
     if args.check:
@@ -487,6 +538,7 @@ def main():
     fig3d(points, args.out, plt)
     fig3b(points, args.out, plt)
     fig3a(points, args.out, plt)
+    fig3c(points, args.out, plt)
     for r in decay_fits(points, args.out):
         print(f"decay f = {r[0]} {r[1]}: k = {r[3]:.3g} +- {r[4]:.2g} over {r[2]} points (Eq. 5 there: {r[5]:.3g})")
     fig4(points, args.out, plt)
