@@ -8,7 +8,8 @@ Reads, under DIR (default docs/results/campaigns):
   microrheometer_Ym/<group>/<point>/                    Figs. 3d, 4, 5 (points analysed by
                                                         `dem2d analyze`: analysis.toml);
   microrheometer_Hb/<group>/<point>/ (when present)     Fig. 3b with the H_b = 19 d ladder.
-  microrheometer_linearity/<group>/<point>/ (when present)  Fig. 3a;
+  microrheometer_linearity/, microrheometer_linearity_controlled/ (when present)  Fig. 3a;
+  microrheometer_seed2/ (when present)  a second seed in Figs. 3d and 5;
   microrheometer_Hm/<group>/<point>/ (when present)  Fig. 3c with the H_m = 2.5 d ladder.
 Writes into --out (default docs/results/paper) fig1c_ell.{png,csv}, fig3d_rate_vs_Ym.{png,csv},
 fig3b_collapse.{png,csv}, fig3a_linearity.{png,csv}, fig3c_band_width.{png,csv}, fig4_profiles.{png,csv}, fig5_R.{png,csv} and
@@ -127,6 +128,11 @@ def of_ym(points):
     return [p for p in points if p["campaign"] == "microrheometer_Ym"]
 
 
+def of_seed2(points):
+    """The second seed's points (same geometry, controller acting): extra markers in Figs. 3d, 5."""
+    return [p for p in points if p["campaign"] == "microrheometer_seed2"]
+
+
 def ladder_f04(points):
     """The f = 0.4 ladder of the Y_m campaign: the H_b = 19 d, H_m = 2.5 d member of Figs. 3b, 3c."""
     return [p for p in of_ym(points) if p["row"]["group"] == "f0.4"]
@@ -177,6 +183,7 @@ def model_curve(nu, h_b, h_m, y_ms, form):
 
 
 def fig3d(points, out, plt):
+    seed2 = of_seed2(points)
     points = of_ym(points)
     fig = Figure("fig3d_rate_vs_Ym", "x = Y_m (measured), y = |gammadot_m| / gammadot_b; "
                  "boundary: gammadot_b where Y = 1, uniform: at the uniform bulk's edge")
@@ -221,6 +228,15 @@ def fig3d(points, out, plt):
                 ax.fill_between(y_grid, lo, hi, color=colour, alpha=0.12, lw=0)
                 fig.add(f"{which}_eq5_nu_minus_sd_f{friction}", y_grid, lo)
                 fig.add(f"{which}_eq5_nu_plus_sd_f{friction}", y_grid, hi)
+        ratio = "ratio_measured" if which == "boundary" else "ratio_uniform_edge"
+        sel = [p["row"] for p in seed2 if finite(p["row"][ratio])]
+        if sel:
+            x = [r["yield_band_measured"] for r in sel]
+            y = [1.0 / r[ratio] for r in sel]
+            e = [r[ratio + "_err"] / r[ratio] ** 2 for r in sel]
+            ax.errorbar(x, y, yerr=e, fmt="D", color="C2", mfc="none", mew=1.5, ms=7, capsize=3,
+                        label="f = 0.4, seed 2, controller acting (filled inside: steady)")
+            fig.add(f"{which}_f0.4_seed2", x, y, e)
         ax.set_yscale("log")
         ax.set_xlabel("Y_m (measured, reduced)")
         ax.grid(alpha=0.3, which="both")
@@ -281,42 +297,47 @@ def fig3b(points, out, plt):
 
 
 def fig3a(points, out, plt):
-    """Linearity: |gammadot_m| against gammadot_b over the wall speeds of one geometry and Y_m."""
-    pts = sorted((p for p in points if p["campaign"] == "microrheometer_linearity"),
-                 key=lambda p: p["row"]["gammadot_b_per_t0"])
-    if len(pts) < 2:
+    """Linearity: |gammadot_m| against gammadot_b over the wall speeds of one geometry and Y_m, for
+    each linearity campaign (the frozen-controller chain and the controlled starts from rest)."""
+    runs = {"microrheometer_linearity": "chain 1 -> 2 -> 0.5, controller frozen",
+            "microrheometer_linearity_controlled": "from rest, controller acting"}
+    if not any(p["campaign"] in runs for p in points):
         return
     fig = Figure("fig3a_linearity", "x = gammadot_b (1/t0, where Y crosses 1), y = |gammadot_m| (1/t0); "
-                 "series data_<steady|not_steady>, proportional (least squares through 0), eq5")
-    ax = plt.figure(figsize=(5.6, 4.4)).gca()
-    for is_steady in (True, False):
-        sel = [p["row"] for p in pts if steady(p["row"]) == is_steady]
-        x = [r["gammadot_b_per_t0"] for r in sel]
-        y = [abs(r["gammadot_m_per_t0"]) for r in sel]
-        e = [r["gammadot_m_per_t0_err"] for r in sel]
-        ax.errorbar(x, y, yerr=e, fmt="o", color="C0", mfc="C0" if is_steady else "none", capsize=3,
-                    label="DEM" + (", steady" if is_steady else ", not steady"))
-        fig.add("data_" + ("steady" if is_steady else "not_steady"), x, y, e)
-    rows = [p["row"] for p in pts]
-    w = [1 / r["gammadot_m_per_t0_err"] ** 2 for r in rows]
-    xs = [r["gammadot_b_per_t0"] for r in rows]
-    ys = [abs(r["gammadot_m_per_t0"]) for r in rows]
-    slope = sum(wi * x * y for wi, x, y in zip(w, xs, ys)) / sum(wi * x * x for wi, x in zip(w, xs))
-    chi2 = sum(wi * (y - slope * x) ** 2 for wi, x, y in zip(w, xs, ys)) / max(1, len(rows) - 1)
-    grid = [0, 1.1 * max(xs)]
-    ax.plot(grid, [slope * g for g in grid], "-", color="C0", lw=1,
-            label=f"proportional fit: |gammadot_m| = gammadot_b / {1 / slope:.3g} (chi2/dof {chi2:.2g})")
-    fig.add("proportional", grid, [slope * g for g in grid])
-    eq = sum(r["ratio_eq5"] for r in rows) / len(rows)
-    ax.plot(grid, [g / eq for g in grid], "--", color="k", lw=1, label=f"Eq. 5: gammadot_b / {eq:.3g}")
-    fig.add("eq5", grid, [g / eq for g in grid])
-    c = pts[0]["cell"]
+                 "series <campaign>_data, <campaign>_proportional (weighted least squares through 0); "
+                 "y_err of the proportional rows: none")
+    ax = plt.figure(figsize=(6.4, 4.6)).gca()
+    title = ""
+    for k, (campaign, what) in enumerate(runs.items()):
+        pts = sorted((p for p in points if p["campaign"] == campaign), key=lambda p: p["row"]["gammadot_b_per_t0"])
+        if len(pts) < 2:
+            continue
+        rows = [p["row"] for p in pts]
+        xs = [r["gammadot_b_per_t0"] for r in rows]
+        ys = [abs(r["gammadot_m_per_t0"]) for r in rows]
+        es = [r["gammadot_m_per_t0_err"] for r in rows]
+        for p, x, y, e in zip(pts, xs, ys, es):
+            r = p["row"]
+            ax.errorbar([x], [y], yerr=[e], fmt="os"[k], color=f"C{k}", mfc=f"C{k}" if steady(r) else "none", capsize=3)
+            ax.annotate(f"V = {p['cell']['wall_speed']:g}, Y_b = {r['yield_bulk_measured']:.3f}", (x, y), fontsize=6,
+                        xytext=(4, 4), textcoords="offset points")
+        fig.add(f"{campaign}_data", xs, ys, es)
+        w = [1 / e ** 2 for e in es]
+        slope = sum(wi * x * y for wi, x, y in zip(w, xs, ys)) / sum(wi * x * x for wi, x in zip(w, xs))
+        chi2 = sum(wi * (y - slope * x) ** 2 for wi, x, y in zip(w, xs, ys)) / (len(rows) - 1)
+        grid = [0, 1.15 * max(xs)]
+        ax.plot(grid, [slope * g for g in grid], "-", color=f"C{k}", lw=1,
+                label=f"{what}: |gammadot_m| = gammadot_b / {1 / slope:.3g}, chi2/dof {chi2:.2g}")
+        fig.add(f"{campaign}_proportional", grid, [slope * g for g in grid])
+        c = pts[0]["cell"]
+        title = f"Y_m = {c['yield_band']:g}, H_b = {c['h_b']:g} d, 2H_m = {2 * c['h_m']:g} d"
     ax.set_xlabel("gammadot_b (1/t0)")
     ax.set_ylabel("|gammadot_m| (1/t0)")
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    ax.set_title(f"Fig. 3a: f = 0.4, Y_b = 0.9, Y_m = {c['yield_band']:g}, H_b = {c['h_b']:g} d, 2H_m = {2 * c['h_m']:g} d; "
-                 "wall speeds " + ", ".join(f"{p['cell']['wall_speed']:g}" for p in pts), fontsize=8)
+    ax.legend(fontsize=6, loc="upper left")
+    ax.set_title(f"Fig. 3a: f = 0.4, Y_b = 0.9 (target), {title}; open: not steady", fontsize=8)
     save(plt, fig, out)
 
 
@@ -461,6 +482,7 @@ def fig4(points, out, plt):
 
 
 def fig5(points, out, plt):
+    seed2 = [p["row"] for p in of_seed2(points) if finite(p["row"]["R_top"], p["row"]["R_bottom"])]
     points = of_ym(points)
     fig = Figure("fig5_R", "x = Y_m (measured), y = R = |gammadot|(H_m+) / |gammadot|(H_m-) (outer over inner; "
                  "the paper quotes the reciprocal), mean of the two sides weighted by their errors")
@@ -479,6 +501,15 @@ def fig5(points, out, plt):
             ax.errorbar(x, y, yerr=e, fmt=marker, color=colour, mfc=colour if is_steady else "none", capsize=3,
                         label=f"f = {friction}, {'steady' if is_steady else 'not steady'}")
             fig.add(f"f{friction}_{'steady' if is_steady else 'not_steady'}", x, y, e)
+    if seed2:
+        x, y, e = [], [], []
+        for r in seed2:
+            w = [1 / r["R_top_err"] ** 2, 1 / r["R_bottom_err"] ** 2]
+            x.append(r["yield_band_measured"])
+            y.append((w[0] * r["R_top"] + w[1] * r["R_bottom"]) / sum(w))
+            e.append(1 / math.sqrt(sum(w)))
+        ax.errorbar(x, y, yerr=e, fmt="D", color="C2", mfc="none", mew=1.5, capsize=3, label="f = 0.4, seed 2")
+        fig.add("f0.4_seed2", x, y, e)
     y_grid = [v / 100 for v in range(-85, 90) if v != 0]
     ax.axhline(1, color="k", lw=2, label="gradient expansion: R = 1")
     fluid = [Y_B / abs(y) for y in y_grid]
@@ -513,7 +544,8 @@ def main():
     points = points_of(os.path.join(args.campaigns, "microrheometer_Ym"))
     points += points_of(os.path.join(args.campaigns, "microrheometer_Hb"))
     points += points_of(os.path.join(args.campaigns, "microrheometer_linearity"))
-    points += points_of(os.path.join(args.campaigns, "microrheometer_Hm"))
+    for name in ("microrheometer_Hm", "microrheometer_linearity_controlled", "microrheometer_seed2"):
+        points += points_of(os.path.join(args.campaigns, name))
     if not points:
         sys.exit(f"{args.campaigns}: no analysed micro-rheometer point")
     if args.check:

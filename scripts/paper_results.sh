@@ -4,7 +4,7 @@
 # with its friction's calibration (no adjustable parameter), the campaign tables, the figures.
 #
 # Usage: scripts/paper_results.sh RUNS_DIR [DEM2D]
-#   RUNS_DIR holds microrheometer_Ym/, _Hb/, _Hm/, _linearity/ (each
+#   RUNS_DIR holds microrheometer_Ym/, _Hb/, _Hm/, _linearity/, _linearity_controlled/, _seed2/ (each
 #   `dem2d sweep ... --out RUNS_DIR/<name>`; a missing one is skipped); DEM2D defaults to the
 #   release build. Rerunning it on the committed directories themselves (RUNS_DIR =
 #   docs/results/campaigns) redoes the analysis and figures only.
@@ -16,7 +16,7 @@ py=/usr/bin/python3
 results=$root/docs/results/campaigns
 cal4=../ell_of_Y/analysis_f0.4/calibration.toml
 cal0=../ell_of_Y/analysis_f0.0/calibration.toml
-for name in microrheometer_Ym microrheometer_Hb microrheometer_Hm microrheometer_linearity; do
+for name in microrheometer_Ym microrheometer_Hb microrheometer_Hm microrheometer_linearity microrheometer_linearity_controlled microrheometer_seed2; do
     [ -f "$runs/$name/campaign.csv" ] || { echo "$name: no campaign.csv under $runs, skipped"; continue; }
     if [ "$runs/$name" != "$results/$name" ]; then
         $py "$root/scripts/compact_campaign.py" "$runs/$name" "$results/$name"
