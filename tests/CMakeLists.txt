@@ -97,7 +97,7 @@ set_tests_properties(dashboard.browser PROPERTIES LABELS browser)
 # equal dem2d analyze's numbers for every committed point (an independent implementation of the
 # same definitions), and every figure is written
 add_test(NAME paper.figures
-         COMMAND sh -c "/usr/bin/python3 '${CMAKE_SOURCE_DIR}/scripts/paper_figures.py' --check && rm -rf '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/scripts/paper_figures.py' --out '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && for f in fig1c_ell fig3a_linearity fig3b_collapse fig3d_rate_vs_Ym fig4_profiles fig5_R; do test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.png && test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.csv || exit 1; done")
+         COMMAND sh -c "/usr/bin/python3 '${CMAKE_SOURCE_DIR}/scripts/paper_figures.py' --check && rm -rf '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/scripts/paper_figures.py' --out '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && for f in fig1c_ell fig3a_linearity fig3b_collapse fig3c_band_width fig3d_rate_vs_Ym fig4_profiles fig5_R; do test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.png && test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.csv || exit 1; done")
 set_tests_properties(paper.figures PROPERTIES LABELS paper)
 add_test(NAME paper.compact-campaign
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compact_campaign_check.py
