@@ -368,12 +368,8 @@ def fig3c(points, out, plt):
         curve = model_curve(nu, h_b, h_m, grid, eq5)
         ax.plot(grid, curve, "-", color=f"C{k}", lw=1)
         fig.add(f"eq5_Hm{h_m:g}", grid, curve)
-    ax.set_yscale("log")
-    ax.set_xlabel("Y_m (measured, reduced)")
-    ax.set_ylabel("|gammadot_m| / gammadot_b (reduced)")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    ax.set_title("Fig. 3c: f = 0.4, Y_b = 0.9, 2(H_b + H_m) = 43 d; lines: Eq. 5", fontsize=9)
+    log_axes_against_ym(ax, "|gammadot_m| / gammadot_b (reduced)",
+                        "Fig. 3c: f = 0.4, Y_b = 0.9, 2(H_b + H_m) = 43 d; lines: Eq. 5")
     save(plt, fig, out)
 
 
@@ -492,22 +488,14 @@ def fig5(points, out, plt):
                       and finite(p["row"]["R_top"], p["row"]["R_bottom"])), key=lambda p: p["row"]["yield_band_measured"])
         for is_steady in (True, False):
             sel = [p["row"] for p in pts if steady(p["row"]) == is_steady]
-            x, y, e = [], [], []
-            for r in sel:
-                w = [1 / r["R_top_err"] ** 2, 1 / r["R_bottom_err"] ** 2]
-                x.append(r["yield_band_measured"])
-                y.append((w[0] * r["R_top"] + w[1] * r["R_bottom"]) / sum(w))
-                e.append(1 / math.sqrt(sum(w)))
+            x = [r["yield_band_measured"] for r in sel]
+            y, e = [mean_R(r)[0] for r in sel], [mean_R(r)[1] for r in sel]
             ax.errorbar(x, y, yerr=e, fmt=marker, color=colour, mfc=colour if is_steady else "none", capsize=3,
                         label=f"f = {friction}, {'steady' if is_steady else 'not steady'}")
             fig.add(f"f{friction}_{'steady' if is_steady else 'not_steady'}", x, y, e)
     if seed2:
-        x, y, e = [], [], []
-        for r in seed2:
-            w = [1 / r["R_top_err"] ** 2, 1 / r["R_bottom_err"] ** 2]
-            x.append(r["yield_band_measured"])
-            y.append((w[0] * r["R_top"] + w[1] * r["R_bottom"]) / sum(w))
-            e.append(1 / math.sqrt(sum(w)))
+        x = [r["yield_band_measured"] for r in seed2]
+        y, e = [mean_R(r)[0] for r in seed2], [mean_R(r)[1] for r in seed2]
         ax.errorbar(x, y, yerr=e, fmt="D", color="C2", mfc="none", mew=1.5, capsize=3, label="f = 0.4, seed 2")
         fig.add("f0.4_seed2", x, y, e)
     y_grid = [v / 100 for v in range(-85, 90) if v != 0]
@@ -516,14 +504,25 @@ def fig5(points, out, plt):
     ax.plot(y_grid, fluid, ":", color="k", label="fluidity: R = Y_b / |Y_m|")
     fig.add("gradient_expansion", [y_grid[0], y_grid[-1]], [1.0, 1.0])
     fig.add("fluidity", y_grid, fluid)
-    ax.set_yscale("log")
     ax.set_ylim(0.1, 30)
+    log_axes_against_ym(ax, "R (outer / inner)", "Fig. 5: Y_b = 0.9, H_b = 19 d, 2H_m = 5 d")
+    save(plt, fig, out)
+
+
+def log_axes_against_ym(ax, ylabel, title):
+    """A single-panel figure's axes: log y against the measured Y_m, grid, legend, title."""
+    ax.set_yscale("log")
     ax.set_xlabel("Y_m (measured, reduced)")
-    ax.set_ylabel("R (outer / inner)")
+    ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
-    ax.set_title("Fig. 5: Y_b = 0.9, H_b = 19 d, 2H_m = 5 d", fontsize=9)
-    save(plt, fig, out)
+    ax.set_title(title, fontsize=9)
+
+
+def mean_R(row):
+    """R of a point: the two sides' values weighted by their errors, and its error."""
+    w = [1 / row["R_top_err"] ** 2, 1 / row["R_bottom_err"] ** 2]
+    return (w[0] * row["R_top"] + w[1] * row["R_bottom"]) / sum(w), 1 / math.sqrt(sum(w))
 
 
 def save(plt, fig, out, handle=None):
