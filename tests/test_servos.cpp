@@ -156,7 +156,9 @@ TEST_SUITE("unit") {
         CHECK(controller.bulkPressure() == doctest::Approx(pb).epsilon(1e-8));
         CHECK(bands.layerForce == doctest::Approx((pb - 1.0) * 10).epsilon(1e-8));
         CHECK(bands.lineForce == doctest::Approx((tau - (-0.5) * 0.28 * pb) * 10).epsilon(1e-8));
+        CHECK(controller.acting());
         controller.freeze();
+        CHECK_FALSE(controller.acting());  // the scene then skips update() altogether
         const double lineBefore = bands.lineForce;
         controller.update(2 * tau, dt, bands);
         CHECK(controller.bulkPressure() == doctest::Approx(pb).epsilon(1e-8));  // frozen
@@ -166,6 +168,7 @@ TEST_SUITE("unit") {
         cell.measurementControllerTime = 50.0;
         YieldController measuring(cell, 1.0, tau);
         measuring.freeze();
+        CHECK(measuring.acting());
         for (int k = 0; k < 5000; ++k) measuring.update(1.2 * tau, dt, bands);  // one T_m
         const double leftMeasuring = (measuring.averagedShearStress() - 1.2 * tau) / (tau - 1.2 * tau);
         CHECK(leftMeasuring == doctest::Approx(std::pow(1 - dt / 50.0, 5000)).epsilon(1e-10));

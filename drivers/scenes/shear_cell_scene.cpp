@@ -185,9 +185,9 @@ std::string ShearCellScene::stateRule() const {
 }
 
 void ShearCellScene::afterStep(Simulation& sim, bool /*inTransient*/, bool transientEnds) {
-    // after the transient the controller is frozen (the bands stay exactly as they were) unless
-    // measurement_controller_time keeps it acting
-    controller_.update(sim.walls()->shearStress(sim.box().lx), sim.dt(), bands_);
+    // after the transient the controller is frozen (the bands stay as they were, and the wall
+    // stress is not summed each step) unless measurement_controller_time keeps it acting
+    if (controller_.acting()) controller_.update(sim.walls()->shearStress(sim.box().lx), sim.dt(), bands_);
     if (transientEnds) controller_.freeze();
     sim.setBodyForces(bands_);
 }

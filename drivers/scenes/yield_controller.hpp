@@ -24,6 +24,8 @@ public:
     void update(double wallShearStress, double dt, BodyForceBands& bands);
     void freeze() { frozen_ = true; }
     bool frozen() const { return frozen_; }
+    // Whether update() can move anything: in the transient, or after it with a measurement time.
+    bool acting() const { return !frozen_ || cell_.measurementControllerTime > 0; }
     double averagedShearStress() const { return tauAverage_; }
     double bulkPressure() const { return bulkPressure_; }
 
