@@ -235,7 +235,7 @@ def fig3d(points, out, plt):
             y = [1.0 / r[ratio] for r in sel]
             e = [r[ratio + "_err"] / r[ratio] ** 2 for r in sel]
             ax.errorbar(x, y, yerr=e, fmt="D", color="C2", mfc="none", mew=1.5, ms=7, capsize=3,
-                        label="f = 0.4, seed 2, controller acting (filled inside: steady)")
+                        label="f = 0.4, seed 2, controller acting")
             fig.add(f"{which}_f0.4_seed2", x, y, e)
         ax.set_yscale("log")
         ax.set_xlabel("Y_m (measured, reduced)")
@@ -471,7 +471,8 @@ def fig4(points, out, plt):
         ax.set_xlabel("z (d)")
         ax.set_ylabel("phi")
         ax.grid(alpha=0.3)
-    fig_.suptitle("Fig. 4: f = 0.4, Y_b = 0.9, H_b = 19 d, 2H_m = 5 d; grey: the force lines. R = outer / inner",
+    fig_.suptitle("Fig. 4: f = 0.4, Y_b = 0.9, H_b = 19 d, 2H_m = 5 d; grey: the force lines; R = outer / inner; "
+                  "gammadot on a symmetric log axis (linear within 2 |gammadot_m| of 0)",
                   fontsize=9)
     fig_.tight_layout()
     save(plt, fig, out, fig_)
