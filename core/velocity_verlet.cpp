@@ -45,6 +45,63 @@ template void halfKick<Rotation::On>(ParticleStore&, double, GrainRange);
 
 namespace {
 
+// m v_z^2 of one grain after its kick; a grain of zero inverse mass (wall, padding) gives 0. The
+// division is by a safe value and the mask multiplies, so that the loop has no branch to vectorise.
+inline double kineticZZ(double vz, double invMass) {
+    const bool free = invMass > 0;
+    return vz * vz / (free ? invMass : 1.0) * (free ? 1.0 : 0.0);
+}
+
+template <Rotation rotation>
+DEM2D_AVX2_CLONE double halfKickSummingLoop(
+    double* __restrict vx, double* __restrict vz, double* __restrict omega, const double* __restrict fx,
+    const double* __restrict fz, const double* __restrict torque, const double* __restrict invMass,
+    const double* __restrict invInertia, double dt, std::size_t begin, std::size_t end) {
+    const double h = 0.5 * dt;
+    constexpr std::size_t lanes = 4;
+    double partial[lanes] = {0, 0, 0, 0};
+    std::size_t k = begin;
+    for (; k + lanes <= end; k += lanes)
+        for (std::size_t l = 0; l < lanes; ++l) {
+            vx[k + l] += h * fx[k + l] * invMass[k + l];
+            vz[k + l] += h * fz[k + l] * invMass[k + l];
+            if constexpr (rotation == Rotation::On) omega[k + l] += h * torque[k + l] * invInertia[k + l];
+            partial[l] += kineticZZ(vz[k + l], invMass[k + l]);
+        }
+    for (std::size_t l = 0; k < end; ++k, ++l) {
+        vx[k] += h * fx[k] * invMass[k];
+        vz[k] += h * fz[k] * invMass[k];
+        if constexpr (rotation == Rotation::On) omega[k] += h * torque[k] * invInertia[k];
+        partial[l] += kineticZZ(vz[k], invMass[k]);
+    }
+    return (partial[0] + partial[1]) + (partial[2] + partial[3]);
+}
+
+}  // namespace
+
+template <Rotation rotation>
+double halfKickSummingKineticZZ(ParticleStore& s, double dt, GrainRange range) {
+    requireSpins<rotation>(s);
+    return halfKickSummingLoop<rotation>(s.vx.data(), s.vz.data(), s.omega.data(), s.fx.data(), s.fz.data(),
+                                         s.torque.data(), s.invMass.data(), s.invInertia.data(), dt, range.begin,
+                                         range.end);
+}
+
+double sumKineticZZ(const ParticleStore& s, GrainRange range) {
+    constexpr std::size_t lanes = 4;
+    double partial[lanes] = {0, 0, 0, 0};
+    std::size_t k = range.begin;
+    for (; k + lanes <= range.end; k += lanes)
+        for (std::size_t l = 0; l < lanes; ++l) partial[l] += kineticZZ(s.vz[k + l], s.invMass[k + l]);
+    for (std::size_t l = 0; k < range.end; ++k, ++l) partial[l] += kineticZZ(s.vz[k], s.invMass[k]);
+    return (partial[0] + partial[1]) + (partial[2] + partial[3]);
+}
+
+template double halfKickSummingKineticZZ<Rotation::Off>(ParticleStore&, double, GrainRange);
+template double halfKickSummingKineticZZ<Rotation::On>(ParticleStore&, double, GrainRange);
+
+namespace {
+
 // PeriodicBox::wrap written without branches, for a vectorisable loop: the number of periods is
 // computed for every grain and kept only where the grain left the box, so a grain inside it
 // removes exactly 0 periods. The same operations on the same values: the same bits.

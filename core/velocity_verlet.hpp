@@ -22,6 +22,19 @@ void halfKick(ParticleStore& store, double dt, GrainRange range);
 extern template void halfKick<Rotation::Off>(ParticleStore&, double, GrainRange);
 extern template void halfKick<Rotation::On>(ParticleStore&, double, GrainRange);
 
+// halfKick that also returns the sum over the range of m v_z^2 after the kick (grains of zero
+// inverse mass count 0): the zz kinetic stress times the area, at the cost of two loads already in
+// cache. Summed in four interleaved partial sums added in a fixed order, so that the result depends
+// on the range only, never on the thread that computed it; the kick itself is halfKick's, bit for bit.
+template <Rotation rotation>
+double halfKickSummingKineticZZ(ParticleStore& store, double dt, GrainRange range);
+extern template double halfKickSummingKineticZZ<Rotation::Off>(ParticleStore&, double, GrainRange);
+extern template double halfKickSummingKineticZZ<Rotation::On>(ParticleStore&, double, GrainRange);
+
+// The same sum of m v_z^2 over the range as halfKickSummingKineticZZ, without a kick: for a state set
+// from outside (a restart gives the bits the uninterrupted run had).
+double sumKineticZZ(const ParticleStore& store, GrainRange range);
+
 // halfKick then drift for each grain in one pass over memory (the same arithmetic, so the
 // same bits as the two calls one after the other), clearing the forces it consumed (for the
 // next force evaluation). Wall grains' velocities must be set first.

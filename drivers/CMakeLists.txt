@@ -40,3 +40,6 @@ target_link_libraries(dem2d_drivers PUBLIC dem2d_scenes dem2d_io dem2d_engine de
 
 add_executable(dem2d main.cpp)
 target_link_libraries(dem2d PRIVATE dem2d_drivers CLI11::CLI11)
+# `cmake --install build/release --prefix DIR`: a copy of the program that rebuilds never touch
+# (long campaigns run from one)
+install(TARGETS dem2d RUNTIME DESTINATION bin)

@@ -243,8 +243,8 @@ RunProfile toProfile(ProfileBuilder& b) {
     sc.controllerTime = b.number("shear_cell.controller_time");
     sc.measurementControllerTime = b.number("shear_cell.measurement_controller_time");
     p.leesEdwards.inertialNumber = b.number("lees_edwards.inertial_number");
-    p.leesEdwards.heightServoRate = b.number("lees_edwards.height_servo_rate");
-    p.leesEdwards.heightServoInterval = b.integer("lees_edwards.height_servo_interval");
+    p.leesEdwards.servoResponse = b.number("lees_edwards.servo_response");
+    p.leesEdwards.servoMaxRate = b.number("lees_edwards.servo_max_rate");
     p.measure.transient = b.number("measure.transient");
     p.measure.duration = b.number("measure.duration");
     p.measure.sampleInterval = b.integer("measure.sample_interval");

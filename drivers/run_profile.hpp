@@ -43,8 +43,8 @@ struct ShearCellSettings {
 
 struct LeesEdwardsSettings {
     double inertialNumber = 0;
-    double heightServoRate = 0;
-    std::int64_t heightServoInterval = 1;  // steps between corrections
+    double servoResponse = 0;  // response time of the height servo (contact times t_c)
+    double servoMaxRate = 0;   // its largest strain rate (imposed shear rate)
 };
 
 struct MeasureSettings {

@@ -115,4 +115,34 @@ TEST_SUITE("unit") {
         CHECK(same);
         CHECK(crossedZ >= 3);  // the Lees-Edwards velocity shift was exercised
     }
+
+    TEST_CASE("the summing half kick kicks as halfKick does and sums m v_z^2 in its fixed order") {
+        PeriodicBox box{10, 10, true};
+        ParticleStore a = test::randomGas(37, box, 23, 3.0);  // 37: the lanes' tail is exercised
+        Random random(9);
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            a.fx[k] = random.uniform(-50, 50);
+            a.fz[k] = random.uniform(-50, 50);
+            a.torque[k] = random.uniform(-5, 5);
+        }
+        a.invMass[3] = 0;  // a grain of zero inverse mass counts 0
+        ParticleStore b = a;
+        const double dt = 0.01;
+        halfKick<Rotation::On>(a, dt, {0, a.size()});
+        const double sum = halfKickSummingKineticZZ<Rotation::On>(b, dt, {0, b.size()});
+        bool same = true;
+        double naive = 0;
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            same = same && a.vx[k] == b.vx[k] && a.vz[k] == b.vz[k] && a.omega[k] == b.omega[k];
+            if (a.invMass[k] > 0) naive += a.vz[k] * a.vz[k] / a.invMass[k];
+        }
+        CHECK(same);
+        CHECK(sum == sumKineticZZ(b, {0, b.size()}));  // bitwise: a restart re-creates the kick's sum
+        CHECK(sum == doctest::Approx(naive).epsilon(1e-14));
+        CHECK(sum > 0);
+        // a sub-range sums only its grains
+        CHECK(sumKineticZZ(b, {5, 9}) == doctest::Approx(b.vz[5] * b.vz[5] / b.invMass[5] + b.vz[6] * b.vz[6] / b.invMass[6] +
+                                                           b.vz[7] * b.vz[7] / b.invMass[7] + b.vz[8] * b.vz[8] / b.invMass[8])
+                                             .epsilon(1e-14));
+    }
 }

@@ -134,6 +134,7 @@ dem2d::Simulation largeShearedBox() {
     const ContactParams contact = deriveContactParams(profile.contact, 1.0);
     Simulation sim(packing.first, packing.second, contact, stepSettingsOf(profile, contact));
     sim.setShearRate(0.05);
+    sim.trackStressZZ(true);  // the kick's per-chunk sums take part
     return sim;
 }
 
@@ -149,6 +150,11 @@ std::string stateAfterSteps(int threads, std::size_t& phases, std::size_t& block
         bytes.append(reinterpret_cast<const char*>(field->data()), s.size() * sizeof(double));
     const auto& xi = sim.neighborList().pairs().xi;
     bytes.append(reinterpret_cast<const char*>(xi.data()), xi.size() * sizeof(double));
+    // sigma_zz from the step's sums: the same bits on every thread count, and the stress of the state
+    const double zz = sim.stressZZ();
+    CHECK(zz == doctest::Approx(sim.stress().zz).epsilon(1e-12));
+    CHECK(zz < 0);
+    bytes.append(reinterpret_cast<const char*>(&zz), sizeof zz);
     return bytes;
 }
 

@@ -11,6 +11,7 @@
 #include "analysis/profile_fits.hpp"
 #include "profile_loader.hpp"
 #include "run_fixtures.hpp"
+#include "scenes/height_servo.hpp"
 #include "scenes/scene.hpp"
 #include "scenes/shear_cell_scene.hpp"
 #include "scenes/yield_controller.hpp"
@@ -133,6 +134,59 @@ TEST_SUITE("physics") {
 }
 
 TEST_SUITE("unit") {
+    TEST_CASE("the height servo answers sigma_zz at once, proportionally, within its cap and never faster than 2 steps") {
+        HeightServoSettings settings;
+        settings.targetPressure = 2.0;
+        settings.knOverP = 5e3;
+        settings.responseTime = 0.01;
+        settings.maxRate = 1e-2;
+        settings.dt = 1e-3;
+        HeightServo servo(settings);
+        // over-pressed by 10 %: expand at 0.1 / (k_n/P * T)
+        CHECK(servo.update(-2.2) == doctest::Approx(0.1 / (5e3 * 0.01)).epsilon(1e-12));
+        // under-pressed by 5 %: compress; at the target: nothing
+        CHECK(servo.update(-1.9) == doctest::Approx(-0.05 / (5e3 * 0.01)).epsilon(1e-12));
+        CHECK(servo.update(-2.0) == 0.0);
+        CHECK(servo.saturatedSteps() == 0);
+        // far off, the rate is the cap, with the error's sign, and the step is counted as saturated
+        CHECK(servo.update(-200.0) == 1e-2);
+        CHECK(servo.update(0.0) == -1e-2);  // -1 / (5e3 * 0.01) = -0.02 is beyond the cap
+        CHECK(servo.update(5.0) == -1e-2);
+        CHECK(servo.saturatedSteps() == 3);
+        CHECK(servo.steps() == 6);
+        // a response time shorter than two steps is two steps: the loop gain per step
+        // (k_n/P) rate dt / error stays below 1 for any profile value
+        settings.responseTime = 1e-6;
+        settings.maxRate = 1.0;
+        HeightServo fast(settings);
+        CHECK(fast.responseTime() == 2e-3);
+        CHECK(fast.update(-2.2) * settings.dt * settings.knOverP / 0.1 == doctest::Approx(0.5));
+    }
+
+    TEST_CASE("the height servo's loop settles without overshoot on a stiff elastic packing at any time step") {
+        // The plant: a packing whose sigma_zz / P changes by (K/P) times the strain, K = 0.9 k_n (the
+        // stiffest an affine strain of disks can be). The discrete loop p_{n+1} - 1 = (1 - G)(p_n - 1),
+        // G = (K/k_n) dt / T <= 0.45: monotone, and within 1e-6 after ~30 / G steps.
+        for (const double dt : {1e-5, 1e-3, 1e-1}) {
+            HeightServoSettings settings;
+            settings.knOverP = 1e4;
+            settings.responseTime = 1e-3;
+            settings.maxRate = 1e9;
+            settings.dt = dt;
+            HeightServo servo(settings);
+            double p = 1.3, previous = 1.3;
+            bool monotone = true;
+            for (int k = 0; k < 20000; ++k) {
+                p -= 0.9 * settings.knOverP * servo.update(-p) * dt;
+                monotone = monotone && p <= previous && p >= 1.0 - 1e-12;
+                previous = p;
+            }
+            CAPTURE(dt);
+            CHECK(monotone);
+            CHECK(std::abs(p - 1) < 1e-6);
+        }
+    }
+
     TEST_CASE("the yield controller averages tau over controller_time and sets P_b, the layers and the lines") {
         ShearCellSettings cell;
         cell.lx = 10;

@@ -126,6 +126,36 @@ void Simulation::kickGrains(GrainRange range) {
     else halfKick<Rotation::Off>(store_, settings_.dt, range);
 }
 
+void Simulation::finalKickChunk(std::size_t k) {
+    const std::size_t n = store_.size();
+    const GrainRange r{k * c_grainChunk, std::min(n, (k + 1) * c_grainChunk)};
+    if (!trackStressZZ_) return kickGrains(r);
+    kineticZZChunks_[k] = rotation_ == Rotation::On ? halfKickSummingKineticZZ<Rotation::On>(store_, settings_.dt, r)
+                                                    : halfKickSummingKineticZZ<Rotation::Off>(store_, settings_.dt, r);
+}
+
+void Simulation::mergeKineticZZ() {
+    if (!trackStressZZ_) return;
+    kineticZZ_ = 0;
+    for (const double part : kineticZZChunks_) kineticZZ_ += part;
+}
+
+void Simulation::trackStressZZ(bool on) {
+    trackStressZZ_ = on;
+    kineticZZChunks_.assign(on ? chunks(store_.size(), c_grainChunk) : 0, 0.0);
+    if (!on) return;
+    // the state as it is now, summed by chunk exactly as the kick sums it
+    const std::size_t n = store_.size();
+    for (std::size_t k = 0; k < kineticZZChunks_.size(); ++k)
+        kineticZZChunks_[k] = sumKineticZZ(store_, {k * c_grainChunk, std::min(n, (k + 1) * c_grainChunk)});
+    mergeKineticZZ();
+}
+
+double Simulation::stressZZ() const {
+    if (!trackStressZZ_) throw std::logic_error("stressZZ() needs trackStressZZ(true)");
+    return -(kineticZZ_ + diagnostics_.virialZZ) / box_.area();
+}
+
 void Simulation::kickWalls() {
     if (!walls_) return;
     wallHalfKick(walls_->bottom, settings_.dt);
@@ -168,7 +198,12 @@ void Simulation::stepSequential() {
     if (moved) neighbors_.rebuild(store_, box_);
     clock.lap(stageTimes_.rebuild);
     evaluateForces(settings_.dt, &clock);
-    kickGrains({0, n});
+    if (trackStressZZ_) {
+        for (std::size_t k = 0; k < kineticZZChunks_.size(); ++k) finalKickChunk(k);
+        mergeKineticZZ();
+    } else {
+        kickGrains({0, n});
+    }
     kickWalls();
     clock.lap(stageTimes_.kick);
 }

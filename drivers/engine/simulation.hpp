@@ -116,6 +116,12 @@ public:
     std::uint64_t steps() const { return steps_; }
 
     StressTensor stress() const;
+    // sigma_zz at the end of the last step without a pass over the grains: the contact virial of the
+    // force evaluation plus the kinetic part summed by the step's last half kick (chunk by chunk,
+    // merged in chunk order: the same bits for every thread count). Needs trackStressZZ(true), which
+    // costs the kick a multiply-add per grain; equals stress().zz up to the order of the sum.
+    void trackStressZZ(bool on);
+    double stressZZ() const;
     // P = -trace(sigma)/2 from the last force evaluation (reduced, P_w).
     double pressure() const { return stress().pressure(); }
 
@@ -140,6 +146,9 @@ private:
     void bodyAndWallForces();
     void kickAndDriftGrains(GrainRange range);  // the step's first half kick and drift, one pass
     void kickGrains(GrainRange range);  // half kick with or without spins, as the scene needs
+    // the step's last half kick of chunk k; with trackStressZZ, its m v_z^2 goes to kineticZZChunks_[k]
+    void finalKickChunk(std::size_t k);
+    void mergeKineticZZ();
     void kickWalls();
     Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
                const StepSettings& settings);
@@ -164,6 +173,9 @@ private:
     std::size_t bandCounts_[4] = {0, 0, 0, 0};
     ForceBand lastBands_[4] = {};
     std::vector<ForceDiagnostics> chunkDiagnostics_;
+    bool trackStressZZ_ = false;
+    std::vector<double> kineticZZChunks_;
+    double kineticZZ_ = 0;  // sum of m v_z^2 at the end of the last step (with trackStressZZ_)
     OverlapPeak guardPeak_, samplePeak_;
     bool timing_ = false;
     StageTimes stageTimes_;

@@ -49,11 +49,8 @@ void Simulation::stepTasks() {
     const double dt = settings_.dt;
     auto kickChunks = [&] {
 #pragma omp taskloop default(shared) grainsize(1)
-        for (long k = 0; k < grainChunks; ++k) {
-            const GrainRange r{static_cast<std::size_t>(k) * c_grainChunk,
-                               std::min(n, static_cast<std::size_t>(k + 1) * c_grainChunk)};
-            kickGrains(r);
-        }
+        for (long k = 0; k < grainChunks; ++k) finalKickChunk(static_cast<std::size_t>(k));
+        mergeKineticZZ();
     };
     std::vector<char> moved(static_cast<std::size_t>(grainChunks), 0);
     const PeriodicBox after = boxAfterStep();  // the rebuild test measures against it

@@ -6,6 +6,7 @@ add_library(dem2d_scenes STATIC
   starting_state.cpp
   packing_preparation.cpp
   periodic_packing_scene.cpp
+  height_servo.cpp
   lees_edwards_scene.cpp
   yield_controller.cpp
   shear_cell_scene.cpp

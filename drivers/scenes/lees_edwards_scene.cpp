@@ -22,32 +22,37 @@ std::string LeesEdwardsScene::stateRule() const {
            "the imposed affine shear, the images' velocity, the height servo";
 }
 
+HeightServoSettings LeesEdwardsScene::servoSettings() const {
+    HeightServoSettings servo;
+    servo.targetPressure = profile_.scene.pressure;
+    servo.knOverP = contact_.kn / profile_.scene.pressure;
+    servo.responseTime = profile_.leesEdwards.servoResponse * contact_.collisionTime;
+    servo.maxRate = profile_.leesEdwards.servoMaxRate * shearRate();
+    servo.dt = step_.dt;
+    return servo;
+}
+
 void LeesEdwardsScene::begin(Simulation& sim) {
     const double gammadot = shearRate();
     sim.setShearRate(gammadot);
     ParticleStore& s = sim.store();
     for (std::size_t k = 0; k < s.size(); ++k) s.vx[k] += gammadot * (s.z[k] - 0.5 * sim.box().lz);
     sim.refreshForces();
+    sim.trackStressZZ(true);
+    servo_ = HeightServo(servoSettings());
 }
 
 void LeesEdwardsScene::beforeStep(Simulation& sim) {
-    // sigma_zz is measured every height_servo_interval steps (it costs a pass over the grains); the
-    // strain rate it asks for (expand when over-pressed) is applied at every step. Applied as one
-    // jump per interval instead, each jump strains every contact at once by up to ten steps' worth,
-    // which pumps a stiff packing: the speed/accuracy study measured mu 24 % and phi 0.007 too high
-    // at I = 0.01 with n_c = 10 that way (docs/speed_accuracy.md).
-    const auto interval = static_cast<std::uint64_t>(profile_.leesEdwards.heightServoInterval);
-    if (sim.steps() % interval == 0) {
-        const double mismatch = -sim.stress().zz / profile_.scene.pressure - 1;
-        servoStrainRate_ = profile_.leesEdwards.heightServoRate * std::tanh(mismatch);
-    }
-    sim.deformAffinely(1.0, 1.0 + servoStrainRate_ * sim.dt());
+    // sigma_zz at the end of the last step, from the step's own sums; the rate is applied at this
+    // step, smoothly (an affine strain of every contact by one step's worth)
+    sim.deformAffinely(1.0, 1.0 + servo_.update(sim.stressZZ()) * sim.dt());
 }
 
-void LeesEdwardsScene::save(FieldWriter& w) const { w.put("lees_edwards.servo_strain_rate", servoStrainRate_); }
-
-void LeesEdwardsScene::load(FieldReader& r, Simulation&) {
-    servoStrainRate_ = r.get<double>("lees_edwards.servo_strain_rate");
+// The servo keeps nothing between steps but its counters: a restart re-creates sigma_zz exactly
+// (trackStressZZ sums the restored velocities as the kick did).
+void LeesEdwardsScene::load(FieldReader&, Simulation& sim) {
+    sim.trackStressZZ(true);
+    servo_ = HeightServo(servoSettings());
 }
 
 void LeesEdwardsScene::sample(const Simulation& sim, Measurements& m) const {
@@ -64,6 +69,12 @@ void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, t
     summary.insert("shear_rate_per_t0", sim.shearRate());
     summary.insert("inertial_number", significant(sim.shearRate() / std::sqrt(p.mean / rho), 6));
     summary.insert("strain_measured", significant(sim.shearRate() * m.measuredTime(), 6));
+    summary.insert("height_servo_response_time_t0", significant(servo_.responseTime(), 6));
+    summary.insert("height_servo_max_rate_per_t0", significant(servoSettings().maxRate, 6));
+    // how often the cap bound (this session's steps): near 0, the servo held P as designed
+    if (servo_.steps() > 0)
+        summary.insert("height_servo_saturated_fraction",
+                       significant(static_cast<double>(servo_.saturatedSteps()) / static_cast<double>(servo_.steps()), 4));
     // the height servo holds the imposed normal stress: if the averaged pressure is off by more than
     // 5 % and 2 blocking errors (honest for a drifting series, unlike the fixed blocks' error), the
     // run did not measure the state it was asked for (its transient was too short)

@@ -2,6 +2,7 @@
 // servo on sigma_zz = P: the periodic packing plus moving images and the servo.
 #pragma once
 
+#include "height_servo.hpp"
 #include "periodic_packing_scene.hpp"
 
 namespace dem2d {
@@ -15,11 +16,10 @@ public:
     // gammadot (z - lz/2) is added to the velocities (at rest after preparation, or with the
     // state's own mean flow removed by fromState).
     void begin(Simulation& sim) override;
-    // Height servo: the box height follows sigma_zz toward P (strain rate at most
-    // lees_edwards.height_servo_rate), the rate set every lees_edwards.height_servo_interval
-    // steps and applied at every step.
+    // Height servo (height_servo.hpp): the box height follows sigma_zz toward P, read at every
+    // step, with a response time of lees_edwards.servo_response contact times and a strain rate of
+    // at most lees_edwards.servo_max_rate times the shear rate.
     void beforeStep(Simulation& sim) override;
-    void save(FieldWriter& w) const override;
     void load(FieldReader& r, Simulation& sim) override;
     double strainRate(const Simulation& sim) const override { return sim.shearRate(); }
     // the periodic packing's observables and mu (sigma_xz / -sigma_zz of the sample)
@@ -28,7 +28,8 @@ public:
 
 private:
     double shearRate() const;
-    double servoStrainRate_ = 0;  // the servo's current strain rate of the height (1/t0)
+    HeightServoSettings servoSettings() const;
+    HeightServo servo_;
 };
 
 }  // namespace dem2d
