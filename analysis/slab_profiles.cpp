@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 namespace dem2d {
 
@@ -28,7 +29,6 @@ SlabProfiles::SlabProfiles(double zMin, double width, std::size_t count, double 
 
 void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPeriod,
                              std::span<const ContactSample> contacts, std::span<const BodyForceSample> bodyForces) {
-    if (blocksDone_ >= blocks_) return;  // all blocks complete
     const double zMax = zMin_ + width_ * static_cast<double>(count_);
     auto wrapZ = [&](double z) {
         if (zPeriod > 0) z -= zPeriod * std::floor((z - zMin_) / zPeriod);
@@ -65,11 +65,19 @@ void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPer
         sum(j, c_kinXX) += m * s.vx[k] * s.vx[k];
         sum(j, c_kinZZ) += m * s.vz[k] * s.vz[k];
         sum(j, c_kinXZ) += m * s.vx[k] * s.vz[k];
+        sum(j, c_diameter) += 2 * r;
     }
 
-    // contact stress distributed along each branch vector, by the length inside each slab
+    // contact stress distributed along each branch vector, by the length inside each slab; each end
+    // on a free grain counts one contact in the slab of that grain's centre
     for (const ContactSample& c : contacts) {
         const double zi = wrapZ(c.zi - zOrigin);
+        for (const auto& [isFree, zEnd] : {std::pair{c.freeI, zi}, std::pair{c.freeJ, wrapZ(c.zj - zOrigin)}}) {
+            const long slab = isFree ? slabOf(zEnd) : -1;
+            if (slab < 0) continue;
+            sum(static_cast<std::size_t>(slab), c_contactEnds) += 1;
+            if (c.sliding) sum(static_cast<std::size_t>(slab), c_slidingEnds) += 1;
+        }
         const double lo = std::min(zi, zi - c.dz), hi = std::max(zi, zi - c.dz);
         auto deposit = [&](long j, double fraction) {
             if (zPeriod > 0) j = ((j % static_cast<long>(count_)) + static_cast<long>(count_)) % static_cast<long>(count_);
@@ -112,20 +120,23 @@ void SlabProfiles::closeBlock() {
     ++blocksDone_;
 }
 
-std::vector<ProfileColumn> SlabProfiles::columns(double muC, double density) const {
+SlabProfiles::BlockValues SlabProfiles::blockValues(double muC, double density) const {
     const std::size_t nb = blocksDone_;
-    if (nb < 2) throw std::runtime_error("profiles need at least 2 completed averaging blocks");
     const double slabArea = lx_ * width_;
-    const char* names[] = {"phi",         "number_density_per_d2", "ux_d_per_t0",   "uz_d_per_t0",
-                           "dvx_rms_d_per_t0", "dvz_rms_d_per_t0",  "sigma_xx_Pw",   "sigma_zz_Pw",
-                           "sigma_xz_Pw", "sigma_zx_Pw",           "P_Pw",          "tau_Pw",
-                           "body_fx_Pw_per_d", "body_fz_Pw_per_d",  "gammadot_per_t0", "I",
-                           "mu",          "Y"};
-    constexpr std::size_t c_columns = 18;
-    // per block, per slab, per column
-    std::vector<double> values(nb * count_ * c_columns, std::numeric_limits<double>::quiet_NaN());
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    BlockValues out;
+    out.names = {"phi",         "number_density_per_d2", "ux_d_per_t0",   "uz_d_per_t0",
+                 "dvx_rms_d_per_t0", "dvz_rms_d_per_t0",  "sigma_xx_Pw",   "sigma_zz_Pw",
+                 "sigma_xz_Pw", "sigma_zx_Pw",           "P_Pw",          "tau_Pw",
+                 "body_fx_Pw_per_d", "body_fz_Pw_per_d",  "gammadot_per_t0", "I",
+                 "mu",          "Y",                     "mean_diameter_d", "Z",
+                 "sliding_fraction"};
+    const std::size_t columns = out.names.size();
+    out.blocks = nb;
+    out.slabs = count_;
+    out.values.assign(nb * count_ * columns, nan);
     auto at = [&](std::size_t b, std::size_t k, std::size_t c) -> double& {
-        return values[(b * count_ + k) * c_columns + c];
+        return out.values[(b * count_ + k) * columns + c];
     };
     for (std::size_t b = 0; b < nb; ++b) {
         const double* block = &blockMeans_[b * count_ * c_fieldCount];
@@ -134,15 +145,15 @@ std::vector<ProfileColumn> SlabProfiles::columns(double muC, double density) con
             const double mass = f[c_mass];
             at(b, k, 0) = f[c_area] / slabArea;
             at(b, k, 1) = f[c_count] / slabArea;
-            const double ux = mass > 0 ? f[c_momentumX] / mass : std::numeric_limits<double>::quiet_NaN();
-            const double uz = mass > 0 ? f[c_momentumZ] / mass : std::numeric_limits<double>::quiet_NaN();
+            const double ux = mass > 0 ? f[c_momentumX] / mass : nan;
+            const double uz = mass > 0 ? f[c_momentumZ] / mass : nan;
             at(b, k, 2) = ux;
             at(b, k, 3) = uz;
             const double kxx = mass > 0 ? f[c_kinXX] - mass * ux * ux : 0;
             const double kzz = mass > 0 ? f[c_kinZZ] - mass * uz * uz : 0;
             const double kxz = mass > 0 ? f[c_kinXZ] - mass * ux * uz : 0;
-            at(b, k, 4) = mass > 0 ? std::sqrt(std::max(0.0, kxx / mass)) : std::numeric_limits<double>::quiet_NaN();
-            at(b, k, 5) = mass > 0 ? std::sqrt(std::max(0.0, kzz / mass)) : std::numeric_limits<double>::quiet_NaN();
+            at(b, k, 4) = mass > 0 ? std::sqrt(std::max(0.0, kxx / mass)) : nan;
+            at(b, k, 5) = mass > 0 ? std::sqrt(std::max(0.0, kzz / mass)) : nan;
             // Cauchy stress, tension positive: sigma_ij = -(1/A)(sum m u_i u_j + sum F_i r_j)
             at(b, k, 6) = -(kxx + f[c_contactXX]) / slabArea;
             at(b, k, 7) = -(kzz + f[c_contactZZ]) / slabArea;
@@ -152,33 +163,41 @@ std::vector<ProfileColumn> SlabProfiles::columns(double muC, double density) con
             at(b, k, 11) = at(b, k, 8);
             at(b, k, 12) = f[c_bodyX] / slabArea;
             at(b, k, 13) = f[c_bodyZ] / slabArea;
+            at(b, k, 18) = f[c_count] > 0 ? f[c_diameter] / f[c_count] : nan;
+            at(b, k, 19) = f[c_count] > 0 ? f[c_contactEnds] / f[c_count] : nan;
+            at(b, k, 20) = f[c_contactEnds] > 0 ? f[c_slidingEnds] / f[c_contactEnds] : nan;
         }
         for (std::size_t k = 0; k < count_; ++k) {
             // shear rate by central differences (one-sided at the ends)
             const std::size_t lo = k == 0 ? 0 : k - 1, hi = k + 1 == count_ ? k : k + 1;
             const double gammadot =
-                hi > lo ? (at(b, hi, 2) - at(b, lo, 2)) / (width_ * static_cast<double>(hi - lo))
-                        : std::numeric_limits<double>::quiet_NaN();
+                hi > lo ? (at(b, hi, 2) - at(b, lo, 2)) / (width_ * static_cast<double>(hi - lo)) : nan;
             const double pressure = at(b, k, 10), tau = at(b, k, 11);
             at(b, k, 14) = gammadot;
-            at(b, k, 15) = pressure > 0 ? std::abs(gammadot) / std::sqrt(pressure / density) : std::numeric_limits<double>::quiet_NaN();
-            at(b, k, 16) = pressure > 0 ? tau / pressure : std::numeric_limits<double>::quiet_NaN();
+            at(b, k, 15) = pressure > 0 ? std::abs(gammadot) / std::sqrt(pressure / density) : nan;
+            at(b, k, 16) = pressure > 0 ? tau / pressure : nan;
             at(b, k, 17) = at(b, k, 16) / muC;
         }
     }
-    std::vector<ProfileColumn> out(c_columns);
-    for (std::size_t c = 0; c < c_columns; ++c) {
-        out[c].name = names[c];
+    return out;
+}
+
+std::vector<ProfileColumn> SlabProfiles::columns(double muC, double density) const {
+    if (blocksDone_ < 2) throw std::runtime_error("profiles need at least 2 completed averaging blocks");
+    const BlockValues v = blockValues(muC, density);
+    std::vector<ProfileColumn> out(v.names.size());
+    for (std::size_t c = 0; c < v.names.size(); ++c) {
+        out[c].name = v.names[c];
         out[c].mean.assign(count_, std::numeric_limits<double>::quiet_NaN());
         out[c].error.assign(count_, std::numeric_limits<double>::quiet_NaN());
         for (std::size_t k = 0; k < count_; ++k) {
             double sum = 0, sum2 = 0;
             std::size_t n = 0;
-            for (std::size_t b = 0; b < nb; ++b) {
-                const double v = at(b, k, c);
-                if (!std::isfinite(v)) continue;
-                sum += v;
-                sum2 += v * v;
+            for (std::size_t b = 0; b < v.blocks; ++b) {
+                const double x = v.value(b, k, c);
+                if (!std::isfinite(x)) continue;
+                sum += x;
+                sum2 += x * x;
                 ++n;
             }
             if (n == 0) continue;

@@ -16,6 +16,8 @@ struct ContactSample {
     double dx, dz;
     double fx, fz;
     double zi, zj;
+    bool freeI = true, freeJ = true;  // whether each end is a free grain (it counts in that slab's Z)
+    bool sliding = false;             // at the Coulomb limit
 };
 
 // A body force acting on a grain during the sample.
@@ -51,10 +53,23 @@ public:
 
     // Means and block errors of every quantity: phi, number density, u_x, velocity
     // fluctuations, stresses (Cauchy, tension positive), P = -sigma_zz, tau = sigma_xz,
-    // body-force densities, and the derived gammadot, I, mu, Y (needs mu_c and rho).
+    // body-force densities, the derived gammadot, I, mu, Y (needs mu_c and rho), the grains' mean
+    // diameter, the contacts per grain Z and the fraction of contacts sliding.
     std::vector<ProfileColumn> columns(double muC, double density) const;
+    // The same quantities for each completed block on its own (the time-resolved profiles):
+    // value(b, k, c) of block b, slab k, column c; names() as in columns().
+    struct BlockValues {
+        std::vector<std::string> names;
+        std::size_t blocks = 0, slabs = 0;
+        std::vector<double> values;
+        double value(std::size_t b, std::size_t k, std::size_t c) const { return values[(b * slabs + k) * names.size() + c]; }
+    };
+    BlockValues blockValues(double muC, double density) const;
+    std::size_t samplesPerBlock() const { return samplesPerBlock_; }
+    std::size_t minimumBlocks() const { return blocks_; }
 
-    // Raw state, for checkpoints.
+    // Raw state, for checkpoints. Blocks keep closing after `blocks` (an adaptive run goes on):
+    // `blocks` is the least number the errors need.
     std::vector<double>& rawSums() { return sums_; }
     const std::vector<double>& rawSums() const { return sums_; }
     std::vector<double>& rawBlocks() { return blockMeans_; }
@@ -66,7 +81,8 @@ public:
     // Quantities accumulated per slab.
     enum Field : std::size_t {
         c_area, c_count, c_mass, c_momentumX, c_momentumZ, c_kinXX, c_kinZZ, c_kinXZ,
-        c_contactXX, c_contactZZ, c_contactXZ, c_contactZX, c_bodyX, c_bodyZ, c_fieldCount
+        c_contactXX, c_contactZZ, c_contactXZ, c_contactZX, c_bodyX, c_bodyZ, c_diameter, c_contactEnds,
+        c_slidingEnds, c_fieldCount
     };
 
 private:

@@ -27,7 +27,9 @@ add_library(dem2d_drivers STATIC
   run_command.cpp
   analyze_command.cpp
   run_session.cpp
+  ensemble_stats.cpp
   profile_sampling.cpp
+  profile_tables.cpp
   campaign/campaign_plan.cpp
   campaign/point_state.cpp
   campaign/campaign_table.cpp

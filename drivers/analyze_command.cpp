@@ -1,9 +1,11 @@
 // dem2d analyze: calibration fits across runs, then the linear and full non-local models per run.
 #include "analyze_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <sstream>
 #include <tuple>
 #include <filesystem>
 #include <limits>
@@ -18,7 +20,9 @@
 #include "analysis/profile_fits.hpp"
 #include "analysis/profile_table.hpp"
 #include "analysis/rheology_fits.hpp"
+#include "ensemble_stats.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
 #include "io/toml_output.hpp"
 #include "profile_loader.hpp"
 
@@ -54,7 +58,7 @@ RunData readRun(const std::string& directory) {
     for (const char* file : {"profile.toml", "summary.toml"})
         if (!fs::exists(dir / file))
             throw std::runtime_error(directory + ": no " + file + " (is this a finished dem2d run directory?)");
-    RunData run{dir, loadProfile((dir / "profile.toml").string(), {}), {}, {}};
+    RunData run{dir, loadProfile((dir / "profile.toml").string(), {}, ProfileReading::FinishedRun), {}, {}};
     try {
         run.summary = toml::parse_file((dir / "summary.toml").string());
     } catch (const toml::parse_error& e) {
@@ -553,6 +557,59 @@ void plot(const std::string& mode, const fs::path& target, bool enabled) {
 
 }  // namespace
 
+// The runs' realizations: runs whose resolved profiles differ only by seed, output directory and
+// starting state are one condition. Each run's numbers are its summary's and its analysis.toml's
+// (sections flattened as section.key).
+std::string ensemblesCsv(const std::vector<RunData>& runs) {
+    auto condition = [](const RunData& r) {
+        std::istringstream in(r.profile.resolvedToml);
+        std::string line, key;
+        while (std::getline(in, line))
+            if (!line.starts_with("seed ") && !line.starts_with("directory ") && !line.starts_with("initial_configuration "))
+                key += line + "\n";
+        return key;
+    };
+    std::vector<toml::table> tables(runs.size());
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+        tables[k] = runs[k].summary;
+        const fs::path analysis = runs[k].dir / "analysis.toml";
+        if (!fs::exists(analysis)) continue;
+        const toml::table a = toml::parse_file(analysis.string());
+        for (auto&& [section, node] : a)
+            if (const toml::table* sub = node.as_table())
+                for (auto&& [key, value] : *sub)
+                    if (value.is_number()) tables[k].insert(std::string(section.str()) + "." + std::string(key.str()), value);
+    }
+    std::vector<std::pair<std::string, std::vector<std::size_t>>> ensembles;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+        const std::string key = condition(runs[k]);
+        auto it = std::find_if(ensembles.begin(), ensembles.end(), [&](const auto& e) { return e.first == key; });
+        if (it == ensembles.end()) ensembles.push_back({key, {k}});
+        else it->second.push_back(k);
+    }
+    CsvTable table(ensembleColumns({{"ensemble", ""}, {"runs", ""}}), c_ensembleComment);
+    for (std::size_t e = 0; e < ensembles.size(); ++e) {
+        const auto& members = ensembles[e].second;
+        std::vector<const toml::table*> members_;
+        std::string names;
+        for (const std::size_t m : members) {
+            members_.push_back(&tables[m]);
+            names += (names.empty() ? "" : " ") + runs[m].dir.string();
+        }
+        // the observables: every number of the first run with an error, and every number the
+        // analysis adds (its sections)
+        std::vector<std::string> keys;
+        for (auto&& [key, value] : tables[members.front()]) {
+            const std::string k(key.str());
+            if (!value.is_number() || k.ends_with("_err")) continue;
+            if (tables[members.front()].contains(k + "_err") || k.find('.') != std::string::npos) keys.push_back(k);
+        }
+        for (const std::string& k : keys)
+            table.addRow(ensembleRow({static_cast<std::int64_t>(e), names}, k, ensembleStats(members_, k)));
+    }
+    return table.text();
+}
+
 int analyzeRuns(const AnalyzeOptions& options) {
     if (options.runDirectories.empty()) throw std::runtime_error("analyze: no run directory given");
     if (options.wallBoundary != "local" && options.wallBoundary != "measured" && options.wallBoundary != "no-flux")
@@ -579,6 +636,7 @@ int analyzeRuns(const AnalyzeOptions& options) {
             analyseShearCell(run, cal, options.wallBoundary, report);
             plot("run", run.dir, options.plots);
         }
+    writeFileAtomically((out / "ensembles.csv").string(), ensemblesCsv(runs));
     if (!options.quiet) {
         fmt::print("calibration: mu(I) from {}, nu from {}; written to {}\n", cal.muSource, cal.nuSource, out.string());
         if (cal.mu)

@@ -79,9 +79,29 @@ std::string where(const std::string& file, const toml::source_region& region) {
     return file + ":" + std::to_string(region.begin.line);
 }
 
+// Keys that profiles once had. A profile for a new run that sets one is refused by name with what
+// replaced it; the profile.toml of a finished run (dem2d analyze) or a checkpoint's profile ignores it.
+struct RetiredKey {
+    const char* key;
+    const char* replacement;
+};
+constexpr RetiredKey c_retiredKeys[] = {
+    {"lees_edwards.height_servo_rate",
+     "retired at 23b94f2 (issue 21): the height servo's response time is lees_edwards.servo_response (contact times), "
+     "its largest rate lees_edwards.servo_max_rate (shear rates)"},
+    {"lees_edwards.height_servo_interval",
+     "retired at 23b94f2 (issue 21): the height servo reads sigma_zz at every step, from the step's own sums"},
+};
+
+const RetiredKey* retiredKey(const std::string& dotted) {
+    for (const RetiredKey& r : c_retiredKeys)
+        if (dotted == r.key) return &r;
+    return nullptr;
+}
+
 class ProfileBuilder {
 public:
-    explicit ProfileBuilder(std::string sourceName) : source_(std::move(sourceName)) {
+    ProfileBuilder(std::string sourceName, ProfileReading reading) : source_(std::move(sourceName)), reading_(reading) {
         defaults_ = toml::parse(std::string_view(defaultProfileText()), std::string_view("defaults.toml"));
         resolved_ = defaults_;
         for (auto&& [section, table] : defaults_)
@@ -170,6 +190,10 @@ private:
     void assign(const std::string& section, const std::string& key, const toml::node& value, const std::string& loc) {
         const toml::table& defaultSection = *defaults_[section].as_table();
         const toml::node* wanted = defaultSection.get(key);
+        if (const RetiredKey* retired = wanted ? nullptr : retiredKey(section + "." + key)) {
+            if (reading_ == ProfileReading::NewRun) error(loc, section + "." + key + " was " + retired->replacement);
+            return;
+        }
         if (!wanted) {
             std::vector<std::string> keys;
             for (auto&& [k, v] : defaultSection) keys.emplace_back(k.str());
@@ -193,6 +217,7 @@ private:
     }
 
     std::string source_;
+    ProfileReading reading_;
     toml::table defaults_, resolved_;
     std::map<std::string, std::string> location_;
     std::vector<std::string> errors_;
@@ -359,8 +384,8 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
 }  // namespace
 
 RunProfile loadProfileFromString(const std::string& text, const std::string& sourceName,
-                                 const std::vector<std::string>& overrides) {
-    ProfileBuilder builder(sourceName);
+                                 const std::vector<std::string>& overrides, ProfileReading reading) {
+    ProfileBuilder builder(sourceName, reading);
     builder.mergeFile(text);
     for (const auto& o : overrides) builder.applyOverride(o);
     // every problem at once: keys refused while merging keep their defaults, so the checks of
@@ -375,12 +400,12 @@ RunProfile loadProfileFromString(const std::string& text, const std::string& sou
     return profile;
 }
 
-RunProfile loadProfile(const std::string& path, const std::vector<std::string>& overrides) {
+RunProfile loadProfile(const std::string& path, const std::vector<std::string>& overrides, ProfileReading reading) {
     std::ifstream in(path);
     if (!in) throw ProfileError(path + ": cannot open the profile");
     std::stringstream text;
     text << in.rdbuf();
-    return loadProfileFromString(text.str(), path, overrides);
+    return loadProfileFromString(text.str(), path, overrides, reading);
 }
 
 }  // namespace dem2d

@@ -18,11 +18,17 @@ public:
 // The embedded profiles/defaults.toml.
 const std::string& defaultProfileText();
 
+// What a profile is read for: a new run refuses keys that were retired (naming what replaced them);
+// the profile of a finished run, read back to analyse it, ignores them.
+enum class ProfileReading { NewRun, FinishedRun };
+
 // overrides are "section.key=value" strings (value in TOML syntax; a bare string is accepted).
-RunProfile loadProfile(const std::string& path, const std::vector<std::string>& overrides = {});
+RunProfile loadProfile(const std::string& path, const std::vector<std::string>& overrides = {},
+                       ProfileReading reading = ProfileReading::NewRun);
 
 // Same, from text (sourceName is used in messages).
 RunProfile loadProfileFromString(const std::string& text, const std::string& sourceName,
-                                 const std::vector<std::string>& overrides = {});
+                                 const std::vector<std::string>& overrides = {},
+                                 ProfileReading reading = ProfileReading::NewRun);
 
 }  // namespace dem2d

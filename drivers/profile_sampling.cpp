@@ -1,6 +1,8 @@
 // Contact and body-force samples for the slab profiles.
 #include "profile_sampling.hpp"
 
+#include <cmath>
+
 #include "kernels/contact_law.hpp"
 
 namespace dem2d {
@@ -19,7 +21,17 @@ void sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) 
         double xi = pairs.xi[p];
         const PairForce<double> f = hookeContact<friction>(sim.contact(), pair, xi, 0.0);
         if (f.overlap <= 0) continue;
-        out.push_back({pair.dx, pair.dz, f.fx, f.fz, s.z[i], s.z[j]});
+        ContactSample c{pair.dx, pair.dz, f.fx, f.fz, s.z[i], s.z[j]};
+        c.freeI = s.kind[i] == GrainKind::Free;
+        c.freeJ = s.kind[j] == GrainKind::Free;
+        if constexpr (friction == Friction::Coulomb) {
+            // at the Coulomb limit: |F_t| = f F_n up to the rounding of the spring's rescaling
+            const double dist = std::sqrt(pair.dx * pair.dx + pair.dz * pair.dz);
+            const double nx = pair.dx / dist, nz = pair.dz / dist;
+            const double fn = f.fx * nx + f.fz * nz, ft = f.fz * nx - f.fx * nz;
+            c.sliding = fn > 0 && std::abs(ft) >= sim.contact().friction * fn * (1 - 1e-9);
+        }
+        out.push_back(c);
     }
 }
 

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "analysis/blocking_analysis.hpp"
+#include "analysis/stationarity.hpp"
 #include "core/observables.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
@@ -24,6 +25,7 @@
 #include "io/toml_output.hpp"
 #include "profile_loader.hpp"
 #include "profile_sampling.hpp"
+#include "profile_tables.hpp"
 #include "progress_meter.hpp"
 #include "version.hpp"
 
@@ -208,6 +210,12 @@ void RunSession::checkTargetObservable() const {
                                 " scene has no such observable (it has: " + names + ")");
 }
 
+std::size_t RunSession::trendBlocks() const {
+    // the profiles' blocks (an adaptive run adds some), at least measure.blocks
+    const std::size_t profileBlocks = measured_.profiles ? measured_.profiles->completedBlocks() : 0;
+    return std::max(measured_.blocks, profileBlocks);
+}
+
 std::string RunSession::adaptiveVerdict(bool& met) const {
     // met: the target is reached (precision, steadiness, strain); the text says what is missing
     const MeasureSettings& ms = profile_.measure;
@@ -218,12 +226,15 @@ std::string RunSession::adaptiveVerdict(bool& met) const {
     const BlockingEstimate first = blockingAnalysis(std::span(series).first(half));
     const BlockingEstimate second = blockingAnalysis(std::span(series).subspan(half));
     const bool steady = std::abs(first.mean - second.mean) < 3 * std::hypot(first.error, second.error);
+    const Trend trend = trendOfSeries(series, trendBlocks(), measured_.sampleTime);
     const double strain = scene_->regionStrain(*sim_, measured_);
     std::string missing;
     if (!b.converged) missing += "too few samples for a blocking error; ";
     if (!(relative <= ms.targetRelativeError))
         missing += fmt::format("relative error {:.3g} > {:.3g}; ", relative, ms.targetRelativeError);
     if (!steady) missing += fmt::format("halves differ ({:.4g} vs {:.4g}); ", first.mean, second.mean);
+    if (!trend.stationary())
+        missing += fmt::format("drifts by {:.3g} of its mean ({:.2g} sigma); ", trend.relativeDrift(), trend.sigma());
     if (strain < ms.minStrain) missing += fmt::format("region strain {:.3g} < {:.3g}; ", strain, ms.minStrain);
     met = missing.empty();
     return missing.empty() ? "target met" : missing.substr(0, missing.size() - 2);
@@ -309,20 +320,12 @@ void RunSession::writeOutputs(const std::string& status) const {
 
     if (measured_.profilesReady()) {
         const SlabProfiles& profiles = *measured_.profiles;
-        const auto columns = profiles.columns(scene_->muC(), profile_.scene.grainMass / (std::numbers::pi / 4));
-        std::string csv = "# dem2d profiles: slab means with standard errors over " +
-                          std::to_string(profiles.completedBlocks()) +
-                          " blocks; z from the cell middle; stresses Cauchy (tension positive), P = -sigma_zz, "
-                          "tau = sigma_xz; column units after the last underscore (Pw = P_w, d, t0); "
-                          "I, mu, Y reduced\nz_d";
-        for (const auto& c : columns) csv += "," + c.name + "," + c.name + "_err";
-        csv += "\n";
-        for (std::size_t k = 0; k < profiles.slabCount(); ++k) {
-            csv += fmt::format("{:.6g}", profiles.slabCentre(k));
-            for (const auto& c : columns) csv += fmt::format(",{:.8g},{:.8g}", c.mean[k], c.error[k]);
-            csv += "\n";
-        }
-        writeFileAtomically((dir_ / "profiles.csv").string(), csv);
+        const double density = profile_.scene.grainMass / (std::numbers::pi / 4);
+        writeFileAtomically((dir_ / "profiles.csv").string(), profilesCsv(profiles, scene_->muC(), density));
+        const double blockTime = static_cast<double>(profiles.samplesPerBlock()) * measured_.sampleTime;
+        writeFileAtomically((dir_ / "profiles_blocks.csv").string(),
+                            blockProfilesCsv(profiles, scene_->muC(), density,
+                                             static_cast<double>(transientEnd_) * sim.dt(), blockTime));
     }
     writeFileAtomically((dir_ / "summary.toml").string(), summary(status));
 
@@ -374,19 +377,30 @@ std::string RunSession::summary(const std::string& status) const {
     }
     if (const std::vector<double>& peaks = measured_.at("overlap_max"); !peaks.empty())
         t.insert("overlap_peak", significant(*std::max_element(peaks.begin(), peaks.end()), 6));
-    // steady state: the scene's steadiness observable (a shear stress) agrees between the first and
-    // second half of the measurement within 3 sigma
+    // steady state: the judged observable (the adaptive target, else the scene's steadiness
+    // observable) agrees between the first and second half of the measurement within 3 sigma, and
+    // has no trend across the blocks at 2 sigma (analysis/stationarity.hpp)
     const Measurements& m = measured_;
-    const std::vector<double>& shearSeries = m.at(scene_->steadyObservable());
-    if (shearSeries.size() >= 2 * m.blocks) {
-        const std::size_t half = shearSeries.size() / 2;
+    const std::string judged = profile_.measure.adaptive() ? profile_.measure.targetObservable : scene_->steadyObservable();
+    const std::vector<double>& judgedSeries = m.at(judged);
+    if (judgedSeries.size() >= 2 * m.blocks) {
+        const std::size_t half = judgedSeries.size() / 2;
         const std::size_t halfBlocks = std::max<std::size_t>(2, m.blocks / 2);
-        const auto middle = shearSeries.begin() + static_cast<std::ptrdiff_t>(half);
-        const MeanError first = blockAverage(std::vector<double>(shearSeries.begin(), middle), halfBlocks);
-        const MeanError second = blockAverage(std::vector<double>(middle, shearSeries.end()), halfBlocks);
-        t.insert("steady_state", std::abs(first.mean - second.mean) < 3 * std::hypot(first.error, second.error));
-        t.insert("shear_stress_first_half_Pw", significant(first.mean, 6));
-        t.insert("shear_stress_second_half_Pw", significant(second.mean, 6));
+        const auto middle = judgedSeries.begin() + static_cast<std::ptrdiff_t>(half);
+        const MeanError first = blockAverage(std::vector<double>(judgedSeries.begin(), middle), halfBlocks);
+        const MeanError second = blockAverage(std::vector<double>(middle, judgedSeries.end()), halfBlocks);
+        const bool halvesAgree = std::abs(first.mean - second.mean) < 3 * std::hypot(first.error, second.error);
+        const Trend trend = trendOfSeries(judgedSeries, trendBlocks(), m.sampleTime);
+        std::string reason;
+        if (!halvesAgree) reason += fmt::format("its halves differ ({:.4g} vs {:.4g}); ", first.mean, second.mean);
+        if (!trend.stationary())
+            reason += fmt::format("it drifts by {:.3g} of its mean over the measurement ({:.2g} sigma); ",
+                                  trend.relativeDrift(), trend.sigma());
+        t.insert("steady_state", reason.empty());
+        t.insert("steady_observable", judged);
+        if (!reason.empty()) t.insert("steady_state_failed", judged + ": " + reason.substr(0, reason.size() - 2));
+        t.insert("judged_first_half", significant(first.mean, 6));
+        t.insert("judged_second_half", significant(second.mean, 6));
     }
     scene_->summarize(sim, m, t);
     // every observable with its blocking error (honest for correlated samples; the block errors
@@ -400,6 +414,18 @@ std::string RunSession::summary(const std::string& status) const {
         blocking.insert(name + "_reliable", b.converged);
     }
     t.insert("blocking", std::move(blocking));
+    // every observable's linear trend across the blocks (slope per t0 with its error, and the drift
+    // over the measurement relative to the mean): what is steady and what still drifts
+    toml::table trends;
+    for (const auto& [name, values] : m.series) {
+        const Trend trend = trendOfSeries(values, trendBlocks(), m.sampleTime);
+        if (!trend.defined()) continue;
+        insertMeasured(trends, name + "_slope_per_t0", trend.slope, trend.slopeError);
+        trends.insert(name + "_relative_drift", significant(trend.relativeDrift(), 3));
+        trends.insert(name + "_stationary", trend.stationary());
+    }
+    trends.insert("blocks", static_cast<std::int64_t>(trendBlocks()));
+    t.insert("trend", std::move(trends));
     if (profile_.measure.adaptive() && !m.at(profile_.measure.targetObservable).empty()) {
         bool met = false;
         toml::table adaptive;
@@ -452,6 +478,8 @@ void RunSession::writeCheckpoint() const {
         w.putArray("profiles.blocks", p.rawBlocks());
         w.put<std::uint64_t>("profiles.samples_in_block", p.rawSamplesInBlock());
         w.put<std::uint64_t>("profiles.blocks_done", p.completedBlocks());
+        // an adaptive run's end moves: the block length is the one its first sample fixed
+        w.put<std::uint64_t>("profiles.samples_per_block", p.samplesPerBlock());
     }
     writeCheckpointFile((dir_ / "checkpoint.dem2d").string(), w);
 }
@@ -486,9 +514,8 @@ void RunSession::loadCheckpoint() {
     if (r.get<bool>("profiles.present")) {
         const double zMin = r.get<double>("profiles.z_min"), width = r.get<double>("profiles.slab_width");
         const auto count = r.get<std::uint64_t>("profiles.slab_count");
-        const std::uint64_t totalSamples =
-            (measureEnd_ - transientEnd_) / static_cast<std::uint64_t>(profile_.measure.sampleInterval);
-        m.profiles.emplace(zMin, width, count, sim_->box().lx, m.blocks, std::max<std::size_t>(1, totalSamples / m.blocks));
+        const auto perBlock = r.get<std::uint64_t>("profiles.samples_per_block");
+        m.profiles.emplace(zMin, width, count, sim_->box().lx, m.blocks, std::max<std::uint64_t>(1, perBlock));
         const std::size_t sums = m.profiles->rawSums().size();
         r.getArray("profiles.sums", m.profiles->rawSums());
         r.getArray("profiles.blocks", m.profiles->rawBlocks());

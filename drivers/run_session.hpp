@@ -39,9 +39,11 @@ private:
     void reportProgress(std::chrono::steady_clock::time_point begin, std::uint64_t firstStep);
     // Refuses (std::invalid_argument) a measure.target_observable the scene does not sample.
     void checkTargetObservable() const;
-    // Whether an adaptive run's target is met (precision, steady halves, region strain), and the
-    // text of what is missing.
+    // Whether an adaptive run's target is met (precision, steady halves, no trend across blocks,
+    // region strain), and the text of what is missing.
     std::string adaptiveVerdict(bool& met) const;
+    // blocks the trend tests cut a series into
+    std::size_t trendBlocks() const;
     void writeCheckpoint() const;
     void loadCheckpoint();
     void writeOutputs(const std::string& status) const;

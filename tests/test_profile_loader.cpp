@@ -226,4 +226,23 @@ TEST_SUITE("unit") {
                                     {"lees_edwards.inertial_number=1.0", "measure.transient=1.0"})
                   .warnings.empty());
     }
+
+    TEST_CASE("a retired key is refused for a new run with what replaced it, and ignored in a finished run's profile") {
+        const std::string old = "[lees_edwards]\nheight_servo_rate = 0.05\nheight_servo_interval = 10\n";
+        try {
+            loadProfileFromString(old, "old.toml");
+            FAIL("a retired key was accepted for a new run");
+        } catch (const ProfileError& e) {
+            const std::string what = e.what();
+            CHECK(what.find("old.toml:2: lees_edwards.height_servo_rate was retired") != std::string::npos);
+            CHECK(what.find("lees_edwards.servo_response") != std::string::npos);
+            CHECK(what.find("old.toml:3: lees_edwards.height_servo_interval was retired") != std::string::npos);
+        }
+        const RunProfile p = loadProfileFromString(old, "old.toml", {}, ProfileReading::FinishedRun);
+        CHECK(p.leesEdwards.servoResponse == 0.2);  // the default: the old keys meant nothing to it
+        // an unknown key is still unknown in a finished run's profile
+        CHECK_THROWS_AS(loadProfileFromString("[lees_edwards]\nheight_servo_speed = 1\n", "x.toml", {},
+                                              ProfileReading::FinishedRun),
+                        ProfileError);
+    }
 }

@@ -2,10 +2,13 @@
 #include "campaign_table.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include <fmt/format.h>
 
+#include "ensemble_stats.hpp"
+#include "io/csv_table.hpp"
 #include "point_state.hpp"
 
 namespace dem2d {
@@ -78,6 +81,63 @@ std::string campaignTable(const CampaignPlan& plan, const std::filesystem::path&
         out += "\n";
     }
     return out;
+}
+
+namespace {
+
+// The observables of a plan, or every summary value with an error in any of the states.
+std::vector<std::string> observablesOf(const CampaignPlan& plan, const std::vector<PointState>& states) {
+    if (!plan.observables.empty()) return plan.observables;
+    std::set<std::string> found;
+    for (const PointState& s : states)
+        for (auto&& [key, value] : s.summary) {
+            const std::string k(key.str());
+            if (!k.ends_with("_err") && s.summary.contains(k + "_err")) found.insert(k);
+        }
+    return {found.begin(), found.end()};
+}
+
+}  // namespace
+
+std::string ensembleTable(const CampaignPlan& plan, const std::filesystem::path& directory) {
+    std::vector<PointState> states;
+    for (const CampaignPoint& p : plan.points) {
+        try {
+            states.push_back(inspectPoint(directory / p.path()));
+        } catch (const std::exception&) {
+            states.emplace_back();
+        }
+    }
+    const std::vector<std::string> observables = observablesOf(plan, states);
+    // ensembles in the order their first point appears: (group, parameters without the seed)
+    std::vector<std::pair<std::string, std::vector<std::size_t>>> ensembles;
+    for (std::size_t k = 0; k < plan.points.size(); ++k) {
+        const CampaignPoint& p = plan.points[k];
+        std::string key = p.group;
+        for (const auto& [name, value] : p.parameters) key += "|" + name + "=" + value;
+        auto it = std::find_if(ensembles.begin(), ensembles.end(), [&](const auto& e) { return e.first == key; });
+        if (it == ensembles.end()) ensembles.push_back({key, {k}});
+        else it->second.push_back(k);
+    }
+    CsvTable table(ensembleColumns({{"group", ""}, {"parameters", ""}, {"seeds", ""}, {"done", ""}, {"steady", ""}}),
+                   c_ensembleComment);
+    for (const auto& [key, members] : ensembles) {
+        const CampaignPoint& first = plan.points[members.front()];
+        std::string parameters, seeds;
+        for (const auto& [name, value] : first.parameters) parameters += (parameters.empty() ? "" : " ") + name + "=" + value;
+        std::vector<const toml::table*> done;
+        std::int64_t steady = 0;
+        for (const std::size_t m : members) {
+            seeds += (seeds.empty() ? "" : " ") + std::to_string(plan.points[m].seed);
+            if (states[m].status != PointStatus::Done) continue;
+            done.push_back(&states[m].summary);
+            steady += states[m].summary["steady_state"].value_or(false) ? 1 : 0;
+        }
+        for (const std::string& o : observables)
+            table.addRow(ensembleRow({first.group, parameters, seeds, static_cast<std::int64_t>(done.size()), steady}, o,
+                                     ensembleStats(done, o)));
+    }
+    return table.text();
 }
 
 }  // namespace dem2d

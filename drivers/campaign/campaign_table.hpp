@@ -14,4 +14,11 @@ namespace dem2d {
 // (key_err_blocking, honest for correlated samples).
 std::string campaignTable(const CampaignPlan& plan, const std::filesystem::path& directory);
 
+// ensembles.csv: the points that differ only by their seed, grouped (one row per group and
+// parameter set): how many realizations are done (and steady), and for each observable the
+// realization mean, standard deviation and standard error next to the root mean square of the runs'
+// own errors (blocking where the summary has it) and their ratio spread / own error -- an error bar
+// that holds across realizations is the standard error, not a run's own.
+std::string ensembleTable(const CampaignPlan& plan, const std::filesystem::path& directory);
+
 }  // namespace dem2d

@@ -111,6 +111,7 @@ public:
                     Child c = running[k];
                     running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
                     const Outcome outcome = finished(c, status);
+                    writeTable();  // the tables follow the campaign point by point
                     if (outcome == Outcome::Relaunched) {
                         running.push_back(c);
                     } else if (outcome == Outcome::Next) {
@@ -146,6 +147,7 @@ public:
 
     void writeTable() const {
         writeFileAtomically((out_ / "campaign.csv").string(), campaignTable(plan_, out_));
+        writeFileAtomically((out_ / "ensembles.csv").string(), ensembleTable(plan_, out_));
     }
 
     int failures() const { return failures_; }

@@ -3,6 +3,7 @@
 add_library(dem2d_io STATIC
   atomic_file.cpp
   configuration_file.cpp
+  csv_table.cpp
   lammps_data_file.cpp
   checkpoint_file.cpp
   simulation_checkpoint.cpp

@@ -11,7 +11,9 @@
 
 #include <fmt/format.h>
 
+#include "analysis/block_estimators.hpp"
 #include "analysis/profile_fits.hpp"
+#include "analysis/stationarity.hpp"
 #include "io/toml_output.hpp"
 
 namespace dem2d {
@@ -316,7 +318,21 @@ void ShearCellScene::summarize(const Simulation&, const Measurements& m, toml::t
     const double top = z.back(), bottom = z.front();
     value("gammadot_b_top_per_t0", valueWhereCrossing(z, gd.mean, Y.mean, 1.0, top - 1.0, 0.0));
     value("gammadot_b_bottom_per_t0", valueWhereCrossing(z, gd.mean, Y.mean, 1.0, bottom + 1.0, 0.0));
-    summarizeBand(z, Y, gd, out);
+    // the time-resolved profiles: the middle of the bulk (outside the band), block by block, with
+    // its trend (a compacting middle slows the creep long after the band looks steady)
+    const SlabProfiles::BlockValues blocks = profiles.blockValues(cell.muC, profile_.scene.grainMass / (std::numbers::pi / 4));
+    const double blockTime = static_cast<double>(profiles.samplesPerBlock()) * m.sampleTime;
+    const std::vector<double> phiMiddle =
+        windowMeanPerBlock(blocks, columnIndex(blocks, "phi"), z, bandEdge, 0.5 * (cell.hB + cell.hM) + cell.hM);
+    insertBlockMeasure(out, "phi_middle", phiMiddle, blockTime);
+    summarizeBand(z, Y, gd, blocks, blockTime, out);
+}
+
+void insertBlockMeasure(toml::table& out, const std::string& key, const std::vector<double>& perBlock, double blockTime) {
+    const MeanError v = meanOverBlocks(perBlock);
+    insertMeasured(out, key, v.mean, v.error);
+    const Trend trend = trendOfBlockMeans(perBlock, blockTime);
+    if (trend.defined()) insertMeasured(out, key + "_slope_per_t0", trend.slope, trend.slopeError);
 }
 
 }  // namespace dem2d

@@ -27,6 +27,10 @@ struct GeneratedShearCell {
 // Each wall is loaded by P_w L_x toward the grains and driven along x.
 GeneratedShearCell buildShearCell(const RunProfile& profile, Random& random);
 
+// Writes key (mean over the blocks with its standard error) and key_slope_per_t0 (the trend across
+// the blocks, with its error) of a per-block estimator into a summary.
+void insertBlockMeasure(toml::table& out, const std::string& key, const std::vector<double>& perBlock, double blockTime);
+
 class ShearCellScene : public Scene {
 public:
     explicit ShearCellScene(const RunProfile& profile);
@@ -65,9 +69,11 @@ protected:
     virtual bool hasBand() const { return false; }
     // The observable of regionStrain: the bulk's middle here, the band in the micro-rheometer.
     virtual const char* regionObservable() const { return "gammadot_mid_per_t0"; }
-    // Entries of the band (micro-rheometer) from the measured profiles.
+    // Entries of the band (micro-rheometer) from the measured profiles and the time-resolved ones
+    // (blocks of blockTime t0).
     virtual void summarizeBand(const std::vector<double>& /*z*/, const ProfileColumn& /*Y*/,
-                               const ProfileColumn& /*gammadot*/, toml::table&) const {}
+                               const ProfileColumn& /*gammadot*/, const SlabProfiles::BlockValues& /*blocks*/,
+                               double /*blockTime*/, toml::table&) const {}
 
 private:
     void attachStages(Simulation& sim, const WallPair& walls, const SceneState& carried);
