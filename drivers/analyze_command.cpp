@@ -41,6 +41,8 @@ struct RunData {
     bool isLeesEdwards() const { return profile.scene.type == "lees_edwards"; }
     bool isShearCell() const { return profile.scene.type == "shear_cell" || profile.scene.type == "microrheometer"; }
     bool hasBand() const { return profile.scene.type == "microrheometer"; }
+    // no band, or a band whose lines exert nothing (Y_m = Y_b): the bulk's profile is one sinh
+    bool uniformBulk() const { return !hasBand() || profile.shearCell.yieldBand == profile.shearCell.yieldBulk; }
     double number(const std::string& key) const { return summary[key].value<double>().value_or(c_nan); }
     double requireNumber(const std::string& key) const {
         const double v = number(key);
@@ -151,6 +153,8 @@ void fitLeesEdwards(const std::vector<RunData>& runs, Calibration& cal, const fs
 std::vector<EllPoint> measureEllPoints(const std::vector<RunData>& runs, const Calibration& cal) {
     std::vector<EllPoint> points;
     for (const auto& r : runs) {
+        // the calibration's cells: no band (a micro-rheometer at Y_m = Y_b reports its ell in its
+        // analysis.toml, but does not move nu)
         if (!r.isShearCell() || r.hasBand()) continue;
         const auto& sc = r.profile.shearCell;
         const double window = sc.hB + sc.hM - 1.0;  // as the run's own summary
@@ -359,6 +363,14 @@ std::string analyseShearCell(const RunData& run, const Calibration& cal, const s
             linear.insert("none", "|Y_b| >= 1: the bulk flows (ell diverges at yield)");
         }
     } else {
+        if (run.uniformBulk()) {
+            const SinhProfileFit fit = fitSinhProfile(z, ux, uxErr, -window, window);
+            if (fit.converged) {
+                insertMeasured(measured, "ell_d", fit.ell, fit.ellError);
+                measured.insert("ell_fit_chi2_per_dof", significant(fit.chi2PerDof, 3));
+                value(measured, "ell_fit_window_d", window);
+            }
+        }
         const double ym = run.requireNumber("yield_band_measured") * scale;
         // each side's model fit of the measured shear rate (block errors of gammadot itself, which
         // a common drift of u_x does not inflate): in the band gammadot = c cosh(z/ell_m); in the

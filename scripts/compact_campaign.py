@@ -8,10 +8,13 @@ Copied: plan.toml, campaign.csv, and for every point of campaign.csv whose summa
 "completed" (the sweep's own test of done; campaign.csv is written when a sweep starts and ends, so
 a running sweep's table may be behind; an interrupted or pending point is not a result) its
 point.toml, profile.toml,
-profiles.csv and summary.toml; for the last done point of each group that still has points to
-run (where an unfinished continuation chain resumes from) its final.config too. Any other
-final.config left in DESTINATION by an earlier copy is removed (only an unfinished chain's end is
-needed, and each is ~0.3 MB). Nothing else (checkpoints, snapshots, time series) is copied."""
+profiles.csv and summary.toml; the final.config of every done point that an unfinished point starts
+from (plan.toml's starts_from; for plans written before it, the last done point of each group that
+still has points to run: where an unfinished continuation chain resumes from). Any other
+final.config left in DESTINATION by an earlier copy is removed (each is ~0.3 MB). A point's
+time-resolved profiles (profiles_blocks.csv, MBs) are not copied: blocks.csv, the per-block band
+and bulk estimators derived from them (python -m dem2d.time_resolved), is. Nothing else (checkpoints, snapshots,
+time series) is copied."""
 import csv
 import os
 import shutil
@@ -41,11 +44,15 @@ def main():
         shutil.copy2(os.path.join(source, name), os.path.join(destination, name))
     with open(table) as f:
         rows = list(csv.DictReader(f))
-    last_done, unfinished, copied = {}, set(), 0
+    with open(os.path.join(source, "plan.toml"), "rb") as f:
+        pairs = tomllib.load(f).get("starts_from")  # [point, the point it starts from]
+    starts_from = None if pairs is None else dict(pairs)
+    last_done, unfinished, copied, pending = {}, set(), 0, set()
     for row in rows:
         src = os.path.join(source, row["group"], row["point"])
         if not completed(src):
             unfinished.add(row["group"])
+            pending.add(f"{row['group']}/{row['point']}")
             continue
         dst = os.path.join(destination, row["group"], row["point"])
         missing = [n for n in POINT_FILES if not os.path.exists(os.path.join(src, n))]
@@ -54,20 +61,36 @@ def main():
         os.makedirs(dst, exist_ok=True)
         for name in POINT_FILES:
             shutil.copy2(os.path.join(src, name), os.path.join(dst, name))
+        blocks = os.path.join(src, "profiles_blocks.csv")
+        if os.path.exists(blocks):
+            write_block_estimators(src, os.path.join(dst, "blocks.csv"))
         last_done[row["group"]] = row["point"]
         copied += 1
-    for group, point in last_done.items():
-        keep = point if group in unfinished else None
-        for other in os.listdir(os.path.join(destination, group)):
-            stale = os.path.join(destination, group, other, "final.config")
-            if other != keep and os.path.exists(stale):
-                os.remove(stale)
-        if keep is None:
+    if starts_from is not None:
+        keep = {starts_from[p] for p in pending if p in starts_from}
+    else:
+        keep = {f"{g}/{p}" for g, p in last_done.items() if g in unfinished}
+    for group in {row["group"] for row in rows}:
+        group_dir = os.path.join(destination, group)
+        if not os.path.isdir(group_dir):
             continue
-        shutil.copy2(os.path.join(source, group, point, "final.config"),
-                     os.path.join(destination, group, point, "final.config"))
-    print(f"{destination}: {copied} done point(s) of {len(rows)}; unfinished chains resume from "
-          + (", ".join(f"{g}/{p}" for g, p in last_done.items() if g in unfinished) or "none"))
+        for other in os.listdir(group_dir):
+            stale = os.path.join(group_dir, other, "final.config")
+            if f"{group}/{other}" not in keep and os.path.exists(stale):
+                os.remove(stale)
+    for path in sorted(keep):
+        src = os.path.join(source, path, "final.config")
+        if os.path.exists(src):
+            shutil.copy2(src, os.path.join(destination, path, "final.config"))
+    print(f"{destination}: {copied} done point(s) of {len(rows)}; unfinished points resume from "
+          + (", ".join(sorted(keep)) or "none"))
+
+
+def write_block_estimators(run_dir, path):
+    """blocks.csv of a run: its per-block estimators (python -m dem2d.time_resolved)."""
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
+    from dem2d import time_resolved  # noqa: E402
+    time_resolved.write_blocks_csv(run_dir, path)
 
 
 if __name__ == "__main__":

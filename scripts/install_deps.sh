@@ -8,7 +8,8 @@ packages=(
   libeigen3-dev libxsimd-dev xtl-dev
   doctest-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev
-  python3-numpy python3-matplotlib
+  python3-numpy python3-matplotlib python3-scipy
+  python3-pytest mypy python3-ase python3-vtk9  # the Python package's tests (python/)
   chromium  # the dashboard's browser test
 )
 if [ "${1:-}" = "--fuzz" ]; then

@@ -92,6 +92,44 @@ mode = "zipped"
         CHECK(loadCampaign(file).fingerprint == plan.fingerprint);  // the same plan every time
     }
 
+    TEST_CASE("a start_from group starts each of its points from an earlier point's state, after it in its task") {
+        const fs::path file = campaignFile("start-from", R"(
+[campaign]
+name = "start-from"
+[[group]]
+name = "base"
+base = "cell.toml"
+[group.axes]
+"shear_cell.yield_bulk" = [0.7, 0.8]
+[[group]]
+name = "switch"
+base = "cell.toml"
+start_from = "base/yield_bulk0.8"
+[group.axes]
+"shear_cell.yield_band" = [-0.5, 0.5]
+)");
+        const CampaignPlan plan = loadCampaign(file);
+        REQUIRE(plan.points.size() == 4);
+        REQUIRE(plan.tasks.size() == 2);  // no task of its own: the switch points follow their source
+        const CampaignTask& task = plan.tasks[1];
+        REQUIRE(task.points.size() == 3);
+        CHECK(plan.points[task.points[0]].path() == "base/yield_bulk0.8");
+        for (const std::size_t k : {task.points[1], task.points[2]}) {
+            CHECK(plan.points[k].group == "switch");
+            CHECK(plan.points[k].previous == "base/yield_bulk0.8");
+            CHECK(plan.points[k].profile.scene.initialConfiguration == "base/yield_bulk0.8/final.config");
+        }
+        const fs::path bad = campaignFile("start-from-bad", R"(
+[campaign]
+name = "start-from-bad"
+[[group]]
+name = "switch"
+base = "cell.toml"
+start_from = "base/nowhere"
+)");
+        CHECK(refusal(bad).find("start_from = 'base/nowhere' is not a point of an earlier group") != std::string::npos);
+    }
+
     TEST_CASE("bad campaigns are refused whole, every problem with the file and line") {
         const std::string message = refusal(campaignFile("bad", R"(
 [campaign]

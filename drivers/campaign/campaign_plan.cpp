@@ -140,7 +140,7 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
         if (!group) continue;
         const std::string where = fmt::format("[[group]] {}", g + 1);
         const std::size_t errorsBefore = reader.errorCount();
-        reader.onlyKeys(*group, {"name", "base", "tier", "mode", "seeds", "continue_along", "axes", "set", "point"}, where);
+        reader.onlyKeys(*group, {"name", "base", "tier", "mode", "seeds", "continue_along", "start_from", "axes", "set", "point"}, where);
         const std::string name = (*group)["name"].value_or(fmt::format("group{}", g + 1));
         if (!groupNames.insert(name).second) reader.error(group, "two groups are named '" + name + "'");
         const std::optional<std::string> base = (*group)["base"].value<std::string>();
@@ -192,6 +192,22 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
                     reader.error(fmt::format("{}: zipped axes must have equal lengths ('{}' has {}, '{}' has {})", where,
                                              axes.front().key, axes.front().values.size(), axis.key, axis.values.size()));
         const std::string along = (*group)["continue_along"].value_or(std::string());
+        // start_from = "group/point": every point of this group starts from that earlier point's final
+        // state, and runs after it in its task (a protocol switch from one state)
+        const std::string startFrom = (*group)["start_from"].value_or(std::string());
+        std::size_t sourceTask = 0;
+        if (!startFrom.empty()) {
+            const auto source = std::find_if(plan.points.begin(), plan.points.end(),
+                                             [&](const CampaignPoint& q) { return q.path() == startFrom; });
+            if (source == plan.points.end())
+                reader.error(group->get("start_from"), "start_from = '" + startFrom + "' is not a point of an earlier group");
+            else if (!along.empty())
+                reader.error(group->get("start_from"), "a group has either start_from or continue_along, not both");
+            else
+                for (std::size_t t = 0; t < plan.tasks.size(); ++t)
+                    for (const std::size_t q : plan.tasks[t].points)
+                        if (plan.points[q].path() == startFrom) sourceTask = t;
+        }
         if (!along.empty() && std::none_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == along; }))
             reader.error(group->get("continue_along"), "continue_along = '" + along + "' is not one of the group's axes");
         // the continuation axis varies fastest, so that a chain's points are consecutive
@@ -279,14 +295,21 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
                     point.previous = previous.path();
                     point.overrides.push_back("scene.initial_configuration=" + previous.path() + "/final.config");
                 }
+                if (!startFrom.empty()) {
+                    point.previous = startFrom;
+                    point.overrides.push_back("scene.initial_configuration=" + startFrom + "/final.config");
+                }
                 point.overrides.insert(point.overrides.end(), extraOverrides.begin(), extraOverrides.end());
                 try {
                     point.profile = loadProfile(basePath.string(), point.overrides);
                 } catch (const ProfileError& e) {
                     reader.error(fmt::format("point {}/{} has an invalid profile:\n  {}", name, point.name, e.what()));
                 }
-                if (newChain) plan.tasks.push_back({});
-                plan.tasks.back().points.push_back(plan.points.size());
+                if (!startFrom.empty()) plan.tasks[sourceTask].points.push_back(plan.points.size());
+                else {
+                    if (newChain) plan.tasks.push_back({});
+                    plan.tasks.back().points.push_back(plan.points.size());
+                }
                 plan.points.push_back(std::move(point));
                 (void)chainStart;
             }

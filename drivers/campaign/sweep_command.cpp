@@ -54,6 +54,12 @@ void writePlanFile(const CampaignPlan& plan, const fs::path& out) {
     t.insert("dem2d_version", std::string(c_version));
     t.insert("points", static_cast<std::int64_t>(plan.points.size()));
     t.insert("tasks", static_cast<std::int64_t>(plan.tasks.size()));
+    // which point starts from which one's final state (what a compact copy must keep to resume):
+    // [point, the point it starts from] pairs
+    toml::array starts;
+    for (const CampaignPoint& p : plan.points)
+        if (!p.previous.empty()) starts.push_back(toml::array{p.path(), p.previous});
+    if (!starts.empty()) t.insert("starts_from", std::move(starts));
     writeFileAtomically((out / "plan.toml").string(),
                         formatToml(t, "dem2d campaign plan: this directory holds this campaign only"));
 }

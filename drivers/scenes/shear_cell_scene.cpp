@@ -304,7 +304,9 @@ void ShearCellScene::summarize(const Simulation&, const Measurements& m, toml::t
     }
     if (nb > 0) insertMeasured(out, "yield_bulk_measured", yb / nb, std::sqrt(yb2) / nb);
     if (npb > 0) value("bulk_pressure_measured_Pw", pb / npb);
-    if (!hasBand()) {
+    // the relaxation length where the bulk is uniform: no band, or a band whose lines exert nothing
+    // (Y_m = Y_b: the line force tau - Y_m mu_c P_b vanishes with P_b = tau / (mu_c Y_b))
+    if (!hasBand() || cell.yieldBand == cell.yieldBulk) {
         const SinhProfileFit fit = fitSinhProfile(z, ux.mean, ux.error, -bulkEdge, bulkEdge);
         if (fit.converged) {
             insertMeasured(out, "ell_d", fit.ell, fit.ellError);
