@@ -279,6 +279,7 @@ RunProfile toProfile(ProfileBuilder& b) {
     p.measure.targetRelativeError = b.number("measure.target_relative_error");
     p.measure.minStrain = b.number("measure.min_strain");
     p.measure.maxDuration = b.number("measure.max_duration");
+    p.measure.setPointTolerance = b.number("measure.set_point_tolerance");
     p.guards.maxOverlapFraction = b.number("guards.max_overlap_fraction");
     p.guards.maxKineticEnergyPerGrain = b.number("guards.max_kinetic_energy_per_grain");
     p.guardInterval = b.integer("guards.check_interval");

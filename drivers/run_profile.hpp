@@ -57,6 +57,7 @@ struct MeasureSettings {
     double targetRelativeError = 0;
     double minStrain = 0;
     double maxDuration = 0;  // (reduced, t0)
+    double setPointTolerance = 0;  // largest |Y - target| of a steady shear cell (reduced)
     bool adaptive() const { return !targetObservable.empty(); }
 };
 

@@ -383,24 +383,39 @@ std::string RunSession::summary(const std::string& status) const {
     const Measurements& m = measured_;
     const std::string judged = profile_.measure.adaptive() ? profile_.measure.targetObservable : scene_->steadyObservable();
     const std::vector<double>& judgedSeries = m.at(judged);
+    std::vector<std::string> unsteady;
     if (judgedSeries.size() >= 2 * m.blocks) {
         const std::size_t half = judgedSeries.size() / 2;
         const std::size_t halfBlocks = std::max<std::size_t>(2, m.blocks / 2);
         const auto middle = judgedSeries.begin() + static_cast<std::ptrdiff_t>(half);
         const MeanError first = blockAverage(std::vector<double>(judgedSeries.begin(), middle), halfBlocks);
         const MeanError second = blockAverage(std::vector<double>(middle, judgedSeries.end()), halfBlocks);
-        const bool halvesAgree = std::abs(first.mean - second.mean) < 3 * std::hypot(first.error, second.error);
+        if (!(std::abs(first.mean - second.mean) < 3 * std::hypot(first.error, second.error)))
+            unsteady.push_back(fmt::format("{}: its halves differ ({:.4g} vs {:.4g})", judged, first.mean, second.mean));
         const Trend trend = trendOfSeries(judgedSeries, trendBlocks(), m.sampleTime);
-        std::string reason;
-        if (!halvesAgree) reason += fmt::format("its halves differ ({:.4g} vs {:.4g}); ", first.mean, second.mean);
         if (!trend.stationary())
-            reason += fmt::format("it drifts by {:.3g} of its mean over the measurement ({:.2g} sigma); ",
-                                  trend.relativeDrift(), trend.sigma());
-        t.insert("steady_state", reason.empty());
-        t.insert("steady_observable", judged);
-        if (!reason.empty()) t.insert("steady_state_failed", judged + ": " + reason.substr(0, reason.size() - 2));
+            unsteady.push_back(fmt::format("{}: it drifts by {:.3g} of its mean over the measurement ({:.2g} sigma)",
+                                           judged, trend.relativeDrift(), trend.sigma()));
         t.insert("judged_first_half", significant(first.mean, 6));
         t.insert("judged_second_half", significant(second.mean, 6));
+    } else {
+        unsteady.push_back(fmt::format("{}: {} samples, too few to judge (at least {})", judged, judgedSeries.size(),
+                                       2 * m.blocks));
+    }
+    // the scene's own criteria: walls at their geometry, pressure at its target, set points held
+    toml::table settled;
+    for (const Scene::SettleCheck& c : scene_->settleChecks(sim, m)) {
+        settled.insert(c.name, c.ok);
+        settled.insert(c.name + "_detail", c.detail);
+        if (!c.ok) unsteady.push_back("not settled: " + c.detail);
+    }
+    if (!settled.empty()) t.insert("settled", std::move(settled));
+    t.insert("steady_state", unsteady.empty());
+    t.insert("steady_observable", judged);
+    if (!unsteady.empty()) {
+        std::string why;
+        for (const std::string& u : unsteady) why += (why.empty() ? "" : "; ") + u;
+        t.insert("steady_state_failed", why);
     }
     scene_->summarize(sim, m, t);
     // every observable with its blocking error (honest for correlated samples; the block errors

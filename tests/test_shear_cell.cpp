@@ -158,3 +158,24 @@ TEST_SUITE("physics") {
         CHECK(final.find("contacts 0\n") != std::string::npos);  // no tangential history kept
     }
 }
+
+TEST_SUITE("physics") {
+    TEST_CASE("a cell whose walls have not closed is not steady, and says which criterion failed") {
+        // 1 t0 of transient and 1 of measurement: the walls of a fresh insertion (~55 % dilated here)
+        // are still far apart; the old rule (the wall shear stress's halves) called this steady
+        REQUIRE(test::runText("unsettled-cell", c_smallCell, {"measure.transient=1.0", "measure.duration=1.0"}) == 0);
+        const toml::table s = test::readSummary("unsettled-cell");
+        CHECK(s["steady_state"].value_or(true) == false);
+        CHECK_FALSE(s["settled"]["gap"].value_or(true));
+        const std::string why = s["steady_state_failed"].value_or(std::string());
+        CAPTURE(why);
+        CHECK(why.find("walls") != std::string::npos);
+        CHECK(why.find("apart against the geometry's 2 Delta + 2 (H_b + H_m) = 16 d") != std::string::npos);
+        // the 60 t0 run of the same cell settles its walls and its pressure
+        REQUIRE(test::runText("settled-cell", c_smallCell, {"measure.set_point_tolerance=1.0"}) == 0);
+        const toml::table settled = test::readSummary("settled-cell");
+        CHECK(settled["settled"]["gap"].value_or(false));
+        CHECK(settled["settled"]["wall_pressure"].value_or(false));
+        CHECK(settled["settled"]["yield_bulk"].value_or(false));
+    }
+}

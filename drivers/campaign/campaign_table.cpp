@@ -57,7 +57,8 @@ std::string campaignTable(const CampaignPlan& plan, const std::filesystem::path&
     }
     std::string out = "group,point";
     for (const auto& a : axes) out += "," + a;
-    out += ",seed,status,detail,wall_time_s,ns_per_particle_step,steps,adaptive_met,adaptive_relative_error";
+    out += ",seed,status,detail,wall_time_s,ns_per_particle_step,steps,adaptive_met,adaptive_relative_error,steady_state,"
+           "steady_state_failed";
     for (const auto& o : observables) out += "," + o + "," + o + "_err," + o + "_err_blocking";
     out += "\n";
     for (std::size_t k = 0; k < plan.points.size(); ++k) {
@@ -73,9 +74,10 @@ std::string campaignTable(const CampaignPlan& plan, const std::filesystem::path&
         const toml::table& t = s.summary;
         std::string detail;
         for (char c : s.detail) detail += c == '"' ? std::string("\"\"") : std::string(1, c);
-        out += fmt::format(",{},{},\"{}\",{},{},{},{},{}", p.seed, statusName(s.status), detail, cell(t["wall_time_s"]),
-                           cell(t["ns_per_particle_step"]), cell(t["steps"]), cell(t["adaptive"]["met"]),
-                           cell(t["adaptive"]["relative_error"]));
+        out += fmt::format(",{},{},\"{}\",{},{},{},{},{},{},{}", p.seed, statusName(s.status), detail,
+                           cell(t["wall_time_s"]), cell(t["ns_per_particle_step"]), cell(t["steps"]),
+                           cell(t["adaptive"]["met"]), cell(t["adaptive"]["relative_error"]), cell(t["steady_state"]),
+                           cell(t["steady_state_failed"]));
         for (const auto& o : observables)
             out += "," + cell(t[o]) + "," + cell(t[o + "_err"]) + "," + cell(t["blocking"][o + "_err"]);
         out += "\n";

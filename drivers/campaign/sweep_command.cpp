@@ -245,10 +245,24 @@ private:
         }
         ++failures_;
         const CampaignTask& task = plan_.tasks[c.task];
-        report(p, fmt::format("FAILED (exit {}, see {}/run.log); {} later point(s) of its chain blocked", code,
-                              p.path(), task.points.size() - c.position - 1));
+        report(p, fmt::format("FAILED (exit {}, see {}/run.log){}; {} later point(s) of its chain blocked", code,
+                              p.path(), unsettledCause(p), task.points.size() - c.position - 1));
         failures_ += static_cast<int>(task.points.size() - c.position - 1);
         return Outcome::Stop;
+    }
+
+    // A point refused at its start may be refused because the state it starts from never settled
+    // (its walls had not closed, say): then that is the cause to name.
+    std::string unsettledCause(const CampaignPoint& p) const {
+        if (p.previous.empty()) return "";
+        try {
+            const PointState s = inspectPoint(out_ / p.previous);
+            const auto why = s.summary["steady_state_failed"].value<std::string>();
+            if (s.status == PointStatus::Done && why)
+                return fmt::format(" -- the state it starts from, {}, did not settle: {}", p.previous, *why);
+        } catch (const std::exception&) {
+        }
+        return "";
     }
 
     void report(const CampaignPoint& p, const std::string& what) const {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "analysis/blocking_analysis.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/toml_output.hpp"
@@ -75,12 +77,19 @@ void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, t
     if (servo_.steps() > 0)
         summary.insert("height_servo_saturated_fraction",
                        significant(static_cast<double>(servo_.saturatedSteps()) / static_cast<double>(servo_.steps()), 4));
+    summary.insert("pressure_settled", settleChecks(sim, m).front().ok);
+}
+
+std::vector<Scene::SettleCheck> LeesEdwardsScene::settleChecks(const Simulation&, const Measurements& m) const {
     // the height servo holds the imposed normal stress: if the averaged pressure is off by more than
     // 5 % and 2 blocking errors (honest for a drifting series, unlike the fixed blocks' error), the
     // run did not measure the state it was asked for (its transient was too short)
     const double imposed = profile_.scene.pressure;
     const BlockingEstimate pb = blockingAnalysis(m.at("pressure_box_Pw"));
-    summary.insert("pressure_settled", std::abs(pb.mean - imposed) < std::max(0.05 * imposed, 2 * pb.error));
+    const bool ok = std::abs(pb.mean - imposed) < std::max(0.05 * imposed, 2 * pb.error);
+    return {{"pressure", ok,
+             fmt::format("box pressure {:.4g} +- {:.2g} P_w for the imposed {:.4g} (within max(5 %, 2 errors))", pb.mean,
+                         pb.error, imposed)}};
 }
 
 }  // namespace dem2d

@@ -25,6 +25,8 @@ public:
     // the periodic packing's observables and mu (sigma_xz / -sigma_zz of the sample)
     void sample(const Simulation& sim, Measurements& m) const override;
     void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const override;
+    // the box pressure at the imposed normal stress
+    std::vector<SettleCheck> settleChecks(const Simulation& sim, const Measurements& m) const override;
 
 private:
     double shearRate() const;

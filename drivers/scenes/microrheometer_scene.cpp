@@ -39,11 +39,7 @@ void MicrorheometerScene::summarizeBand(const std::vector<double>& z, const Prof
                                         const ProfileColumn& gammadot, const SlabProfiles::BlockValues& blocks,
                                         double blockTime, toml::table& out) const {
     const ShearCellSettings& cell = profile_.shearCell;
-    double ym = 0, ym2 = 0, n = 0;
-    for (std::size_t k = 0; k < z.size(); ++k)
-        if (std::abs(z[k]) < cell.hM - 0.5 * cell.lineWidth && std::isfinite(Y.mean[k]))
-            ym += Y.mean[k], ym2 += Y.error[k] * Y.error[k], ++n;
-    if (n > 0) insertMeasured(out, "yield_band_measured", ym / n, std::sqrt(ym2) / n);
+    (void)Y;  // yield_band_measured: ShearCellScene::measuredYields
     out.insert("gammadot_m_per_t0", significant(valueAt(z, gammadot.mean, 0.0), 6));
     // block by block: the core between the lines, and a window of c_besideWidth just outside each
     // line (the edge slopes of R, the packing beside the band)

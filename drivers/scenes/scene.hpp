@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -69,6 +70,16 @@ public:
     // Columns of timeseries.csv that only some scenes have (NaN where the scene has none).
     virtual double bulkPressureSetpoint() const { return std::numeric_limits<double>::quiet_NaN(); }
     virtual double lineForce() const { return std::numeric_limits<double>::quiet_NaN(); }
+
+    // Whether the scene reached the state it was asked for (walls at their geometry and not drifting,
+    // the pressure at its target, the set points held), one check per criterion: a run whose checks
+    // do not all pass is not steady, whatever its observables do.
+    struct SettleCheck {
+        std::string name;
+        bool ok = true;
+        std::string detail;  // the measured value against the criterion
+    };
+    virtual std::vector<SettleCheck> settleChecks(const Simulation&, const Measurements&) const { return {}; }
 
     // The scene's entries in summary.toml from the measurement.
     virtual void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const = 0;

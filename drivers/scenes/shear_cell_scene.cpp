@@ -2,6 +2,7 @@
 // stages, and the cell's summary (wall stresses, measured Y_b, ell, gammadot_b).
 #include "shear_cell_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -295,14 +296,15 @@ void ShearCellScene::summarize(const Simulation&, const Measurements& m, toml::t
     const ProfileColumn& gd = column("gammadot_per_t0");
     // measured Y in the bulk: outside the band's lines, 1 d inside the bulk edges
     const double bulkEdge = cell.hB + cell.hM - 1.0, bandEdge = hasBand() ? cell.hM + cell.lineWidth : 0.0;
-    double yb = 0, yb2 = 0, nb = 0, pb = 0, npb = 0;
+    double pb = 0, npb = 0;
     for (std::size_t k = 0; k < z.size(); ++k) {
         const double a = std::abs(z[k]);
         if (a >= bulkEdge || a <= bandEdge) continue;
-        if (std::isfinite(Y.mean[k])) yb += Y.mean[k], yb2 += Y.error[k] * Y.error[k], ++nb;
         if (std::isfinite(P.mean[k])) pb += P.mean[k], ++npb;
     }
-    if (nb > 0) insertMeasured(out, "yield_bulk_measured", yb / nb, std::sqrt(yb2) / nb);
+    const MeasuredYields yields = measuredYields(m);
+    if (std::isfinite(yields.bulk.mean)) insertMeasured(out, "yield_bulk_measured", yields.bulk.mean, yields.bulk.error);
+    if (std::isfinite(yields.band.mean)) insertMeasured(out, "yield_band_measured", yields.band.mean, yields.band.error);
     if (npb > 0) value("bulk_pressure_measured_Pw", pb / npb);
     // the relaxation length where the bulk is uniform: no band, or a band whose lines exert nothing
     // (Y_m = Y_b: the line force tau - Y_m mu_c P_b vanishes with P_b = tau / (mu_c Y_b))
@@ -328,6 +330,58 @@ void ShearCellScene::summarize(const Simulation&, const Measurements& m, toml::t
         windowMeanPerBlock(blocks, columnIndex(blocks, "phi"), z, bandEdge, 0.5 * (cell.hB + cell.hM) + cell.hM);
     insertBlockMeasure(out, "phi_middle", phiMiddle, blockTime);
     summarizeBand(z, Y, gd, blocks, blockTime, out);
+}
+
+ShearCellScene::MeasuredYields ShearCellScene::measuredYields(const Measurements& m) const {
+    MeasuredYields out;
+    if (!m.profilesReady()) return out;
+    const ShearCellSettings& cell = profile_.shearCell;
+    const SlabProfiles& profiles = *m.profiles;
+    const auto columns = profiles.columns(cell.muC, profile_.scene.grainMass / (std::numbers::pi / 4));
+    const ProfileColumn& Y = *std::find_if(columns.begin(), columns.end(), [](const auto& c) { return c.name == "Y"; });
+    // the bulk: outside the band's lines, 1 d inside the bulk edges; the band: inside its lines
+    const double bulkEdge = cell.hB + cell.hM - 1.0, bandEdge = hasBand() ? cell.hM + cell.lineWidth : 0.0;
+    const double core = cell.hM - 0.5 * cell.lineWidth;
+    double yb = 0, yb2 = 0, nb = 0, ym = 0, ym2 = 0, nm = 0;
+    for (std::size_t k = 0; k < profiles.slabCount(); ++k) {
+        const double a = std::abs(profiles.slabCentre(k));
+        if (!std::isfinite(Y.mean[k])) continue;
+        if (a < bulkEdge && a > bandEdge) yb += Y.mean[k], yb2 += Y.error[k] * Y.error[k], ++nb;
+        if (hasBand() && a < core) ym += Y.mean[k], ym2 += Y.error[k] * Y.error[k], ++nm;
+    }
+    if (nb > 0) out.bulk = {yb / nb, std::sqrt(yb2) / nb};
+    if (nm > 0) out.band = {ym / nm, std::sqrt(ym2) / nm};
+    return out;
+}
+
+std::vector<Scene::SettleCheck> ShearCellScene::settleChecks(const Simulation&, const Measurements& m) const {
+    const ShearCellSettings& cell = profile_.shearCell;
+    std::vector<SettleCheck> checks;
+    const MeanError gap = m.blockMean("gap_d");
+    const double surfaces = gap.mean - 2 * wallSurface(profile_.scene);
+    checks.push_back({"gap", std::abs(surfaces / cell.gap() - 1) <= 0.1,
+                      fmt::format("walls {:.4g} d apart against the geometry's 2 Delta + 2 (H_b + H_m) = {:.4g} d "
+                                  "(within 10 %)",
+                                  surfaces, cell.gap())});
+    const Trend gapTrend = trendOfSeries(m.at("gap_d"), std::max<std::size_t>(m.blocks, 4), m.sampleTime);
+    const double drift = gapTrend.defined() ? gapTrend.relativeDrift() : 0.0;
+    checks.push_back({"gap_drift", std::abs(drift) <= 0.01,
+                      fmt::format("the gap drifts by {:.3g} of itself over the measurement (within 1 %)", drift)});
+    const MeanError wall = m.blockMean("wall_normal_stress_Pw");
+    const double pw = profile_.scene.pressure;
+    checks.push_back({"wall_pressure", std::abs(wall.mean - pw) <= std::max(0.05 * pw, 3 * wall.error),
+                      fmt::format("wall normal stress {:.4g} +- {:.2g} P_w (within max(5 %, 3 errors) of {:.4g})",
+                                  wall.mean, wall.error, pw)});
+    const double tolerance = profile_.measure.setPointTolerance;
+    const MeasuredYields y = measuredYields(m);
+    auto setPoint = [&](const char* name, const MeanError& measured, double target) {
+        checks.push_back({name, std::abs(measured.mean - target) <= tolerance,
+                          fmt::format("{} measured {:.4g} against the target {:.4g} (within {:.3g})", name,
+                                      measured.mean, target, tolerance)});
+    };
+    setPoint("yield_bulk", y.bulk, cell.yieldBulk);
+    if (hasBand()) setPoint("yield_band", y.band, cell.yieldBand);
+    return checks;
 }
 
 void insertBlockMeasure(toml::table& out, const std::string& key, const std::vector<double>& perBlock, double blockTime) {

@@ -57,6 +57,10 @@ public:
     double bulkPressureSetpoint() const override { return controller_.bulkPressure(); }
     double lineForce() const override { return bands_.lineForce; }
     void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const override;
+    // the gap within 10 % of 2 Delta + 2 (H_b + H_m) (what a chained point accepts) and not drifting
+    // by more than 1 % over the measurement, the wall normal stress at P_w, Y_b and Y_m within
+    // measure.set_point_tolerance of their targets
+    std::vector<SettleCheck> settleChecks(const Simulation& sim, const Measurements& m) const override;
 
     const BodyForceBands& bands() const { return bands_; }
     const YieldController& controller() const { return controller_; }
@@ -74,6 +78,13 @@ protected:
     virtual void summarizeBand(const std::vector<double>& /*z*/, const ProfileColumn& /*Y*/,
                                const ProfileColumn& /*gammadot*/, const SlabProfiles::BlockValues& /*blocks*/,
                                double /*blockTime*/, toml::table&) const {}
+
+    // Y_b (the bulk outside the band's lines, 1 d inside its edges) and Y_m (inside the lines) from the
+    // averaged profiles; NaN before the profiles have two blocks
+    struct MeasuredYields {
+        MeanError bulk, band;
+    };
+    MeasuredYields measuredYields(const Measurements& m) const;
 
 private:
     void attachStages(Simulation& sim, const WallPair& walls, const SceneState& carried);
