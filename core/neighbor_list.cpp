@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "cell_grid.hpp"
@@ -19,6 +21,68 @@ std::uint64_t pairKey(std::uint32_t idLow, std::uint32_t idHigh) {
 }
 
 }  // namespace
+
+namespace {
+
+// starts[0] = 0, non-decreasing, starts.back() = end; empty only where end is 0 and empty is allowed
+void requireStarts(const std::vector<std::size_t>& starts, std::size_t end, const char* name) {
+    if (starts.empty()) {
+        if (end == 0) return;
+        throw std::invalid_argument(std::string(name) + " is empty but must cover " + std::to_string(end) + " entries");
+    }
+    if (starts.front() != 0) throw std::invalid_argument(std::string(name) + " does not start at 0");
+    if (!std::is_sorted(starts.begin(), starts.end())) throw std::invalid_argument(std::string(name) + " is not monotone");
+    if (starts.back() != end)
+        throw std::invalid_argument(std::string(name) + " ends at " + std::to_string(starts.back()) + ", not at " +
+                                    std::to_string(end));
+}
+
+}  // namespace
+
+void NeighborList::State::validate(const ParticleStore& store) const {
+    const std::size_t n = store.size(), count = pairs.i.size();
+    if (pairs.j.size() != count || pairs.xi.size() != count)
+        throw std::invalid_argument("list.i, list.j and list.xi have different lengths");
+    for (std::size_t p = 0; p < count; ++p) {
+        const std::int64_t i = pairs.i[p], j = pairs.j[p];
+        if (i < 0 || j < 0 || static_cast<std::size_t>(i) >= n || static_cast<std::size_t>(j) >= n)
+            throw std::invalid_argument("list.i/list.j: pair " + std::to_string(p) + " names a grain outside the store");
+        if (!(store.id[static_cast<std::size_t>(i)] < store.id[static_cast<std::size_t>(j)]))
+            throw std::invalid_argument("list.i/list.j: pair " + std::to_string(p) + " does not have the smaller id at i");
+        if (!std::isfinite(pairs.xi[p])) throw std::invalid_argument("list.xi: a spring that is not finite");
+    }
+    requireStarts(pairs.colourStart, count, "list.colour_start");
+    requireStarts(pairs.blockSegmentStart, pairs.colours(), "list.block_segment_start");
+    requireStarts(pairs.phaseBlockStart, pairs.blocks(), "list.phase_block_start");
+    // what lets the kernels share SIMD lanes and threads: no grain twice in a segment, and the
+    // blocks of a phase disjoint (a mark per grain: the segment, then the block, that last used it)
+    std::vector<std::size_t> segmentOf(n, SIZE_MAX), blockOf(n, SIZE_MAX);
+    for (std::size_t phase = 0; phase < pairs.phases(); ++phase)
+        for (std::size_t b = pairs.phaseBlockStart[phase]; b < pairs.phaseBlockStart[phase + 1]; ++b)
+            for (std::size_t seg = pairs.blockSegmentStart[b]; seg < pairs.blockSegmentStart[b + 1]; ++seg)
+                for (std::size_t p = pairs.colourStart[seg]; p < pairs.colourStart[seg + 1]; ++p)
+                    for (const std::int64_t g : {pairs.i[p], pairs.j[p]}) {
+                        const auto k = static_cast<std::size_t>(g);
+                        if (segmentOf[k] == seg)
+                            throw std::invalid_argument("list.colour_start: grain " + std::to_string(store.id[k]) +
+                                                        " appears twice in colour segment " + std::to_string(seg));
+                        // a grain seen in another block of this phase: blockOf holds (phase, block) packed
+                        const std::size_t mark = phase * (pairs.blocks() + 1) + b;
+                        if (blockOf[k] != SIZE_MAX && blockOf[k] / (pairs.blocks() + 1) == phase && blockOf[k] != mark)
+                            throw std::invalid_argument("list.phase_block_start: grain " + std::to_string(store.id[k]) +
+                                                        " is in two blocks of phase " + std::to_string(phase));
+                        segmentOf[k] = seg;
+                        blockOf[k] = mark;
+                    }
+    if (x0.size() != n || z0.size() != n)
+        throw std::invalid_argument("list.x0/list.z0: " + std::to_string(x0.size()) + " positions for " +
+                                    std::to_string(n) + " grains");
+    for (std::size_t k = 0; k < n; ++k)
+        if (!std::isfinite(x0[k]) || !std::isfinite(z0[k]))
+            throw std::invalid_argument("list.x0/list.z0: a position that is not finite");
+    if (!std::isfinite(cutoff) || cutoff < 0) throw std::invalid_argument("list.cutoff is not a finite length");
+    if (!std::isfinite(offset0)) throw std::invalid_argument("list.offset0 is not finite");
+}
 
 NeighborList::NeighborList(double skin) : skin_(skin) {
     if (!(skin > 0)) throw std::invalid_argument("neighbour skin must be positive");

@@ -47,6 +47,12 @@ public:
         AlignedVector<double> x0, z0;
         double cutoff = 0, offset0 = 0;
         std::size_t rebuildCount = 0;
+        // Throws std::invalid_argument, naming the field (as a checkpoint names it: list.i, ...) and
+        // the problem, unless this is a state the kernels can run on for this store: pair arrays of
+        // one length, every index a grain of the store with the smaller id at i, springs finite,
+        // segment, block and phase starts monotone from 0 to the list's end, no grain twice in a
+        // colour segment nor in two blocks of one phase, positions at the build one per grain.
+        void validate(const ParticleStore& store) const;
     };
     State state() const { return {pairs_, x0_, z0_, cutoff_, offset0_, rebuildCount_}; }
     void restore(State s) {

@@ -510,6 +510,26 @@ RunSession RunSession::resume(const std::filesystem::path& directory, bool quiet
 void RunSession::loadCheckpoint() {
     const std::string path = (dir_ / "checkpoint.dem2d").string();
     FieldReader r = readCheckpointFile(path);
+    restoreFields(r, path);
+    fmt::print("dem2d {} ({}): resuming {} at step {} of {}\n", c_version, c_gitHash, dir_.string(), sim_->steps(),
+               measureEnd_);
+}
+
+void RunSession::restoreAndStep(FieldReader payload, std::uint64_t steps) {
+    RunSession session;
+    session.quiet_ = true;
+    session.restoreFields(payload, "fuzz.dem2d");
+    for (std::uint64_t k = 0; k < steps; ++k) {
+        session.scene_->beforeStep(*session.sim_);
+        session.sim_->step();
+        Simulation& sim = *session.sim_;
+        const std::uint64_t step = sim.steps();
+        session.scene_->afterStep(sim, step <= session.transientEnd_, step == session.transientEnd_);
+        if (step > session.transientEnd_) session.sample();
+    }
+}
+
+void RunSession::restoreFields(FieldReader& r, const std::string& path) {
     profile_ = loadProfileFromString(r.getString("profile.resolved"), path);
     measured_.blocks = static_cast<std::size_t>(profile_.measure.blocks);
     measured_.duration = profile_.measure.duration;
@@ -530,6 +550,9 @@ void RunSession::loadCheckpoint() {
         const double zMin = r.get<double>("profiles.z_min"), width = r.get<double>("profiles.slab_width");
         const auto count = r.get<std::uint64_t>("profiles.slab_count");
         const auto perBlock = r.get<std::uint64_t>("profiles.samples_per_block");
+        // the grid's size is checked before anything is allocated for it
+        if (count == 0 || count > 1000000 || !(width > 0) || !std::isfinite(width) || !std::isfinite(zMin))
+            throw CheckpointError(path + ": checkpoint profiles.slab_count/slab_width/z_min do not describe a slab grid");
         m.profiles.emplace(zMin, width, count, sim_->box().lx, m.blocks, std::max<std::uint64_t>(1, perBlock));
         const std::size_t sums = m.profiles->rawSums().size();
         r.getArray("profiles.sums", m.profiles->rawSums());
@@ -540,8 +563,6 @@ void RunSession::loadCheckpoint() {
             throw CheckpointError(path + ": checkpoint profile arrays do not match the slab grid");
     }
     r.requireAllRead();
-    fmt::print("dem2d {} ({}): resuming {} at step {} of {}\n", c_version, c_gitHash, dir_.string(), sim_->steps(),
-               measureEnd_);
 }
 
 }  // namespace dem2d

@@ -31,6 +31,11 @@ public:
 
     const Simulation& simulation() const { return *sim_; }
 
+    // The resume path on a checkpoint's payload (what follows the file's header), without a file:
+    // restores everything a run would, in memory, and advances `steps` steps as a run does (scene
+    // before and after each step, sampling) without writing anything. For the resume fuzz target.
+    static void restoreAndStep(FieldReader payload, std::uint64_t steps);
+
 private:
     RunSession() = default;
     void afterStep();
@@ -46,6 +51,7 @@ private:
     std::size_t trendBlocks() const;
     void writeCheckpoint() const;
     void loadCheckpoint();
+    void restoreFields(FieldReader& r, const std::string& source);
     void writeOutputs(const std::string& status) const;
     std::string thermoRow() const;
     std::string summary(const std::string& status) const;

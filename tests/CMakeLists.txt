@@ -25,6 +25,7 @@ add_executable(dem_tests
   test_rotation_free.cpp
   test_time_step_independence.cpp
   test_time_resolved.cpp
+  test_contact_law.cpp
   test_fuzz_regressions.cpp)
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest OpenMP::OpenMP_CXX)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -51,8 +52,9 @@ add_test(NAME driver.sigterm-checkpoint
                  ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml ${CMAKE_CURRENT_BINARY_DIR}/sigterm-run)
 set_tests_properties(driver.sigterm-checkpoint PROPERTIES LABELS driver-smoke)
 
-# determinism matrix: the thread-count comparison under OMP_NUM_THREADS = 1, 2 and 4
-foreach(threads 1 2 4)
+# determinism matrix: each thread count against one thread (the tests compare OMP_NUM_THREADS threads
+# with 1), under OMP_NUM_THREADS = 2, 3 and 4
+foreach(threads 2 3 4)
   add_test(NAME determinism.omp-${threads} COMMAND dem_tests "-tc=*any thread count*")
   set_tests_properties(determinism.omp-${threads} PROPERTIES
                        ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_WAIT_POLICY=passive" LABELS determinism)

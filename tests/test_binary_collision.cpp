@@ -147,11 +147,14 @@ TEST_SUITE("physics") {
         CHECK(r.vx + 0.5 * r.omega > 0);
     }
 
-    TEST_CASE("oblique collision in the sticking regime stays inside the Coulomb cone") {
-        // Small tangential speed, f = 10: the contact sticks. Whatever the tangential
-        // history, the impulse acts at the contact point, so angular momentum about
-        // it is conserved: I d(omega) = a m dv_x (to the arm's variation and the
-        // normal's turn, 1e-3 at kn = 1e8), and |J_t| < f J_n.
+    TEST_CASE("oblique collision in the sticking regime: the tangential spring rings as a harmonic oscillator") {
+        // Small tangential speed, f = 10: the contact sticks. The contact point's tangential speed u
+        // then obeys m_t u'' = -k_t u with 1/m_t = 1/m + a^2/I = 3 (a = 1/2, I = 1/8), so it rings at
+        // omega_t = sqrt(3 k_t) from u(0) = v_t: u = v_t cos(omega_t t), until the normal force
+        // vanishes (the clamped law's force time t_f; after it the Coulomb cap is 0 and nothing acts).
+        // The tangential impulse is J_t = -m_t v_t (1 - cos(omega_t t_f)), here 0.117 of the normal's
+        // scale: tolerance 1 % (the arm's variation and the normal's turn are 1e-4 at kn = 1e8, the
+        // time step's phase error (omega_t dt)^2 ~ 1e-4, the last slipping steps near t_f ~ 1e-3).
         const double e = 0.9, f = 10, vn = 1.0, vt = 0.2;
         Impact impact;
         impact.nx = 0;
@@ -159,11 +162,18 @@ TEST_SUITE("physics") {
         impact.vx = vt;
         impact.vz = -vn;
         impact.immovableTarget = true;
-        const Outcome r = collide(test::paperContact(e, f, 1e8), impact);
+        const ContactSettings law = test::paperContact(e, f, 1e8);
+        const Outcome r = collide(law, impact);
+        const ContactParams params = deriveContactParams(law, 1.0);
+        const double omega0 = std::sqrt(params.kn / 1.0);  // m_eff = m against an immovable target
+        const double forceTime = clampedCollision(params.zeta).forceTime / omega0;
+        const double omegaT = std::sqrt(3 * params.kt);
+        const double predicted = -(vt / 3) * (1 - std::cos(omegaT * forceTime));
         const double jt = r.vx - vt;  // m = 1
-        CHECK(std::abs(jt) > 0.1 * vt);  // the tangential spring did act
-        CHECK(std::abs(jt) < f * (1 + e) * vn);
-        CHECK(c_inertia * r.omega == doctest::Approx(0.5 * jt).epsilon(2e-3));
+        CAPTURE(predicted);
+        CHECK(jt == doctest::Approx(predicted).epsilon(0.01));
+        CHECK(std::abs(jt) < f * (1 + e) * vn);  // inside the Coulomb cone, as it must be
+        CHECK(c_inertia * r.omega == doctest::Approx(0.5 * jt).epsilon(2e-3));  // the impulse acts at the contact point
         CHECK(r.vz == doctest::Approx(e * vn).epsilon(0.01));
     }
 

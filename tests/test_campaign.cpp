@@ -194,6 +194,20 @@ TEST_SUITE("physics") {
         const double strain = strained["adaptive"]["region_strain"].value_or(0.0);
         CHECK(strain >= 2.5);
         CHECK(strain < 2.5 + 0.2 * 8.0 * 0.177 + 1e-9);  // stopped within one block (2 t0 at gammadot 0.177)
+        // a target that drifts: the walls of a fresh cell still closing during the measurement (no
+        // transient); its halves differ and it has a trend, so the target is not met and both say so
+        const std::string cell = test::readText(c_campaigns / "cell.toml");
+        REQUIRE(test::runText("adaptive-drift", cell,
+                              {"measure.target_observable=gap_d", "measure.target_relative_error=0.5", "measure.transient=0.0",
+                               "measure.duration=6.0", "measure.max_duration=6.0", "output.plots=false"}) == 0);
+        const toml::table drift = test::readSummary("adaptive-drift");
+        const std::string verdict = drift["adaptive"]["verdict"].value_or(std::string());
+        CAPTURE(verdict);
+        CHECK_FALSE(drift["adaptive"]["met"].value_or(true));
+        CHECK(verdict.find("halves differ") != std::string::npos);
+        CHECK(verdict.find("drifts by") != std::string::npos);
+        CHECK_FALSE(drift["steady_state"].value_or(true));
+        CHECK(drift["trend"]["gap_d_slope_per_t0"].value_or(0.0) < 0);  // closing
         CHECK_THROWS_WITH_AS(test::runText("adaptive-bad", le,
                                            {"measure.target_observable=ell", "measure.max_duration=16.0"}),
                              doctest::Contains("has no such observable (it has: mu, packing_fraction"), std::invalid_argument);

@@ -17,7 +17,8 @@ TEST_SUITE("unit") {
         const std::map<std::string, std::function<void(const std::string&)>> readers{
             {"profile", fuzz::readProfile},       {"campaign", fuzz::readCampaign},
             {"configuration", fuzz::readConfiguration}, {"lammps_data", fuzz::readLammpsData},
-            {"checkpoint", fuzz::readCheckpointPayload}, {"profiles_csv", fuzz::readTable}};
+            {"checkpoint", fuzz::readCheckpointPayload}, {"resume", fuzz::resumeCheckpointPayload},
+            {"profiles_csv", fuzz::readTable}};
         std::size_t inputs = 0, regressions = 0;
         for (const auto& [target, read] : readers) {
             for (const char* kind : {"corpus", "regressions"}) {
@@ -41,6 +42,10 @@ TEST_SUITE("unit") {
         for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(DEM2D_SOURCE_DIR) / "tests/fuzz/corpus/checkpoint")) {
             CAPTURE(entry.path().string());
             CHECK_NOTHROW(fuzz::readCheckpointPayload(test::readText(entry.path())));
+        }
+        for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(DEM2D_SOURCE_DIR) / "tests/fuzz/corpus/resume")) {
+            CAPTURE(entry.path().string());
+            CHECK_NOTHROW(fuzz::resumeCheckpointPayload(test::readText(entry.path())));
         }
         for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(DEM2D_SOURCE_DIR) / "tests/fuzz/corpus/configuration")) {
             CAPTURE(entry.path().string());

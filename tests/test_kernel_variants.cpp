@@ -2,6 +2,7 @@
 // (sticking and sliding contacts), walls, Lees-Edwards images, lane tails, an exact-zero overlap.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -157,28 +158,31 @@ void compareWithReference(Fixture base) {
             Fixture got = base;
             ForceDiagnostics diag;
             runKernel(k, got, chunk, diag);
-            // Tolerance 1e-12 of the largest force (double precision, no FMA contraction:
-            // lanes compute what the scalar code computes, so equality is expected).
+            // Double precision without FMA contraction: the lanes compute what the scalar code
+            // computes, operation for operation, so forces, torques and springs must be the same
+            // bits. Every spring is compared, including those the reference reset to 0.
             const double worst = worstRelativeDifference(got, expected);
-            bool bitwise = true;
+            std::size_t forceDiffer = 0, springDiffer = 0;
             for (std::size_t g = 0; g < got.store.size(); ++g)
-                bitwise = bitwise && got.store.fx[g] == expected.store.fx[g] && got.store.fz[g] == expected.store.fz[g] &&
-                          got.store.torqueOf(g) == expected.store.torqueOf(g);
-            double worstXi = 0;
-            for (std::size_t p = 0; p < got.list.pairs().size(); ++p) {
-                const double a = got.list.pairs().xi[p], b = expected.list.pairs().xi[p];
-                bitwise = bitwise && a == b;
-                worstXi = std::max(worstXi, std::abs(a - b) / (std::abs(b) + 1e-300) * (b != 0));
-            }
+                forceDiffer += !(got.store.fx[g] == expected.store.fx[g] && got.store.fz[g] == expected.store.fz[g] &&
+                                 got.store.torqueOf(g) == expected.store.torqueOf(g));
+            for (std::size_t p = 0; p < got.list.pairs().size(); ++p)
+                springDiffer += !(got.list.pairs().xi[p] == expected.list.pairs().xi[p]);
             CAPTURE(base.name);
             CAPTURE(k.name);
             CAPTURE(chunk);
-            CHECK(worst <= 1e-12);
-            CHECK(worstXi <= 1e-12);
+            CAPTURE(worst);
+            CHECK(forceDiffer == 0);
+            CHECK(springDiffer == 0);
             CHECK(diag.contacts == expectedDiag.contacts);
             CHECK(diag.maxOverlapFraction == expectedDiag.maxOverlapFraction);
-            MESSAGE(base.name << ", " << k.name << ", chunk " << chunk << ": worst relative difference " << worst
-                              << std::string(bitwise ? " (bitwise equal)" : ""));
+            // the virial is summed per lane, then across lanes: another order of the same terms,
+            // so equal to a few roundings of the sum of magnitudes (1e-13 relative to the largest)
+            const double scale = std::max({std::abs(expectedDiag.virialXX), std::abs(expectedDiag.virialZZ), 1e-300});
+            for (const auto& [a, b] : {std::pair{diag.virialXX, expectedDiag.virialXX}, {diag.virialZZ, expectedDiag.virialZZ},
+                                        {diag.virialXZ, expectedDiag.virialXZ}, {diag.virialZX, expectedDiag.virialZX}})
+                CHECK(std::abs(a - b) <= 1e-13 * scale);
+            MESSAGE(base.name << ", " << k.name << ", chunk " << chunk << ": bitwise equal forces and springs");
             ++variants;
         }
     }

@@ -93,9 +93,9 @@ std::string finalWithThreads(const std::string& name, const char* profile, int t
 
 TEST_SUITE("determinism") {
     TEST_CASE("the SIMD kernel under the task pipeline gives bitwise the same run on any thread count") {
-        // Compares one thread with OMP_NUM_THREADS (at least 2); CTest runs it with
-        // OMP_NUM_THREADS = 1, 2, 4. Walls, body forces, the band controller and
-        // Lees-Edwards images all take part.
+        // Compares one thread with OMP_NUM_THREADS (the plain suite: at least 2); CTest's
+        // determinism matrix runs it with OMP_NUM_THREADS = 2, 3, 4. Walls, body forces, the band
+        // controller and Lees-Edwards images all take part.
         const int threads = std::max(2, omp_get_max_threads());
         for (const auto& [name, profile] : {std::pair{"threads-cell", c_threadedCell}, {"threads-le", c_threadedShearBox}}) {
             CAPTURE(name);
@@ -163,7 +163,8 @@ std::string stateAfterSteps(int threads, std::size_t& phases, std::size_t& block
 TEST_SUITE("determinism") {
     TEST_CASE("16000 grains in several phases and blocks step bitwise the same on any thread count") {
         // The small systems above fit in one block of pairs; here the pair list spans >= 8 blocks in
-        // >= 2 phases, so blocks of a phase really run on different threads.
+        // >= 2 phases, so blocks of a phase really run on different threads (OMP_NUM_THREADS of them,
+        // at least 2; the determinism matrix sets 2, 3, 4).
         const int threads = std::max(2, omp_get_max_threads());
         std::size_t phases = 0, blocks = 0;
         const std::string one = stateAfterSteps(1, phases, blocks);

@@ -107,27 +107,27 @@ TEST_SUITE("physics") {
     }
 
     TEST_CASE("the yield controller reaches the targets Y_b and Y_m in a micro-rheometer") {
-        // The controller freezes P_b = tau / (mu_c Y_b) and the line force at the end of the transient;
-        // the measured Y then moves only with the drift of tau after freezing. Tolerance: 4 errors of
-        // the measured Y plus the relative drift of tau between the frozen average and the
-        // measurement, times the target.
-        REQUIRE(test::runText("controller-run", c_micro) == 0);
+        // The controller acts during the measurement too (measurement_controller_time, 100 t0 by
+        // default; here 30 t0 for this short run): the measured Y_b and Y_m hold their targets.
+        // Tolerance: the set-point tolerance 0.01 plus 3 errors of the measured Y (the controller
+        // answers the averaged wall stress, whose fluctuation over 30 t0 is of that order).
+        REQUIRE(test::runText("controller-run", c_micro, {"shear_cell.measurement_controller_time=30.0"}) == 0);
         const toml::table s = test::readSummary("controller-run");
-        const double tauMeasured = number(s, "wall_shear_stress_Pw");
-        const double frozenPb = number(s, "bulk_pressure_setpoint_Pw");
-        const double tauFrozen = frozenPb * 0.28 * 0.8;  // P_b = tau / (mu_c Y_b), mu_c = 0.28 (defaults)
-        const double drift = std::abs(tauMeasured / tauFrozen - 1);
-        CAPTURE(drift);
         const double yb = number(s, "yield_bulk_measured"), ybErr = number(s, "yield_bulk_measured_err");
         const double ym = number(s, "yield_band_measured"), ymErr = number(s, "yield_band_measured_err");
         CAPTURE(yb);
         CAPTURE(ybErr);
         CAPTURE(ym);
         CAPTURE(ymErr);
-        MESSAGE("controller: Y_b = " << yb << " +- " << ybErr << ", Y_m = " << ym << " +- " << ymErr << ", tau drift "
-                                     << drift);
-        CHECK(std::abs(yb - 0.8) < 4 * ybErr + 0.8 * drift);
-        CHECK(std::abs(ym + 0.3) < 4 * ymErr + 0.3 * drift + 0.8 * drift);
+        MESSAGE("controller: Y_b = " << yb << " +- " << ybErr << ", Y_m = " << ym << " +- " << ymErr);
+        CHECK(std::abs(yb - 0.8) < 0.01 + 3 * ybErr);
+        CHECK(std::abs(ym + 0.3) < 0.01 + 3 * ymErr);
+        // frozen at the end of the transient instead, the set points are whatever the wall stress's
+        // drift makes of them: reported as measured (with the controller's own P_b)
+        REQUIRE(test::runText("controller-frozen", c_micro, {"shear_cell.measurement_controller_time=0.0"}) == 0);
+        const toml::table f = test::readSummary("controller-frozen");
+        const double frozenPb = number(f, "bulk_pressure_setpoint_Pw");
+        CHECK(frozenPb == doctest::Approx(number(f, "bulk_pressure_measured_Pw")).epsilon(0.05));  // momentum balance: P_b = P_w + the layer force per length
         // the wall normal stress stays P_w: the layers' forces add up to zero
         CHECK(std::abs(number(s, "wall_normal_stress_Pw") - 1.0) < 4 * number(s, "wall_normal_stress_Pw_err"));
     }

@@ -29,8 +29,13 @@ Measured runTier(const std::string& tier) {
     const std::string name = "tier-" + tier;
     REQUIRE(test::runText(name, test::readText(root / "profiles" / "lees_edwards.toml"), overrides) == 0);
     const toml::table s = test::readSummary(name);
-    return {s["blocking"]["mu"].value_or(0.0), s["blocking"]["mu_err"].value_or(1.0),
-            s["blocking"]["packing_fraction"].value_or(0.0), s["blocking"]["packing_fraction_err"].value_or(1.0)};
+    // every number must be there: a missing one fails here, it does not become 0 +- 1
+    for (const char* key : {"mu", "mu_err", "packing_fraction", "packing_fraction_err"}) {
+        CAPTURE(key);
+        REQUIRE(s["blocking"][key].is_number());
+    }
+    return {*s["blocking"]["mu"].value<double>(), *s["blocking"]["mu_err"].value<double>(),
+            *s["blocking"]["packing_fraction"].value<double>(), *s["blocking"]["packing_fraction_err"].value<double>()};
 }
 
 }  // namespace

@@ -193,14 +193,35 @@ Simulation readSimulationFields(FieldReader& r, const ContactParams& contact, co
     list.offset0 = r.get<double>("list.offset0");
     list.rebuildCount = r.get<std::uint64_t>("list.rebuild_count");
     const std::size_t n = store.size();
-    if (list.pairs.j.size() != list.pairs.i.size() || list.pairs.xi.size() != list.pairs.i.size())
-        throw CheckpointError("checkpoint pair arrays disagree in length");
-    for (std::size_t p = 0; p < list.pairs.i.size(); ++p)
-        if (list.pairs.i[p] < 0 || list.pairs.j[p] < 0 || static_cast<std::size_t>(list.pairs.i[p]) >= n ||
-            static_cast<std::size_t>(list.pairs.j[p]) >= n)
-            throw CheckpointError("checkpoint pair index out of range");
+    // everything the kernels and the step index with, checked before anything runs on it
+    try {
+        list.validate(store);
+    } catch (const std::invalid_argument& e) {
+        throw CheckpointError(std::string("checkpoint ") + e.what());
+    }
+    if (!(box.lx > 0) || !(box.lz > 0) || !std::isfinite(box.lx) || !std::isfinite(box.lz) ||
+        !std::isfinite(box.shearOffset) || !std::isfinite(box.shearVelocity) || !std::isfinite(box.shearDisplacement))
+        throw CheckpointError("checkpoint box.*: periods must be positive and finite, the shear fields finite");
     saved.diagnostics = readDiagnostics(r);
-    if (r.get<bool>("walls.present")) saved.walls = WallPair{readWall(r, "walls.bottom."), readWall(r, "walls.top.")};
+    if (saved.diagnostics.maxOverlapIdI >= std::max<std::size_t>(n, 1) ||
+        saved.diagnostics.maxOverlapIdJ >= std::max<std::size_t>(n, 1))
+        throw CheckpointError("checkpoint forces.max_overlap_id_*: not a grain of the store");
+    if (r.get<bool>("walls.present")) {
+        saved.walls = WallPair{readWall(r, "walls.bottom."), readWall(r, "walls.top.")};
+        std::vector<bool> seen(n, false);
+        for (const RigidWall* w : {&saved.walls->bottom, &saved.walls->top}) {
+            if (!(w->mass > 0) || !std::isfinite(w->mass) || !std::isfinite(w->z) || !std::isfinite(w->vx) ||
+                !std::isfinite(w->vz) || !std::isfinite(w->damping) || w->damping < 0 || !std::isfinite(w->appliedFx) ||
+                !std::isfinite(w->appliedFz))
+                throw CheckpointError("checkpoint walls.*: a wall's mass must be positive, its state finite");
+            for (const std::uint32_t id : w->grainIds) {
+                if (id >= n || seen[id] || store.kind[store.indexOfId(id)] != GrainKind::Wall)
+                    throw CheckpointError("checkpoint walls.*.grain_ids: grain " + std::to_string(id) +
+                                          " is not a wall grain of the store, or belongs to two walls");
+                seen[id] = true;
+            }
+        }
+    }
     return Simulation::restored(std::move(store), box, contact, settings, std::move(saved));
 }
 

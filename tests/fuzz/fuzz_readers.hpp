@@ -23,6 +23,7 @@
 #include "io/lammps_data_file.hpp"
 #include "io/simulation_checkpoint.hpp"
 #include "profile_loader.hpp"
+#include "run_session.hpp"
 
 namespace dem2d::fuzz {
 
@@ -37,6 +38,12 @@ inline void readLammpsData(const std::string& input) { parseLammpsData(input, "f
 inline void readCheckpointPayload(const std::string& input) {
     FieldReader reader(std::vector<char>(input.begin(), input.end()), "fuzz.dem2d");
     readConfigurationFields(reader);
+}
+
+// The resume path: a whole checkpoint payload (profile, scene, simulation, measurements) restored
+// in memory, then two steps as a run takes them (scene before and after each step, sampling).
+inline void resumeCheckpointPayload(const std::string& input) {
+    RunSession::restoreAndStep(FieldReader(std::vector<char>(input.begin(), input.end()), "fuzz.dem2d"), 2);
 }
 
 inline void readTable(const std::string& input) {

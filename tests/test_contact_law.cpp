@@ -1,0 +1,128 @@
+// The contact law against independent facts: its elastic forces are minus the derivative of the
+// elastic energy the observables compute (a separate formula), and the reference kernel reproduces
+// a committed golden state bit for bit (forces at the state and the whole state one step later).
+//
+// Regenerate the golden file (only after a change to the law that is meant to change the numbers,
+// and say so in the commit): DEM2D_WRITE_GOLDEN=1 build/release/tests/dem_tests -tc="*golden*"
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/observables.hpp"
+#include "io/configuration_file.hpp"
+#include "kernels/contact_law.hpp"
+#include "run_fixtures.hpp"
+#include "scene_fixtures.hpp"
+
+using namespace dem2d;
+
+namespace {
+
+// Two grains at rest on the x axis, centres r apart (radii 0.5 and 0.45), and their one pair.
+struct TwoGrains {
+    ParticleStore store;
+    PairList pairs;
+    PeriodicBox box{20, 20, true};
+};
+
+TwoGrains twoGrainsAt(double r, double xi) {
+    TwoGrains t;
+    GrainState a, b;
+    a.x = 5, a.z = 5, a.radius = 0.5, a.mass = 1;
+    b.x = 5 + r, b.z = 5, b.radius = 0.45, b.mass = 1;
+    t.store.add(a);
+    t.store.add(b);
+    t.pairs.i.push_back(0);
+    t.pairs.j.push_back(1);
+    t.pairs.xi.push_back(xi);
+    return t;
+}
+
+}  // namespace
+
+TEST_SUITE("unit") {
+    TEST_CASE("the elastic contact forces are minus the derivative of the elastic energy") {
+        // e = 1 (no dashpot) and grains at rest: F_n = k_n delta and F_t = -k_t xi are conservative,
+        // with V = k_n delta^2 / 2 + k_t xi^2 / 2 (core/observables.cpp's elasticEnergy, written apart
+        // from the law). Central differences with h = 1e-7 d: truncation ~ h^2 V''' = 0, rounding
+        // ~ eps V / h ~ 1e-9 of the force: tolerance 1e-6 relative.
+        const ContactParams p = deriveContactParams(test::paperContact(1.0, 0.4, 1e4), 1.0);
+        for (const double delta : {1e-4, 3e-3, 2e-2}) {
+            const double r = 0.95 - delta, xi = 0.3 * delta, h = 1e-7;
+            TwoGrains t = twoGrainsAt(r, xi);
+            // the force on i (at x = 5) from j: along -x for a repulsion; its normal component along n = (i - j)/|.|
+            PairState<double> s = gatherPair(t.store, t.box, 0, 1);
+            double spring = xi;
+            const PairForce<double> f = hookeContact<Friction::Coulomb>(p, s, spring, 0.0);
+            const double fn = -f.fx;  // n = -x: the normal component
+            const double ft = f.fz * (-1.0);  // t = (-n_z, n_x) = (0, -1)
+            auto energy = [&](double distance, double springLength) {
+                const TwoGrains u = twoGrainsAt(distance, springLength);
+                return elasticEnergy(u.store, u.pairs, u.box, p);
+            };
+            const double dVdr = (energy(r + h, xi) - energy(r - h, xi)) / (2 * h);
+            const double dVdxi = (energy(r, xi + h) - energy(r, xi - h)) / (2 * h);
+            CAPTURE(delta);
+            CHECK(fn == doctest::Approx(-dVdr).epsilon(1e-6));  // F_n = -dV/dr = dV/d(delta)
+            CHECK(ft == doctest::Approx(-dVdxi).epsilon(1e-6));
+            // delta = 0.95 - ((5 + r) - 5): the positions round at 1e-15 d, delta to ~1e-11 of itself
+            CHECK(fn == doctest::Approx(p.kn * delta).epsilon(1e-10));
+        }
+    }
+
+    TEST_CASE("the reference kernel reproduces the committed golden state bit for bit") {
+        // tests/golden/sheared_60.config: 60 grains sheared in a Lees-Edwards box at I = 0.01 and
+        // P = 1 (image offset and velocity set), f = 0.4, with their contact springs. Recorded: the forces of the state as it
+        // is (springs not advanced), and every field one velocity-Verlet step later, for each grain
+        // by id. Double precision without FMA contraction: the same IEEE operations give the same bits
+        // on every conforming build, so the comparison is exact.
+        const std::string dir = std::string(DEM2D_SOURCE_DIR) + "/tests/golden/";
+        const Configuration c = readConfiguration(dir + "sheared_60.config");
+        const ContactParams p = deriveContactParams(test::paperContact(0.9, 0.4, 1e4), 1.0);
+        StepSettings settings = test::stepSettings(p, 50);
+        settings.backend = Backend::Reference;
+        Simulation sim(c.store, c.box, p, settings, c.contacts);
+        std::string text = "# dem2d golden state: reference kernel, k_n = 1e4, k_t/k_n = 0.5, e = 0.9, f = 0.4, n_c = 50\n"
+                           "stage,id,x,z,vx,vz,omega,fx,fz,torque\n";
+        auto record = [&](const char* stage) {
+            const ParticleStore& s = sim.store();
+            for (std::uint32_t id = 0; id < s.size(); ++id) {
+                const std::size_t k = s.indexOfId(id);
+                text += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", stage, id, s.x[k], s.z[k], s.vx[k], s.vz[k], s.omega[k],
+                                    s.fx[k], s.fz[k], s.torque[k]);
+            }
+        };
+        record("state");
+        sim.step();
+        record("step1");
+        const std::string golden = dir + "sheared_60_reference.csv";
+        if (std::getenv("DEM2D_WRITE_GOLDEN")) {
+            std::ofstream(golden) << text;
+            MESSAGE("wrote " << golden);
+        }
+        const std::string expected = test::readText(golden);
+        REQUIRE_FALSE(expected.empty());
+        // field by field, so that a failure names the first grain and field that differ
+        std::istringstream a(text), b(expected);
+        std::string la, lb;
+        int line = 0, differing = 0;
+        while (std::getline(b, lb)) {
+            ++line;
+            REQUIRE(std::getline(a, la));
+            if (la != lb && differing++ < 3) {
+                CAPTURE(line);
+                CAPTURE(la);
+                CAPTURE(lb);
+                CHECK(la == lb);
+            }
+        }
+        CHECK(differing == 0);
+        CHECK(line == 2 + 2 * 60);
+        CHECK(sim.forces().contacts > 50);  // a dense state (phi = 0.817, P = 1): most pairs touch
+    }
+}
