@@ -36,7 +36,7 @@ void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPer
     };
     auto slabOf = [&](double z) -> long {
         const double f = std::floor((z - zMin_) / width_);
-        return f < 0 || f >= static_cast<double>(count_) ? -1 : static_cast<long>(f);
+        return f >= 0 && f < static_cast<double>(count_) ? static_cast<long>(f) : -1;  // NaN: no slab
     };
 
     for (std::size_t k = 0; k < s.size(); ++k) {
@@ -88,6 +88,7 @@ void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPer
             sum(slab, c_contactXZ) += fraction * c.fx * c.dz;  // F_x r_z
             sum(slab, c_contactZX) += fraction * c.fz * c.dx;
         };
+        if (!std::isfinite(lo) || !std::isfinite(hi)) continue;  // a blown-up state: the run's guard reports it
         const double span = hi - lo;
         const long first = static_cast<long>(std::floor((lo - zMin_) / width_));
         const long last = static_cast<long>(std::floor((hi - zMin_) / width_));

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "morton.hpp"
+#include "stability_guard.hpp"
 
 namespace dem2d {
 
@@ -14,9 +15,25 @@ CellGrid::CellGrid(const PeriodicBox& box, double minCellSize, double zMin, doub
     if (!(minCellSize > 0)) throw std::invalid_argument("cell size must be positive");
     const double extentZ = box.periodicZ ? box.lz : std::max(zMax - zMin, minCellSize);
     zMin_ = box.periodicZ ? 0.0 : zMin;
-    constexpr int c_maxCellsPerSide = 1 << 15;  // Morton codes use 16 bits per axis
-    nx_ = std::clamp(static_cast<int>(std::floor(box.lx / minCellSize)), 1, c_maxCellsPerSide);
-    nz_ = std::clamp(static_cast<int>(std::floor(extentZ / minCellSize)), 1, c_maxCellsPerSide);
+    // Morton codes use 16 bits per axis; and no grid of more than 2^22 cells (a huge, nearly empty box
+    // gets wider cells: still at least the cutoff wide, so the search stays exact). Clamped as doubles,
+    // before the conversion (a double beyond int's range does not convert).
+    constexpr double c_maxCellsPerSide = 1 << 15, c_maxCells = 1 << 22;
+    auto cellsAlong = [&](double extent) {
+        return std::clamp(std::floor(extent / minCellSize), 1.0, c_maxCellsPerSide);  // NaN: refused above
+    };
+    // a box or a grain range that is not finite comes from a state that blew up: an instability (the
+    // step that met it rethrows with its number), not a programming error
+    if (!std::isfinite(box.lx) || !std::isfinite(extentZ))
+        throw InstabilityError(0, "position", "a position or the box is no longer finite (the state blew up)");
+    double nx = cellsAlong(box.lx), nz = cellsAlong(extentZ);
+    if (nx * nz > c_maxCells) {
+        const double shrink = std::sqrt(nx * nz / c_maxCells);
+        nx = std::max(1.0, std::floor(nx / shrink));
+        nz = std::max(1.0, std::floor(nz / shrink));
+    }
+    nx_ = static_cast<int>(nx);
+    nz_ = static_cast<int>(nz);
     cellX_ = box.lx / nx_;
     cellZ_ = extentZ / nz_;
 
@@ -37,8 +54,9 @@ CellGrid::CellGrid(const PeriodicBox& box, double minCellSize, double zMin, doub
 std::uint32_t CellGrid::cellRankOf(double x, double z) const {
     double xw = x, zw = z;
     box_.wrap(xw, zw);
-    const int cx = std::clamp(static_cast<int>(xw / cellX_), 0, nx_ - 1);
-    const int cz = std::clamp(static_cast<int>((zw - zMin_) / cellZ_), 0, nz_ - 1);
+    // clamped as doubles first: a grain far outside a walled cell's range still converts
+    const int cx = static_cast<int>(std::clamp(xw / cellX_, 0.0, static_cast<double>(nx_ - 1)));
+    const int cz = static_cast<int>(std::clamp((zw - zMin_) / cellZ_, 0.0, static_cast<double>(nz_ - 1)));
     return rankOfCell_[static_cast<std::size_t>(cz) * nx_ + cx];
 }
 

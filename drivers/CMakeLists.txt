@@ -27,6 +27,7 @@ add_library(dem2d_drivers STATIC
   run_command.cpp
   analyze_command.cpp
   run_session.cpp
+  verify_command.cpp
   ensemble_stats.cpp
   profile_sampling.cpp
   profile_tables.cpp

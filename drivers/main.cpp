@@ -15,6 +15,7 @@
 #include "profile_loader.hpp"
 #include "run_command.hpp"
 #include "tier_profile.hpp"
+#include "verify_command.hpp"
 #include "version.hpp"
 
 int main(int argc, char** argv) {
@@ -77,6 +78,24 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingDirectory);
     sweepCommand->add_flag("--quiet,-q", sweep.quiet, "Print nothing but errors");
 
+    dem2d::VerifyOptions verify;
+    auto* verifyCommand = app.add_subcommand(
+        "verify", "Check a profile's run against the scalar reference, other thread counts and a resumption "
+                  "(exit 4 if a bitwise check fails)");
+    verifyCommand->add_option("profile", verify.profilePath, "TOML run profile")->required()->check(CLI::ExistingFile);
+    verifyCommand->add_option("--set", verify.overrides, "Override a profile value: section.key=value (repeatable)");
+    verifyCommand->add_option("--tier", verify.tierPath, "Tier laid under --set; its [budget] bounds the observables")
+        ->check(CLI::ExistingFile);
+    verifyCommand->add_option("--steps", verify.steps,
+                              "Steps to compare (default: 40 collision times, longer until 3 list rebuilds)");
+    verifyCommand->add_option("--threads", verify.threads, "Threads of the threaded run (default: max(2, cores))");
+    verifyCommand->add_option("--out", verify.outDirectory, "Directory for verify.toml (default: <output.directory>-verify)");
+    verifyCommand->add_option("--write-golden", verify.writeGolden, "Write a fingerprint of the run to this file");
+    verifyCommand->add_option("--against", verify.against, "Compare the run with a fingerprint written elsewhere")
+        ->check(CLI::ExistingFile);
+    verifyCommand->add_option("--golden-interval", verify.goldenInterval, "Steps between fingerprints (default: steps / 20)");
+    verifyCommand->add_flag("--quiet,-q", verify.quiet, "Print nothing but the verdict's errors");
+
     dem2d::AnalyzeOptions analyze;
     double muC = 0, mu2 = 0, i0 = 0, nu = 0;
     auto* analyzeCommand = app.add_subcommand(
@@ -108,6 +127,7 @@ int main(int argc, char** argv) {
             return dem2d::runProfile(run);
         }
         if (*resumeCommand) return dem2d::resumeRun(resumeDirectory, resumeQuiet, resumeStop);
+        if (*verifyCommand) return dem2d::verifyProfile(verify);
         if (*sweepCommand) {
             if (sweep.campaignFile.empty() && sweep.statusDirectory.empty())
                 throw std::invalid_argument("sweep: give a campaign file (or --status DIR)");

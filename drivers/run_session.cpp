@@ -157,6 +157,13 @@ void RunSession::afterStep() {
 
 void RunSession::sample() {
     const Simulation& sim = *sim_;
+    // a sample of a state that blew up between two guard checks would be garbage: the guard's verdict now
+    const ParticleStore& store = sim.store();
+    for (std::size_t k = 0; k < store.size(); ++k)
+        if (!std::isfinite(store.x[k]) || !std::isfinite(store.z[k]) || !std::isfinite(store.vx[k]) ||
+            !std::isfinite(store.vz[k]))
+            throw InstabilityError(sim.steps(), "position", fmt::format("step {}: grain {} is no longer finite",
+                                                                        sim.steps(), store.id[k]));
     Measurements& m = measured_;
     if (!m.profiles) {
         // the slab grid is laid at the first sample, around the current cell

@@ -2,6 +2,7 @@
 #include "tier_profile.hpp"
 
 #include <algorithm>
+#include <map>
 #include <set>
 #include <utility>
 
@@ -34,6 +35,7 @@ std::vector<std::string> tierOverrides(const std::filesystem::path& tierFile) {
     std::vector<std::pair<int, std::string>> ordered;
     std::string problems;
     for (auto&& [section, table] : root) {
+        if (section.str() == "budget") continue;  // what the tier promises, read by tierBudget
         const toml::table* t = table.as_table();
         if (!t) {
             problems += fmt::format("{}:{}: '{}' is not a section\n", tierFile.string(), table.source().begin.line,
@@ -56,6 +58,26 @@ std::vector<std::string> tierOverrides(const std::filesystem::path& tierFile) {
     std::stable_sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     std::vector<std::string> out;
     for (auto& [line, o] : ordered) out.push_back(std::move(o));
+    return out;
+}
+
+std::map<std::string, double> tierBudget(const std::filesystem::path& tierFile) {
+    toml::table root;
+    try {
+        root = toml::parse_file(tierFile.string());
+    } catch (const toml::parse_error& e) {
+        throw ProfileError(fmt::format("{}:{}: TOML syntax error: {}", tierFile.string(), e.source().begin.line,
+                                       e.description()));
+    }
+    std::map<std::string, double> out;
+    if (const toml::table* b = root["budget"].as_table())
+        for (auto&& [key, value] : *b) {
+            const auto v = value.value<double>();
+            if (!v || !(*v >= 0))
+                throw ProfileError(fmt::format("{}:{}: budget.{} must be a non-negative number", tierFile.string(),
+                                               value.source().begin.line, key.str()));
+            out[std::string(key.str())] = *v;
+        }
     return out;
 }
 

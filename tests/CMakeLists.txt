@@ -26,6 +26,7 @@ add_executable(dem_tests
   test_time_step_independence.cpp
   test_time_resolved.cpp
   test_contact_law.cpp
+  test_verify.cpp
   test_fuzz_regressions.cpp)
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest OpenMP::OpenMP_CXX)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

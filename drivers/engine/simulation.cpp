@@ -5,6 +5,8 @@
 #include <chrono>
 #include <stdexcept>
 
+#include <string>
+
 #include "core/velocity_verlet.hpp"
 #include "work_chunks.hpp"
 
@@ -24,7 +26,8 @@ Simulation::Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, 
       box_(box),
       contact_(contact),
       settings_(settings),
-      kernel_(settings.kernelName.empty()
+      kernel_(settings.kernel ? settings.kernel
+              : settings.kernelName.empty()
                   ? &selectKernel(settings.backend, contact.friction > 0 ? Friction::Coulomb : Friction::Off,
                                   settings.precision)
                   : &kernelByName(settings.kernelName)),
@@ -210,8 +213,12 @@ void Simulation::stepSequential() {
 
 void Simulation::step() {
     const bool sequential = !(threads() > 1 && kernel_->colourParallel() && store_.size() >= settings_.parallelMinGrains);
-    if (sequential) stepSequential();
-    else stepTasks();
+    try {
+        if (sequential) stepSequential();
+        else stepTasks();
+    } catch (const InstabilityError& e) {
+        throw InstabilityError(steps_ + 1, e.quantity(), "step " + std::to_string(steps_ + 1) + ": " + e.what());
+    }
     StageClock clock(timing_ && sequential);
     ++steps_;
     // one comparison per step: the guard judges the largest overlap of its whole interval

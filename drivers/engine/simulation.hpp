@@ -30,6 +30,7 @@ struct StepSettings {
     double skin = 0.3;               // (reduced, d)
     Backend backend = Backend::Reference;
     std::string kernelName;          // a variant by name (kernel table); empty: the backend's best
+    const ContactKernel* kernel = nullptr;  // a kernel given directly (wins over both; tests' planted variants)
     Precision precision = Precision::Double;  // of the backend's best (ignored with kernelName)
     // Below this many grains the step runs sequentially even with several threads:
     // the task graph's fixed cost per step outweighs the gain on small systems.

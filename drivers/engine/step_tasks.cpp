@@ -1,6 +1,7 @@
 // The step as an OpenMP task graph, and the contact forces phase by phase: the one place in
 // dem2d that creates OpenMP tasks.
 #include <algorithm>
+#include <exception>
 #include <vector>
 
 #include <omp.h>
@@ -54,6 +55,7 @@ void Simulation::stepTasks() {
     };
     std::vector<char> moved(static_cast<std::size_t>(grainChunks), 0);
     const PeriodicBox after = boxAfterStep();  // the rebuild test measures against it
+    std::exception_ptr failure;
 #pragma omp parallel default(shared)
 #pragma omp single
     {
@@ -80,7 +82,12 @@ void Simulation::stepTasks() {
         }
 #pragma omp task depend(inout: positions, pairs)
         {
-            if (std::find(moved.begin(), moved.end(), 1) != moved.end()) neighbors_.rebuild(store_, box_);
+            // an exception may not leave an OpenMP task: kept, and rethrown after the region
+            try {
+                if (std::find(moved.begin(), moved.end(), 1) != moved.end()) neighbors_.rebuild(store_, box_);
+            } catch (...) {
+                failure = std::current_exception();
+            }
         }
 #pragma omp task depend(in: positions) depend(inout: pairs, forces)
         {
@@ -94,6 +101,7 @@ void Simulation::stepTasks() {
 #pragma omp task depend(in: forces) depend(inout: velocities, walls)
         kickWalls();
     }
+    if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace dem2d
