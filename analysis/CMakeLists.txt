@@ -2,6 +2,8 @@
 # Depends only on core and Eigen.
 add_library(dem2d_analysis STATIC
   block_average.cpp
+  calibration.cpp
+  shear_cell_analysis.cpp
   block_estimators.cpp
   stationarity.cpp
   blocking_analysis.cpp

@@ -1,5 +1,7 @@
-// Levenberg-Marquardt with a numerical Jacobian; the sinh bulk-profile fit; crossings.
+// Weighted least squares on Eigen's Levenberg-Marquardt; the sinh bulk-profile fit; crossings.
 #include "profile_fits.hpp"
+
+#include <unsupported/Eigen/LevenbergMarquardt>
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +9,40 @@
 #include <vector>
 
 namespace dem2d {
+
+namespace {
+
+// The weighted residuals (y - model) / sigma as Eigen's LevenbergMarquardt wants them, with a
+// central-difference Jacobian (step 1e-6 of the parameter, at least 1e-6) that the covariance
+// below uses too.
+struct WeightedResiduals : Eigen::DenseFunctor<double> {
+    WeightedResiduals(const ModelFunction& m, std::span<const double> xs, std::span<const double> ys,
+                      const Eigen::VectorXd& w, int parameters)
+        : Eigen::DenseFunctor<double>(parameters, static_cast<int>(xs.size())), model(m), x(xs), y(ys), weight(w) {}
+    int operator()(const Eigen::VectorXd& p, Eigen::VectorXd& r) const {
+        for (Eigen::Index i = 0; i < values(); ++i)
+            r[i] = (y[static_cast<std::size_t>(i)] - model(p, x[static_cast<std::size_t>(i)])) * weight[i];
+        return 0;
+    }
+    int df(const Eigen::VectorXd& p, Eigen::MatrixXd& j) const {
+        Eigen::VectorXd up(values()), down(values());
+        for (Eigen::Index k = 0; k < inputs(); ++k) {
+            const double h = 1e-6 * std::max(1.0, std::abs(p[k]));
+            Eigen::VectorXd pu = p, pd = p;
+            pu[k] += h;
+            pd[k] -= h;
+            (*this)(pu, up);
+            (*this)(pd, down);
+            j.col(k) = (up - down) / (2 * h);
+        }
+        return 0;
+    }
+    const ModelFunction& model;
+    std::span<const double> x, y;
+    Eigen::VectorXd weight;
+};
+
+}  // namespace
 
 FitResult fitLevenbergMarquardt(const ModelFunction& model, std::span<const double> x, std::span<const double> y,
                                 std::span<const double> sigma, const Eigen::VectorXd& start, int maxIterations) {
@@ -26,63 +62,32 @@ FitResult fitLevenbergMarquardt(const ModelFunction& model, std::span<const doub
         measuredErrors = measuredErrors || (std::isfinite(s) && s > 0);
         weight[i] = std::isfinite(s) && s > 0 ? 1 / s : 1;
     }
-    auto residuals = [&](const Eigen::VectorXd& p) {
-        Eigen::VectorXd r(n);
-        for (Eigen::Index i = 0; i < n; ++i)
-            r[i] = (y[static_cast<std::size_t>(i)] - model(p, x[static_cast<std::size_t>(i)])) * weight[i];
-        return r;
-    };
-    auto jacobian = [&](const Eigen::VectorXd& p) {
-        Eigen::MatrixXd j(n, np);
-        for (Eigen::Index k = 0; k < np; ++k) {
-            const double h = 1e-6 * std::max(1.0, std::abs(p[k]));
-            Eigen::VectorXd up = p, down = p;
-            up[k] += h;
-            down[k] -= h;
-            j.col(k) = (residuals(up) - residuals(down)) / (2 * h);
-        }
-        return j;
-    };
-
-    Eigen::VectorXd p = start;
-    Eigen::VectorXd r = residuals(p);
-    double cost = r.squaredNorm();
-    if (!std::isfinite(cost)) {
+    WeightedResiduals residuals(model, x, y, weight, static_cast<int>(np));
+    Eigen::VectorXd r(n);
+    residuals(start, r);
+    if (!std::isfinite(r.squaredNorm())) {
         result.message = "model is not finite at the start point";
         return result;
     }
-    double lambda = 1e-3;
-    for (int it = 0; it < maxIterations; ++it) {
-        const Eigen::MatrixXd j = jacobian(p);
-        const Eigen::MatrixXd normal = j.transpose() * j;
-        const Eigen::VectorXd gradient = j.transpose() * r;
-        bool improved = false;
-        for (int attempt = 0; attempt < 30 && !improved; ++attempt) {
-            Eigen::MatrixXd damped = normal;
-            damped.diagonal() += lambda * normal.diagonal().cwiseMax(1e-12);
-            // r = y - f, J = dr/dp: the step solves (J^T J + lambda D) dp = -J^T r
-            const Eigen::VectorXd step = damped.ldlt().solve(-gradient);
-            const Eigen::VectorXd candidate = p + step;
-            const Eigen::VectorXd rc = residuals(candidate);
-            const double candidateCost = rc.squaredNorm();
-            if (std::isfinite(candidateCost) && candidateCost < cost) {
-                const double relative = (cost - candidateCost) / std::max(cost, 1e-300);
-                p = candidate;
-                r = rc;
-                cost = candidateCost;
-                lambda = std::max(lambda / 3, 1e-12);
-                improved = true;
-                if (relative < 1e-12 || step.norm() < 1e-12 * (1 + p.norm())) it = maxIterations;
-            } else {
-                lambda *= 4;
-            }
-        }
-        if (!improved) break;  // no descent direction left: at a minimum
+    // Eigen's Levenberg-Marquardt (MINPACK's lmder): tolerances at round-off, a budget of evaluations
+    Eigen::LevenbergMarquardt<WeightedResiduals> lm(residuals);
+    lm.setXtol(1e-14);
+    lm.setFtol(1e-14);
+    lm.setGtol(0);
+    lm.setMaxfev(maxIterations * static_cast<int>(np + 1) * 5);
+    Eigen::VectorXd p = start;
+    const Eigen::LevenbergMarquardtSpace::Status status = lm.minimize(p);
+    residuals(p, r);
+    const double cost = r.squaredNorm();
+    if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters || !std::isfinite(cost)) {
+        result.message = "the minimiser failed (improper input or a model that is not finite near the start)";
+        return result;
     }
     result.parameters = p;
     result.chi2 = cost;
     result.degreesOfFreedom = static_cast<int>(n - np);
-    const Eigen::MatrixXd j = jacobian(p);
+    Eigen::MatrixXd j(n, np);
+    residuals.df(p, j);
     const Eigen::MatrixXd normal = j.transpose() * j;
     Eigen::FullPivLU<Eigen::MatrixXd> lu(normal);
     if (!lu.isInvertible()) {

@@ -26,6 +26,8 @@ add_library(dem2d_drivers STATIC
   progress_meter.cpp
   run_command.cpp
   analyze_command.cpp
+  analysis_files.cpp
+  python_plots.cpp
   run_session.cpp
   verify_command.cpp
   ensemble_stats.cpp
@@ -36,7 +38,6 @@ add_library(dem2d_drivers STATIC
   campaign/campaign_table.cpp
   campaign/sweep_command.cpp)
 target_include_directories(dem2d_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_compile_definitions(dem2d_drivers PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(dem2d_drivers dem2d_version)
 target_link_libraries(dem2d_drivers PUBLIC dem2d_scenes dem2d_io dem2d_engine dem2d_analysis
                       tomlplusplus::tomlplusplus fmt::fmt OpenMP::OpenMP_CXX)
@@ -46,3 +47,7 @@ target_link_libraries(dem2d PRIVATE dem2d_drivers CLI11::CLI11)
 # `cmake --install build/release --prefix DIR`: a copy of the program that rebuilds never touch
 # (long campaigns run from one)
 install(TARGETS dem2d RUNTIME DESTINATION bin)
+# the Python package (plots, readers, figures) where the installed program finds it, and a link to it
+# in the build tree for the program built there (drivers/python_plots.hpp)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/python/dem2d DESTINATION share/dem2d/python PATTERN "__pycache__" EXCLUDE)
+file(CREATE_LINK ${CMAKE_SOURCE_DIR}/python ${CMAKE_BINARY_DIR}/python SYMBOLIC)

@@ -26,6 +26,7 @@
 #include "profile_loader.hpp"
 #include "profile_sampling.hpp"
 #include "profile_tables.hpp"
+#include "python_plots.hpp"
 #include "progress_meter.hpp"
 #include "version.hpp"
 
@@ -341,12 +342,7 @@ void RunSession::writeOutputs(const std::string& status) const {
                status, sim.steps(), sim.time(), sessionSeconds_,
                particleSteps > 0 ? sessionSeconds_ * 1e9 / particleSteps : 0.0, dir_.string());
 
-    if (profile_.output.plots && measured_.profilesReady()) {
-        const std::string command = fmt::format("/usr/bin/python3 {}/scripts/plot_profiles.py '{}' > /dev/null 2>&1",
-                                                DEM2D_SOURCE_DIR, dir_.string());
-        if (std::system(command.c_str()) != 0)
-            fmt::print(stderr, "dem2d: warning: plotting failed (needs /usr/bin/python3 with matplotlib): {}\n", command);
-    }
+    if (profile_.output.plots && measured_.profilesReady()) runPythonPlot("plot_profiles", {dir_.string()});
 }
 
 std::string RunSession::summary(const std::string& status) const {
