@@ -171,8 +171,9 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
     const double cutoff = 2 * maxRadius + skin_;
     cutoff_ = cutoff;
     offset0_ = box.shearDisplacement;
+    // a runtime failure, not a programming error: a box that a servo or a loaded state made too small
     if (box.lx < 2 * cutoff || (box.periodicZ && box.lz < 2 * cutoff))
-        throw std::invalid_argument("box period is shorter than twice the neighbour cutoff (grain diameter + skin)");
+        throw std::runtime_error("box period is shorter than twice the neighbour cutoff (grain diameter + skin)");
 
     const CellGrid grid(box, cutoff, zMin, zMax);
     std::vector<std::uint32_t> order, cellStart;

@@ -19,7 +19,7 @@ cal0=../ell_of_Y/analysis_f0.0/calibration.toml
 for name in microrheometer_Ym microrheometer_Hb microrheometer_Hm microrheometer_linearity microrheometer_linearity_controlled microrheometer_seed2; do
     [ -f "$runs/$name/campaign.csv" ] || { echo "$name: no campaign.csv under $runs, skipped"; continue; }
     if [ "$runs/$name" != "$results/$name" ]; then
-        $py "$root/scripts/compact_campaign.py" "$runs/$name" "$results/$name"
+        PYTHONPATH="$root/python" $py -m dem2d.compact "$runs/$name" "$results/$name"
     fi
     cd "$results/$name"
     # every done point by friction (the calibration file paths are relative to this directory)
@@ -33,8 +33,8 @@ for name in microrheometer_Ym microrheometer_Hb microrheometer_Hm microrheometer
     done
     [ ${#f4[@]} -gt 0 ] && "$dem2d" analyze "${f4[@]}" --calibration $cal4 --out analysis_f0.4 --no-plots -q
     [ ${#f0[@]} -gt 0 ] && "$dem2d" analyze "${f0[@]}" --calibration $cal0 --out analysis_f0.0 --no-plots -q
-    $py "$root/scripts/microrheometer_report.py" . > /dev/null
+    PYTHONPATH="$root/python" $py -m dem2d.microrheometer_report . > /dev/null
     echo "$name: ${#f4[@]} point(s) at f = 0.4, ${#f0[@]} at f = 0 analysed; table.md, points.csv, ratio_vs_Ym.png"
     cd "$root"
 done
-$py "$root/scripts/paper_figures.py" --campaigns "$results" --out "$root/docs/results/paper"
+PYTHONPATH="$root/python" $py -m dem2d.paper_figures --campaigns "$results" --out "$root/docs/results/paper"

@@ -11,4 +11,4 @@ cmake --build --preset release -j "$(nproc)" --target dem2d
 dem2d=build/release/drivers/dem2d
 $dem2d sweep profiles/campaigns/quick.toml --out runs/quick "$@"
 $dem2d analyze runs/quick/mu_of_I/* runs/quick/ell_of_Y/* runs/quick/ladder/* --out runs/quick/analysis --quiet
-exec /usr/bin/python3 scripts/plot_quick.py runs/quick
+PYTHONPATH=python exec /usr/bin/python3 -m dem2d.plot_quick runs/quick

@@ -98,13 +98,19 @@ add_test(NAME dashboard.browser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_browser.sh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dashboard-browser)
 set_tests_properties(dashboard.browser PROPERTIES LABELS browser)
 
-# the paper's figures from the committed campaigns: the Python side fits, Eq. 5 and its exact form
-# equal dem2d analyze's numbers for every committed point (an independent implementation of the
-# same definitions), and every figure is written
+# the Python package (python/dem2d): its tests (pytest: the models equal to the C++ on the committed
+# points, the compact copy, the readers, ASE and VTK opening the snapshots, dem2d analyze on a fixture
+# run against the package's own side fits) and its types (mypy, Debian's)
+add_test(NAME python.pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+set_tests_properties(python.pytest PROPERTIES LABELS "python;paper" WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;DEM2D_BINARY=$<TARGET_FILE:dem2d>;DEM2D_SCRATCH=${CMAKE_CURRENT_BINARY_DIR}/python-tests")
+add_test(NAME python.mypy COMMAND /usr/bin/python3 -m mypy --config-file ${CMAKE_SOURCE_DIR}/python/pyproject.toml
+                                  --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/mypy-cache ${CMAKE_SOURCE_DIR}/python/dem2d)
+set_tests_properties(python.mypy PROPERTIES LABELS python)
+
+# the paper's figures from the committed campaigns: the package's side fits, Eq. 5 and its exact form
+# equal dem2d analyze's numbers for every committed point, and every figure is written
 add_test(NAME paper.figures
-         COMMAND sh -c "/usr/bin/python3 '${CMAKE_SOURCE_DIR}/scripts/paper_figures.py' --check && rm -rf '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/scripts/paper_figures.py' --out '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && for f in fig1c_ell fig3a_linearity fig3b_collapse fig3c_band_width fig3d_rate_vs_Ym fig4_profiles fig5_R; do test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.png && test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.csv || exit 1; done")
-set_tests_properties(paper.figures PROPERTIES LABELS paper)
-add_test(NAME paper.compact-campaign
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compact_campaign_check.py
-                 ${CMAKE_SOURCE_DIR}/scripts/compact_campaign.py ${CMAKE_CURRENT_BINARY_DIR}/compact-campaign)
-set_tests_properties(paper.compact-campaign PROPERTIES LABELS paper)
+         COMMAND sh -c "/usr/bin/python3 -m dem2d.paper_figures --check && rm -rf '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && /usr/bin/python3 -m dem2d.paper_figures --out '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && for f in fig1c_ell fig3a_linearity fig3b_collapse fig3c_band_width fig3d_rate_vs_Ym fig4_profiles fig5_R; do test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.png && test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.csv || exit 1; done")
+set_tests_properties(paper.figures PROPERTIES LABELS paper WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python")

@@ -10,7 +10,7 @@ work="$2"
 rm -rf "$work"
 mkdir -p "$work"
 py=/usr/bin/python3
-$py "$src/bench/dashboard.py" --out "$work/out" >/dev/null
+(cd "$src" && PYTHONPATH="$src/python" $py -m dem2d.dashboard --out "$work/out" >/dev/null)
 page="$work/out/dashboard/index.html"
 browser=(chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --enable-logging=stderr --v=0)
 timeout 120 "${browser[@]}" --dump-dom "file://$page" >"$work/dom.html" 2>"$work/console.log"
@@ -29,7 +29,7 @@ for case in malformed foreign; do
   if [ $case = malformed ]; then echo '{"context": ' >"$work/$case/bench_step-broken.json"; expected="not valid JSON"
   else echo '{"context": {"date": "2026-01-01"}, "benchmarks": []}' >"$work/$case/bench_step-other.json"; expected="not a dem2d benchmark run"; fi
   set +e
-  message=$($py "$src/bench/dashboard.py" --results "$work/$case" --out "$work/$case-out" 2>&1)
+  message=$(cd "$src" && PYTHONPATH="$src/python" $py -m dem2d.dashboard --results "$work/$case" --out "$work/$case-out" 2>&1)
   code=$?
   set -e
   if [ $code -ne 2 ] || ! grep -q "$expected" <<<"$message" || [ -e "$work/$case-out/dashboard/index.html" ]; then

@@ -202,6 +202,12 @@ Simulation readSimulationFields(FieldReader& r, const ContactParams& contact, co
     if (!(box.lx > 0) || !(box.lz > 0) || !std::isfinite(box.lx) || !std::isfinite(box.lz) ||
         !std::isfinite(box.shearOffset) || !std::isfinite(box.shearVelocity) || !std::isfinite(box.shearDisplacement))
         throw CheckpointError("checkpoint box.*: periods must be positive and finite, the shear fields finite");
+    // the neighbour search needs periods of at least twice the largest pair reach
+    double largest = 0;
+    for (std::size_t k = 0; k < n; ++k) largest = std::max(largest, store.radius[k]);
+    const double reach = 2 * largest + settings.skin;
+    if (box.lx < 2 * reach || (box.periodicZ && box.lz < 2 * reach))
+        throw CheckpointError("checkpoint box.*: a period shorter than twice the neighbour cutoff (grain diameter + skin)");
     saved.diagnostics = readDiagnostics(r);
     if (saved.diagnostics.maxOverlapIdI >= std::max<std::size_t>(n, 1) ||
         saved.diagnostics.maxOverlapIdJ >= std::max<std::size_t>(n, 1))

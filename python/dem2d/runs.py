@@ -41,6 +41,13 @@ def read_csv_columns(path: str) -> dict[str, Array]:
     return {name: np.asarray(values, dtype=float) for name, values in columns.items()}
 
 
+def read_csv_lists(path: str, missing_ok: bool = False) -> dict[str, list[float]] | None:
+    """The same columns as lists of floats; None for a missing file when missing_ok."""
+    if missing_ok and not os.path.exists(path):
+        return None
+    return {name: [float(v) for v in values] for name, values in read_csv_columns(path).items()}
+
+
 def _read_toml(path: str) -> dict[str, Any]:
     if not os.path.exists(path):
         raise RunError(f"{path}: no such file")

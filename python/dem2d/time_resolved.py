@@ -13,13 +13,14 @@ import math
 import os
 
 import numpy as np
+from typing import Any
 
 from .runs import Array, BlockProfiles, Run, read_run
 
 BESIDE_WIDTH = 2.0  # d: the window just outside each line (as microrheometer_scene.cpp)
 
 
-def window(z: Array, low: float, high: float) -> Array:
+def window(z: Array, low: float, high: float) -> "np.ndarray[Any, np.dtype[np.bool_]]":
     """Slabs whose |z| lies in [low, high)."""
     return (np.abs(z) >= low) & (np.abs(z) < high)
 

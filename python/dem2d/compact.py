@@ -1,8 +1,7 @@
-#!/usr/bin/python3
 """Copies the compact part of a `dem2d sweep` directory into another (the one committed under
 docs/results/campaigns/), so that the sweep resumes from it and the analysis reruns on it.
 
-Usage: /usr/bin/python3 scripts/compact_campaign.py SOURCE DESTINATION
+usage: /usr/bin/python3 -m dem2d.compact SOURCE DESTINATION
 
 Copied: plan.toml, campaign.csv, and for every point of campaign.csv whose summary.toml says
 "completed" (the sweep's own test of done; campaign.csv is written when a sweep starts and ends, so
@@ -15,16 +14,21 @@ final.config left in DESTINATION by an earlier copy is removed (each is ~0.3 MB)
 time-resolved profiles (profiles_blocks.csv, MBs) are not copied: blocks.csv, the per-block band
 and bulk estimators derived from them (python -m dem2d.time_resolved), is. Nothing else (checkpoints, snapshots,
 time series) is copied."""
+from __future__ import annotations
+
+import argparse
 import csv
 import os
 import shutil
 import sys
 import tomllib
 
+from . import time_resolved
+
 POINT_FILES = ("point.toml", "profile.toml", "profiles.csv", "summary.toml")
 
 
-def completed(point_dir):
+def completed(point_dir: str) -> bool:
     summary = os.path.join(point_dir, "summary.toml")
     if not os.path.exists(summary):
         return False
@@ -32,10 +36,12 @@ def completed(point_dir):
         return tomllib.load(f).get("status") == "completed"
 
 
-def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    source, destination = sys.argv[1], sys.argv[2]
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description="Copy a campaign directory's compact part (it resumes from it).")
+    parser.add_argument("source", help="a dem2d sweep directory")
+    parser.add_argument("destination", help="where the compact copy goes (e.g. docs/results/campaigns/NAME)")
+    a = parser.parse_args(argv)
+    source, destination = a.source, a.destination
     table = os.path.join(source, "campaign.csv")
     if not os.path.exists(os.path.join(source, "plan.toml")) or not os.path.exists(table):
         sys.exit(f"{source}: not a campaign directory with a campaign.csv (run or --status the sweep first)")
@@ -47,7 +53,10 @@ def main():
     with open(os.path.join(source, "plan.toml"), "rb") as f:
         pairs = tomllib.load(f).get("starts_from")  # [point, the point it starts from]
     starts_from = None if pairs is None else dict(pairs)
-    last_done, unfinished, copied, pending = {}, set(), 0, set()
+    last_done: dict[str, str] = {}
+    unfinished: set[str] = set()
+    pending: set[str] = set()
+    copied = 0
     for row in rows:
         src = os.path.join(source, row["group"], row["point"])
         if not completed(src):
@@ -86,10 +95,8 @@ def main():
           + (", ".join(sorted(keep)) or "none"))
 
 
-def write_block_estimators(run_dir, path):
+def write_block_estimators(run_dir: str, path: str) -> None:
     """blocks.csv of a run: its per-block estimators (python -m dem2d.time_resolved)."""
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
-    from dem2d import time_resolved  # noqa: E402
     time_resolved.write_blocks_csv(run_dir, path)
 
 

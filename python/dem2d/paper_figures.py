@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """The paper's figures from the committed campaigns (issue 13): each as PNG + CSV, reduced units.
 
-Usage: /usr/bin/python3 scripts/paper_figures.py [--campaigns DIR] [--out DIR]
+usage: /usr/bin/python3 -m dem2d.paper_figures [--campaigns DIR] [--out DIR]
 
 Reads, under DIR (default docs/results/campaigns):
   ell_of_Y/analysis_f*/ell_points.csv, ell_model.csv   Fig. 1c: ell(Y_b) and the nu law;
@@ -20,6 +19,10 @@ Model curves have no adjustable parameter: ell(Y) = sqrt(nu / (1 - |Y|)) d with 
 of each friction (the calibration file each analysis names). Fig. 4's bulk curves are fits (the
 paper's dashed lines: gammadot_+- free, ell fixed), computed here as `dem2d analyze` computes them
 for R; the test `paper_figures.check` holds the two to the same numbers."""
+from __future__ import annotations
+
+from typing import Any
+
 import argparse
 import math
 import os
@@ -27,10 +30,10 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from dem2d_csv import read_csv  # noqa: E402
-from linear_model import collapsed_rate, ell_of, eq5, ratio_exact  # noqa: E402
-from microrheometer_report import collect, load, nu_error  # noqa: E402
+from .runs import read_csv_lists as read_csv
+from .models import collapsed_rate, ell_of, eq5, ratio_exact
+from .microrheometer_report import collect, load, nu_error
+from .plotting import DPI, plt
 
 Y_B = 0.9  # the paper's bulk yield parameter (every campaign here targets it)
 
@@ -38,29 +41,30 @@ Y_B = 0.9  # the paper's bulk yield parameter (every campaign here targets it)
 class Figure:
     """A figure's plotted values, written as one long-format CSV next to its PNG."""
 
-    def __init__(self, name, axes_note):
-        self.name, self.axes_note, self.rows = name, axes_note, []
+    def __init__(self, name: str, axes_note: str) -> None:
+        self.name, self.axes_note = name, axes_note
+        self.rows: list[tuple[str, float, float, float]] = []
 
-    def add(self, series, xs, ys, errors=None):
+    def add(self, series: Any, xs: Any, ys: Any, errors: Any = None) -> Any:
         errors = errors if errors is not None else [math.nan] * len(xs)
         for x, y, e in zip(xs, ys, errors):
             self.rows.append((series, x, y, e))
 
-    def write_csv(self, out):
+    def write_csv(self, out: Any) -> Any:
         with open(os.path.join(out, self.name + ".csv"), "w") as f:
-            f.write(f"# {self.name} (scripts/paper_figures.py): {self.axes_note}; reduced units (d, t0, P_w)\n")
+            f.write(f"# {self.name} (python -m dem2d.paper_figures): {self.axes_note}; reduced units (d, t0, P_w)\n")
             f.write("series,x,y,y_err\n")
             for series, x, y, e in self.rows:
                 f.write(f"{series},{x:.6g},{y:.6g},{e:.6g}\n")
 
 
-def finite(*values):
+def finite(*values: Any) -> Any:
     return all(isinstance(v, float) and math.isfinite(v) or isinstance(v, int) for v in values)
 
 
 # --- the side fits of Fig. 4 (the same as dem2d analyze's, for R) -------------------------------
 
-def weighted_fit(basis, z, y, err, lo, hi):
+def weighted_fit(basis: Any, z: Any, y: Any, err: Any, lo: Any, hi: Any) -> Any:
     """Linear least squares of y on the basis over lo <= z <= hi, weighted by 1/err where every
     error is positive (else unweighted), covariance scaled by chi2/dof when that exceeds 1 or the
     errors are not measured. Returns (coefficients, covariance) or None."""
@@ -79,7 +83,7 @@ def weighted_fit(basis, z, y, err, lo, hi):
     return coef, cov
 
 
-def side_fits(point):
+def side_fits(point: Any) -> Any:
     """Band fit c cosh(z/ell_m) and per-side bulk fits a e^s + b e^-s, s = (|z| - H_m)/ell, of the
     measured shear rate, with ell, ell_m of the analysis. Returns a dict with the fitted curves'
     functions and R (outer/inner) per side with errors."""
@@ -108,7 +112,7 @@ def side_fits(point):
 
 # --- loading ------------------------------------------------------------------------------------
 
-def points_of(campaign):
+def points_of(campaign: Any) -> Any:
     """Every analysed point of a campaign directory: the report's row plus its raw files."""
     if not os.path.isdir(campaign):
         return []
@@ -123,26 +127,26 @@ def points_of(campaign):
     return points
 
 
-def of_ym(points):
+def of_ym(points: Any) -> Any:
     """The Y_m campaign's points (Figs. 3d, 4, 5 and the decay fits: H_b = 19 d, 2H_m = 5 d)."""
     return [p for p in points if p["campaign"] == "microrheometer_Ym"]
 
 
-def of_seed2(points):
+def of_seed2(points: Any) -> Any:
     """The second seed's points (same geometry, controller acting): extra markers in Figs. 3d, 5."""
     return [p for p in points if p["campaign"] == "microrheometer_seed2"]
 
 
-def ladder_f04(points):
+def ladder_f04(points: Any) -> Any:
     """The f = 0.4 ladder of the Y_m campaign: the H_b = 19 d, H_m = 2.5 d member of Figs. 3b, 3c."""
     return [p for p in of_ym(points) if p["row"]["group"] == "f0.4"]
 
 
-def steady(row):
+def steady(row: Any) -> Any:
     return row["adaptive_met"] is True
 
 
-def friction_nu(points, friction):
+def friction_nu(points: Any, friction: Any) -> Any:
     for p in points:
         if p["row"]["friction"] == friction:
             return p["nu"], p["nu_err"]
@@ -151,7 +155,7 @@ def friction_nu(points, friction):
 
 # --- figures ------------------------------------------------------------------------------------
 
-def fig1c(campaigns, out, plt):
+def fig1c(campaigns: Any, out: Any, plt: Any) -> Any:
     fig = Figure("fig1c_ell", "x = Y_b (measured), y = ell (d); series data_f*/nu_law_f*")
     ax = plt.figure(figsize=(5.2, 4.2)).gca()
     for friction, colour, marker in (("0.0", "C3", "o"), ("0.4", "C2", "s")):
@@ -177,12 +181,12 @@ def fig1c(campaigns, out, plt):
     save(plt, fig, out)
 
 
-def model_curve(nu, h_b, h_m, y_ms, form):
+def model_curve(nu: Any, h_b: Any, h_m: Any, y_ms: Any, form: Any) -> Any:
     ell = ell_of(nu, Y_B)
     return [1.0 / form(h_b, h_m, ell, ell_of(nu, y)) for y in y_ms]
 
 
-def fig3d(points, out, plt):
+def fig3d(points: Any, out: Any, plt: Any) -> Any:
     seed2 = of_seed2(points)
     points = of_ym(points)
     fig = Figure("fig3d_rate_vs_Ym", "x = Y_m (measured), y = |gammadot_m| / gammadot_b; "
@@ -251,7 +255,7 @@ def fig3d(points, out, plt):
     save(plt, fig, out, fig_)
 
 
-def fig3b(points, out, plt):
+def fig3b(points: Any, out: Any, plt: Any) -> Any:
     points = ladder_f04(points) + [p for p in points if p["campaign"] == "microrheometer_Hb"]
     fig = Figure("fig3b_collapse", "x = Y_m (measured), y = |gammadot_m| / gammadot_B, "
                  "gammadot_B = gammadot_b exp(-H_b/ell), H_b and gammadot_b where Y crosses 1; raw: |gammadot_m|/gammadot_b")
@@ -296,7 +300,7 @@ def fig3b(points, out, plt):
     save(plt, fig, out, fig_)
 
 
-def fig3a(points, out, plt):
+def fig3a(points: Any, out: Any, plt: Any) -> Any:
     """Linearity: |gammadot_m| against gammadot_b over the wall speeds of one geometry and Y_m, for
     each linearity campaign (the frozen-controller chain and the controlled starts from rest)."""
     runs = {"microrheometer_linearity": "chain 1 -> 2 -> 0.5, controller frozen",
@@ -341,7 +345,7 @@ def fig3a(points, out, plt):
     save(plt, fig, out)
 
 
-def fig3c(points, out, plt):
+def fig3c(points: Any, out: Any, plt: Any) -> Any:
     """Band width at a fixed cell, 2 (H_b + H_m) = 43 d: |gammadot_m| / gammadot_b against Y_m per
     H_m, with Eq. 5 at each (H_b, H_m) and the measured ell(Y_b)."""
     family = ladder_f04(points) + [p for p in points if p["campaign"] == "microrheometer_Hm"]
@@ -373,7 +377,7 @@ def fig3c(points, out, plt):
     save(plt, fig, out)
 
 
-def decay_fits(points, out):
+def decay_fits(points: Any, out: Any) -> Any:
     """Property 3: |gammadot_m| / gammadot_b ~ exp(-k (1 - |Y_m|)) per friction and sign of Y_m
     (Y_m = Y_b shared by both branches), from the points whose gammadot_m is resolved (> 2 errors),
     weighted by their relative errors; Eq. 5 at the same points fitted the same way."""
@@ -399,14 +403,14 @@ def decay_fits(points, out):
                          float(resid @ resid) / dof if dof else math.nan, min(x), max(x)))
     with open(os.path.join(out, "decay_fits.csv"), "w") as f:
         f.write("# property 3: |gammadot_m|/gammadot_b ~ exp(-k (1 - |Y_m|)), H_b = 19 d, points with "
-                "|gammadot_m| > 2 errors (scripts/paper_figures.py); k_eq5: the same fit of Eq. 5 at those points\n")
+                "|gammadot_m| > 2 errors (python -m dem2d.paper_figures); k_eq5: the same fit of Eq. 5 at those points\n")
         f.write("friction,branch,points,k,k_err,k_eq5,chi2_per_dof,x_min,x_max\n")
         for r in rows:
             f.write(",".join(str(v) if isinstance(v, (int, str)) else f"{v:.4g}" for v in r) + "\n")
     return rows
 
 
-def fig4_points(points):
+def fig4_points(points: Any) -> Any:
     """The Fig. 4 pair (f = 0.4, Y_m = 0.6 and -0.5): the ladder's points where done, else the
     longest-averaged other protocol."""
     chosen, points = [], of_ym(points)
@@ -418,7 +422,7 @@ def fig4_points(points):
     return chosen
 
 
-def fig4(points, out, plt):
+def fig4(points: Any, out: Any, plt: Any) -> Any:
     fig = Figure("fig4_profiles", "x = z (d, from the cell middle), y = gammadot (1/t0) or phi; series "
                  "<point>_data, _band_model (Eq. 3, amplitude from the band fit), _bulk_fit_top/bottom (Eq. 4, "
                  "gammadot_+- fitted, ell fixed), _phi")
@@ -478,7 +482,7 @@ def fig4(points, out, plt):
     save(plt, fig, out, fig_)
 
 
-def fig5(points, out, plt):
+def fig5(points: Any, out: Any, plt: Any) -> Any:
     seed2 = [p["row"] for p in of_seed2(points) if finite(p["row"]["R_top"], p["row"]["R_bottom"])]
     points = of_ym(points)
     fig = Figure("fig5_R", "x = Y_m (measured), y = R = |gammadot|(H_m+) / |gammadot|(H_m-) (outer over inner; "
@@ -510,7 +514,7 @@ def fig5(points, out, plt):
     save(plt, fig, out)
 
 
-def log_axes_against_ym(ax, ylabel, title):
+def log_axes_against_ym(ax: Any, ylabel: Any, title: Any) -> Any:
     """A single-panel figure's axes: log y against the measured Y_m, grid, legend, title."""
     ax.set_yscale("log")
     ax.set_xlabel("Y_m (measured, reduced)")
@@ -520,27 +524,27 @@ def log_axes_against_ym(ax, ylabel, title):
     ax.set_title(title, fontsize=9)
 
 
-def mean_R(row):
+def mean_R(row: Any) -> Any:
     """R of a point: the two sides' values weighted by their errors, and its error."""
     w = [1 / row["R_top_err"] ** 2, 1 / row["R_bottom_err"] ** 2]
     return (w[0] * row["R_top"] + w[1] * row["R_bottom"]) / sum(w), 1 / math.sqrt(sum(w))
 
 
-def save(plt, fig, out, handle=None):
+def save(plt: Any, fig: Any, out: Any, handle: Any = None) -> Any:
     fig.write_csv(out)
-    (handle or plt.gcf()).savefig(os.path.join(out, fig.name + ".png"), dpi=110, bbox_inches="tight")
+    (handle or plt.gcf()).savefig(os.path.join(out, fig.name + ".png"), dpi=DPI, bbox_inches="tight")
     plt.close("all")
 
 
-def main():
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+def main(argv: list[str] | None = None) -> None:
+    root = os.getcwd()  # the defaults are the repository's directories, seen from its root
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--campaigns", default=os.path.join(root, "docs", "results", "campaigns"))
     parser.add_argument("--out", default=os.path.join(root, "docs", "results", "paper"))
     parser.add_argument("--check", action="store_true",
                         help="compare the side fits (R, gammadot_m), Eq. 5 and the exact form with dem2d analyze's "
                         "numbers of every point; exit 1 on a difference")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     points = points_of(os.path.join(args.campaigns, "microrheometer_Ym"))
     points += points_of(os.path.join(args.campaigns, "microrheometer_Hb"))
     points += points_of(os.path.join(args.campaigns, "microrheometer_linearity"))
@@ -562,9 +566,6 @@ def main():
         # 1e-3: ell and the bulk boundaries come from analysis.toml at 6 significant digits, and a side
         # whose two exponentials nearly cancel (R ~ 0.03) amplifies that rounding ~100-fold
         sys.exit(0 if worst < 1e-3 else 1)
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     os.makedirs(args.out, exist_ok=True)
     fig1c(args.campaigns, args.out, plt)
     fig3d(points, args.out, plt)

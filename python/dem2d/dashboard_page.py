@@ -5,6 +5,10 @@ server and no network, and prints as it shows).
 Rules the page keeps: figures of two machines never share an axis without saying so (the
 history panel draws only the latest run's machine and names the runs it leaves out); ratios
 measured within one run are the headline; absolute times are labelled with their machine."""
+from __future__ import annotations
+
+from typing import Any
+
 import base64
 import csv
 import html
@@ -12,10 +16,7 @@ import io
 import os
 import re
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from .plotting import plt
 
 # one colour per kernel variant, everywhere on the page
 VARIANT_COLOURS = {"reference": "#444444", "simd-avx2": "#1f77b4", "simd-avx512": "#d62728",
@@ -24,18 +25,18 @@ STAGES = [("ns_kick_drift", "kick + drift"), ("ns_rebuild", "rebuild"), ("ns_con
           ("ns_walls_bodies", "walls + body forces"), ("ns_kick", "second kick"), ("ns_guards", "guards")]
 
 
-def machine_of(context):
+def machine_of(context: Any) -> Any:
     """What makes two runs' absolute times comparable: CPU model, host and core count."""
     return (context.get("cpu_model", "unknown CPU (not recorded)"), context.get("host_name", "?"),
             context.get("num_cpus", "?"))
 
 
-def machine_label(context):
+def machine_label(context: Any) -> Any:
     cpu, host, cpus = machine_of(context)
     return f"{cpu}, {cpus} CPUs, host {host}"
 
 
-def split_kernel(kernel):
+def split_kernel(kernel: Any) -> Any:
     """'hooke.coulomb.simd-avx2.mixed' -> ('coulomb', 'simd-avx2', 'mixed')."""
     parts = kernel.split(".")
     friction = parts[1] if len(parts) > 1 else "?"
@@ -44,7 +45,7 @@ def split_kernel(kernel):
     return friction, variant, precision
 
 
-def finish(fig, ax, xlabel, ylabel, title, log_x=False, log_y=True, grid=True):
+def finish(fig: Any, ax: Any, xlabel: Any, ylabel: Any, title: Any, log_x: Any = False, log_y: Any = True, grid: Any = True) -> Any:
     """The styling every panel shares: labels, log axes, grid, the legend outside the axes."""
     if log_x:
         ax.set_xscale("log")
@@ -59,16 +60,16 @@ def finish(fig, ax, xlabel, ylabel, title, log_x=False, log_y=True, grid=True):
     fig.tight_layout()
 
 
-def figure_png(fig):
+def figure_png(fig: Any) -> Any:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=85)
     plt.close(fig)
     return base64.b64encode(buffer.getvalue()).decode("ascii")
 
 
-def scaling_series(rows):
+def scaling_series(rows: Any) -> Any:
     """{(friction, precision): {(variant, threads): [(N, ns/particle-step)]}} of one run."""
-    series = {}
+    series: dict[Any, Any] = {}
     for bench_name, b in rows.items():
         m = re.match(r"BM_step/([^/]+)/(\d+)/threads:(\d+)$", bench_name)
         if m and "ns_per_particle_step" in b:
@@ -78,10 +79,10 @@ def scaling_series(rows):
     return series
 
 
-def scaling_panels(suites):
+def scaling_panels(suites: Any) -> Any:
     """ns/particle-step against N, one panel per (friction, precision), variant x threads, each
     from the newest run that measured it (named under the panel)."""
-    chosen = {}
+    chosen: dict[Any, Any] = {}
     for name, context, rows in reversed(suites):
         for key, curves in scaling_series(rows).items():
             chosen.setdefault(key, (name, context, curves))
@@ -101,7 +102,7 @@ def scaling_panels(suites):
     return panels
 
 
-def throughput_panel(extra):
+def throughput_panel(extra: Any) -> Any:
     t = extra.get("throughput")
     if not t:
         return None
@@ -124,7 +125,7 @@ def throughput_panel(extra):
             f"git {t.get('git', '?')}; ratios within one run.", figure_png(fig))
 
 
-def stages_panel(runs):
+def stages_panel(runs: Any) -> Any:
     for name, context, rows in reversed(runs):
         stages = {n.split("/", 1)[1]: b for n, b in rows.items() if n.startswith("BM_stages/")}
         if stages:
@@ -143,7 +144,7 @@ def stages_panel(runs):
     return ("stages", "Cost of each stage", f"Run {name}, {machine_label(context)}.", figure_png(fig))
 
 
-def headline_names(rows):
+def headline_names(rows: Any) -> Any:
     """The history's headline benchmarks: the paper's cell and the dense packing at 32k and 2M,
     friction, double, one thread, for each SIMD variant present."""
     out = []
@@ -154,7 +155,7 @@ def headline_names(rows):
     return out
 
 
-def history_panel(suites, spreads):
+def history_panel(suites: Any, spreads: Any) -> Any:
     """Headline benchmarks across commits, the latest run's machine only, with the spread of the
     repetitions (min-max where recorded, else +-1 standard deviation, drawn dashed)."""
     if not suites:
@@ -194,7 +195,7 @@ def history_panel(suites, spreads):
     return ("history", "History across commits", note, figure_png(fig)), left_out
 
 
-def speed_accuracy_panel(root):
+def speed_accuracy_panel(root: Any) -> Any:
     path = os.path.join(root, "docs", "results", "speed_accuracy", "errors.csv")
     if not os.path.exists(path):
         return None
@@ -217,7 +218,7 @@ def speed_accuracy_panel(root):
             "Lees-Edwards mu at I = 0.1 and 0.01, f = 0.4 and 0.", figure_png(fig))
 
 
-def summary_rows(name, context, target_rows, extra):
+def summary_rows(name: Any, context: Any, target_rows: Any, extra: Any) -> Any:
     """(key, label, value text, value number or None, note) for the summary table."""
     out = [("commit", "latest commit", context.get("git_hash", "?"), None, name),
            ("date", "measured", context.get("date", "?"), None, ""),
@@ -229,7 +230,7 @@ def summary_rows(name, context, target_rows, extra):
     return out
 
 
-def render(root, runs, suites, spreads, target_rows, extra, out_dir):
+def render(root: Any, runs: Any, suites: Any, spreads: Any, target_rows: Any, extra: Any, out_dir: Any) -> Any:
     name, context, latest = suites[-1] if suites else runs[-1]
     panels = scaling_panels(suites or runs)
     history, _ = history_panel(suites, spreads)

@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """The micro-rheometer campaign's table and Fig. 3d-like plot (issue 13).
 
-Usage: /usr/bin/python3 scripts/microrheometer_report.py CAMPAIGN_DIR [--out DIR]
+usage: /usr/bin/python3 -m dem2d.microrheometer_report CAMPAIGN_DIR [--out DIR]
 
 Reads every point of a `dem2d sweep` directory that has a summary.toml and an analysis.toml
 (from `dem2d analyze POINTS... --calibration FILE`), and writes into DIR (default: the campaign
@@ -18,6 +17,10 @@ directory):
   ratio_vs_Ym.png gammadot_b / |gammadot_m| against Y_m per group, with the models.
 All quantities reduced (d, t0, P_w). The ratio's error is the band fit's error of gammadot_m
 alone (gammadot_b's is much smaller)."""
+from __future__ import annotations
+
+from typing import Any
+
 import argparse
 import csv
 import math
@@ -25,17 +28,17 @@ import os
 import sys
 import tomllib
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from dem2d_csv import read_csv  # noqa: E402
-from linear_model import eq5  # noqa: E402
+from .runs import read_csv_lists as read_csv
+from .models import eq5
+from .plotting import plt, save
 
 
-def load(path):
+def load(path: Any) -> Any:
     with open(path, "rb") as f:
         return tomllib.load(f)
 
 
-def slab_mean(profile, lo, hi):
+def slab_mean(profile: Any, lo: Any, hi: Any) -> Any:
     """Mean and standard error of phi over the slabs with lo <= |z| < hi (slab errors combined
     as independent: a lower bound, neighbouring slabs are correlated)."""
     values, errors = [], []
@@ -49,7 +52,7 @@ def slab_mean(profile, lo, hi):
     return sum(values) / n, math.sqrt(sum(e * e for e in errors)) / n
 
 
-def uniform_bulk_edge(prof, h_m, width, y_b):
+def uniform_bulk_edge(prof: Any, h_m: Any, width: Any, y_b: Any) -> Any:
     """Where the bulk's uniform yield parameter ends: on each side, the last slab outward from the
     band's line whose Y is within 0.02 of Y_b (beyond it, the boundary layer's ramp to Y > 1).
     Returns (mean |z| of the two edges, mean |gammadot| over the 1 d inside each edge and its
@@ -74,7 +77,7 @@ def uniform_bulk_edge(prof, h_m, width, y_b):
     return sum(edges) / 2, sum(rates) / 2, math.sqrt(errors[0] ** 2 + errors[1] ** 2) / 2
 
 
-def nu_error(analysis, campaign):
+def nu_error(analysis: Any, campaign: Any) -> Any:
     """nu's error from the calibration file the analysis names (where it does): its path is as
     `dem2d analyze` was given it, from the directory it ran in (the campaign's, or any)."""
     source = analysis.get("nu_source", "")
@@ -90,7 +93,7 @@ def nu_error(analysis, campaign):
     return math.nan
 
 
-def point_row(directory, group):
+def point_row(directory: Any, group: Any) -> Any:
     summary = load(os.path.join(directory, "summary.toml"))
     analysis = load(os.path.join(directory, "analysis.toml"))
     profile = load(os.path.join(directory, "profile.toml"))
@@ -163,7 +166,7 @@ def point_row(directory, group):
     }
 
 
-def collect(campaign):
+def collect(campaign: Any) -> Any:
     rows = []
     for group in sorted(os.listdir(campaign)):
         gdir = os.path.join(campaign, group)
@@ -176,7 +179,7 @@ def collect(campaign):
     return rows
 
 
-def write_csv(rows, path):
+def write_csv(rows: Any, path: Any) -> Any:
     with open(path, "w", newline="") as f:
         f.write("# micro-rheometer campaign points (scripts/microrheometer_report.py); reduced units (d, t0, P_w); "
                 "ratio = gammadot_b / |gammadot_m|; R outer / inner\n")
@@ -186,8 +189,8 @@ def write_csv(rows, path):
             writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
-def write_markdown(rows, path):
-    def num(v, spec=".3g"):
+def write_markdown(rows: Any, path: Any) -> Any:
+    def num(v: Any, spec: Any = ".3g") -> Any:
         return "—" if not (isinstance(v, float) and math.isfinite(v)) else format(v, spec)
 
     lines = ["| group | f | Y_m target | Y_m measured | Y_b measured | averaged (t0) | band strain | steady | "
@@ -209,11 +212,7 @@ def write_markdown(rows, path):
         f.write("\n".join(lines) + "\n")
 
 
-def plot(rows, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+def plot(rows: Any, path: Any) -> Any:
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.6), sharey=True)
     markers = {"f0.4": "o", "f0.0": "s", "rest": "^", "from_bulk": "v"}
     colours = {"f0.4": "C0", "f0.0": "C1", "rest": "C2", "from_bulk": "C3"}
@@ -245,16 +244,15 @@ def plot(rows, path):
     axes[0].text(0.02, 0.02, "dashed: Eq. 5 (calibrated ell); dotted x: non-local solver on the measured Y(z), P(z)",
                  transform=axes[0].transAxes, fontsize=7)
     fig.suptitle("Micro-rheometer, Y_b = 0.9, H_b = 19 d, 2H_m = 5 d (no adjustable parameter)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save(fig, path)
 
 
-def main():
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("campaign")
     parser.add_argument("--out", default=None)
     parser.add_argument("--no-plot", action="store_true")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     rows = collect(args.campaign)
     if not rows:
         sys.exit(f"{args.campaign}: no point with summary.toml and analysis.toml (run dem2d analyze on the points)")

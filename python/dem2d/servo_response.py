@@ -1,46 +1,45 @@
-#!/usr/bin/python3
 """The Lees-Edwards height servo's answer to a step in its target (issue 21).
 
 A sheared packing at P = 1 (I = 0.01, f = 0.4, 1000 grains) is restarted with the target raised to
 P = 1.2 (the inertial number lowered by sqrt(1.2) so that the shear rate stays the same) at
 n_c = 10, 20 and 50; sigma_zz is written at every step. Plots sigma_zz / P against t / t_c.
 
-usage: /usr/bin/python3 scripts/servo_response.py DEM2D WORK_DIR [--out docs/results/servo]
+usage: /usr/bin/python3 -m dem2d.servo_response DEM2D WORK_DIR [--out docs/results/servo]
 Writes servo_response.csv (series,t_over_tc,sigma_zz_over_P) and servo_response.png into --out.
 """
+from __future__ import annotations
+
+from typing import Any
+
 import argparse
 import csv
 import math
 import os
 import subprocess
 import tomllib
-
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from .plotting import DPI, plt
 
 STEP = 1.2
 STEPS_PER_COLLISION = (10, 20, 50)
 
 
-def run(dem2d, args):
+def run(dem2d: Any, args: Any) -> Any:
     subprocess.run([dem2d, "run", *args, "--quiet"], check=True)
 
 
-def series(run_dir):
+def series(run_dir: Any) -> Any:
     with open(os.path.join(run_dir, "timeseries.csv")) as f:
         rows = list(csv.DictReader(f))
     return [float(r["time_t0"]) for r in rows], [float(r["pressure_Pw"]) for r in rows]
 
 
-def main():
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("dem2d")
     parser.add_argument("work")
     parser.add_argument("--out", default="docs/results/servo")
-    a = parser.parse_args()
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    a = parser.parse_args(argv)
+    root = os.getcwd()  # the repository root
     profile = os.path.join(root, "profiles", "lees_edwards.toml")
     os.makedirs(a.out, exist_ok=True)
     base = os.path.join(a.work, "sheared")
@@ -76,7 +75,7 @@ def main():
     ax.set_title(f"height servo: target raised from P to {STEP} P (I = 0.01, f = 0.4)")
     ax.legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "servo_response.png"), dpi=100)
+    fig.savefig(os.path.join(a.out, "servo_response.png"), dpi=DPI)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """Benchmark dashboard: reads every Google Benchmark JSON under bench/results/ (one file per
 commit, written by bench/run_benchmarks.sh) and writes docs/dashboard/index.html (the page:
 summary, scaling, threads, stages, history, speed-accuracy; bench/dashboard_page.py),
@@ -6,6 +5,10 @@ docs/benchmarks.md (the tables) and docs/benchmarks.png (ns/particle-step agains
 
 Usage: bench/dashboard.py [--results DIR] [--out DIR]   (defaults: bench/results, docs)
 A file that is not valid JSON, or not a dem2d benchmark run, is refused with its name (exit 2)."""
+from __future__ import annotations
+
+from typing import Any
+
 import argparse
 import glob
 import json
@@ -13,22 +16,18 @@ import os
 import re
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import dashboard_page  # noqa: E402
+from . import dashboard_page
 
-import matplotlib
+from .plotting import plt
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.getcwd()  # the repository root: the defaults are its directories
 
 
 class ResultsError(Exception):
     pass
 
 
-def load(path, spreads=None):
+def load(path: Any, spreads: Any = None) -> Any:
     """(context, {benchmark: median row}); spreads[(file, benchmark)] = (low, high, kind) with kind
     'min-max' where the run recorded them, else 'stddev'."""
     try:
@@ -42,7 +41,8 @@ def load(path, spreads=None):
     context = data["context"]
     if "dem2d_version" not in context or "date" not in context:
         raise ResultsError(f"{path}: not a dem2d benchmark run (its context has no dem2d_version or date)")
-    rows, stats = {}, {}
+    rows: dict[str, Any] = {}
+    stats: dict[str, Any] = {}
     for b in data["benchmarks"]:
         if not isinstance(b, dict) or "name" not in b:
             raise ResultsError(f"{path}: a benchmark entry without a name")
@@ -64,19 +64,19 @@ def load(path, spreads=None):
     return context, rows
 
 
-def ns(rows, name):
+def ns(rows: Any, name: Any) -> Any:
     b = rows.get(name)
     return b.get("ns_per_particle_step") if b else None
 
 
-def best(rows, pattern):
+def best(rows: Any, pattern: Any) -> Any:
     """Lowest ns/particle-step among benchmarks matching the regex, and its name."""
     found = [(b["ns_per_particle_step"], n) for n, b in rows.items()
              if re.fullmatch(pattern, n) and "ns_per_particle_step" in b]
     return min(found) if found else (None, None)
 
 
-def side_by_side(results):
+def side_by_side(results: Any) -> Any:
     """lammps_compare.json and throughput.json of the results directory, where they exist."""
     out = {}
     for name in ("lammps_compare", "throughput"):
@@ -87,7 +87,7 @@ def side_by_side(results):
     return out
 
 
-def targets(rows, extra):
+def targets(rows: Any, extra: Any) -> Any:
     """The issue-10 targets against the latest run: (quantity, target, reached, by, met)."""
     out = []
     double_simd = r"hooke\.coulomb\.simd-avx(2|512)"
@@ -125,7 +125,7 @@ STAGES = [("ns_kick_drift", "kick + drift"), ("ns_rebuild", "rebuild"), ("ns_con
           ("ns_walls_bodies", "walls + body forces"), ("ns_kick", "second kick"), ("ns_guards", "guards")]
 
 
-def stage_table(runs):
+def stage_table(runs: Any) -> Any:
     """What each scene pays per stage (BM_stages of the newest run that has them)."""
     for name, context, rows in reversed(runs):
         stages = {n: b for n, b in rows.items() if n.startswith("BM_stages/")}
@@ -145,18 +145,18 @@ def stage_table(runs):
     return out
 
 
-def main():
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description="dem2d benchmark dashboard")
     parser.add_argument("--results", default=os.path.join(ROOT, "bench", "results"))
     parser.add_argument("--out", default=os.path.join(ROOT, "docs"))
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     # Google Benchmark runs: bench_step-<commit>.json (the suite), bench_stages-<commit>.json (stages only)
     files = glob.glob(os.path.join(args.results, "bench_*.json"))
     if not files:
         print(f"dashboard: no benchmark results under {args.results} (run bench/run_benchmarks.sh)", file=sys.stderr)
         sys.exit(2)
     # in the order they were measured (the run's own date: a fresh clone's file times are all alike)
-    spreads = {}
+    spreads: dict[Any, Any] = {}
     try:
         runs = sorted(((os.path.basename(f), *load(f, spreads)) for f in files), key=lambda r: r[1].get("date", ""))
     except ResultsError as e:
@@ -171,7 +171,7 @@ def main():
              "| benchmark | time per iteration (us) | ns/particle-step | contacts/s | bytes/grain |",
              "| --- | ---: | ---: | ---: | ---: |"]
     for bench_name, b in sorted(latest.items()):
-        def fmt(key, spec):
+        def fmt(key: Any, spec: Any) -> Any:
             return format(b[key], spec) if key in b else ""
         lines.append(f"| `{bench_name}` | {b.get('real_time', 0):.1f} | {fmt('ns_per_particle_step', '.2f')} | "
                      f"{fmt('contacts_per_s', '.3g')} | {fmt('bytes_per_grain', '.0f')} |")
@@ -207,7 +207,7 @@ def main():
         f.write("\n".join(lines) + "\n")
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    series = {}
+    series: dict[Any, Any] = {}
     for bench_name, b in latest.items():
         m = re.match(r"BM_step/([^/]+)/(\d+)/threads:(\d+)", bench_name)
         if m and "ns_per_particle_step" in b:

@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """Cost of each speed/accuracy knob per step, measured cleanly: the same sheared 1000-grain
 Lees-Edwards state (I = 0.1, f = 0.4 unless the case says otherwise) run for 100 000 steps per
 case with `dem2d run`, every case repeated (alternating, so that a slow phase of the machine
@@ -7,6 +6,10 @@ simulated time, exact) times this is what a campaign pays per t0.
 
 usage: /usr/bin/python3 bench/knob_costs.py [--dem2d BIN] [--repetitions 3] [--out bench/results/knob_costs.json]
 """
+from __future__ import annotations
+
+from typing import Any
+
 import argparse
 import datetime
 import json
@@ -18,7 +21,7 @@ import subprocess
 import tempfile
 import tomllib
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.getcwd()  # the repository root: the defaults are its directories
 PROFILE = os.path.join(ROOT, "profiles", "lees_edwards.toml")
 COLLISION_TIME_KN1E4 = 0.022227087547237317  # t0, e = 0.9, equal masses (summary.toml [contact])
 STEPS = 100000
@@ -42,7 +45,7 @@ CASES = {
 }
 
 
-def run(binary, start, overrides, out):
+def run(binary: Any, start: Any, overrides: Any, out: Any) -> Any:
     n_c = overrides.get("numerics.n_c", 50)
     kn = overrides.get("contact.kn", 1e4)
     dt = COLLISION_TIME_KN1E4 * math.sqrt(1e4 / kn) / n_c
@@ -58,19 +61,19 @@ def run(binary, start, overrides, out):
     return s["ns_per_particle_step"], s["wall_seconds_per_t0"], n_c * math.sqrt(kn / 1e4) / 50
 
 
-def main():
+def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--dem2d", default=os.path.join(ROOT, "build", "release", "drivers", "dem2d"))
     ap.add_argument("--repetitions", type=int, default=3)
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "knob_costs.json"))
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
         # one sheared state for every case: prepared, then sheared for strain 2 at I = 0.1
         subprocess.run([args.dem2d, "run", PROFILE, "--quiet", "--out", os.path.join(tmp, "start"),
                         "--set", "measure.transient=0.0", "--set", "measure.duration=23.0",
                         "--set", "output.plots=false", "--set", "numerics.kernel=simd"], check=True, capture_output=True)
         start = os.path.join(tmp, "start", "final.config")
-        times = {name: [] for name in CASES}
+        times: dict[str, list[float]] = {name: [] for name in CASES}
         work = {}
         for rep in range(args.repetitions):
             for name, overrides in CASES.items():

@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """The stability map (issue 12): short Lees-Edwards runs over slices of (n_c, k_n/P, e, f, I)
 up to where they fail, each cell classified as
 
@@ -18,8 +17,12 @@ Every cell starts from one prepared 400-grain packing (so the map tests the nume
 flow, not the preparation) and runs max(20 t0, strain 2). Resumable: a cell with its
 outcome.json is not rerun. Writes DIR/stability_map.csv and DIR/stability_map.png.
 
-usage: /usr/bin/python3 scripts/stability_map.py [--dem2d BIN] [--out DIR] [--jobs N] [--slices A,B,C]
+usage: /usr/bin/python3 -m dem2d.stability_map [--dem2d BIN] [--out DIR] [--jobs N] [--slices A,B,C]
 """
+from __future__ import annotations
+
+from typing import Any
+
 import argparse
 import concurrent.futures
 import csv
@@ -29,15 +32,16 @@ import os
 import subprocess
 import sys
 import tomllib
+from .plotting import DPI, plt
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.getcwd()  # the repository root: the defaults are its directories
 BASE = os.path.join(ROOT, "profiles", "lees_edwards.toml")
 COMMON = ["scene.grains=400", "scene.lx=26", "scene.lz=26", "output.plots=false", "output.lammps_data=false",
           "measure.transient=0", "measure.sample_interval=50", "output.checkpoint_interval=0"]
 DEFAULT = {"n_c": 20, "kn": 1e4, "e": 0.9, "f": 0.4, "I": 0.1}
 
 # each slice varies two knobs around DEFAULT
-SLICES = {
+SLICES: dict[str, tuple[str, list[float], str, list[float]]] = {
     "A": ("n_c", [4, 5, 6, 7, 8, 10, 15, 20, 30, 50, 100, 200], "e", [0.01, 0.1, 0.3, 0.5, 0.9, 1.0]),
     "B": ("kn", [10.0, 30.0, 100.0, 300.0, 1e3, 1e4, 1e5], "I", [0.01, 0.1, 0.3, 1.0]),
     "C": ("n_c", [4, 5, 6, 7, 8, 10, 15], "f", [0.0, 0.1, 0.4, 1.0, 10.0]),
@@ -47,15 +51,15 @@ KEYS = {"n_c": "numerics.n_c", "kn": "contact.kn", "e": "contact.restitution", "
 GUARD_OVERLAP = 0.1  # guards.max_overlap_fraction of defaults.toml
 
 
-def cell_name(knobs):
+def cell_name(knobs: Any) -> Any:
     return "_".join(f"{k}{knobs[k]:g}" for k in ("n_c", "kn", "e", "f", "I"))
 
 
-def shear_rate(inertial):
+def shear_rate(inertial: Any) -> Any:
     return inertial * math.sqrt(1.0 / (1.0 / (math.pi / 4)))  # P = 1, rho = m / (pi d^2 / 4), m = d = 1
 
 
-def finite_numbers(table):
+def finite_numbers(table: Any) -> Any:
     for v in table.values():
         if isinstance(v, dict):
             if not finite_numbers(v):
@@ -65,7 +69,7 @@ def finite_numbers(table):
     return True
 
 
-def classify(knobs, cell, rc, stderr):
+def classify(knobs: Any, cell: Any, rc: Any, stderr: Any) -> Any:
     summary_path = os.path.join(cell, "summary.toml")
     if not os.path.exists(summary_path):
         lines = [line for line in stderr.splitlines() if line.strip()]
@@ -78,7 +82,8 @@ def classify(knobs, cell, rc, stderr):
     if s.get("status", "").startswith("stopped"):
         out.update(outcome="guard", detail=s.get("stopped_by", "?"), step=s.get("stopped_at_step"))
         return out
-    problems, reported = [], []
+    problems: list[str] = []
+    reported: list[str] = []
     if not finite_numbers(s):
         problems.append("non-finite value in summary")
     if out["overlap_peak"] is not None and out["overlap_peak"] > GUARD_OVERLAP:
@@ -99,7 +104,7 @@ def classify(knobs, cell, rc, stderr):
     return out
 
 
-def run_cell(binary, start, out_dir, slice_name, knobs):
+def run_cell(binary: Any, start: Any, out_dir: Any, slice_name: Any, knobs: Any) -> Any:
     cell = os.path.join(out_dir, "cells", slice_name, cell_name(knobs))
     record_path = os.path.join(cell, "outcome.json")
     if os.path.exists(record_path):
@@ -118,7 +123,7 @@ def run_cell(binary, start, out_dir, slice_name, knobs):
     return record
 
 
-def prepare_start(binary, out_dir):
+def prepare_start(binary: Any, out_dir: Any) -> Any:
     """One relaxed 400-grain packing at the default contact law, shared by every cell."""
     start = os.path.join(out_dir, "start", "packing.config")
     if not os.path.exists(start):
@@ -129,10 +134,7 @@ def prepare_start(binary, out_dir):
     return start
 
 
-def plot(records, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def plot(records: Any, path: Any) -> Any:
     colours = {"clean": "#4daf4a", "guard": "#ff7f00", "refused": "#999999", "flagged": "#377eb8",
                "garbage": "#e41a1c", "error": "#000000"}
     fig, axes = plt.subplots(1, len(SLICES), figsize=(5.2 * len(SLICES), 4.4))
@@ -155,16 +157,16 @@ def plot(records, path):
     fig.legend(handles, list(colours), loc="lower center", ncol=len(colours), frameon=False)
     fig.suptitle("dem2d stability map: 400-grain Lees-Edwards runs, max(20 t0, strain 2) each")
     fig.tight_layout(rect=(0, 0.07, 1, 0.95))
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=DPI)
 
 
-def main():
+def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--dem2d", default=os.path.join(ROOT, "build", "release", "drivers", "dem2d"))
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "stability_map"))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--slices", default=",".join(SLICES))
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     start = prepare_start(args.dem2d, args.out)
     cells = []

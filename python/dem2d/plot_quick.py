@@ -1,36 +1,38 @@
-#!/usr/bin/python3
 """The quick start's table and figure, from a finished `dem2d sweep profiles/campaigns/quick.toml`
 directory analysed by `dem2d analyze` (scripts/run-default.sh does both):
 
-    plot_quick.py CAMPAIGN_DIR
+    /usr/bin/python3 -m dem2d.plot_quick CAMPAIGN_DIR
 
 prints mu(I) and phi(I) (Lees-Edwards), ell(Y_b) (shear cells) and the micro-rheometer ladder
 (gammadot_m measured against Eq. 5 with the calibrated ell(Y), no adjustable parameter), and
 draws CAMPAIGN_DIR/quick.png: |gammadot_m| / gammadot_b against Y_m, measured and predicted."""
+from __future__ import annotations
+
+import argparse
 import glob
 import math
 import os
 import sys
 import tomllib
 
-import matplotlib
+from typing import Any
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from . import models
+from .plotting import DPI, plt
 
 
-def load(path):
+
+def load(path: Any) -> Any:
     with open(path, "rb") as f:
         return tomllib.load(f)
 
 
-def eq5(y_b, y_m, h_b, h_m, nu):
-    """Eq. 5 of the paper: gammadot_b / |gammadot_m| with ell(Y) = d sqrt(nu / (1 - |Y|))."""
-    ell, ell_m = math.sqrt(nu / (1 - abs(y_b))), math.sqrt(nu / (1 - abs(y_m)))
-    return 0.5 * math.exp(h_b / ell) * (math.cosh(h_m / ell_m) + ell / ell_m * math.sinh(h_m / ell_m))
+def eq5(y_b: float, y_m: float, h_b: float, h_m: float, nu: float) -> float:
+    """Eq. 5 of the paper with the calibrated ell(Y)."""
+    return models.eq5(h_b, h_m, models.ell_of(nu, y_b), models.ell_of(nu, y_m))
 
 
-def main(directory):
+def plot_quick(directory: str) -> None:
     calibration = load(os.path.join(directory, "analysis", "calibration.toml"))
     mu = calibration.get("mu_of_I", {})
     nu = calibration.get("chi_of_kappa", {}).get("nu")
@@ -81,9 +83,15 @@ def main(directory):
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(directory, "quick.png"), dpi=110)
+    fig.savefig(os.path.join(directory, "quick.png"), dpi=DPI)
     print(f"\nfigure: {os.path.join(directory, 'quick.png')}")
 
 
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description="The quick campaign's table and plot.")
+    parser.add_argument("directory", nargs="?", default="runs/quick", help="the quick campaign's directory")
+    plot_quick(parser.parse_args(argv).directory)
+
+
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "runs/quick")
+    main()

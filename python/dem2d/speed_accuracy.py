@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """The speed/accuracy study's tables and plot from a `dem2d sweep` of
 profiles/campaigns/speed_accuracy.toml (and of profiles/campaigns/tiers.toml).
 
@@ -13,9 +12,13 @@ knob -- the converged end of that knob with everything else at the default tier:
 The difference d = x - x_ref has the error s = sqrt(s_x^2 + s_ref^2) (independent runs);
 "no measurable change" is |d| < 2 s, and the bound given is |d| + 2 s.
 
-usage: /usr/bin/python3 scripts/speed_accuracy.py CAMPAIGN_DIR... [--out docs/results/speed_accuracy]
+usage: /usr/bin/python3 -m dem2d.speed_accuracy CAMPAIGN_DIR... [--out docs/results/speed_accuracy]
 Writes points.csv, errors.csv, tables.md and speed_accuracy.png into --out.
 """
+from __future__ import annotations
+
+from typing import Any
+
 import argparse
 import csv
 import glob
@@ -23,6 +26,7 @@ import math
 import os
 import sys
 import tomllib
+from .plotting import DPI, plt
 
 DEFAULT = {"n_c": 50, "kn": 1e4, "precision": "double", "skin": 0.3, "sample_interval": 50}
 REFERENCE = {"n_c": 200, "kn": 1e5}
@@ -37,7 +41,7 @@ OBSERVABLES = {
 }
 
 
-def lookup(table, dotted):
+def lookup(table: Any, dotted: Any) -> Any:
     for part in dotted.split("."):
         if not isinstance(table, dict) or part not in table:
             return None
@@ -45,7 +49,7 @@ def lookup(table, dotted):
     return table
 
 
-def load_points(directories):
+def load_points(directories: Any) -> Any:
     points = []
     for directory in directories:
         for summary_path in sorted(glob.glob(os.path.join(directory, "*", "*", "summary.toml"))):
@@ -80,15 +84,15 @@ def load_points(directories):
     return points
 
 
-def knobs_off_default(pt):
+def knobs_off_default(pt: Any) -> Any:
     return [k for k, v in DEFAULT.items() if pt[k] != v]
 
 
-def same_setting(a, b):
+def same_setting(a: Any, b: Any) -> Any:
     return a["family"] == b["family"] and a["f"] == b["f"] and a["I"] == b["I"]
 
 
-def find(points, like, **knobs):
+def find(points: Any, like: Any, **knobs: Any) -> Any:
     want = dict(DEFAULT, **knobs)
     for p in points:
         if same_setting(p, like) and all(p[k] == v for k, v in want.items()) and p["campaign"] == like["campaign"]:
@@ -99,12 +103,12 @@ def find(points, like, **knobs):
     return None
 
 
-def work(p):
+def work(p: Any) -> Any:
     """Particle-steps per t0 against the default tier's: dt = t_c / n_c and t_c ~ k_n^-1/2 (exact)."""
     return p["n_c"] / DEFAULT["n_c"] * math.sqrt(p["kn"] / DEFAULT["kn"])
 
 
-def comparisons(points):
+def comparisons(points: Any) -> Any:
     rows = []
     for p in points:
         if not p["status"].startswith("completed"):
@@ -150,7 +154,7 @@ def comparisons(points):
     return rows
 
 
-def fmt(v, digits=4):
+def fmt(v: Any, digits: Any = 4) -> Any:
     if v is None or v == "":
         return ""
     if isinstance(v, float):
@@ -158,14 +162,14 @@ def fmt(v, digits=4):
     return str(v)
 
 
-def tables(points, rows):
+def tables(points: Any, rows: Any) -> Any:
     out = []
     out.append("| family | f | I | n_c | k_n/P | precision | skin | sample | ns/particle-step | wall s per t0 | "
                "mu | phi | mean overlap | largest overlap | ell (d) | gammadot_m (1/t0) |")
     out.append("|" + "---|" * 16)
     for p in sorted(points, key=lambda p: (p["family"], p["f"], p["I"] or 0, p["n_c"], p["kn"], p["precision"],
                                            p["skin"], p["sample_interval"])):
-        def pm(name, digits=4):
+        def pm(name: Any, digits: Any = 4) -> Any:
             if p[name] is None:
                 return ""
             return fmt(p[name], digits) + (f" ± {fmt(p[name + '_err'], 2)}" if p[name + "_err"] is not None else "")
@@ -190,10 +194,7 @@ def tables(points, rows):
     return "\n".join(out) + "\n"
 
 
-def plot(rows, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def plot(rows: Any, path: Any) -> Any:
     panels = [("mu", "le"), ("phi", "le"), ("ell", "cell"), ("gammadot_m", "band")]
     # precision, skin and sampling do not change the work per t0: spread them sideways to be seen
     offsets = {"precision": 1.12, "skin": 0.9, "sample_interval": 0.8}
@@ -222,14 +223,14 @@ def plot(rows, path):
     fig.legend(handles, labels, loc="lower center", ncol=len(knobs), frameon=False)
     fig.suptitle("dem2d speed/accuracy: error against each knob's converged reference, with 1-sigma bars")
     fig.tight_layout(rect=(0, 0.08, 1, 0.94))
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=DPI)
 
 
-def main():
+def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("directories", nargs="+")
     ap.add_argument("--out", default="docs/results/speed_accuracy")
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     points = load_points(args.directories)
     if not points:
         sys.exit("speed_accuracy: no finished points (summary.toml) under " + ", ".join(args.directories))
