@@ -100,11 +100,11 @@ def compare(dump, xyz, label, free_only):
     lmp, ours = read_dump(dump), read_xyz(xyz)
     if set(lmp) != set(ours):
         sys.exit(f"{label}: LAMMPS has {len(lmp)} atoms, dem2d {len(ours)}")
-    ids = [i for i in ours if not free_only or ours[i]["species"] == "G"]
+    ids = [i for i in ours if not free_only or ours[i]["species"] == "H"]
     largest = max(max(abs(ours[i]["fx"]), abs(ours[i]["fz"])) for i in ids)
     worst = max(max(abs(float(lmp[i]["fx"]) - ours[i]["fx"]), abs(float(lmp[i]["fy"]) - ours[i]["fz"])) for i in ids)
     torque = max(max(abs(float(lmp[i]["tqz"])), abs(ours[i]["torque"])) for i in ids)
-    mass = max(abs(float(lmp[i]["mass"]) - 1.0) for i in ids if ours[i]["species"] == "G")
+    mass = max(abs(float(lmp[i]["mass"]) - 1.0) for i in ids if ours[i]["species"] == "H")
     print(f"{label}: {len(ids)} grains, largest force {largest:.4g} P_w d, worst difference / largest = "
           f"{worst / largest:.2e}, largest torque {torque:.2e}, LAMMPS mass - 1 up to {mass:.1e}")
     if not (worst / largest < 1e-9 and torque < 1e-9 * largest and mass < 1e-12):

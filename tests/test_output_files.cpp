@@ -77,16 +77,18 @@ TEST_SUITE("unit") {
         std::getline(in, header);
         std::getline(in, header);
         CHECK(std::regex_search(header, std::regex("Lattice=\"12.5 0 0 0 9.25 0 0 0 1\"")));
-        CHECK(header.find("Properties=id:I:1:species:S:1:radius:R:1:pos:R:3:velo:R:3:omega:R:1:force:R:3:torque:R:1") !=
-              std::string::npos);
+        CHECK(header.find("Properties=id:I:1:species:S:1:kind:S:1:radius:R:1:pos:R:3:velo:R:3:omega:R:1:force:R:3:"
+                          "torque:R:1") != std::string::npos);
         for (std::size_t k = 0; k < n; ++k) {
             std::uint32_t id = 0;
-            std::string species;
+            std::string species, kind;
             double r, x, y, z, vx, vy, vz, w, fx, fy, fz, t;
-            const bool parsed = static_cast<bool>(in >> id >> species >> r >> x >> y >> z >> vx >> vy >> vz >> w >> fx >> fy >> fz >> t);
+            const bool parsed =
+                static_cast<bool>(in >> id >> species >> kind >> r >> x >> y >> z >> vx >> vy >> vz >> w >> fx >> fy >> fz >> t);
             REQUIRE(parsed);
             CHECK(id == s.id[k]);
-            CHECK(species == (s.kind[k] == GrainKind::Wall ? "W" : "G"));
+            CHECK(species == (s.kind[k] == GrainKind::Wall ? "He" : "H"));  // element symbols, as ASE requires
+            CHECK(kind == (s.kind[k] == GrainKind::Wall ? "wall" : "grain"));
             CHECK(x == s.x[k]);
             CHECK(y == s.z[k]);
             CHECK(vy == s.vz[k]);

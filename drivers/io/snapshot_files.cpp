@@ -45,17 +45,26 @@ std::string formatVtp(const ParticleStore& s, double time) {
     return out;
 }
 
+namespace {
+
+// The species column: OVITO takes it as the particle type (two types, two colours); ASE as a
+// chemical symbol, so it must be one: H for free grains, He for wall grains -- labels, not
+// chemistry (the kind column says grain or wall in words).
+const char* speciesOf(GrainKind kind) { return kind == GrainKind::Wall ? "He" : "H"; }
+
+}  // namespace
+
 std::string formatExtendedXyz(const ParticleStore& s, const PeriodicBox& box, double time) {
     std::string out = fmt::format("{}\n", s.size());
     const double height = box.periodicZ ? box.lz : box.lz;
     out += fmt::format("Lattice=\"{} 0 0 0 {} 0 0 0 1\" Origin=\"0 0 0\" pbc=\"T {} F\" Time={} "
-                       "Properties=id:I:1:species:S:1:radius:R:1:pos:R:3:velo:R:3:omega:R:1:force:R:3:torque:R:1 "
+                       "Properties=id:I:1:species:S:1:kind:S:1:radius:R:1:pos:R:3:velo:R:3:omega:R:1:force:R:3:torque:R:1 "
                        "units=\"reduced d m P_w t0; model z is y\"\n",
                        box.lx, height, box.periodicZ ? "T" : "F", time);
     for (std::size_t k = 0; k < s.size(); ++k)
-        out += fmt::format("{} {} {} {} {} 0 {} {} 0 {} {} {} 0 {}\n", s.id[k],
-                           s.kind[k] == GrainKind::Wall ? "W" : "G", s.radius[k], s.x[k], s.z[k], s.vx[k], s.vz[k],
-                           s.spinOf(k), s.fx[k], s.fz[k], s.torqueOf(k));
+        out += fmt::format("{} {} {} {} {} {} 0 {} {} 0 {} {} {} 0 {}\n", s.id[k], speciesOf(s.kind[k]),
+                           s.kind[k] == GrainKind::Wall ? "wall" : "grain", s.radius[k], s.x[k], s.z[k], s.vx[k],
+                           s.vz[k], s.spinOf(k), s.fx[k], s.fz[k], s.torqueOf(k));
     return out;
 }
 
