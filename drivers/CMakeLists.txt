@@ -29,6 +29,10 @@ add_library(dem2d_drivers STATIC
   analysis_files.cpp
   python_plots.cpp
   run_session.cpp
+  run_sampling.cpp
+  run_adaptive.cpp
+  run_outputs.cpp
+  run_checkpoint.cpp
   verify_command.cpp
   ensemble_stats.cpp
   profile_sampling.cpp

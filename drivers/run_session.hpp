@@ -53,8 +53,14 @@ private:
     void loadCheckpoint();
     void restoreFields(FieldReader& r, const std::string& source);
     void writeOutputs(const std::string& status) const;
+    static std::string thermoHeader();  // timeseries.csv's columns, declared once
     std::string thermoRow() const;
     std::string summary(const std::string& status) const;
+    // summary.toml's parts: the run itself (version, host, cost, guards), its steadiness (the judged
+    // observable and the scene's settle checks), the adaptive length's verdict
+    void summarizeRun(const std::string& status, toml::table& t) const;
+    void summarizeSteadiness(toml::table& t) const;
+    void summarizeAdaptive(toml::table& t) const;
     double zOrigin() const;
 
     RunProfile profile_;

@@ -101,6 +101,30 @@ TEST_SUITE("analysis") {
         CHECK(fs::exists(root / "out" / "mu_phi_model.csv"));
     }
 
+    TEST_CASE("a run path that needs quoting is quoted in analyze's tables (RFC 4180)") {
+        const fs::path root = freshDirectory("quoted") / "runs, \"the first\"";
+        fs::create_directories(root);
+        MuOfIFit truth;
+        truth.muC = 0.27, truth.mu2 = 0.65, truth.i0 = 0.3;
+        AnalyzeOptions options;
+        int index = 0;
+        for (double inertial : {0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0})
+            options.runDirectories.push_back(fakeLeesEdwardsRun(root, index++, inertial, truth(inertial), 0.81).string());
+        options.outDirectory = (root.parent_path() / "out").string();
+        options.plots = false;
+        options.quiet = true;
+        REQUIRE(analyzeRuns(options) == 0);
+        std::ifstream in(root.parent_path() / "out" / "mu_phi_points.csv");
+        std::string line, text;
+        while (std::getline(in, line)) text += line + "\n";
+        // by hand: the field in quotes, each quote doubled, the comma inside kept in the field
+        std::string expected = "\"";
+        for (const char c : (root / "le0").string()) expected += c == '"' ? std::string("\"\"") : std::string(1, c);
+        expected += "\",0.001,";
+        CAPTURE(text);
+        CHECK(text.find(expected) != std::string::npos);
+    }
+
     TEST_CASE("analyze recovers nu and each ell from cells whose profiles are exact sinh profiles") {
         // ell(Y_b) = sqrt(nu / (1 - Y_b)) with nu = 5 at Y_b = 0.6, 0.75, 0.9 (ell = 3.5, 4.5, 7.1 d);
         // mu_c = 0.27 re-expresses each Y_b as 0.28 / 0.27 of it, which the fit must use. An exact

@@ -39,34 +39,42 @@ std::string CsvTable::field(const CsvCell& cell) {
     return std::visit(Visit{}, cell);
 }
 
-void CsvTable::addRow(std::vector<CsvCell> cells) {
-    if (cells.size() != columns_.size())
-        throw std::invalid_argument(fmt::format("a CSV row of {} cells for {} columns", cells.size(), columns_.size()));
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-        if (k > 0) body_ += ',';
-        body_ += field(cells[k]);
-    }
-    body_ += '\n';
-    ++rows_;
-}
-
-std::string CsvTable::header() const {
+std::string CsvTable::rowText(const std::vector<CsvCell>& cells) {
     std::string out;
-    std::size_t start = 0;
-    while (!comment_.empty() && start <= comment_.size()) {
-        const std::size_t end = comment_.find('\n', start);
-        out += "# ";
-        out += comment_.substr(start, end == std::string::npos ? std::string::npos : end - start);
-        out += '\n';
-        if (end == std::string::npos) break;
-        start = end + 1;
-    }
-    for (std::size_t k = 0; k < columns_.size(); ++k) {
+    for (std::size_t k = 0; k < cells.size(); ++k) {
         if (k > 0) out += ',';
-        out += quoted(columns_[k].header());
+        out += field(cells[k]);
     }
     out += '\n';
     return out;
 }
+
+void CsvTable::addRow(std::vector<CsvCell> cells) {
+    if (cells.size() != columns_.size())
+        throw std::invalid_argument(fmt::format("a CSV row of {} cells for {} columns", cells.size(), columns_.size()));
+    body_ += rowText(cells);
+    ++rows_;
+}
+
+std::string CsvTable::headerText(const std::vector<CsvColumn>& columns, const std::string& comment) {
+    std::string out;
+    std::size_t start = 0;
+    while (!comment.empty() && start <= comment.size()) {
+        const std::size_t end = comment.find('\n', start);
+        out += "# ";
+        out += comment.substr(start, end == std::string::npos ? std::string::npos : end - start);
+        out += '\n';
+        if (end == std::string::npos) break;
+        start = end + 1;
+    }
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+        if (k > 0) out += ',';
+        out += quoted(columns[k].header());
+    }
+    out += '\n';
+    return out;
+}
+
+std::string CsvTable::header() const { return headerText(columns_, comment_); }
 
 }  // namespace dem2d

@@ -35,6 +35,10 @@ public:
     // -inf for the non-finite ones), texts quoted when they hold a comma, a quote, CR or LF.
     static std::string field(const CsvCell& cell);
     static std::string quoted(std::string_view text);
+    // For a table written as it grows (a run's time series): its header line (and comment lines), and
+    // one row's line, in the same format as text()'s.
+    static std::string headerText(const std::vector<CsvColumn>& columns, const std::string& comment = "");
+    static std::string rowText(const std::vector<CsvCell>& cells);
 
 private:
     std::string header() const;

@@ -1,0 +1,129 @@
+// A run's checkpoint: everything that continues it bitwise, written and restored; the resume
+// path for the fuzz target.
+#include "run_session.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "analysis/blocking_analysis.hpp"
+#include "analysis/stationarity.hpp"
+#include "core/observables.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint_file.hpp"
+#include "io/configuration_file.hpp"
+#include "io/lammps_data_file.hpp"
+#include "io/simulation_checkpoint.hpp"
+#include "io/snapshot_files.hpp"
+#include "io/toml_output.hpp"
+#include "profile_loader.hpp"
+#include "profile_sampling.hpp"
+#include "profile_tables.hpp"
+#include "python_plots.hpp"
+#include "progress_meter.hpp"
+#include "version.hpp"
+
+namespace dem2d {
+
+void RunSession::writeCheckpoint() const {
+    FieldWriter w;
+    w.putString("profile.resolved", profile_.resolvedToml);
+    writeSimulationFields(w, *sim_);
+    scene_->save(w);
+    w.putString("run.started_from", startedFrom_);
+    w.put<std::uint64_t>("run.transient_end", transientEnd_);
+    w.put<std::uint64_t>("run.measure_end", measureEnd_);
+    w.putString("run.timeseries", timeseries_);
+    w.put("run.wall_seconds", wallSeconds_);
+    const Measurements& m = measured_;
+    for (const auto& [name, values] : m.series) w.putArray("samples." + name, values);
+    w.put("profiles.present", m.profiles.has_value());
+    if (m.profiles) {
+        const SlabProfiles& p = *m.profiles;
+        w.put("profiles.z_min", p.slabCentre(0) - 0.5 * p.slabWidth());
+        w.put("profiles.slab_width", p.slabWidth());
+        w.put<std::uint64_t>("profiles.slab_count", p.slabCount());
+        w.putArray("profiles.sums", p.rawSums());
+        w.putArray("profiles.blocks", p.rawBlocks());
+        w.put<std::uint64_t>("profiles.samples_in_block", p.rawSamplesInBlock());
+        w.put<std::uint64_t>("profiles.blocks_done", p.completedBlocks());
+        // an adaptive run's end moves: the block length is the one its first sample fixed
+        w.put<std::uint64_t>("profiles.samples_per_block", p.samplesPerBlock());
+    }
+    writeCheckpointFile((dir_ / "checkpoint.dem2d").string(), w);
+}
+
+RunSession RunSession::resume(const std::filesystem::path& directory, bool quiet) {
+    RunSession session;
+    session.dir_ = directory;
+    session.quiet_ = quiet;
+    session.loadCheckpoint();
+    return session;
+}
+
+void RunSession::loadCheckpoint() {
+    const std::string path = (dir_ / "checkpoint.dem2d").string();
+    FieldReader r = readCheckpointFile(path);
+    restoreFields(r, path);
+    fmt::print("dem2d {} ({}): resuming {} at step {} of {}\n", c_version, c_gitHash, dir_.string(), sim_->steps(),
+               measureEnd_);
+}
+
+void RunSession::restoreAndStep(FieldReader payload, std::uint64_t steps) {
+    RunSession session;
+    session.quiet_ = true;
+    session.restoreFields(payload, "fuzz.dem2d");
+    for (std::uint64_t k = 0; k < steps; ++k) {
+        session.scene_->beforeStep(*session.sim_);
+        session.sim_->step();
+        Simulation& sim = *session.sim_;
+        const std::uint64_t step = sim.steps();
+        session.scene_->afterStep(sim, step <= session.transientEnd_, step == session.transientEnd_);
+        if (step > session.transientEnd_) session.sample();
+    }
+}
+
+void RunSession::restoreFields(FieldReader& r, const std::string& path) {
+    profile_ = loadProfileFromString(r.getString("profile.resolved"), path);
+    measured_.blocks = static_cast<std::size_t>(profile_.measure.blocks);
+    measured_.duration = profile_.measure.duration;
+    scene_ = makeScene(profile_);
+    const ContactParams contact = deriveContactParams(profile_.contact, profile_.scene.grainMass);
+    sim_ = std::make_unique<Simulation>(readSimulationFields(r, contact, stepSettingsOf(profile_, contact)));
+    scene_->load(r, *sim_);
+    startedFrom_ = r.getString("run.started_from");
+    transientEnd_ = r.get<std::uint64_t>("run.transient_end");
+    measureEnd_ = r.get<std::uint64_t>("run.measure_end");
+    timeseries_ = r.getString("run.timeseries");
+    wallSeconds_ = r.get<double>("run.wall_seconds");
+    Measurements& m = measured_;
+    m.sampleTime = static_cast<double>(profile_.measure.sampleInterval) * sim_->dt();
+    for (const std::string& name : r.namesWithPrefix("samples."))
+        r.getArray(name, m.series[name.substr(std::string("samples.").size())]);
+    if (r.get<bool>("profiles.present")) {
+        const double zMin = r.get<double>("profiles.z_min"), width = r.get<double>("profiles.slab_width");
+        const auto count = r.get<std::uint64_t>("profiles.slab_count");
+        const auto perBlock = r.get<std::uint64_t>("profiles.samples_per_block");
+        // the grid's size is checked before anything is allocated for it
+        if (count == 0 || count > 1000000 || !(width > 0) || !std::isfinite(width) || !std::isfinite(zMin))
+            throw CheckpointError(path + ": checkpoint profiles.slab_count/slab_width/z_min do not describe a slab grid");
+        m.profiles.emplace(zMin, width, count, sim_->box().lx, m.blocks, std::max<std::uint64_t>(1, perBlock));
+        const std::size_t sums = m.profiles->rawSums().size();
+        r.getArray("profiles.sums", m.profiles->rawSums());
+        r.getArray("profiles.blocks", m.profiles->rawBlocks());
+        m.profiles->rawSamplesInBlock() = r.get<std::uint64_t>("profiles.samples_in_block");
+        m.profiles->rawBlocksDone() = r.get<std::uint64_t>("profiles.blocks_done");
+        if (m.profiles->rawSums().size() != sums || m.profiles->rawBlocks().size() != m.profiles->completedBlocks() * sums)
+            throw CheckpointError(path + ": checkpoint profile arrays do not match the slab grid");
+    }
+    r.requireAllRead();
+}
+
+}  // namespace dem2d
