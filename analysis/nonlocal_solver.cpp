@@ -2,6 +2,7 @@
 #include "nonlocal_solver.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -126,14 +127,13 @@ std::function<double(double)> interpolatedProfile(std::vector<double> z, std::ve
     };
 }
 
-NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSolverOptions& options) {
-    checkProblem(problem, options);
-    const std::size_t n = options.points;
-    Discretisation disc{problem, std::vector<double>(n), std::vector<double>(n),
-                        (problem.zTop - problem.zBottom) / static_cast<double>(n - 1)};
-    NonlocalSolution out;
+namespace {
+
+// Y, P and the sign of the flow on the grid; false (and a message) where the problem has no solution.
+bool sampleProblem(const NonlocalProblem& problem, Discretisation& disc, std::vector<double>& pressure,
+                   std::vector<double>& sign, NonlocalSolution& out) {
+    const std::size_t n = disc.z.size();
     out.z.resize(n);
-    std::vector<double> pressure(n), sign(n);
     for (std::size_t k = 0; k < n; ++k) {
         const double z = problem.zBottom + disc.h * static_cast<double>(k);
         disc.z[k] = out.z[k] = z;
@@ -141,19 +141,23 @@ NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSol
         pressure[k] = problem.pressureAt(z);
         if (!std::isfinite(y) || !std::isfinite(pressure[k]) || !(pressure[k] > 0)) {
             out.message = "Y or P is not finite (or P <= 0) at z = " + std::to_string(z);
-            return out;
+            return false;
         }
         if (std::abs(y) * problem.mu.muC >= problem.mu.mu2) {
             out.message = "|Y| mu_c >= mu_2 at z = " + std::to_string(z) + ": the local law mu(I) has no solution there";
-            return out;
+            return false;
         }
         disc.absYield[k] = std::abs(y);
         sign[k] = y < 0 ? -1.0 : 1.0;
     }
+    return true;
+}
 
-    // start: the local solution where |Y| > 1 (and fixed boundaries), decaying at the local
-    // linear rate 1/ell(Y) into the creeping zones
-    Eigen::VectorXd s(static_cast<Eigen::Index>(n));
+// The start of Newton's method: the local solution where |Y| > 1 (and the fixed boundaries),
+// decaying at the local linear rate 1/ell(Y) into the creeping zones; nullopt when nothing flows
+// and nothing drives (I = 0 is then the solution).
+std::optional<Eigen::VectorXd> startingGuess(const NonlocalProblem& problem, const Discretisation& disc) {
+    const std::size_t n = disc.z.size();
     const double none = -std::numeric_limits<double>::infinity();
     std::vector<double> seed(n, none);
     for (std::size_t k = 0; k < n; ++k) {
@@ -162,23 +166,18 @@ NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSol
     }
     if (problem.bottom.fixedValue) seed[0] = std::log(problem.bottom.value);
     if (problem.top.fixedValue) seed[n - 1] = std::log(problem.top.value);
-    if (std::all_of(seed.begin(), seed.end(), [&](double v) { return v == none; })) {
-        // nothing flows and nothing drives: I = 0 is the solution
-        out.inertialNumber.assign(n, 0.0);
-        out.shearRate.assign(n, 0.0);
-        out.velocity.assign(n, problem.velocityReference);
-        out.converged = true;
-        out.message = "no flowing zone and no driven boundary: I = 0 everywhere";
-        return out;
-    }
+    if (std::all_of(seed.begin(), seed.end(), [&](double v) { return v == none; })) return std::nullopt;
     auto inverseEll = [&](std::size_t k) { return std::sqrt(std::max(1 - disc.absYield[k], 1e-6) / problem.nu); };
-    std::vector<double> guess = seed;
-    for (std::size_t k = 1; k < n; ++k) guess[k] = std::max(guess[k], guess[k - 1] - disc.h * inverseEll(k));
-    for (std::size_t k = n - 1; k-- > 0;) guess[k] = std::max(guess[k], guess[k + 1] - disc.h * inverseEll(k));
-    for (std::size_t k = 0; k < n; ++k) s[static_cast<Eigen::Index>(k)] = std::max(guess[k], std::log(1e-200));
+    for (std::size_t k = 1; k < n; ++k) seed[k] = std::max(seed[k], seed[k - 1] - disc.h * inverseEll(k));
+    for (std::size_t k = n - 1; k-- > 0;) seed[k] = std::max(seed[k], seed[k + 1] - disc.h * inverseEll(k));
+    Eigen::VectorXd s(static_cast<Eigen::Index>(n));
+    for (std::size_t k = 0; k < n; ++k) s[static_cast<Eigen::Index>(k)] = std::max(seed[k], std::log(1e-200));
+    return s;
+}
 
-    // Newton on F(s) = 0; the line search asks for an Armijo decrease of |F|^2 / 2, for which
-    // the Newton direction is always a descent direction; convergence is judged on max |F|
+// Newton on F(s) = 0; the line search asks for an Armijo decrease of |F|^2 / 2, for which the Newton
+// direction is always a descent direction; convergence is judged on max |F|.
+void newton(const Discretisation& disc, const NonlocalSolverOptions& options, Eigen::VectorXd& s, NonlocalSolution& out) {
     const double startMax = s.maxCoeff();
     Eigen::VectorXd f = disc.residual(s);
     double norm = f.lpNorm<Eigen::Infinity>();
@@ -200,18 +199,13 @@ NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSol
         if (largest > 5) step *= 5 / largest;  // at most a factor e^5 in I per iteration
         double alpha = 1;
         bool accepted = false;
-        for (int halving = 0; halving < 40; ++halving, alpha *= 0.5) {
+        for (int halving = 0; halving < 40 && !accepted; ++halving, alpha *= 0.5) {
             const Eigen::VectorXd candidate = s + alpha * step;
             const Eigen::VectorXd fc = disc.residual(candidate);
             const double mc = 0.5 * fc.squaredNorm();
-            if (std::isfinite(mc) && mc <= (1 - 2e-4 * alpha) * merit) {
-                s = candidate;
-                f = fc;
-                merit = mc;
-                norm = fc.lpNorm<Eigen::Infinity>();
-                accepted = true;
-                break;
-            }
+            if (!(std::isfinite(mc) && mc <= (1 - 2e-4 * alpha) * merit)) continue;
+            s = candidate, f = fc, merit = mc, norm = fc.lpNorm<Eigen::Infinity>();
+            accepted = true;
         }
         if (!accepted) {
             // the line search stalls at round-off once the residual is tiny
@@ -223,16 +217,19 @@ NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSol
         }
     }
     out.residual = norm;
-    if (!out.converged) {
-        if (out.message.empty())
-            out.message = "no convergence in " + std::to_string(options.maxIterations) + " Newton iterations (max residual " +
-                          std::to_string(norm) + ")";
-        if (s.maxCoeff() < startMax - 5)
-            out.message += "; I was decaying toward 0 everywhere: with these boundaries the flowing zones are too thin "
-                           "to sustain flow (drive a boundary with a fixed I)";
-        return out;
-    }
+    if (out.converged) return;
+    if (out.message.empty())
+        out.message = "no convergence in " + std::to_string(options.maxIterations) + " Newton iterations (max residual " +
+                      std::to_string(norm) + ")";
+    if (s.maxCoeff() < startMax - 5)
+        out.message += "; I was decaying toward 0 everywhere: with these boundaries the flowing zones are too thin "
+                       "to sustain flow (drive a boundary with a fixed I)";
+}
 
+// I, gammadot and u_x from the solution (u_x by the trapezoidal rule, shifted so that u_x(z_ref) = u_ref).
+void profilesOf(const NonlocalProblem& problem, const Discretisation& disc, const Eigen::VectorXd& s,
+                const std::vector<double>& pressure, const std::vector<double>& sign, NonlocalSolution& out) {
+    const std::size_t n = disc.z.size();
     out.inertialNumber.resize(n);
     out.shearRate.resize(n);
     out.velocity.resize(n);
@@ -241,7 +238,6 @@ NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSol
         out.inertialNumber[k] = i < c_iFloor ? 0.0 : i;
         out.shearRate[k] = sign[k] * out.inertialNumber[k] * std::sqrt(pressure[k] / problem.density);
     }
-    // u_x by the trapezoidal rule, shifted so that u_x(z_ref) = u_ref
     out.velocity[0] = 0;
     for (std::size_t k = 1; k < n; ++k)
         out.velocity[k] = out.velocity[k - 1] + 0.5 * disc.h * (out.shearRate[k] + out.shearRate[k - 1]);
@@ -250,6 +246,29 @@ NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSol
     const auto k0 = std::min(static_cast<std::size_t>(t), n - 2);
     const double atRef = out.velocity[k0] + (t - static_cast<double>(k0)) * (out.velocity[k0 + 1] - out.velocity[k0]);
     for (auto& u : out.velocity) u += problem.velocityReference - atRef;
+}
+
+}  // namespace
+
+NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSolverOptions& options) {
+    checkProblem(problem, options);
+    const std::size_t n = options.points;
+    Discretisation disc{problem, std::vector<double>(n), std::vector<double>(n),
+                        (problem.zTop - problem.zBottom) / static_cast<double>(n - 1)};
+    NonlocalSolution out;
+    std::vector<double> pressure(n), sign(n);
+    if (!sampleProblem(problem, disc, pressure, sign, out)) return out;
+    std::optional<Eigen::VectorXd> s = startingGuess(problem, disc);
+    if (!s) {
+        out.inertialNumber.assign(n, 0.0);
+        out.shearRate.assign(n, 0.0);
+        out.velocity.assign(n, problem.velocityReference);
+        out.converged = true;
+        out.message = "no flowing zone and no driven boundary: I = 0 everywhere";
+        return out;
+    }
+    newton(disc, options, *s, out);
+    if (out.converged) profilesOf(problem, disc, *s, pressure, sign, out);
     return out;
 }
 

@@ -88,10 +88,13 @@ void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPer
             sum(slab, c_contactXZ) += fraction * c.fx * c.dz;  // F_x r_z
             sum(slab, c_contactZX) += fraction * c.fz * c.dx;
         };
-        if (!std::isfinite(lo) || !std::isfinite(hi)) continue;  // a blown-up state: the run's guard reports it
-        const double span = hi - lo;
-        const long first = static_cast<long>(std::floor((lo - zMin_) / width_));
-        const long last = static_cast<long>(std::floor((hi - zMin_) / width_));
+        // a blown-up state (its guard reports it): a branch not finite, longer than the grid, or far outside it
+        const double span = hi - lo, slabs = static_cast<double>(count_);
+        if (!std::isfinite(lo) || !std::isfinite(hi) || span > width_ * slabs) continue;
+        const double firstSlab = std::floor((lo - zMin_) / width_), lastSlab = std::floor((hi - zMin_) / width_);
+        if (firstSlab < -2 * slabs || lastSlab > 3 * slabs) continue;
+        const long first = static_cast<long>(firstSlab);
+        const long last = static_cast<long>(lastSlab);
         if (span < 1e-12 || first == last) {
             deposit(first, 1.0);
             continue;

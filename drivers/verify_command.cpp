@@ -278,18 +278,29 @@ void compareGolden(const std::vector<Fingerprint>& mine, const std::string& path
 
 }  // namespace
 
-VerifyReport runVerification(const VerifyOptions& o) {
-    std::vector<std::string> overrides;
-    if (!o.tierPath.empty()) overrides = tierOverrides(o.tierPath);
-    overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
-    overrides.push_back("output.plots=false");
-    const RunProfile profile = loadProfile(o.profilePath, overrides);
-    VerifyReport r;
-    r.profile = o.profilePath;
-    std::unique_ptr<Scene> scene;
-    const FieldWriter prepared = preparedState(profile, scene);
+namespace {
 
-    const int threads = o.threads > 0 ? o.threads : std::max(2, static_cast<int>(std::thread::hardware_concurrency()));
+// The scene's observables, reference against the profile's kernel, with the tier's budget (or 2
+// combined errors).
+std::vector<ObservableComparison> compareObservables(const Measurements& reference, const Measurements& selected,
+                                                     const std::string& tierPath) {
+    std::map<std::string, double> budget;
+    if (!tierPath.empty()) budget = tierBudget(tierPath);
+    std::vector<ObservableComparison> out;
+    for (const auto& [name, series] : reference.series) {
+        const std::vector<double>& other = selected.at(name);
+        if (series.empty() || other.empty()) continue;
+        const BlockingEstimate a = blockingAnalysis(series), b = blockingAnalysis(other);
+        ObservableComparison c{name, a.mean, a.error, b.mean, b.error, 0};
+        c.budget = budget.count(name) ? budget.at(name) : 2 * std::hypot(a.error, b.error);
+        out.push_back(c);
+    }
+    return out;
+}
+
+// The four runs, restored from one prepared state: the reference on one thread, the profile's kernel
+// on one and on `threads` threads, and the one that will be checkpointed and resumed half-way.
+std::vector<Variant> variantsOf(const RunProfile& profile, const FieldWriter& prepared, const VerifyOptions& o, int threads) {
     RunProfile referenceProfile = profile;
     referenceProfile.numerics.kernel = "reference";
     referenceProfile.numerics.precision = "double";  // the reference is double only
@@ -302,6 +313,24 @@ VerifyReport runVerification(const VerifyOptions& o) {
     v[3].label = "profile's kernel, 1 thread, checkpointed and resumed half-way";
     for (std::size_t k = 1; k < 4; ++k) v[k].profile = profile;
     for (std::size_t k = 0; k < 4; ++k) restore(v[k], prepared.bytes(), o, k > 0);
+    return v;
+}
+
+}  // namespace
+
+VerifyReport runVerification(const VerifyOptions& o) {
+    std::vector<std::string> overrides;
+    if (!o.tierPath.empty()) overrides = tierOverrides(o.tierPath);
+    overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
+    overrides.push_back("output.plots=false");
+    const RunProfile profile = loadProfile(o.profilePath, overrides);
+    VerifyReport r;
+    r.profile = o.profilePath;
+    std::unique_ptr<Scene> scene;
+    const FieldWriter prepared = preparedState(profile, scene);
+
+    const int threads = o.threads > 0 ? o.threads : std::max(2, static_cast<int>(std::thread::hardware_concurrency()));
+    std::vector<Variant> v = variantsOf(profile, prepared, o, threads);
     r.kernel = std::string(v[1].sim->kernel().name);
     r.referenceKernel = std::string(v[0].sim->kernel().name);
     r.grains = v[1].sim->store().size();
@@ -347,17 +376,7 @@ VerifyReport runVerification(const VerifyOptions& o) {
     for (std::size_t f = 0; f < kernelCheck.fields.size(); ++f) kernelCheck.growthRate.push_back(growthRate(kernelCheck.deviation, f, r.dt));
     r.checks = {kernelCheck, threadCheck, resumeCheck};
 
-    // the scene's observables, reference against the profile's kernel, with the tier's budget
-    std::map<std::string, double> budget;
-    if (!o.tierPath.empty()) budget = tierBudget(o.tierPath);
-    for (const auto& [name, series] : v[0].measured.series) {
-        const std::vector<double>& other = v[1].measured.at(name);
-        if (series.empty() || other.empty()) continue;
-        const BlockingEstimate a = blockingAnalysis(series), b = blockingAnalysis(other);
-        ObservableComparison c{name, a.mean, a.error, b.mean, b.error, 0};
-        c.budget = budget.count(name) ? budget.at(name) : 2 * std::hypot(a.error, b.error);
-        r.observables.push_back(c);
-    }
+    r.observables = compareObservables(v[0].measured, v[1].measured, o.tierPath);
     if (!o.writeGolden.empty()) {
         writeFileAtomically(o.writeGolden, goldenText(prints, r));
         r.goldenWritten = o.writeGolden;

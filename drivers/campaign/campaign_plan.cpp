@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -94,6 +95,263 @@ struct Axis {
 
 }  // namespace
 
+namespace {
+
+// One [[group]] as read from the file, before it is expanded into points.
+struct PointRule {
+    std::map<std::string, std::string> where;
+    std::vector<std::string> set;
+};
+struct GroupSpec {
+    std::string name, where;
+    std::filesystem::path basePath;
+    std::string mode = "crossed";
+    std::vector<std::uint64_t> seeds;
+    bool seedsGiven = false;
+    std::vector<Axis> axes;
+    std::string along, startFrom;
+    std::vector<std::string> set;  // the group's tier, then its set
+    std::vector<PointRule> rules;
+};
+
+// A tier (profiles/tiers/*.toml, relative to the campaign file) lays its numerics under the sets.
+std::vector<std::string> tierOf(CampaignReader& reader, const std::filesystem::path& file, const toml::table& table) {
+    std::vector<std::string> overrides;
+    if (const auto tier = table["tier"].value<std::string>()) {
+        try {
+            overrides = tierOverrides(file.parent_path() / *tier);
+        } catch (const ProfileError& e) {
+            reader.error(table.get("tier"), std::string("tier: ") + e.what());
+        }
+    } else if (table.get("tier")) {
+        reader.error(table.get("tier"), "tier must be a path to a tier profile (profiles/tiers/*.toml)");
+    }
+    return overrides;
+}
+
+std::vector<std::uint64_t> seedsOf(CampaignReader& reader, const toml::table& group, bool& given) {
+    std::vector<std::uint64_t> seeds;
+    given = false;
+    if (const toml::node* s = group.get("seeds")) {
+        given = true;
+        const toml::array* a = s->as_array();
+        if (!a || a->empty()) reader.error(s, "seeds must be a non-empty array of integers");
+        else
+            for (const auto& v : *a) {
+                const auto seed = v.value<std::int64_t>();
+                if (!seed || *seed < 0) reader.error(&v, "a seed must be a non-negative integer");
+                else seeds.push_back(static_cast<std::uint64_t>(*seed));
+            }
+    }
+    if (seeds.empty()) seeds.push_back(1);
+    return seeds;
+}
+
+// The axes in file order (each "section.key" = [values]).
+std::vector<Axis> axesOf(CampaignReader& reader, const toml::table& group, const std::string& where) {
+    std::vector<Axis> axes;
+    const toml::node* a = group.get("axes");
+    if (!a) return axes;
+    const toml::table* t = a->as_table();
+    if (!t) {
+        reader.error(a, where + ": axes must be a table of \"section.key\" = [values]");
+        return axes;
+    }
+    for (auto&& [key, value] : *t) {
+        Axis axis{std::string(key.str()), {}, static_cast<int>(value.source().begin.line)};
+        const toml::array* values = value.as_array();
+        if (axis.key.find('.') == std::string::npos) reader.error(&value, "axis '" + axis.key + "' is not section.key");
+        if (!values || values->empty()) {
+            reader.error(&value, "axis '" + axis.key + "' must be a non-empty array of values");
+            continue;
+        }
+        for (const auto& v : *values) axis.values.push_back(overrideText(v));
+        axes.push_back(std::move(axis));
+    }
+    std::sort(axes.begin(), axes.end(), [](const Axis& x, const Axis& y) { return x.line < y.line; });
+    return axes;
+}
+
+std::vector<PointRule> rulesOf(CampaignReader& reader, const toml::table& group, const std::vector<Axis>& axes,
+                               const std::string& where) {
+    std::vector<PointRule> rules;
+    const toml::array* pts = group["point"].as_array();
+    if (!pts) return rules;
+    for (const auto& p : *pts) {
+        const toml::table* pt = p.as_table();
+        if (!pt) continue;
+        reader.onlyKeys(*pt, {"where", "set"}, where + " [[group.point]]");
+        PointRule rule;
+        if (const toml::table* w = (*pt)["where"].as_table())
+            for (auto&& [key, value] : *w) rule.where[std::string(key.str())] = overrideText(value);
+        else reader.error(pt, "[[group.point]] needs where = { \"section.key\" = value, ... }");
+        rule.set = reader.overridesOf(pt->get("set"), "[[group.point]] set");
+        for (const auto& entry : rule.where) {
+            const std::string& key = entry.first;  // a named reference: the lambda captures it
+            if (std::none_of(axes.begin(), axes.end(), [&](const Axis& axis) { return axis.key == key; }))
+                reader.error(pt, "[[group.point]] where names '" + key + "', not an axis of the group");
+        }
+        rules.push_back(std::move(rule));
+    }
+    return rules;
+}
+
+// A group read and checked; nullopt where it cannot be expanded (its errors recorded).
+std::optional<GroupSpec> parseGroup(CampaignReader& reader, const std::filesystem::path& file, const toml::table& group,
+                                    std::size_t index, const CampaignPlan& plan) {
+    GroupSpec g;
+    g.where = fmt::format("[[group]] {}", index + 1);
+    const std::size_t errorsBefore = reader.errorCount();
+    reader.onlyKeys(group, {"name", "base", "tier", "mode", "seeds", "continue_along", "start_from", "axes", "set", "point"},
+                    g.where);
+    g.name = group["name"].value_or(fmt::format("group{}", index + 1));
+    const std::optional<std::string> base = group["base"].value<std::string>();
+    if (!base) {
+        reader.error(&group, g.where + " has no base profile (base = \"path\", relative to the campaign file)");
+        return std::nullopt;
+    }
+    g.basePath = file.parent_path() / *base;
+    if (!std::filesystem::exists(g.basePath))
+        reader.error(group.get("base"), "base profile " + g.basePath.string() + " does not exist");
+    g.mode = group["mode"].value_or(std::string("crossed"));
+    if (g.mode != "crossed" && g.mode != "zipped") reader.error(group.get("mode"), "mode must be 'crossed' or 'zipped'");
+    g.seeds = seedsOf(reader, group, g.seedsGiven);
+    g.axes = axesOf(reader, group, g.where);
+    if (g.mode == "zipped")
+        for (const Axis& axis : g.axes)
+            if (axis.values.size() != g.axes.front().values.size())
+                reader.error(fmt::format("{}: zipped axes must have equal lengths ('{}' has {}, '{}' has {})", g.where,
+                                         g.axes.front().key, g.axes.front().values.size(), axis.key, axis.values.size()));
+    g.along = group["continue_along"].value_or(std::string());
+    if (!g.along.empty() && std::none_of(g.axes.begin(), g.axes.end(), [&](const Axis& a) { return a.key == g.along; }))
+        reader.error(group.get("continue_along"), "continue_along = '" + g.along + "' is not one of the group's axes");
+    // the continuation axis varies fastest, so that a chain's points are consecutive
+    if (g.mode == "crossed" && !g.along.empty())
+        std::stable_partition(g.axes.begin(), g.axes.end(), [&](const Axis& a) { return a.key != g.along; });
+    // start_from = "group/point": every point of this group starts from that earlier point's final
+    // state, and runs after it in its task (a protocol switch from one state)
+    g.startFrom = group["start_from"].value_or(std::string());
+    if (!g.startFrom.empty()) {
+        if (std::none_of(plan.points.begin(), plan.points.end(), [&](const CampaignPoint& q) { return q.path() == g.startFrom; }))
+            reader.error(group.get("start_from"), "start_from = '" + g.startFrom + "' is not a point of an earlier group");
+        else if (!g.along.empty())
+            reader.error(group.get("start_from"), "a group has either start_from or continue_along, not both");
+    }
+    g.set = tierOf(reader, file, group);
+    for (auto& o : reader.overridesOf(group.get("set"), g.where + " set")) g.set.push_back(std::move(o));
+    g.rules = rulesOf(reader, group, g.axes, g.where);
+    if (reader.errorCount() > errorsBefore) return std::nullopt;  // this group cannot expand; the others still do
+    return g;
+}
+
+// The combinations of axis values: crossed = cartesian product (last axis fastest), zipped = the
+// k-th value of each.
+std::vector<std::vector<std::size_t>> combinationsOf(const GroupSpec& g) {
+    std::vector<std::vector<std::size_t>> combinations;
+    if (g.axes.empty()) {
+        combinations.push_back({});
+    } else if (g.mode == "zipped") {
+        for (std::size_t k = 0; k < g.axes.front().values.size(); ++k) combinations.emplace_back(g.axes.size(), k);
+    } else {
+        std::vector<std::size_t> index(g.axes.size(), 0);
+        while (true) {
+            combinations.push_back(index);
+            std::size_t a = g.axes.size();
+            while (a > 0 && ++index[a - 1] == g.axes[a - 1].values.size()) index[--a] = 0;
+            if (a == 0) break;
+        }
+    }
+    return combinations;
+}
+
+// A point's directory name: its axis values in the file's axis order (whatever the run order), and
+// its seed when the group names seeds.
+std::string pointName(const GroupSpec& g, const CampaignPoint& point) {
+    std::vector<std::pair<std::string, std::string>> named = point.parameters;
+    auto line = [&](const std::string& k) {
+        return std::find_if(g.axes.begin(), g.axes.end(), [&](const Axis& ax) { return ax.key == k; })->line;
+    };
+    std::sort(named.begin(), named.end(), [&](const auto& x, const auto& y) { return line(x.first) < line(y.first); });
+    std::vector<std::string> parts;
+    for (const auto& [key, v] : named) parts.push_back(shortKey(key) + nameText(v));
+    if (g.seedsGiven || g.seeds.size() > 1) parts.push_back(fmt::format("seed{}", point.seed));
+    std::string name;
+    for (const std::string& part : parts) {
+        if (!name.empty()) name += '_';
+        name += part;
+    }
+    return name.empty() ? "point" : name;
+}
+
+void expandGroup(CampaignReader& reader, const GroupSpec& g, const std::vector<std::string>& campaignSet,
+                 const std::vector<std::string>& extraOverrides, CampaignPlan& plan) {
+    std::size_t sourceTask = 0;
+    if (!g.startFrom.empty())
+        for (std::size_t t = 0; t < plan.tasks.size(); ++t)
+            for (const std::size_t q : plan.tasks[t].points)
+                if (plan.points[q].path() == g.startFrom) sourceTask = t;
+    const auto combinations = combinationsOf(g);
+    for (const std::uint64_t seed : g.seeds)
+        for (std::size_t c = 0; c < combinations.size(); ++c) {
+            CampaignPoint point;
+            point.group = g.name;
+            point.seed = seed;
+            std::map<std::string, std::string> values;
+            for (std::size_t a = 0; a < g.axes.size(); ++a) {
+                const std::string& v = g.axes[a].values[combinations[c][a]];
+                point.parameters.emplace_back(g.axes[a].key, v);
+                values[g.axes[a].key] = v;
+            }
+            point.name = pointName(g, point);
+            point.overrides = campaignSet;
+            point.overrides.insert(point.overrides.end(), g.set.begin(), g.set.end());
+            for (const auto& [key, v] : point.parameters) point.overrides.push_back(key + "=" + v);
+            for (const PointRule& rule : g.rules)
+                if (std::all_of(rule.where.begin(), rule.where.end(), [&](const auto& w) { return values[w.first] == w.second; }))
+                    point.overrides.insert(point.overrides.end(), rule.set.begin(), rule.set.end());
+            point.overrides.push_back(fmt::format("numerics.seed={}", seed));
+            // a chain: the points of one combination of the other axes, along the continuation axis
+            const bool newChain = g.along.empty() || c == 0 || (g.mode == "crossed" && combinations[c].back() == 0);
+            if (!g.along.empty() && !newChain) point.previous = plan.points.back().path();
+            if (!g.startFrom.empty()) point.previous = g.startFrom;
+            if (!point.previous.empty())
+                point.overrides.push_back("scene.initial_configuration=" + point.previous + "/final.config");
+            point.overrides.insert(point.overrides.end(), extraOverrides.begin(), extraOverrides.end());
+            try {
+                point.profile = loadProfile(g.basePath.string(), point.overrides);
+            } catch (const ProfileError& e) {
+                reader.error(fmt::format("point {}/{} has an invalid profile:\n  {}", g.name, point.name, e.what()));
+            }
+            if (!g.startFrom.empty()) {
+                plan.tasks[sourceTask].points.push_back(plan.points.size());
+            } else {
+                if (newChain) plan.tasks.push_back({});
+                plan.tasks.back().points.push_back(plan.points.size());
+            }
+            plan.points.push_back(std::move(point));
+        }
+}
+
+// The plan's identity: point paths and resolved profiles (without their comment lines, which name
+// the file they came from), so that a campaign moved elsewhere is the same campaign.
+std::string fingerprintOf(const CampaignPlan& plan) {
+    std::string identity = plan.name;
+    for (const auto& p : plan.points) {
+        identity += '\n';
+        identity += p.path();
+        identity += '\n';
+        std::istringstream lines(p.profile.resolvedToml);
+        for (std::string line; std::getline(lines, line);)
+            if (!line.starts_with("#")) {
+                identity += line;
+                identity += '\n';
+            }
+    }
+    return fmt::format("{:016x}", fnv1a64(identity.data(), identity.size()));
+}
+
+}  // namespace
+
 CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<std::string>& extraOverrides) {
     CampaignReader reader(file);
     toml::table root;
@@ -115,21 +373,7 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
     plan.name = (*campaign)["name"].value_or(file.stem().string());
     if (const toml::array* obs = (*campaign)["observables"].as_array())
         for (const auto& o : *obs) plan.observables.push_back(o.value_or(std::string()));
-    // a tier (profiles/tiers/*.toml, relative to the campaign file) lays its numerics under the sets
-    auto tierOf = [&](const toml::table& table) {
-        std::vector<std::string> overrides;
-        if (const auto tier = table["tier"].value<std::string>()) {
-            try {
-                overrides = tierOverrides(file.parent_path() / *tier);
-            } catch (const ProfileError& e) {
-                reader.error(table.get("tier"), std::string("tier: ") + e.what());
-            }
-        } else if (table.get("tier")) {
-            reader.error(table.get("tier"), "tier must be a path to a tier profile (profiles/tiers/*.toml)");
-        }
-        return overrides;
-    };
-    std::vector<std::string> campaignSet = tierOf(*campaign);
+    std::vector<std::string> campaignSet = tierOf(reader, file, *campaign);
     for (auto& o : reader.overridesOf(campaign->get("set"), "[campaign] set")) campaignSet.push_back(std::move(o));
 
     const toml::array* groups = root["group"].as_array();
@@ -138,197 +382,16 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
     for (std::size_t g = 0; groups && g < groups->size(); ++g) {
         const toml::table* group = groups->get(g)->as_table();
         if (!group) continue;
-        const std::string where = fmt::format("[[group]] {}", g + 1);
-        const std::size_t errorsBefore = reader.errorCount();
-        reader.onlyKeys(*group, {"name", "base", "tier", "mode", "seeds", "continue_along", "start_from", "axes", "set", "point"}, where);
+        const std::optional<GroupSpec> spec = parseGroup(reader, file, *group, g, plan);
         const std::string name = (*group)["name"].value_or(fmt::format("group{}", g + 1));
         if (!groupNames.insert(name).second) reader.error(group, "two groups are named '" + name + "'");
-        const std::optional<std::string> base = (*group)["base"].value<std::string>();
-        if (!base) {
-            reader.error(group, where + " has no base profile (base = \"path\", relative to the campaign file)");
-            continue;
-        }
-        const std::filesystem::path basePath = file.parent_path() / *base;
-        if (!std::filesystem::exists(basePath)) reader.error(group->get("base"), "base profile " + basePath.string() + " does not exist");
-        const std::string mode = (*group)["mode"].value_or(std::string("crossed"));
-        if (mode != "crossed" && mode != "zipped") reader.error(group->get("mode"), "mode must be 'crossed' or 'zipped'");
-        std::vector<std::uint64_t> seeds;
-        bool seedsGiven = false;
-        if (const toml::node* s = group->get("seeds")) {
-            seedsGiven = true;
-            const toml::array* a = s->as_array();
-            if (!a || a->empty()) reader.error(s, "seeds must be a non-empty array of integers");
-            else
-                for (const auto& v : *a) {
-                    const auto seed = v.value<std::int64_t>();
-                    if (!seed || *seed < 0) reader.error(&v, "a seed must be a non-negative integer");
-                    else seeds.push_back(static_cast<std::uint64_t>(*seed));
-                }
-        }
-        if (seeds.empty()) seeds.push_back(1);
-        // axes, in file order
-        std::vector<Axis> axes;
-        if (const toml::node* a = group->get("axes")) {
-            if (const toml::table* t = a->as_table()) {
-                for (auto&& [key, value] : *t) {
-                    Axis axis{std::string(key.str()), {}, static_cast<int>(value.source().begin.line)};
-                    const toml::array* values = value.as_array();
-                    if (axis.key.find('.') == std::string::npos) reader.error(&value, "axis '" + axis.key + "' is not section.key");
-                    if (!values || values->empty()) {
-                        reader.error(&value, "axis '" + axis.key + "' must be a non-empty array of values");
-                        continue;
-                    }
-                    for (const auto& v : *values) axis.values.push_back(overrideText(v));
-                    axes.push_back(std::move(axis));
-                }
-            } else {
-                reader.error(a, where + ": axes must be a table of \"section.key\" = [values]");
-            }
-        }
-        std::sort(axes.begin(), axes.end(), [](const Axis& a, const Axis& b) { return a.line < b.line; });
-        if (mode == "zipped")
-            for (const Axis& axis : axes)
-                if (axis.values.size() != axes.front().values.size())
-                    reader.error(fmt::format("{}: zipped axes must have equal lengths ('{}' has {}, '{}' has {})", where,
-                                             axes.front().key, axes.front().values.size(), axis.key, axis.values.size()));
-        const std::string along = (*group)["continue_along"].value_or(std::string());
-        // start_from = "group/point": every point of this group starts from that earlier point's final
-        // state, and runs after it in its task (a protocol switch from one state)
-        const std::string startFrom = (*group)["start_from"].value_or(std::string());
-        std::size_t sourceTask = 0;
-        if (!startFrom.empty()) {
-            const auto source = std::find_if(plan.points.begin(), plan.points.end(),
-                                             [&](const CampaignPoint& q) { return q.path() == startFrom; });
-            if (source == plan.points.end())
-                reader.error(group->get("start_from"), "start_from = '" + startFrom + "' is not a point of an earlier group");
-            else if (!along.empty())
-                reader.error(group->get("start_from"), "a group has either start_from or continue_along, not both");
-            else
-                for (std::size_t t = 0; t < plan.tasks.size(); ++t)
-                    for (const std::size_t q : plan.tasks[t].points)
-                        if (plan.points[q].path() == startFrom) sourceTask = t;
-        }
-        if (!along.empty() && std::none_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == along; }))
-            reader.error(group->get("continue_along"), "continue_along = '" + along + "' is not one of the group's axes");
-        // the continuation axis varies fastest, so that a chain's points are consecutive
-        if (mode == "crossed" && !along.empty())
-            std::stable_partition(axes.begin(), axes.end(), [&](const Axis& a) { return a.key != along; });
-        std::vector<std::string> groupSet = tierOf(*group);
-        for (auto& o : reader.overridesOf(group->get("set"), where + " set")) groupSet.push_back(std::move(o));
-        struct PointRule {
-            std::map<std::string, std::string> where;
-            std::vector<std::string> set;
-        };
-        std::vector<PointRule> rules;
-        if (const toml::array* pts = (*group)["point"].as_array())
-            for (const auto& p : *pts) {
-                const toml::table* pt = p.as_table();
-                if (!pt) continue;
-                reader.onlyKeys(*pt, {"where", "set"}, where + " [[group.point]]");
-                PointRule rule;
-                if (const toml::table* w = (*pt)["where"].as_table())
-                    for (auto&& [key, value] : *w) rule.where[std::string(key.str())] = overrideText(value);
-                else reader.error(pt, "[[group.point]] needs where = { \"section.key\" = value, ... }");
-                rule.set = reader.overridesOf(pt->get("set"), "[[group.point]] set");
-                for (const auto& entry : rule.where) {
-                    const std::string& key = entry.first;  // a named reference: the lambda captures it
-                    if (std::none_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == key; }))
-                        reader.error(pt, "[[group.point]] where names '" + key + "', not an axis of the group");
-                }
-                rules.push_back(std::move(rule));
-            }
-        if (reader.errorCount() > errorsBefore) continue;  // this group cannot expand; the others still do
-
-        // expand: crossed = cartesian product (last axis fastest), zipped = the k-th value of each
-        std::vector<std::vector<std::size_t>> combinations;
-        if (axes.empty()) combinations.push_back({});
-        else if (mode == "zipped")
-            for (std::size_t k = 0; k < axes.front().values.size(); ++k) combinations.push_back(std::vector<std::size_t>(axes.size(), k));
-        else {
-            std::vector<std::size_t> index(axes.size(), 0);
-            while (true) {
-                combinations.push_back(index);
-                std::size_t a = axes.size();
-                while (a > 0 && ++index[a - 1] == axes[a - 1].values.size()) index[--a] = 0;
-                if (a == 0) break;
-            }
-        }
-        for (const std::uint64_t seed : seeds) {
-            std::size_t chainStart = plan.points.size();
-            for (std::size_t c = 0; c < combinations.size(); ++c) {
-                CampaignPoint point;
-                point.group = name;
-                point.seed = seed;
-                std::vector<std::string> parts;
-                std::map<std::string, std::string> values;
-                for (std::size_t a = 0; a < axes.size(); ++a) {
-                    const std::string& v = axes[a].values[combinations[c][a]];
-                    point.parameters.emplace_back(axes[a].key, v);
-                    values[axes[a].key] = v;
-                }
-                // directory names keep the file's axis order, whatever the run order
-                std::vector<std::pair<std::string, std::string>> named = point.parameters;
-                std::sort(named.begin(), named.end(), [&](const auto& x, const auto& y) {
-                    auto line = [&](const std::string& k) {
-                        return std::find_if(axes.begin(), axes.end(), [&](const Axis& ax) { return ax.key == k; })->line;
-                    };
-                    return line(x.first) < line(y.first);
-                });
-                for (const auto& [key, v] : named) parts.push_back(shortKey(key) + nameText(v));
-                if (seedsGiven || seeds.size() > 1) parts.push_back(fmt::format("seed{}", seed));
-                for (const std::string& p : parts) point.name += (point.name.empty() ? "" : "_") + p;
-                if (point.name.empty()) point.name = "point";
-                point.overrides = campaignSet;
-                point.overrides.insert(point.overrides.end(), groupSet.begin(), groupSet.end());
-                for (const auto& [key, v] : point.parameters) point.overrides.push_back(key + "=" + v);
-                for (const PointRule& rule : rules)
-                    if (std::all_of(rule.where.begin(), rule.where.end(),
-                                    [&](const auto& w) { return values[w.first] == w.second; }))
-                        point.overrides.insert(point.overrides.end(), rule.set.begin(), rule.set.end());
-                point.overrides.push_back(fmt::format("numerics.seed={}", seed));
-                // a chain: the points of one combination of the other axes, along the continuation axis
-                const bool newChain = along.empty() || c == 0 ||
-                                      (mode == "crossed" && combinations[c].back() == 0);
-                if (newChain) chainStart = plan.points.size();
-                if (!along.empty() && !newChain) {
-                    const CampaignPoint& previous = plan.points.back();
-                    point.previous = previous.path();
-                    point.overrides.push_back("scene.initial_configuration=" + previous.path() + "/final.config");
-                }
-                if (!startFrom.empty()) {
-                    point.previous = startFrom;
-                    point.overrides.push_back("scene.initial_configuration=" + startFrom + "/final.config");
-                }
-                point.overrides.insert(point.overrides.end(), extraOverrides.begin(), extraOverrides.end());
-                try {
-                    point.profile = loadProfile(basePath.string(), point.overrides);
-                } catch (const ProfileError& e) {
-                    reader.error(fmt::format("point {}/{} has an invalid profile:\n  {}", name, point.name, e.what()));
-                }
-                if (!startFrom.empty()) plan.tasks[sourceTask].points.push_back(plan.points.size());
-                else {
-                    if (newChain) plan.tasks.push_back({});
-                    plan.tasks.back().points.push_back(plan.points.size());
-                }
-                plan.points.push_back(std::move(point));
-                (void)chainStart;
-            }
-        }
+        if (spec) expandGroup(reader, *spec, campaignSet, extraOverrides, plan);
     }
     std::set<std::string> paths;
     for (const auto& p : plan.points)
         if (!paths.insert(p.path()).second) reader.error("two points share the directory " + p.path());
     if (reader.failed()) reader.fail();
-    // the plan's identity: point paths and resolved profiles (without their comment lines, which
-    // name the file they came from), so that a campaign moved elsewhere is the same campaign
-    std::string identity = plan.name;
-    for (const auto& p : plan.points) {
-        identity += "\n" + p.path() + "\n";
-        std::istringstream lines(p.profile.resolvedToml);
-        for (std::string line; std::getline(lines, line);)
-            if (!line.starts_with("#")) identity += line + "\n";
-    }
-    plan.fingerprint = fmt::format("{:016x}", fnv1a64(identity.data(), identity.size()));
+    plan.fingerprint = fingerprintOf(plan);
     return plan;
 }
 

@@ -65,114 +65,130 @@ void writeLammpsData(const std::string& path, const ParticleStore& store, const 
     writeFileAtomically(path, formatLammpsData(store, box));
 }
 
-Configuration parseLammpsData(const std::string& text, const std::string& sourceName) {
-    std::istringstream in(text);
-    std::string line;
-    int lineNumber = 0;
-    auto fail = [&](const std::string& message) {
-        throw std::runtime_error(sourceName + ":" + std::to_string(lineNumber) + ": " + message);
-    };
-    auto strip = [](std::string s) {
-        const auto hash = s.find('#');
-        if (hash != std::string::npos) s.erase(hash);
-        const auto first = s.find_first_not_of(" \t\r");
-        if (first == std::string::npos) return std::string();
-        return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
-    };
+namespace {
 
-    std::getline(in, line);  // title line
-    ++lineNumber;
-    std::size_t atoms = 0;
-    double xlo = 0, xhi = 0, ylo = 0, yhi = 0, xy = 0;
-    bool tilted = false;
+std::string stripComment(std::string s) {
+    const auto hash = s.find('#');
+    if (hash != std::string::npos) s.erase(hash);
+    const auto first = s.find_first_not_of(" \t\r");
+    if (first == std::string::npos) return std::string();
+    return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
+}
+
+// The data file line by line: its header (atom count, box, tilt), then the Atoms (sphere) and
+// Velocities sections; every refusal names the file and the line.
+class LammpsDataParser {
+public:
+    explicit LammpsDataParser(std::string source) : source_(std::move(source)) {}
+
+    void line(const std::string& raw) {
+        ++lineNumber_;
+        const std::string body = stripComment(raw);
+        if (body.empty()) return;
+        std::istringstream words(body);
+        if (body == "Atoms" || body == "Velocities") {
+            // the style comment, where there is one, must say sphere (the column layout we read)
+            const auto hash = raw.find('#');
+            const std::string style = hash == std::string::npos ? "" : stripComment(raw.substr(hash + 1));
+            if (body == "Atoms" && !style.empty() && style != "sphere")
+                fail("Atoms section of style '" + style + "': dem2d reads atom_style sphere");
+            section_ = body;
+            return;
+        }
+        if (std::isalpha(static_cast<unsigned char>(body[0])))
+            fail("unsupported section '" + body + "' (dem2d reads Atoms # sphere and Velocities)");
+        if (section_.empty()) return header(body, words);
+        long id = 0;
+        if (!(words >> id)) fail("expected an atom id");
+        if (section_ == "Atoms") atom(id, words);
+        else velocity(id, words);
+    }
+
+    void skipTitle() { ++lineNumber_; }
+    Configuration configuration() const;
+
+private:
     struct Atom {
         int type;
         double diameter, density, x, y;
         double vx = 0, vy = 0, wz = 0;
     };
-    std::map<long, Atom> byId;
-    std::string section;
-    while (std::getline(in, line)) {
-        ++lineNumber;
-        const std::string body = strip(line);
-        if (body.empty()) continue;
-        std::istringstream words(body);
-        if (body == "Atoms" || body == "Velocities") {
-            // the style comment, where there is one, must say sphere (the column layout we read)
-            const auto hash = line.find('#');
-            const std::string style = hash == std::string::npos ? "" : strip(line.substr(hash + 1));
-            if (body == "Atoms" && !style.empty() && style != "sphere")
-                fail("Atoms section of style '" + style + "': dem2d reads atom_style sphere");
-            section = body;
-            continue;
-        }
-        if (std::isalpha(static_cast<unsigned char>(body[0]))) {
-            fail("unsupported section '" + body + "' (dem2d reads Atoms # sphere and Velocities)");
-        }
-        if (section.empty()) {
-            double a = 0, b = 0, c = 0;
-            std::string w1, w2, w3;
-            if (body.find("atoms") != std::string::npos) {
-                if (!(words >> atoms)) fail("expected 'N atoms'");
-            } else if (body.find("atom types") != std::string::npos) {
-            } else if (body.find("xlo xhi") != std::string::npos) {
-                if (!(words >> xlo >> xhi)) fail("expected 'xlo xhi'");
-            } else if (body.find("ylo yhi") != std::string::npos) {
-                if (!(words >> ylo >> yhi)) fail("expected 'ylo yhi'");
-            } else if (body.find("zlo zhi") != std::string::npos) {
-            } else if (body.find("xy xz yz") != std::string::npos) {
-                if (!(words >> a >> b >> c)) fail("expected 'xy xz yz'");
-                xy = a;
-                tilted = true;
-            } else {
-                fail("unrecognised header line");
-            }
-            continue;
-        }
-        long id = 0;
-        if (!(words >> id)) fail("expected an atom id");
-        if (section == "Atoms") {
-            Atom a{};
-            double z = 0;
-            if (!(words >> a.type >> a.diameter >> a.density >> a.x >> a.y >> z))
-                fail("expected 'id type diameter density x y z' (atom_style sphere)");
-            if (!(a.diameter > 0) || !std::isfinite(a.diameter)) fail("diameter must be positive and finite");
-            if (!(a.density > 0) || !std::isfinite(a.density) || !std::isfinite(a.x) || !std::isfinite(a.y))
-                fail("density must be positive, positions finite");
-            if (a.type != 1 && a.type != 2) fail("atom type must be 1 (free grain) or 2 (wall grain)");
-            if (!byId.emplace(id, a).second) fail("atom id " + std::to_string(id) + " appears twice");
+
+    [[noreturn]] void fail(const std::string& message) const {
+        throw std::runtime_error(source_ + ":" + std::to_string(lineNumber_) + ": " + message);
+    }
+
+    void header(const std::string& body, std::istringstream& words) {
+        double a = 0, b = 0, c = 0;
+        if (body.find("atoms") != std::string::npos) {
+            if (!(words >> atoms_)) fail("expected 'N atoms'");
+        } else if (body.find("atom types") != std::string::npos || body.find("zlo zhi") != std::string::npos) {
+        } else if (body.find("xlo xhi") != std::string::npos) {
+            if (!(words >> xlo_ >> xhi_)) fail("expected 'xlo xhi'");
+        } else if (body.find("ylo yhi") != std::string::npos) {
+            if (!(words >> ylo_ >> yhi_)) fail("expected 'ylo yhi'");
+        } else if (body.find("xy xz yz") != std::string::npos) {
+            if (!(words >> a >> b >> c)) fail("expected 'xy xz yz'");
+            xy_ = a;
+            tilted_ = true;
         } else {
-            auto it = byId.find(id);
-            if (it == byId.end()) fail("velocity for unknown atom id " + std::to_string(id));
-            double vz = 0, wx = 0, wy = 0;
-            if (!(words >> it->second.vx >> it->second.vy >> vz >> wx >> wy >> it->second.wz))
-                fail("expected 'id vx vy vz wx wy wz'");
-            if (!std::isfinite(it->second.vx) || !std::isfinite(it->second.vy) || !std::isfinite(it->second.wz))
-                fail("velocities must be finite");
+            fail("unrecognised header line");
         }
     }
-    if (byId.empty()) fail("no atoms");
-    if (byId.size() != atoms) fail("header declares " + std::to_string(atoms) + " atoms, found " + std::to_string(byId.size()));
-    if (!(xhi > xlo) || !std::isfinite(xhi) || !std::isfinite(xlo)) fail("xhi must exceed xlo (finite)");
-    if (!(yhi > ylo) || !std::isfinite(yhi) || !std::isfinite(ylo)) fail("yhi must exceed ylo (finite)");
-    if (!std::isfinite(xy)) fail("the tilt xy must be finite");
 
+    void atom(long id, std::istringstream& words) {
+        Atom a{};
+        double z = 0;
+        if (!(words >> a.type >> a.diameter >> a.density >> a.x >> a.y >> z))
+            fail("expected 'id type diameter density x y z' (atom_style sphere)");
+        if (!(a.diameter > 0) || !std::isfinite(a.diameter)) fail("diameter must be positive and finite");
+        if (!(a.density > 0) || !std::isfinite(a.density) || !std::isfinite(a.x) || !std::isfinite(a.y))
+            fail("density must be positive, positions finite");
+        if (a.type != 1 && a.type != 2) fail("atom type must be 1 (free grain) or 2 (wall grain)");
+        if (!byId_.emplace(id, a).second) fail("atom id " + std::to_string(id) + " appears twice");
+    }
+
+    void velocity(long id, std::istringstream& words) {
+        auto it = byId_.find(id);
+        if (it == byId_.end()) fail("velocity for unknown atom id " + std::to_string(id));
+        double vz = 0, wx = 0, wy = 0;
+        if (!(words >> it->second.vx >> it->second.vy >> vz >> wx >> wy >> it->second.wz))
+            fail("expected 'id vx vy vz wx wy wz'");
+        if (!std::isfinite(it->second.vx) || !std::isfinite(it->second.vy) || !std::isfinite(it->second.wz))
+            fail("velocities must be finite");
+    }
+
+    std::string source_;
+    int lineNumber_ = 0;
+    std::string section_;
+    std::size_t atoms_ = 0;
+    double xlo_ = 0, xhi_ = 0, ylo_ = 0, yhi_ = 0, xy_ = 0;
+    bool tilted_ = false;
+    std::map<long, Atom> byId_;
+};
+
+Configuration LammpsDataParser::configuration() const {
+    if (byId_.empty()) fail("no atoms");
+    if (byId_.size() != atoms_) fail("header declares " + std::to_string(atoms_) + " atoms, found " + std::to_string(byId_.size()));
+    if (!(xhi_ > xlo_) || !std::isfinite(xhi_) || !std::isfinite(xlo_)) fail("xhi must exceed xlo (finite)");
+    if (!(yhi_ > ylo_) || !std::isfinite(yhi_) || !std::isfinite(ylo_)) fail("yhi must exceed ylo (finite)");
+    if (!std::isfinite(xy_)) fail("the tilt xy must be finite");
     // A state without wall grains is doubly periodic (the y extent is the period, a tilt the
     // Lees-Edwards image offset, taken modulo lx); a state with wall grains is bounded by them.
-    const bool walls = std::any_of(byId.begin(), byId.end(), [](const auto& a) { return a.second.type == 2; });
+    const bool walls = std::any_of(byId_.begin(), byId_.end(), [](const auto& a) { return a.second.type == 2; });
     Configuration c;
-    c.box.lx = xhi - xlo;
-    c.box.lz = yhi - ylo;
+    c.box.lx = xhi_ - xlo_;
+    c.box.lz = yhi_ - ylo_;
     c.box.periodicZ = !walls;
-    if (walls && tilted && xy != 0) fail("a state with wall grains (type 2) cannot have a tilted box");
+    if (walls && tilted_ && xy_ != 0) fail("a state with wall grains (type 2) cannot have a tilted box");
     if (!walls) {
-        c.box.shearOffset = xy - c.box.lx * std::floor(xy / c.box.lx);
+        c.box.shearOffset = xy_ - c.box.lx * std::floor(xy_ / c.box.lx);
         c.box.shearDisplacement = c.box.shearOffset;
     }
-    for (const auto& [id, a] : byId) {
+    for (const auto& [id, a] : byId_) {
         GrainState g;
-        g.x = a.x - xlo;
-        g.z = walls ? a.y : a.y - ylo;
+        g.x = a.x - xlo_;
+        g.z = walls ? a.y : a.y - ylo_;
         g.vx = a.vx;
         g.vz = a.vy;
         g.omega = a.wz;
@@ -182,6 +198,18 @@ Configuration parseLammpsData(const std::string& text, const std::string& source
         c.store.add(g);
     }
     return c;
+}
+
+}  // namespace
+
+Configuration parseLammpsData(const std::string& text, const std::string& sourceName) {
+    std::istringstream in(text);
+    std::string line;
+    LammpsDataParser parser(sourceName);
+    std::getline(in, line);  // the title line
+    parser.skipTitle();
+    while (std::getline(in, line)) parser.line(line);
+    return parser.configuration();
 }
 
 Configuration readLammpsData(const std::string& path) {
