@@ -66,3 +66,16 @@ def test_the_package_reads_the_run(run_dir: str) -> None:
     assert np.allclose(np.nanmean(run.blocks["phi"], axis=0), profiles["phi"], equal_nan=True, rtol=1e-12)
     with pytest.raises(Exception, match="no profile column 'nothing'"):
         profiles["nothing"]
+
+
+def test_the_readme_lines_load_a_run_and_plot_its_profile(run_dir: str, tmp_path: object) -> None:
+    import re
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    with open(os.path.join(root, "README.md")) as f:
+        block = re.search(r"### Results in Python.*?```python\n(.*?)```", f.read(), re.S)
+    assert block, "README.md has no Python example under 'Results in Python'"
+    code = block.group(1).replace('"runs/shear_cell"', repr(run_dir)).replace('"ux.png"', repr(os.path.join(str(tmp_path), "ux.png")))
+    import matplotlib
+    matplotlib.use("Agg")
+    exec(compile(code, "README.md", "exec"), {})
+    assert os.path.getsize(os.path.join(str(tmp_path), "ux.png")) > 1000
