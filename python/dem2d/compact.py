@@ -21,9 +21,9 @@ import csv
 import os
 import shutil
 import sys
-import tomllib
 
 from . import time_resolved
+from .runs import read_toml
 
 POINT_FILES = ("point.toml", "profile.toml", "profiles.csv", "summary.toml")
 
@@ -32,8 +32,7 @@ def completed(point_dir: str) -> bool:
     summary = os.path.join(point_dir, "summary.toml")
     if not os.path.exists(summary):
         return False
-    with open(summary, "rb") as f:
-        return tomllib.load(f).get("status") == "completed"
+    return read_toml(summary).get("status") == "completed"
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -50,8 +49,7 @@ def main(argv: list[str] | None = None) -> None:
         shutil.copy2(os.path.join(source, name), os.path.join(destination, name))
     with open(table) as f:
         rows = list(csv.DictReader(f))
-    with open(os.path.join(source, "plan.toml"), "rb") as f:
-        pairs = tomllib.load(f).get("starts_from")  # [point, the point it starts from]
+    pairs = read_toml(os.path.join(source, "plan.toml")).get("starts_from")  # [point, the point it starts from]
     starts_from = None if pairs is None else dict(pairs)
     last_done: dict[str, str] = {}
     unfinished: set[str] = set()

@@ -19,7 +19,7 @@ import platform
 import statistics
 import subprocess
 import tempfile
-import tomllib
+from .runs import read_toml
 
 ROOT = os.getcwd()  # the repository root: the defaults are its directories
 PROFILE = os.path.join(ROOT, "profiles", "lees_edwards.toml")
@@ -56,8 +56,7 @@ def run(binary: Any, start: Any, overrides: Any, out: Any) -> Any:
     for k, v in sets.items():
         cmd += ["--set", f"{k}={v}"]
     subprocess.run(cmd, check=True, capture_output=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
-    with open(os.path.join(out, "summary.toml"), "rb") as f:
-        s = tomllib.load(f)
+    s = read_toml(os.path.join(out, "summary.toml"))
     return s["ns_per_particle_step"], s["wall_seconds_per_t0"], n_c * math.sqrt(kn / 1e4) / 50
 
 

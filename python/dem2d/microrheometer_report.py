@@ -26,16 +26,15 @@ import csv
 import math
 import os
 import sys
-import tomllib
 
 from .runs import read_csv_lists as read_csv
+from .runs import read_toml
 from .models import eq5
 from .plotting import plt, save
 
 
-def load(path: Any) -> Any:
-    with open(path, "rb") as f:
-        return tomllib.load(f)
+def load(path: str) -> dict[str, Any]:
+    return read_toml(path)
 
 
 def slab_mean(profile: Any, lo: Any, hi: Any) -> Any:

@@ -13,18 +13,17 @@ import glob
 import math
 import os
 import sys
-import tomllib
 
 from typing import Any
 
 from . import models
+from .runs import read_toml
 from .plotting import DPI, plt
 
 
 
-def load(path: Any) -> Any:
-    with open(path, "rb") as f:
-        return tomllib.load(f)
+def load(path: str) -> dict[str, Any]:
+    return read_toml(path)
 
 
 def eq5(y_b: float, y_m: float, h_b: float, h_m: float, nu: float) -> float:

@@ -48,7 +48,8 @@ def read_csv_lists(path: str, missing_ok: bool = False) -> dict[str, list[float]
     return {name: [float(v) for v in values] for name, values in read_csv_columns(path).items()}
 
 
-def _read_toml(path: str) -> dict[str, Any]:
+def read_toml(path: str) -> dict[str, Any]:
+    """A TOML file as a dict; RunError naming the file if it is missing or not TOML."""
     if not os.path.exists(path):
         raise RunError(f"{path}: no such file")
     try:
@@ -152,5 +153,5 @@ def read_block_profiles(path: str) -> BlockProfiles:
 
 def read_run(directory: str) -> Run:
     """The run in directory: profile.toml and summary.toml now, profiles on first use."""
-    return Run(directory, _read_toml(os.path.join(directory, "profile.toml")),
-               _read_toml(os.path.join(directory, "summary.toml")))
+    return Run(directory, read_toml(os.path.join(directory, "profile.toml")),
+               read_toml(os.path.join(directory, "summary.toml")))

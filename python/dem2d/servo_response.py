@@ -16,8 +16,8 @@ import csv
 import math
 import os
 import subprocess
-import tomllib
 from .plotting import DPI, plt
+from .runs import read_toml
 
 STEP = 1.2
 STEPS_PER_COLLISION = (10, 20, 50)
@@ -54,8 +54,7 @@ def main(argv: list[str] | None = None) -> None:
                       "--set", f"scene.pressure={STEP}", "--set", f"lees_edwards.inertial_number={0.01 / math.sqrt(STEP)}",
                       "--set", f"numerics.n_c={nc}", "--set", "output.thermo_interval=1",
                       "--set", "measure.transient=0", "--set", "measure.duration=1.0"])
-        with open(os.path.join(out, "summary.toml"), "rb") as f:
-            summary = tomllib.load(f)
+        summary = read_toml(os.path.join(out, "summary.toml"))
         tc = summary["contact"]["collision_time_t0"]
         t, p = series(out)
         curves[nc] = ([(x - t[0]) / tc for x in t], [y / STEP for y in p])

@@ -25,8 +25,8 @@ import glob
 import math
 import os
 import sys
-import tomllib
 from .plotting import DPI, plt
+from .runs import read_toml
 
 DEFAULT = {"n_c": 50, "kn": 1e4, "precision": "double", "skin": 0.3, "sample_interval": 50}
 REFERENCE = {"n_c": 200, "kn": 1e5}
@@ -54,10 +54,8 @@ def load_points(directories: Any) -> Any:
     for directory in directories:
         for summary_path in sorted(glob.glob(os.path.join(directory, "*", "*", "summary.toml"))):
             point_dir = os.path.dirname(summary_path)
-            with open(summary_path, "rb") as f:
-                s = tomllib.load(f)
-            with open(os.path.join(point_dir, "profile.toml"), "rb") as f:
-                p = tomllib.load(f)
+            s = read_toml(summary_path)
+            p = read_toml(os.path.join(point_dir, "profile.toml"))
             scene = p["scene"]["type"]
             family = {"lees_edwards": "le", "shear_cell": "cell", "microrheometer": "band"}[scene]
             point = {

@@ -31,8 +31,8 @@ import math
 import os
 import subprocess
 import sys
-import tomllib
 from .plotting import DPI, plt
+from .runs import read_toml
 
 ROOT = os.getcwd()  # the repository root: the defaults are its directories
 BASE = os.path.join(ROOT, "profiles", "lees_edwards.toml")
@@ -75,8 +75,7 @@ def classify(knobs: Any, cell: Any, rc: Any, stderr: Any) -> Any:
         lines = [line for line in stderr.splitlines() if line.strip()]
         detail = lines[-1].strip() if lines else f"exit {rc}"
         return {"outcome": "refused" if rc == 1 else "error", "detail": detail}
-    with open(summary_path, "rb") as f:
-        s = tomllib.load(f)
+    s = read_toml(summary_path)
     out = {"steps": s.get("steps"), "overlap_peak": s.get("overlap_peak"), "mu": s.get("mu"),
            "pressure": s.get("pressure_box_Pw"), "ns_per_particle_step": s.get("ns_per_particle_step")}
     if s.get("status", "").startswith("stopped"):

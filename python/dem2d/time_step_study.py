@@ -13,9 +13,11 @@ import csv
 import glob
 import math
 import os
-import tomllib
 from collections import defaultdict
 from typing import Any
+
+from .plotting import plt, save
+from .runs import read_toml
 
 # observable -> (summary key of the value, key of its error, label with unit)
 OBSERVABLES: dict[str, dict[str, tuple[str, str, str]]] = {
@@ -42,12 +44,10 @@ def load(directory: str) -> list[dict[str, Any]]:
     points = []
     for summary_path in sorted(glob.glob(os.path.join(directory, "*", "*", "summary.toml"))):
         point_dir = os.path.dirname(summary_path)
-        with open(summary_path, "rb") as f:
-            s = tomllib.load(f)
+        s = read_toml(summary_path)
         if not str(s.get("status", "")).startswith("completed"):
             continue
-        with open(os.path.join(point_dir, "profile.toml"), "rb") as f:
-            p = tomllib.load(f)
+        p = read_toml(os.path.join(point_dir, "profile.toml"))
         family = FAMILY[p["scene"]["type"]]
         point: dict[str, Any] = {
             "family": family, "f": p["contact"]["friction"],
@@ -113,9 +113,6 @@ def tables(rows: list[dict[str, Any]]) -> str:
 
 
 def plot(rows: list[dict[str, Any]], path: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     panels = sorted({(r["family"], r["observable"]) for r in rows})
     fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.8), squeeze=False)
     for ax, (family, name) in zip(axes[0], panels):
@@ -136,7 +133,7 @@ def plot(rows: list[dict[str, Any]], path: str) -> None:
         ax.legend(fontsize=6)
     fig.suptitle("time step: seed means against the largest n_c (errors: the runs' own, combined)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    save(fig, path)
 
 
 def main(argv: list[str] | None = None) -> None:
