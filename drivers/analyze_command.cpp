@@ -23,6 +23,7 @@
 #include "analysis_files.hpp"
 #include "ensemble_stats.hpp"
 #include "python_plots.hpp"
+#include "scenes/scene_types.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_table.hpp"
 #include "io/toml_output.hpp"
@@ -40,9 +41,10 @@ struct RunData {
     RunProfile profile;
     toml::table summary;
     ProfileTable profiles;
-    bool isLeesEdwards() const { return profile.scene.type == "lees_edwards"; }
-    bool isShearCell() const { return profile.scene.type == "shear_cell" || profile.scene.type == "microrheometer"; }
-    bool hasBand() const { return profile.scene.type == "microrheometer"; }
+    const SceneType* type() const { return findSceneType(profile.scene.type); }
+    bool isLeesEdwards() const { return type() && type()->sheared; }
+    bool isShearCell() const { return type() && type()->walls; }
+    bool hasBand() const { return type() && type()->band; }
     // no band, or a band whose lines exert nothing (Y_m = Y_b): the bulk's profile is one sinh
     bool uniformBulk() const { return !hasBand() || profile.shearCell.yieldBand == profile.shearCell.yieldBulk; }
     double number(const std::string& key) const { return summary[key].value<double>().value_or(c_nan); }

@@ -1,6 +1,8 @@
 // Profile loading: defaults, file and overrides merged as TOML, checked key by key and range by range.
 #include "profile_loader.hpp"
 
+#include "scenes/scene_types.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -306,10 +308,9 @@ void validateRanges(ProfileBuilder& b) {
 void validate(ProfileBuilder& b, const RunProfile& p) {
     validateRanges(b);
     const auto& s = p.scene;
-    b.require(s.type == "periodic_packing" || s.type == "shear_cell" || s.type == "lees_edwards" ||
-                  s.type == "microrheometer",
-              "scene.type", "unknown scene (available: periodic_packing, lees_edwards, shear_cell, microrheometer)");
-    const bool walled = s.type == "shear_cell" || s.type == "microrheometer";
+    const SceneType* type = findSceneType(s.type);
+    b.require(type != nullptr, "scene.type", "unknown scene (available: " + sceneTypeNames() + ")");
+    const bool walled = type && type->walls;
     b.require(s.diameterMax >= s.diameterMin, "scene.diameter_max", "must be at least scene.diameter_min");
     if (!walled && s.initialConfiguration.empty() && s.lx > 0 && s.lz > 0 && s.diameterMin > 0) {
         // random insertion jams near packing fraction 0.55: ask for at most 0.5
@@ -349,10 +350,10 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
                   e.what());
     }
     const auto& sc = p.shearCell;
-    if (s.type == "shear_cell")
+    if (type && type->walls && !type->band)
         b.require(sc.hM == 0, "shear_cell.h_m",
                   "a shear cell has no band: set scene.type = 'microrheometer' for the band of half width H_m");
-    if (s.type == "microrheometer") b.require(sc.hM > 0, "shear_cell.h_m", "the micro-rheometer's band needs H_m > 0");
+    if (type && type->band) b.require(sc.hM > 0, "shear_cell.h_m", "the micro-rheometer's band needs H_m > 0");
     b.require(sc.lineWidth > 0 && (sc.hM == 0 || sc.lineWidth < sc.hM), "shear_cell.line_width",
               "must be positive and narrower than shear_cell.h_m");
     b.require(sc.insertFraction > 0 && sc.insertFraction <= 0.5, "shear_cell.insert_fraction",

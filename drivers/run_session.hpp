@@ -8,7 +8,7 @@
 #include <string>
 
 #include "engine/simulation.hpp"
-#include "run_profile.hpp"
+#include "scenes/run_profile.hpp"
 #include "scenes/measurements.hpp"
 #include "scenes/scene.hpp"
 

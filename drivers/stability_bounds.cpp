@@ -1,6 +1,8 @@
 // The stability map's warnings.
 #include "stability_bounds.hpp"
 
+#include "scenes/scene_types.hpp"
+
 #include <fmt/format.h>
 
 namespace dem2d {
@@ -8,7 +10,8 @@ namespace dem2d {
 std::vector<std::string> stabilityWarnings(const RunProfile& p) {
     std::vector<std::string> warnings;
     const double stiffness = p.contact.kn / p.scene.pressure;
-    const bool leesEdwards = p.scene.type == "lees_edwards";
+    const SceneType* type = findSceneType(p.scene.type);
+    const bool leesEdwards = type && type->sheared;
     const double inertial = p.leesEdwards.inertialNumber;
     const std::string where = "(stability map, docs/results/stability/README.md)";
     if (stiffness <= StabilityMap::c_stiffnessAlwaysStopped)

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "run_profile.hpp"
+#include "scenes/run_profile.hpp"
 
 namespace dem2d {
 

@@ -1,6 +1,8 @@
 // Simulation state to and from named checkpoint fields.
 #include "simulation_checkpoint.hpp"
 
+#include "saved_structs.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -75,85 +77,30 @@ ParticleStore readStore(FieldReader& r) {
     return s;
 }
 
-void writeBox(FieldWriter& w, const PeriodicBox& b) {
-    w.put("box.lx", b.lx);
-    w.put("box.lz", b.lz);
-    w.put("box.periodic_z", b.periodicZ);
-    w.put("box.shear_offset", b.shearOffset);
-    w.put("box.shear_velocity", b.shearVelocity);
-    w.put("box.shear_displacement", b.shearDisplacement);
-}
+
+
+
+
+
 
 PeriodicBox readBox(FieldReader& r) {
     PeriodicBox b;
-    b.lx = r.get<double>("box.lx");
-    b.lz = r.get<double>("box.lz");
-    b.periodicZ = r.get<bool>("box.periodic_z");
-    b.shearOffset = r.get<double>("box.shear_offset");
-    b.shearVelocity = r.get<double>("box.shear_velocity");
-    b.shearDisplacement = r.get<double>("box.shear_displacement");
+    loadFields(r, "box.", b);
     return b;
 }
 
-void writeWall(FieldWriter& w, const std::string& p, const RigidWall& wall) {
-    w.putArray(p + "grain_ids", wall.grainIds);
-    w.put(p + "z", wall.z);
-    w.put(p + "vx", wall.vx);
-    w.put(p + "vz", wall.vz);
-    w.put(p + "mass", wall.mass);
-    w.put(p + "damping", wall.damping);
-    w.put(p + "drive", wall.drive);
-    w.put(p + "applied_fx", wall.appliedFx);
-    w.put(p + "applied_fz", wall.appliedFz);
-    w.put(p + "contact_fx", wall.contactFx);
-    w.put(p + "contact_fz", wall.contactFz);
-}
-
-RigidWall readWall(FieldReader& r, const std::string& p) {
-    RigidWall wall;
-    r.getArray(p + "grain_ids", wall.grainIds);
-    wall.z = r.get<double>(p + "z");
-    wall.vx = r.get<double>(p + "vx");
-    wall.vz = r.get<double>(p + "vz");
-    wall.mass = r.get<double>(p + "mass");
-    wall.damping = r.get<double>(p + "damping");
-    wall.drive = r.get<WallDrive>(p + "drive");
-    wall.appliedFx = r.get<double>(p + "applied_fx");
-    wall.appliedFz = r.get<double>(p + "applied_fz");
-    wall.contactFx = r.get<double>(p + "contact_fx");
-    wall.contactFz = r.get<double>(p + "contact_fz");
-    return wall;
-}
-
-void writeDiagnostics(FieldWriter& w, const ForceDiagnostics& d) {
-    w.put("forces.max_overlap_fraction", d.maxOverlapFraction);
-    w.put("forces.max_overlap_id_i", d.maxOverlapIdI);
-    w.put("forces.max_overlap_id_j", d.maxOverlapIdJ);
-    w.put("forces.virial_xx", d.virialXX);
-    w.put("forces.virial_zz", d.virialZZ);
-    w.put("forces.virial_xz", d.virialXZ);
-    w.put("forces.virial_zx", d.virialZX);
-    w.put<std::uint64_t>("forces.contacts", d.contacts);
-}
-
-ForceDiagnostics readDiagnostics(FieldReader& r) {
-    ForceDiagnostics d;
-    d.maxOverlapFraction = r.get<double>("forces.max_overlap_fraction");
-    d.maxOverlapIdI = r.get<std::uint32_t>("forces.max_overlap_id_i");
-    d.maxOverlapIdJ = r.get<std::uint32_t>("forces.max_overlap_id_j");
-    d.virialXX = r.get<double>("forces.virial_xx");
-    d.virialZZ = r.get<double>("forces.virial_zz");
-    d.virialXZ = r.get<double>("forces.virial_xz");
-    d.virialZX = r.get<double>("forces.virial_zx");
-    d.contacts = r.get<std::uint64_t>("forces.contacts");
-    return d;
+RigidWall readWall(FieldReader& r, const std::string& prefix) {
+    RigidWall w;
+    loadFields(r, prefix, w);
+    requireFinite(prefix, w);
+    return w;
 }
 
 }  // namespace
 
 void writeSimulationFields(FieldWriter& w, const Simulation& sim) {
     w.put<std::uint64_t>("simulation.steps", sim.steps());
-    writeBox(w, sim.box());
+    saveFields(w, "box.", sim.box());
     writeStore(w, sim.store());
     const NeighborList::State list = sim.neighborList().state();
     w.putArray("list.i", list.pairs.i);
@@ -167,11 +114,11 @@ void writeSimulationFields(FieldWriter& w, const Simulation& sim) {
     w.put("list.cutoff", list.cutoff);
     w.put("list.offset0", list.offset0);
     w.put<std::uint64_t>("list.rebuild_count", list.rebuildCount);
-    writeDiagnostics(w, sim.forces());
+    saveFields(w, "forces.", sim.forces());
     w.put("walls.present", sim.walls().has_value());
     if (sim.walls()) {
-        writeWall(w, "walls.bottom.", sim.walls()->bottom);
-        writeWall(w, "walls.top.", sim.walls()->top);
+        saveFields(w, "walls.bottom.", sim.walls()->bottom);
+        saveFields(w, "walls.top.", sim.walls()->top);
     }
 }
 
@@ -199,16 +146,16 @@ Simulation readSimulationFields(FieldReader& r, const ContactParams& contact, co
     } catch (const std::invalid_argument& e) {
         throw CheckpointError(std::string("checkpoint ") + e.what());
     }
-    if (!(box.lx > 0) || !(box.lz > 0) || !std::isfinite(box.lx) || !std::isfinite(box.lz) ||
-        !std::isfinite(box.shearOffset) || !std::isfinite(box.shearVelocity) || !std::isfinite(box.shearDisplacement))
-        throw CheckpointError("checkpoint box.*: periods must be positive and finite, the shear fields finite");
+    requireFinite("box.", box);
+    if (!(box.lx > 0) || !(box.lz > 0)) throw CheckpointError("checkpoint box.lx/box.lz: periods must be positive");
     // the neighbour search needs periods of at least twice the largest pair reach
     double largest = 0;
     for (std::size_t k = 0; k < n; ++k) largest = std::max(largest, store.radius[k]);
     const double reach = 2 * largest + settings.skin;
     if (box.lx < 2 * reach || (box.periodicZ && box.lz < 2 * reach))
         throw CheckpointError("checkpoint box.*: a period shorter than twice the neighbour cutoff (grain diameter + skin)");
-    saved.diagnostics = readDiagnostics(r);
+    loadFields(r, "forces.", saved.diagnostics);
+    requireFinite("forces.", saved.diagnostics);
     if (saved.diagnostics.maxOverlapIdI >= std::max<std::size_t>(n, 1) ||
         saved.diagnostics.maxOverlapIdJ >= std::max<std::size_t>(n, 1))
         throw CheckpointError("checkpoint forces.max_overlap_id_*: not a grain of the store");
@@ -216,10 +163,8 @@ Simulation readSimulationFields(FieldReader& r, const ContactParams& contact, co
         saved.walls = WallPair{readWall(r, "walls.bottom."), readWall(r, "walls.top.")};
         std::vector<bool> seen(n, false);
         for (const RigidWall* w : {&saved.walls->bottom, &saved.walls->top}) {
-            if (!(w->mass > 0) || !std::isfinite(w->mass) || !std::isfinite(w->z) || !std::isfinite(w->vx) ||
-                !std::isfinite(w->vz) || !std::isfinite(w->damping) || w->damping < 0 || !std::isfinite(w->appliedFx) ||
-                !std::isfinite(w->appliedFz))
-                throw CheckpointError("checkpoint walls.*: a wall's mass must be positive, its state finite");
+            if (!(w->mass > 0) || w->damping < 0)
+                throw CheckpointError("checkpoint walls.*.mass/damping: a wall's mass must be positive, its damping not negative");
             for (const std::uint32_t id : w->grainIds) {
                 if (id >= n || seen[id] || store.kind[store.indexOfId(id)] != GrainKind::Wall)
                     throw CheckpointError("checkpoint walls.*.grain_ids: grain " + std::to_string(id) +

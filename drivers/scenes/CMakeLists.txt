@@ -3,6 +3,7 @@
 # Uses the engine, io and analysis.
 add_library(dem2d_scenes STATIC
   scene.cpp
+  scene_types.cpp
   starting_state.cpp
   packing_preparation.cpp
   periodic_packing_scene.cpp

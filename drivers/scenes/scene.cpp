@@ -1,12 +1,10 @@
 // The scene base (the simulation under the profile's law and numerics) and the scene table.
 #include "scene.hpp"
 
+#include "scene_types.hpp"
+
 #include <stdexcept>
 
-#include "lees_edwards_scene.hpp"
-#include "microrheometer_scene.hpp"
-#include "periodic_packing_scene.hpp"
-#include "shear_cell_scene.hpp"
 
 namespace dem2d {
 
@@ -39,12 +37,9 @@ std::unique_ptr<Simulation> Scene::simulate(ParticleStore store, const PeriodicB
 }
 
 std::unique_ptr<Scene> makeScene(const RunProfile& profile) {
-    const std::string& type = profile.scene.type;
-    if (type == "periodic_packing") return std::make_unique<PeriodicPackingScene>(profile);
-    if (type == "lees_edwards") return std::make_unique<LeesEdwardsScene>(profile);
-    if (type == "shear_cell") return std::make_unique<ShearCellScene>(profile);
-    if (type == "microrheometer") return std::make_unique<MicrorheometerScene>(profile);
-    throw std::invalid_argument("unknown scene '" + type + "'");
+    const SceneType* type = findSceneType(profile.scene.type);
+    if (!type) throw std::invalid_argument("unknown scene '" + profile.scene.type + "' (available: " + sceneTypeNames() + ")");
+    return type->make(profile);
 }
 
 }  // namespace dem2d
