@@ -3,24 +3,21 @@
 #   engine/  the simulation and its step pipeline (kernels, core)
 #   io/      the files dem2d reads and writes (engine types, core)
 #   scenes/  one file per scene, starting states (engine, io, analysis)
-file(READ ${CMAKE_SOURCE_DIR}/profiles/defaults.toml DEM2D_DEFAULTS_TOML)
-configure_file(profile_defaults.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/profile_defaults.cpp @ONLY)
 add_custom_target(dem2d_version
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
           -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/version.hpp.in -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/version.hpp
           -P ${CMAKE_CURRENT_SOURCE_DIR}/write_version.cmake
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.hpp
   COMMENT "version.hpp: the commit being built")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/profiles/defaults.toml)
 
 add_subdirectory(engine)
 add_subdirectory(io)
 add_subdirectory(scenes)
 
 add_library(dem2d_drivers STATIC
-  ${CMAKE_CURRENT_BINARY_DIR}/profile_defaults.cpp
+  profile_schema.cpp
   profile_loader.cpp
-  key_ranges.cpp
+  field_range.cpp
   stability_bounds.cpp
   tier_profile.cpp
   progress_meter.cpp

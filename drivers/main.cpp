@@ -13,6 +13,7 @@
 #include "kernels/kernel_choice.hpp"
 #include "kernels/kernel_table.hpp"
 #include "profile_loader.hpp"
+#include "profile_schema.hpp"
 #include "run_command.hpp"
 #include "tier_profile.hpp"
 #include "verify_command.hpp"
@@ -29,6 +30,7 @@ struct Commands {
     std::uint64_t resumeStop = 0;
     std::string profilePath, profileTier;
     std::vector<std::string> profileOverrides;
+    bool profileKeys = false, profileDefaults = false;
     dem2d::SweepOptions sweep;
     dem2d::VerifyOptions verify;
     dem2d::AnalyzeOptions analyze;
@@ -64,8 +66,12 @@ void addRunAndResume(CLI::App& app, Commands& c) {
 }
 
 void addProfileAndKernels(CLI::App& app, Commands& c) {
-    c.profileCommand = app.add_subcommand("profile", "Print a profile with every default filled in");
-    c.profileCommand->add_option("profile", c.profilePath, "TOML run profile")->required()->check(CLI::ExistingFile);
+    c.profileCommand = app.add_subcommand(
+        "profile", "Print a profile with every default filled in; or every key a profile may set (--keys, --defaults)");
+    c.profileCommand->add_option("profile", c.profilePath, "TOML run profile")->check(CLI::ExistingFile);
+    c.profileCommand->add_flag("--keys", c.profileKeys, "Print every key: type, default, range, unit, what it does");
+    c.profileCommand->add_flag("--defaults", c.profileDefaults,
+                               "Print profiles/defaults.toml as the schema generates it (the committed file must match)");
     c.profileCommand->add_option("--set", c.profileOverrides, "Override a profile value: section.key=value (repeatable)");
     c.profileCommand->add_option("--tier", c.profileTier, "Speed/accuracy tier laid over the profile, under --set")
         ->check(CLI::ExistingFile);
@@ -166,6 +172,9 @@ int dispatch(Commands& c) {
         return dem2d::sweepCampaign(c.sweep);
     }
     if (*c.profileCommand) {
+        if (c.profileKeys) return std::cout << dem2d::schemaTable(), 0;
+        if (c.profileDefaults) return std::cout << dem2d::defaultsToml(), 0;
+        if (c.profilePath.empty()) throw std::invalid_argument("profile: give a profile (or --keys, --defaults)");
         std::vector<std::string> all;
         if (!c.profileTier.empty()) all = dem2d::tierOverrides(c.profileTier);
         all.insert(all.end(), c.profileOverrides.begin(), c.profileOverrides.end());

@@ -15,7 +15,7 @@
 
 #include "core/contact_params.hpp"
 #include "io/toml_output.hpp"
-#include "key_ranges.hpp"
+#include "profile_schema.hpp"
 #include "kernels/kernel_table.hpp"
 #include "stability_bounds.hpp"
 
@@ -104,7 +104,7 @@ const RetiredKey* retiredKey(const std::string& dotted) {
 class ProfileBuilder {
 public:
     ProfileBuilder(std::string sourceName, ProfileReading reading) : source_(std::move(sourceName)), reading_(reading) {
-        defaults_ = toml::parse(std::string_view(defaultProfileText()), std::string_view("defaults.toml"));
+        defaults_ = profileDefaults();
         resolved_ = defaults_;
         for (auto&& [section, table] : defaults_)
             for (auto&& [key, value] : *table.as_table()) location_[std::string(section.str()) + "." + std::string(key.str())] = "defaults";
@@ -172,9 +172,6 @@ public:
     const std::string& location(const std::string& key) const { return location_.at(key); }
     const toml::table& resolved() const { return resolved_; }
 
-    double number(const std::string& key) const { return *resolved_.at_path(key).value<double>(); }
-    std::int64_t integer(const std::string& key) const { return *resolved_.at_path(key).value<std::int64_t>(); }
-    std::string text(const std::string& key) const { return *resolved_.at_path(key).value<std::string>(); }
 
     // Records a range violation of key unless ok.
     void require(bool ok, const std::string& key, const std::string& rule) {
@@ -225,88 +222,48 @@ private:
     std::vector<std::string> errors_;
 };
 
+// Fills each member from the resolved table, checking a number against its declared range and an
+// enumerated text against its names (the schema's visit, profile_schema.hpp).
+class ResolvedReader {
+public:
+    explicit ResolvedReader(ProfileBuilder& b) : b_(b) {}
+    void section(std::string_view name) { section_ = name; }
+
+    template <class T>
+    void operator()(T& member, std::type_identity_t<T>, const FieldSpec& spec) {
+        const std::string key = section_ + "." + std::string(spec.key);
+        const auto node = b_.resolved().at_path(key);
+        if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string>) {
+            member = *node.value<T>();
+        } else if constexpr (std::is_enum_v<T>) {
+            const std::string text = *node.value<std::string>();
+            const auto names = enumNames(T{});
+            const auto it = std::find(names.begin(), names.end(), text);
+            b_.require(it != names.end(), key, "must be one of: " + fmt::format("{}", fmt::join(names, ", ")));
+            member = static_cast<T>(it == names.end() ? 0 : it - names.begin());
+        } else {
+            const double value = *node.value<double>();  // a wrongly typed value was refused, and the default kept
+            const FieldRange range = parseFieldRange(spec.range);
+            b_.require(range.contains(value), key, "must be in " + range.text);
+            if constexpr (std::is_floating_point_v<T>) member = value;
+            else member = range.contains(value) ? static_cast<T>(*node.value<std::int64_t>()) : T{};
+        }
+    }
+
+private:
+    ProfileBuilder& b_;
+    std::string section_;
+};
+
 RunProfile toProfile(ProfileBuilder& b) {
     RunProfile p;
-    p.scene.type = b.text("scene.type");
-    p.scene.grains = b.integer("scene.grains");
-    p.scene.lx = b.number("scene.lx");
-    p.scene.lz = b.number("scene.lz");
-    p.scene.diameterMin = b.number("scene.diameter_min");
-    p.scene.diameterMax = b.number("scene.diameter_max");
-    p.scene.grainMass = b.number("scene.grain_mass");
-    p.scene.pressure = b.number("scene.pressure");
-    p.scene.initialConfiguration = b.text("scene.initial_configuration");
-    p.preparation.maxStrainRate = b.number("preparation.max_strain_rate");
-    p.preparation.pressureTolerance = b.number("preparation.pressure_tolerance");
-    p.preparation.kineticEnergyPerGrain = b.number("preparation.kinetic_energy_per_grain");
-    p.preparation.maxTime = b.number("preparation.max_time");
-    p.contact.kn = b.number("contact.kn");
-    p.contact.ktOverKn = b.number("contact.kt_over_kn");
-    p.contact.restitution = b.number("contact.restitution");
-    p.contact.friction = b.number("contact.friction");
-    p.contact.tangentialDampingRatio = b.number("contact.tangential_damping_ratio");
-    p.numerics.stepsPerCollision = b.number("numerics.n_c");
-    p.numerics.skin = b.number("numerics.skin");
-    p.numerics.kernel = b.text("numerics.kernel");
-    p.numerics.precision = b.text("numerics.precision");
-    p.numerics.seed = static_cast<std::uint64_t>(b.integer("numerics.seed"));
-    p.numerics.parallelMinGrains = b.integer("numerics.parallel_min_grains");
-    auto& sc = p.shearCell;
-    sc.lx = b.number("shear_cell.lx");
-    sc.layerThickness = b.number("shear_cell.layer_thickness");
-    sc.hB = b.number("shear_cell.h_b");
-    sc.hM = b.number("shear_cell.h_m");
-    sc.lineWidth = b.number("shear_cell.line_width");
-    sc.fillFraction = b.number("shear_cell.fill_fraction");
-    sc.insertFraction = b.number("shear_cell.insert_fraction");
-    sc.drive = b.text("shear_cell.drive") == "stress" ? ShearDrive::Stress : ShearDrive::Velocity;
-    sc.wallSpeed = b.number("shear_cell.wall_speed");
-    sc.shearStress = b.number("shear_cell.shear_stress");
-    sc.wallMass = b.number("shear_cell.wall_mass");
-    sc.wallDamping = b.number("shear_cell.wall_damping");
-    sc.yieldBulk = b.number("shear_cell.yield_bulk");
-    sc.yieldBand = b.number("shear_cell.yield_band");
-    sc.muC = b.number("shear_cell.mu_c");
-    sc.controllerTime = b.number("shear_cell.controller_time");
-    sc.measurementControllerTime = b.number("shear_cell.measurement_controller_time");
-    p.leesEdwards.inertialNumber = b.number("lees_edwards.inertial_number");
-    p.leesEdwards.servoResponse = b.number("lees_edwards.servo_response");
-    p.leesEdwards.servoMaxRate = b.number("lees_edwards.servo_max_rate");
-    p.measure.transient = b.number("measure.transient");
-    p.measure.duration = b.number("measure.duration");
-    p.measure.sampleInterval = b.integer("measure.sample_interval");
-    p.measure.slabWidth = b.number("measure.slab_width");
-    p.measure.blocks = b.integer("measure.blocks");
-    p.measure.targetObservable = b.text("measure.target_observable");
-    p.measure.targetRelativeError = b.number("measure.target_relative_error");
-    p.measure.minStrain = b.number("measure.min_strain");
-    p.measure.maxDuration = b.number("measure.max_duration");
-    p.measure.setPointTolerance = b.number("measure.set_point_tolerance");
-    p.guards.maxOverlapFraction = b.number("guards.max_overlap_fraction");
-    p.guards.maxKineticEnergyPerGrain = b.number("guards.max_kinetic_energy_per_grain");
-    p.guardInterval = b.integer("guards.check_interval");
-    p.output.directory = b.text("output.directory");
-    p.output.thermoInterval = b.integer("output.thermo_interval");
-    p.output.snapshotInterval = b.integer("output.snapshot_interval");
-    p.output.checkpointInterval = b.integer("output.checkpoint_interval");
-    p.output.lammpsData = *b.resolved().at_path("output.lammps_data").value<bool>();
-    p.output.plots = *b.resolved().at_path("output.plots").value<bool>();
+    ResolvedReader reader(b);
+    visitProfile(reader, p);
     return p;
-}
-
-// Every number within the range its line of profiles/defaults.toml states.
-void validateRanges(ProfileBuilder& b) {
-    for (const auto& [key, range] : profileKeyRanges()) {
-        const auto node = b.resolved().at_path(key);
-        const std::optional<double> v = node.value<double>();
-        if (!v) continue;  // a wrongly typed value was refused, and the default kept
-        b.require(range.contains(*v), key, "must be in " + range.text + " (profiles/defaults.toml)");
-    }
 }
 
 // The rules that involve more than one key, or a name.
 void validate(ProfileBuilder& b, const RunProfile& p) {
-    validateRanges(b);
     const auto& s = p.scene;
     const SceneType* type = findSceneType(s.type);
     b.require(type != nullptr, "scene.type", "unknown scene (available: " + sceneTypeNames() + ")");
@@ -358,8 +315,6 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
               "must be positive and narrower than shear_cell.h_m");
     b.require(sc.insertFraction > 0 && sc.insertFraction <= 0.5, "shear_cell.insert_fraction",
               "must be in (0, 0.5] (random insertion jams near 0.55)");
-    const std::string drive = b.text("shear_cell.drive");
-    b.require(drive == "velocity" || drive == "stress", "shear_cell.drive", "must be 'velocity' or 'stress'");
     b.require(sc.yieldBand < sc.yieldBulk * 10 && sc.yieldBand > -10, "shear_cell.yield_band", "must be in (-10, 10 Y_b)");
     if (walled)
         b.require(sc.lx >= 2 * (s.diameterMax + p.numerics.skin), "shear_cell.lx",
@@ -396,8 +351,8 @@ RunProfile loadProfileFromString(const std::string& text, const std::string& sou
     validate(builder, profile);
     builder.throwIfErrors();
     profile.warnings = stabilityWarnings(profile);
-    profile.resolvedToml = formatToml(builder.resolved(), "resolved dem2d profile (from " + sourceName +
-                                                              ", all defaults filled in)");
+    profile.resolvedToml = formatResolvedProfile(builder.resolved(), "resolved dem2d profile (from " + sourceName +
+                                                                          ", all defaults filled in)");
     profile.source = sourceName;
     return profile;
 }

@@ -15,9 +15,6 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-// The embedded profiles/defaults.toml.
-const std::string& defaultProfileText();
-
 // What a profile is read for: a new run refuses keys that were retired (naming what replaced them);
 // the profile of a finished run, read back to analyse it, ignores them.
 enum class ProfileReading { NewRun, FinishedRun };

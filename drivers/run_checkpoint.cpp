@@ -20,6 +20,7 @@
 #include "io/checkpoint_file.hpp"
 #include "io/configuration_file.hpp"
 #include "io/lammps_data_file.hpp"
+#include "io/saved_fields.hpp"
 #include "io/simulation_checkpoint.hpp"
 #include "io/snapshot_files.hpp"
 #include "io/toml_output.hpp"
@@ -34,14 +35,12 @@ namespace dem2d {
 
 void RunSession::writeCheckpoint() const {
     FieldWriter w;
+    w.putString("writer.dem2d", writerName());
     w.putString("profile.resolved", profile_.resolvedToml);
     writeSimulationFields(w, *sim_);
     scene_->save(w);
-    w.putString("run.started_from", startedFrom_);
-    w.put<std::uint64_t>("run.transient_end", transientEnd_);
-    w.put<std::uint64_t>("run.measure_end", measureEnd_);
-    w.putString("run.timeseries", timeseries_);
-    w.put("run.wall_seconds", wallSeconds_);
+    SaveFields save{w, "run."};
+    const_cast<RunSession*>(this)->visitProgress(save);  // the writer only reads
     const Measurements& m = measured_;
     for (const auto& [name, values] : m.series) w.putArray("samples." + name, values);
     w.put("profiles.present", m.profiles.has_value());
@@ -90,7 +89,20 @@ void RunSession::restoreAndStep(FieldReader payload, std::uint64_t steps) {
     }
 }
 
+std::string RunSession::writerName() { return fmt::format("dem2d {} ({})", c_version, c_gitHash); }
+
 void RunSession::restoreFields(FieldReader& r, const std::string& path) {
+    // checkpoints record their writer since 1d525aa; a refusal says who wrote the file and who reads it
+    const std::string writer = r.has("writer.dem2d") ? r.getString("writer.dem2d") : "a dem2d older than 1d525aa";
+    try {
+        restoreWrittenFields(r, path);
+    } catch (const std::runtime_error& e) {
+        if (writer == writerName()) throw;
+        throw CheckpointError(path + ": written by " + writer + ", read by " + writerName() + ": " + e.what());
+    }
+}
+
+void RunSession::restoreWrittenFields(FieldReader& r, const std::string& path) {
     profile_ = loadProfileFromString(r.getString("profile.resolved"), path);
     measured_.blocks = static_cast<std::size_t>(profile_.measure.blocks);
     measured_.duration = profile_.measure.duration;
@@ -98,11 +110,11 @@ void RunSession::restoreFields(FieldReader& r, const std::string& path) {
     const ContactParams contact = deriveContactParams(profile_.contact, profile_.scene.grainMass);
     sim_ = std::make_unique<Simulation>(readSimulationFields(r, contact, stepSettingsOf(profile_, contact)));
     scene_->load(r, *sim_);
-    startedFrom_ = r.getString("run.started_from");
-    transientEnd_ = r.get<std::uint64_t>("run.transient_end");
-    measureEnd_ = r.get<std::uint64_t>("run.measure_end");
-    timeseries_ = r.getString("run.timeseries");
-    wallSeconds_ = r.get<double>("run.wall_seconds");
+    LoadFields load{r, "run."};
+    visitProgress(load);
+    FiniteFields finite{"run.", {}};
+    visitProgress(finite);
+    if (!finite.notFinite.empty()) throw CheckpointError(path + ": checkpoint run.wall_seconds is not finite");
     Measurements& m = measured_;
     m.sampleTime = static_cast<double>(profile_.measure.sampleInterval) * sim_->dt();
     for (const std::string& name : r.namesWithPrefix("samples."))

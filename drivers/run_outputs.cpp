@@ -66,7 +66,9 @@ namespace {
 
 toml::table blockingTable(const Measurements& m) {
     // every observable with its blocking error (honest for correlated samples; the block errors use
-    // measure.blocks fixed blocks), correlation time and whether the blocking converged
+    // measure.blocks fixed blocks), correlation time and whether the blocking converged. The blocking
+    // takes the latest 2^k samples: its mean differs from the summary's when the series drifts, so
+    // the count it used is written beside it
     toml::table blocking;
     for (const auto& [name, values] : m.series) {
         const BlockingEstimate b = blockingAnalysis(values);
@@ -74,6 +76,7 @@ toml::table blockingTable(const Measurements& m) {
         insertMeasured(blocking, name, b.mean, b.error);
         blocking.insert(name + "_correlation_time_t0", significant(b.correlationTime * m.sampleTime, 3));
         blocking.insert(name + "_reliable", b.converged);
+        blocking.insert(name + "_latest_samples", static_cast<std::int64_t>(b.samples));
     }
     return blocking;
 }

@@ -51,7 +51,9 @@ private:
     std::size_t trendBlocks() const;
     void writeCheckpoint() const;
     void loadCheckpoint();
-    void restoreFields(FieldReader& r, const std::string& source);
+    void restoreFields(FieldReader& r, const std::string& source);  // refusals name the checkpoint's writer
+    void restoreWrittenFields(FieldReader& r, const std::string& source);
+    static std::string writerName();  // "dem2d <version> (<commit>)"
     void writeOutputs(const std::string& status) const;
     static std::string thermoHeader();  // timeseries.csv's columns, declared once
     std::string thermoRow() const;
@@ -73,6 +75,16 @@ private:
     Measurements measured_;
     std::string timeseries_;
     double wallSeconds_ = 0;  // compute time spent so far, all sessions (s)
+
+    // The run's progress as saved in a checkpoint ("run." fields), declared once.
+    template <class V>
+    void visitProgress(V& v) {
+        v("started_from", startedFrom_);
+        v("transient_end", transientEnd_);
+        v("measure_end", measureEnd_);
+        v("timeseries", timeseries_);
+        v("wall_seconds", wallSeconds_);
+    }
     std::chrono::steady_clock::time_point lastProgress_{};
     std::uint64_t stepsThisSession_ = 0;
     double sessionSeconds_ = 0;

@@ -14,27 +14,13 @@
 #include "profile_loader.hpp"
 #include "run_command.hpp"
 #include "run_fixtures.hpp"
+#include "test_profiles.hpp"
 
 using namespace dem2d;
 
 namespace {
 
 // 64 grains compressed toward P = 1 then run, with guards checked every step.
-constexpr const char* c_smallPacking = R"(
-[scene]
-grains = 64
-lx = 12.0
-lz = 12.0
-[preparation]
-max_time = 15.0
-max_strain_rate = 0.1
-[measure]
-transient = 0.0
-duration = 3.0
-[guards]
-check_interval = 1
-)";
-
 enum class Outcome { Completed, Refused, Stopped };
 
 struct Result {
@@ -49,7 +35,7 @@ Result runCase(const std::string& name, const std::vector<std::string>& override
     const auto dir = scratchDir(name);
     std::filesystem::create_directories(dir);
     const auto profile = dir / "profile-in.toml";
-    std::ofstream(profile) << c_smallPacking;
+    std::ofstream(profile) << test::profiles::packing64;
     RunOptions options;
     options.profilePath = profile.string();
     options.overrides = overrides;

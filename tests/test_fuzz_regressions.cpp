@@ -15,7 +15,8 @@ using namespace dem2d;
 TEST_SUITE("unit") {
     TEST_CASE("every fuzz seed and kept crashing input is read or refused with a clear error, never crashes") {
         const std::map<std::string, std::function<void(const std::string&)>> readers{
-            {"profile", fuzz::readProfile},       {"campaign", fuzz::readCampaign},
+            {"profile", fuzz::readProfile},       {"profile_schema", fuzz::readProfileBySchema},
+            {"campaign", fuzz::readCampaign},
             {"configuration", fuzz::readConfiguration}, {"lammps_data", fuzz::readLammpsData},
             {"checkpoint", fuzz::readCheckpointPayload}, {"resume", fuzz::resumeCheckpointPayload},
             {"profiles_csv", fuzz::readTable}};

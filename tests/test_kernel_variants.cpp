@@ -13,6 +13,7 @@
 #include "profile_loader.hpp"
 #include "run_fixtures.hpp"
 #include "scenes/shear_cell_scene.hpp"
+#include "test_profiles.hpp"
 
 using namespace dem2d;
 
@@ -312,25 +313,8 @@ TEST_SUITE("variant") {
         // The SIMD forces equal the reference bit for bit and the cell's controllers use
         // only wall forces, so the whole trajectory and the averaged profiles must agree
         // exactly (a stronger check than agreement within error bars).
-        const char* cell = R"(
-[scene]
-type = "shear_cell"
-[shear_cell]
-lx = 12.0
-layer_thickness = 3.0
-h_b = 4.0
-controller_time = 2.0
-[measure]
-transient = 5.0
-duration = 5.0
-sample_interval = 20
-blocks = 4
-[output]
-plots = false
-checkpoint_interval = 0
-)";
-        REQUIRE(test::runText("variant-reference", cell, {"numerics.kernel=reference"}) == 0);
-        REQUIRE(test::runText("variant-simd", cell, {"numerics.kernel=simd"}) == 0);
+        REQUIRE(test::runText("variant-reference", test::profiles::variantShearCell, {"numerics.kernel=reference"}) == 0);
+        REQUIRE(test::runText("variant-simd", test::profiles::variantShearCell, {"numerics.kernel=simd"}) == 0);
         for (const char* file : {"final.config", "profiles.csv"}) {
             CAPTURE(file);
             const std::string reference = test::readText(test::scratchDir("variant-reference") / "run" / file);

@@ -6,7 +6,8 @@
 #include <string>
 
 #include "profile_loader.hpp"
-#include "key_ranges.hpp"
+#include "profile_schema.hpp"
+#include "run_fixtures.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -120,25 +121,44 @@ TEST_SUITE("unit") {
         CHECK(contains(e, "bad.toml:7: guards.max_overlap_fraction = 3: must be in (0, 1)"));
     }
 
-    TEST_CASE("every number of profiles/defaults.toml has a range, and the loader enforces each bound") {
-        // The range table is the defaults' comments; for each bound: a value on it is accepted
-        // iff the bound is closed, a value just outside is refused naming the range. Rules
-        // between keys can refuse a value the range allows, so each probe sets only its key
-        // and the message checked is the range's.
-        const toml::table defaults = toml::parse(defaultProfileText());
-        const auto& ranges = profileKeyRanges();
-        int numbers = 0;
-        for (auto&& [section, table] : defaults)
-            for (auto&& [key, value] : *table.as_table())
-                if (value.is_number()) {
-                    const std::string name = std::string(section.str()) + "." + std::string(key.str());
-                    CAPTURE(name);
-                    CHECK(ranges.count(name) == 1);
-                    ++numbers;
-                }
-        CHECK(numbers == static_cast<int>(ranges.size()));
-        CHECK(numbers >= 50);
+    TEST_CASE("the committed profiles/defaults.toml is the one the schema generates") {
+        // one declaration (drivers/profile_schema.hpp); the file is its readable copy. On a failure:
+        //   dem2d profile --defaults > profiles/defaults.toml
+        const std::string committed = test::readText(std::filesystem::path(DEM2D_SOURCE_DIR) / "profiles" / "defaults.toml");
+        CHECK(committed == defaultsToml());
+        // and it reads back to the schema's defaults, key for key and type for type
+        const toml::table parsed = toml::parse(committed);
+        CHECK(parsed == profileDefaults());
+        std::size_t keys = 0;
+        for (auto&& [section, table] : parsed) keys += table.as_table()->size();
+        CHECK(keys == profileSchema().size());
+    }
 
+    TEST_CASE("the schema: every number has a range and a unit, every key a doc, each default inside its range") {
+        int numbers = 0;
+        for (const ProfileField& f : profileSchema()) {
+            CAPTURE(f.dotted());
+            CHECK_FALSE(f.doc.empty());
+            const bool number = f.typeName() == "number" || f.typeName() == "integer";
+            CHECK(f.range.has_value() == number);
+            CHECK(f.unit.empty() == !number);
+            numbers += number;
+        }
+        CHECK(numbers >= 50);
+        CHECK(findProfileField("numerics.n_c") != nullptr);
+        CHECK(findProfileField("numerics.nc") == nullptr);
+        // the interval parser refuses what the schema must not declare
+        CHECK_THROWS(parseFieldRange("(1, 0)"));
+        CHECK_THROWS(parseFieldRange("[0, inf]"));
+        CHECK_THROWS(parseFieldRange("0, 1"));
+        CHECK(parseFieldRange("(0, 1]").contains(1.0));
+        CHECK_FALSE(parseFieldRange("(0, 1]").contains(0.0));
+    }
+
+    TEST_CASE("the loader enforces each declared bound") {
+        // for each bound: a value on it is accepted iff the bound is closed, a value just outside is
+        // refused naming the range. Rules between keys can refuse a value the range allows, so each
+        // probe sets only its key and the message checked is the range's.
         auto rangeRefusal = [](const std::string& key, const std::string& valueText) {
             try {
                 loadProfileFromString("", "range.toml", {key + "=" + valueText});
@@ -148,9 +168,12 @@ TEST_SUITE("unit") {
                 return m.find(key + " = ") != std::string::npos && m.find("must be in ") != std::string::npos ? m : std::string();
             }
         };
-        for (const auto& [key, range] : ranges) {
+        for (const ProfileField& f : profileSchema()) {
+            if (!f.range) continue;
+            const std::string key = f.dotted();
+            const FieldRange& range = *f.range;
             CAPTURE(key);
-            const bool integer = defaults.at_path(key).is_integer();
+            const bool integer = f.typeName() == "integer";
             auto text = [&](double v) { return integer ? std::to_string(static_cast<long long>(v)) : fmt::format("{}", v); };
             const double step = integer ? 1.0 : std::max(1e-9, 1e-6 * std::abs(range.lo));
             if (std::isfinite(range.lo)) {
@@ -163,6 +186,18 @@ TEST_SUITE("unit") {
                 CHECK_FALSE(rangeRefusal(key, text(range.hi + hiStep)).empty());
             }
         }
+        // an enumerated text is refused outside its names
+        CHECK(contains(errorOf("", {"shear_cell.drive=torque"}), "shear_cell.drive = 'torque': must be one of: velocity, stress"));
+    }
+
+    TEST_CASE("a resolved profile is in the schema's order, says each number's unit, and reads back to itself") {
+        const RunProfile p = loadProfileFromString("[contact]\nfriction = 0.25\n", "units.toml");
+        CHECK(contains(p.resolvedToml, "lx = 60.0  # d\n"));
+        CHECK(contains(p.resolvedToml, "max_time = 500.0  # t0\n"));
+        CHECK(contains(p.resolvedToml, "friction = 0.25\n"));
+        CHECK(p.resolvedToml.find("[scene]") < p.resolvedToml.find("[output]"));
+        const RunProfile again = loadProfileFromString(p.resolvedToml, "again.toml");
+        CHECK(again.resolvedToml.substr(again.resolvedToml.find("[scene]")) == p.resolvedToml.substr(p.resolvedToml.find("[scene]")));
     }
 
     TEST_CASE("every problem is reported at once and syntax errors give the line") {

@@ -3,6 +3,7 @@
 
 #include "profile_loader.hpp"
 #include "run_fixtures.hpp"
+#include "test_profiles.hpp"
 
 using namespace dem2d;
 
@@ -35,52 +36,6 @@ TEST_SUITE("determinism") {
 
 namespace {
 
-constexpr const char* c_threadedCell = R"(
-[scene]
-type = "microrheometer"
-[shear_cell]
-lx = 12.0
-layer_thickness = 3.0
-h_b = 4.0
-h_m = 1.5
-line_width = 1.0
-yield_band = 0.4
-controller_time = 2.0
-[numerics]
-kernel = "simd"
-parallel_min_grains = 0
-[measure]
-transient = 3.0
-duration = 3.0
-sample_interval = 10
-blocks = 4
-[output]
-plots = false
-checkpoint_interval = 0
-)";
-
-constexpr const char* c_threadedShearBox = R"(
-[scene]
-type = "lees_edwards"
-grains = 150
-lx = 16.0
-lz = 16.0
-[numerics]
-kernel = "simd"
-parallel_min_grains = 0
-[preparation]
-max_time = 4.0
-max_strain_rate = 0.1
-[measure]
-transient = 1.0
-duration = 2.0
-sample_interval = 10
-blocks = 4
-[output]
-plots = false
-checkpoint_interval = 0
-)";
-
 std::string finalWithThreads(const std::string& name, const char* profile, int threads) {
     omp_set_num_threads(threads);
     const std::string run = name + "-t" + std::to_string(threads);
@@ -97,7 +52,7 @@ TEST_SUITE("determinism") {
         // determinism matrix runs it with OMP_NUM_THREADS = 2, 3, 4. Walls, body forces, the band
         // controller and Lees-Edwards images all take part.
         const int threads = std::max(2, omp_get_max_threads());
-        for (const auto& [name, profile] : {std::pair{"threads-cell", c_threadedCell}, {"threads-le", c_threadedShearBox}}) {
+        for (const auto& [name, profile] : {std::pair{"threads-cell", test::profiles::threadedMicrorheometer}, {"threads-le", test::profiles::threadedShearBox}}) {
             CAPTURE(name);
             CAPTURE(threads);
             const std::string one = finalWithThreads(name, profile, 1);

@@ -8,54 +8,11 @@
 
 #include "io/checkpoint_file.hpp"
 #include "run_fixtures.hpp"
+#include "test_profiles.hpp"
 
 using namespace dem2d;
 
 namespace {
-
-constexpr const char* c_cell = R"(
-[scene]
-type = "microrheometer"
-[shear_cell]
-lx = 10.0
-layer_thickness = 2.0
-h_b = 3.0
-h_m = 1.5
-line_width = 1.0
-yield_band = 0.3
-controller_time = 2.0
-[measure]
-transient = 4.0
-duration = 4.0
-sample_interval = 10
-blocks = 4
-[output]
-plots = false
-checkpoint_interval = 0
-thermo_interval = 100
-)";
-
-constexpr const char* c_shearBox = R"(
-[scene]
-type = "lees_edwards"
-grains = 60
-lx = 10.0
-lz = 12.0
-[preparation]
-max_time = 4.0
-max_strain_rate = 0.1
-[lees_edwards]
-inertial_number = 0.2
-[measure]
-transient = 2.0
-duration = 2.0
-sample_interval = 10
-blocks = 4
-[output]
-plots = false
-checkpoint_interval = 0
-thermo_interval = 100
-)";
 
 std::filesystem::path runDir(const std::string& name) { return test::scratchDir(name) / "run"; }
 
@@ -77,12 +34,12 @@ void checkBitwiseContinuation(const std::string& name, const char* profile, std:
 TEST_SUITE("physics") {
     TEST_CASE("a shear cell resumed from a checkpoint continues bitwise identically") {
         // paused inside the transient, while the controller still adapts the bands
-        checkBitwiseContinuation("restart-cell", c_cell, 3000);
+        checkBitwiseContinuation("restart-cell", test::profiles::restartMicrorheometer, 3000);
     }
 
     TEST_CASE("a Lees-Edwards cell resumed from a checkpoint continues bitwise identically") {
         // the preparation takes 9000 steps; pause in the measurement
-        checkBitwiseContinuation("restart-le", c_shearBox, 15000);
+        checkBitwiseContinuation("restart-le", test::profiles::restartShearBox, 15000);
     }
 
     TEST_CASE("a shear cell without band and a periodic packing resumed from a checkpoint continue bitwise") {
@@ -90,22 +47,22 @@ TEST_SUITE("physics") {
             return text.replace(text.find(from), from.size(), to);
         };
         const std::string plainCell =
-            replaced(replaced(c_cell, "\"microrheometer\"", "\"shear_cell\""), "h_m = 1.5", "h_m = 0.0");
+            replaced(replaced(test::profiles::restartMicrorheometer, "\"microrheometer\"", "\"shear_cell\""), "h_m = 1.5", "h_m = 0.0");
         checkBitwiseContinuation("restart-plain-cell", plainCell.c_str(), 3000);
-        const std::string packing = replaced(c_shearBox, "\"lees_edwards\"", "\"periodic_packing\"");
+        const std::string packing = replaced(test::profiles::restartShearBox, "\"lees_edwards\"", "\"periodic_packing\"");
         checkBitwiseContinuation("restart-packing", packing.c_str(), 12000);
     }
 
     TEST_CASE("a frictionless shear cell, which stores no spin, resumed from a checkpoint continues bitwise") {
         // its checkpoint saves the spin fields empty, and the resumed store holds none either
-        const std::string frictionless = std::string(c_cell) + "[contact]\nfriction = 0.0\n";
+        const std::string frictionless = std::string(test::profiles::restartMicrorheometer) + "[contact]\nfriction = 0.0\n";
         checkBitwiseContinuation("restart-frictionless-cell", frictionless.c_str(), 3000);
     }
 }
 
 TEST_SUITE("unit") {
     TEST_CASE("damaged checkpoints are refused with a clear message and nothing is overwritten") {
-        REQUIRE(test::runText("damaged", c_cell, {}, 2000) == 0);
+        REQUIRE(test::runText("damaged", test::profiles::restartMicrorheometer, {}, 2000) == 0);
         const auto dir = runDir("damaged");
         const auto checkpoint = dir / "checkpoint.dem2d";
         const std::string good = test::readText(checkpoint);
@@ -150,5 +107,31 @@ TEST_SUITE("unit") {
                   p.append(extra.bytes().begin(), extra.bytes().end());
               }).find("checkpoint field 'walls.bottom.spring' is unknown to this build") != std::string::npos);
         CHECK(test::readText(dir / "final.config") == finalBefore);  // nothing overwritten
+    }
+
+    TEST_CASE("states written by dem2d 25a23ec: its configuration starts a run, its checkpoint is refused naming writer and key") {
+        // tests/golden/legacy_25a23ec: a Lees-Edwards cell of 60 grains run by the build of 25a23ec
+        // (before this session's format and profile changes) and stopped by SIGTERM
+        const std::filesystem::path legacy = std::filesystem::path(DEM2D_SOURCE_DIR) / "tests/golden/legacy_25a23ec";
+        const std::string start = "[scene]\ntype = \"lees_edwards\"\ninitial_configuration = \"" +
+                                  (legacy / "final.config").string() +
+                                  "\"\n[measure]\ntransient = 0.5\nduration = 0.5\n[output]\nplots = false\n";
+        REQUIRE(test::runText("legacy-config", start) == 0);
+        CHECK(test::readSummary("legacy-config")["status"].value_or(std::string()) == "completed");
+
+        const auto dir = test::scratchDir("legacy-checkpoint");
+        std::filesystem::create_directories(dir);
+        std::filesystem::copy_file(legacy / "checkpoint.dem2d", dir / "checkpoint.dem2d",
+                                   std::filesystem::copy_options::overwrite_existing);
+        std::string message;
+        try {
+            resumeRun(dir.string(), true);
+        } catch (const CheckpointError& e) {
+            message = e.what();
+        }
+        CAPTURE(message);
+        CHECK(message.find("written by a dem2d older than 1d525aa, read by dem2d") != std::string::npos);
+        CHECK(message.find("lees_edwards.height_servo_interval was retired at 23b94f2") != std::string::npos);
+        CHECK_FALSE(std::filesystem::exists(dir / "summary.toml"));  // nothing written
     }
 }

@@ -15,65 +15,11 @@
 #include "scenes/scene.hpp"
 #include "scenes/shear_cell_scene.hpp"
 #include "scenes/yield_controller.hpp"
+#include "test_profiles.hpp"
 
 using namespace dem2d;
 
 namespace {
-
-constexpr const char* c_packing = R"(
-[scene]
-type = "periodic_packing"
-grains = 150
-lx = 16.0
-lz = 16.0
-[preparation]
-max_time = 20.0
-max_strain_rate = 0.1
-[measure]
-transient = 0.0
-duration = 1.0
-[output]
-plots = false
-checkpoint_interval = 0
-)";
-
-constexpr const char* c_shearBox = R"(
-[scene]
-type = "lees_edwards"
-[lees_edwards]
-inertial_number = 0.05
-[measure]
-transient = 20.0
-duration = 60.0
-sample_interval = 20
-blocks = 10
-[output]
-plots = false
-checkpoint_interval = 0
-)";
-
-constexpr const char* c_micro = R"(
-[scene]
-type = "microrheometer"
-[shear_cell]
-lx = 12.0
-layer_thickness = 2.5
-h_b = 3.0
-h_m = 2.0
-line_width = 1.0
-yield_bulk = 0.8
-yield_band = -0.3
-controller_time = 4.0
-[measure]
-transient = 60.0
-duration = 60.0
-sample_interval = 20
-blocks = 10
-slab_width = 0.5
-[output]
-plots = false
-checkpoint_interval = 0
-)";
 
 double number(const toml::table& t, const char* key) { return t[key].value_or(std::nan("")); }
 
@@ -83,9 +29,9 @@ TEST_SUITE("physics") {
     TEST_CASE("the Lees-Edwards height servo brings sigma_zz to the imposed normal stress") {
         // a packing made at P = 1 sheared at P = 2: the box must shrink until -sigma_zz = 2 (averaged
         // over 60 t0 after a 20 t0 transient; 4 block errors)
-        REQUIRE(test::runText("servo-packing", c_packing) == 0);
+        REQUIRE(test::runText("servo-packing", test::profiles::packing150) == 0);
         const std::string state = (test::scratchDir("servo-packing") / "run" / "final.config").string();
-        REQUIRE(test::runText("servo-le", c_shearBox, {"scene.initial_configuration=" + state, "scene.pressure=2.0"}) == 0);
+        REQUIRE(test::runText("servo-le", test::profiles::servoShearBox, {"scene.initial_configuration=" + state, "scene.pressure=2.0"}) == 0);
         const toml::table s = test::readSummary("servo-le");
         const double p = number(s, "pressure_box_Pw"), error = number(s, "pressure_box_Pw_err");
         CAPTURE(p);
@@ -107,33 +53,45 @@ TEST_SUITE("physics") {
     }
 
     TEST_CASE("the yield controller reaches the targets Y_b and Y_m in a micro-rheometer") {
-        // The controller acts during the measurement too (measurement_controller_time, 100 t0 by
-        // default; here 30 t0 for this short run): the measured Y_b and Y_m hold their targets.
-        // Tolerance: the set-point tolerance 0.01 plus 3 errors of the measured Y (the controller
-        // answers the averaged wall stress, whose fluctuation over 30 t0 is of that order).
-        REQUIRE(test::runText("controller-run", c_micro, {"shear_cell.measurement_controller_time=30.0"}) == 0);
+        // Under the stress drive the wall shear stress is imposed, so the controller's input is
+        // exact: P_b = tau / (mu_c Y_b) and the line force follow, and the profile's Y (the
+        // Irving-Kirkwood stress of the slabs, an independent measurement) must equal the targets.
+        // Tolerance 0.002: the slabs' stress deviates from the momentum balance by ~3e-4 (kinetic
+        // part, slab edges); a wrong factor in the controller (mu_c, L_x, the layer count, a sign)
+        // moves Y by far more than that.
+        REQUIRE(test::runText("controller-run", test::profiles::controllerMicrorheometer,
+                              {"shear_cell.drive=stress", "shear_cell.shear_stress=0.3",
+                               "shear_cell.measurement_controller_time=30.0"}) == 0);
         const toml::table s = test::readSummary("controller-run");
-        const double yb = number(s, "yield_bulk_measured"), ybErr = number(s, "yield_bulk_measured_err");
-        const double ym = number(s, "yield_band_measured"), ymErr = number(s, "yield_band_measured_err");
+        const double yb = number(s, "yield_bulk_measured"), ym = number(s, "yield_band_measured");
         CAPTURE(yb);
-        CAPTURE(ybErr);
         CAPTURE(ym);
-        CAPTURE(ymErr);
-        MESSAGE("controller: Y_b = " << yb << " +- " << ybErr << ", Y_m = " << ym << " +- " << ymErr);
-        CHECK(std::abs(yb - 0.8) < 0.01 + 3 * ybErr);
-        CHECK(std::abs(ym + 0.3) < 0.01 + 3 * ymErr);
-        // frozen at the end of the transient instead, the set points are whatever the wall stress's
-        // drift makes of them: reported as measured (with the controller's own P_b)
-        REQUIRE(test::runText("controller-frozen", c_micro, {"shear_cell.measurement_controller_time=0.0"}) == 0);
-        const toml::table f = test::readSummary("controller-frozen");
-        const double frozenPb = number(f, "bulk_pressure_setpoint_Pw");
-        CHECK(frozenPb == doctest::Approx(number(f, "bulk_pressure_measured_Pw")).epsilon(0.05));  // momentum balance: P_b = P_w + the layer force per length
+        MESSAGE("controller (stress drive): Y_b = " << yb << ", Y_m = " << ym);
+        CHECK(std::abs(yb - 0.8) < 0.002);
+        CHECK(std::abs(ym + 0.3) < 0.002);
+        CHECK(number(s, "bulk_pressure_measured_Pw") == doctest::Approx(0.3 / (0.28 * 0.8)).epsilon(0.002));
+        CHECK(s["steady_state"].value_or(false));
         // the wall normal stress stays P_w: the layers' forces add up to zero
-        CHECK(std::abs(number(s, "wall_normal_stress_Pw") - 1.0) < 4 * number(s, "wall_normal_stress_Pw_err"));
-    }
-}
+        CHECK(std::abs(number(s, "wall_normal_stress_Pw") - 1.0) < 4 * number(s, "wall_normal_stress_Pw_err") + 1e-3);
 
-TEST_SUITE("unit") {
+        // Under the velocity drive a 206-grain cell's wall stress wanders (by tens of per cent over
+        // 60 t0) and the averaging controller lags it: the set points are then missed, and the run
+        // must say so rather than call itself steady. Frozen at the end of the transient, P_b is the
+        // controller's by the momentum balance (1 %: the slabs' stress, as above, plus the walls'
+        // inertia over 60 t0).
+        REQUIRE(test::runText("controller-velocity", test::profiles::controllerMicrorheometer, {"shear_cell.measurement_controller_time=30.0"}) == 0);
+        const toml::table v = test::readSummary("controller-velocity");
+        const double vb = number(v, "yield_bulk_measured");
+        CAPTURE(vb);
+        if (std::abs(vb - 0.8) > 0.01) {
+            CHECK_FALSE(v["steady_state"].value_or(true));
+            CHECK(v["steady_state_failed"].value_or(std::string()).find("yield_bulk") != std::string::npos);
+        }
+        REQUIRE(test::runText("controller-frozen", test::profiles::controllerMicrorheometer, {"shear_cell.measurement_controller_time=0.0"}) == 0);
+        const toml::table f = test::readSummary("controller-frozen");
+        CHECK(number(f, "bulk_pressure_setpoint_Pw") == doctest::Approx(number(f, "bulk_pressure_measured_Pw")).epsilon(0.01));
+    }
+
     TEST_CASE("the height servo answers sigma_zz at once, proportionally, within its cap and never faster than 2 steps") {
         HeightServoSettings settings;
         settings.targetPressure = 2.0;

@@ -5,36 +5,16 @@
 #include <cmath>
 
 #include "run_fixtures.hpp"
+#include "test_profiles.hpp"
 
 using namespace dem2d;
 
 namespace {
 
 // A small cell (L_x = 12, Delta = 3, H_b = 5: about 190 grains) sheared for 60 t0.
-constexpr const char* c_smallCell = R"(
-[scene]
-type = "shear_cell"
-[shear_cell]
-lx = 12.0
-layer_thickness = 3.0
-h_b = 5.0
-h_m = 0.0
-controller_time = 5.0
-[measure]
-transient = 30.0
-duration = 30.0
-sample_interval = 20
-slab_width = 1.0
-blocks = 10
-[output]
-plots = false
-checkpoint_interval = 0
-lammps_data = false
-)";
-
 const std::map<std::string, std::vector<double>>& smallCellProfiles() {
     static const auto profiles = [] {
-        REQUIRE(test::runText("cell", c_smallCell) == 0);
+        REQUIRE(test::runText("cell", test::profiles::smallShearCell) == 0);
         return test::readProfiles("cell");
     }();
     return profiles;
@@ -107,7 +87,7 @@ TEST_SUITE("physics") {
     TEST_CASE("the shear-stress jump across each micro-rheometer line equals its line force per length") {
         // Band of half width H_m = 3 with target Y_m = -0.5 (sheared against the bulk):
         // tau inside the band must differ from tau outside by F_line / L_x.
-        const std::string cell = std::string(c_smallCell) + "";
+        const std::string cell = std::string(test::profiles::smallShearCell) + "";
         REQUIRE(test::runText("band", cell, {"scene.type=microrheometer", "shear_cell.h_m=3.0", "shear_cell.h_b=4.0", "shear_cell.yield_band=-0.5",
                                              "shear_cell.line_width=1.0"}) == 0);
         const auto p = test::readProfiles("band");
@@ -138,7 +118,7 @@ TEST_SUITE("physics") {
         // The walls' x motion is integrated under the imposed force; in steady flow the
         // contact force on each wall balances it on average. Imposed tau = 0.4 P_w is
         // above mu_c P_w, so the cell flows. Tolerance: 3 standard errors + 0.01.
-        REQUIRE(test::runText("stress-drive", c_smallCell,
+        REQUIRE(test::runText("stress-drive", test::profiles::smallShearCell,
                               {"shear_cell.drive=stress", "shear_cell.shear_stress=0.4"}) == 0);
         const toml::table summary = test::readSummary("stress-drive");
         const double tau = *summary["wall_shear_stress_Pw"].value<double>();
@@ -150,7 +130,7 @@ TEST_SUITE("physics") {
     }
 
     TEST_CASE("a frictionless shear cell runs the frictionless kernel and never spins a grain") {
-        REQUIRE(test::runText("frictionless", c_smallCell, {"contact.friction=0.0", "measure.transient=2.0",
+        REQUIRE(test::runText("frictionless", test::profiles::smallShearCell, {"contact.friction=0.0", "measure.transient=2.0",
                                                            "measure.duration=2.0"}) == 0);
         const toml::table summary = test::readSummary("frictionless");
         CHECK(summary["kernel"].value_or(std::string()).starts_with("hooke.frictionless."));
@@ -163,7 +143,7 @@ TEST_SUITE("physics") {
     TEST_CASE("a cell whose walls have not closed is not steady, and says which criterion failed") {
         // 1 t0 of transient and 1 of measurement: the walls of a fresh insertion (~55 % dilated here)
         // are still far apart; the old rule (the wall shear stress's halves) called this steady
-        REQUIRE(test::runText("unsettled-cell", c_smallCell, {"measure.transient=1.0", "measure.duration=1.0"}) == 0);
+        REQUIRE(test::runText("unsettled-cell", test::profiles::smallShearCell, {"measure.transient=1.0", "measure.duration=1.0"}) == 0);
         const toml::table s = test::readSummary("unsettled-cell");
         CHECK(s["steady_state"].value_or(true) == false);
         CHECK_FALSE(s["settled"]["gap"].value_or(true));
@@ -172,7 +152,7 @@ TEST_SUITE("physics") {
         CHECK(why.find("walls") != std::string::npos);
         CHECK(why.find("apart against the geometry's 2 Delta + 2 (H_b + H_m) = 16 d") != std::string::npos);
         // the 60 t0 run of the same cell settles its walls and its pressure
-        REQUIRE(test::runText("settled-cell", c_smallCell, {"measure.set_point_tolerance=1.0"}) == 0);
+        REQUIRE(test::runText("settled-cell", test::profiles::smallShearCell, {"measure.set_point_tolerance=1.0"}) == 0);
         const toml::table settled = test::readSummary("settled-cell");
         CHECK(settled["settled"]["gap"].value_or(false));
         CHECK(settled["settled"]["wall_pressure"].value_or(false));

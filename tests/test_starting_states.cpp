@@ -14,95 +14,13 @@
 #include "profile_loader.hpp"
 #include "run_fixtures.hpp"
 #include "scenes/scene.hpp"
+#include "test_profiles.hpp"
 
 using namespace dem2d;
 
 namespace {
 
-constexpr const char* c_packing = R"(
-[scene]
-type = "periodic_packing"
-grains = 120
-lx = 14.0
-lz = 14.0
-[preparation]
-max_time = 20.0
-max_strain_rate = 0.1
-[measure]
-transient = 1.0
-duration = 20.0
-sample_interval = 20
-blocks = 10
-[output]
-plots = false
-checkpoint_interval = 0
-thermo_interval = 1000
-)";
-
-constexpr const char* c_shearBox = R"(
-[scene]
-type = "lees_edwards"
-grains = 150
-lx = 16.0
-lz = 16.0
-[preparation]
-max_time = 20.0
-max_strain_rate = 0.1
-[lees_edwards]
-inertial_number = 0.1
-[measure]
-transient = 5.0
-duration = 40.0
-sample_interval = 20
-blocks = 10
-[output]
-plots = false
-checkpoint_interval = 0
-thermo_interval = 1000
-)";
-
-constexpr const char* c_cell = R"(
-[scene]
-type = "shear_cell"
-[shear_cell]
-lx = 10.0
-layer_thickness = 2.0
-h_b = 3.0
-controller_time = 2.0
-[measure]
-transient = 6.0
-duration = 40.0
-sample_interval = 20
-blocks = 10
-[output]
-plots = false
-checkpoint_interval = 0
-thermo_interval = 1000
-)";
-
-// the same cell with its band (the micro-rheometer), same gap as c_cell
-constexpr const char* c_micro = R"(
-[scene]
-type = "microrheometer"
-[shear_cell]
-lx = 10.0
-layer_thickness = 2.0
-h_b = 1.5
-h_m = 1.5
-line_width = 1.0
-yield_band = 0.3
-controller_time = 2.0
-[measure]
-transient = 6.0
-duration = 40.0
-sample_interval = 20
-blocks = 10
-[output]
-plots = false
-checkpoint_interval = 0
-thermo_interval = 1000
-)";
-
+// the same cell with its band (the micro-rheometer), same gap as test::profiles::startShearCell
 std::filesystem::path runDir(const std::string& name) { return test::scratchDir(name) / "run"; }
 
 double number(const toml::table& t, const char* key) { return t[key].value_or(std::nan("")); }
@@ -171,34 +89,34 @@ TEST_SUITE("physics") {
         // a frictional packing at rest: springs from .config and checkpoints keep it as it was; without
         // them (.data) its tangential forces are released and it settles to another state of rest,
         // measured 4.5 % lower in P (0.852 against 0.892 P_w): the .data floor is 0.1 P_w
-        checkContinuations("cont-packing", c_packing, {"pressure_box_Pw", "packing_fraction"}, 1.0, 0.1);
+        checkContinuations("cont-packing", test::profiles::startPacking, {"pressure_box_Pw", "packing_fraction"}, 1.0, 0.1);
     }
 
     TEST_CASE("a Lees-Edwards box continues from its final.config, final.data and checkpoint") {
-        checkContinuations("cont-le", c_shearBox, {"pressure_box_Pw", "shear_stress_box_Pw", "mu", "packing_fraction"},
+        checkContinuations("cont-le", test::profiles::startShearBox, {"pressure_box_Pw", "shear_stress_box_Pw", "mu", "packing_fraction"},
                            20.0);
     }
 
     TEST_CASE("a shear cell continues from its final.config, final.data and checkpoint") {
-        checkContinuations("cont-cell", c_cell, {"wall_normal_stress_Pw", "wall_shear_stress_Pw", "gap_d"}, 40.0);
+        checkContinuations("cont-cell", test::profiles::startShearCell, {"wall_normal_stress_Pw", "wall_shear_stress_Pw", "gap_d"}, 40.0);
     }
 
     TEST_CASE("a micro-rheometer continues from its final.config, final.data and checkpoint") {
-        checkContinuations("cont-micro", c_micro, {"wall_normal_stress_Pw", "wall_shear_stress_Pw", "gap_d"}, 40.0);
+        checkContinuations("cont-micro", test::profiles::startMicrorheometer, {"wall_normal_stress_Pw", "wall_shear_stress_Pw", "gap_d"}, 40.0);
     }
 
     TEST_CASE("states cross scenes: Lees-Edwards to periodic packing and back, shear cell to micro-rheometer") {
-        REQUIRE(test::runText("cross-le", c_shearBox, {"measure.duration=5.0"}) == 0);
+        REQUIRE(test::runText("cross-le", test::profiles::startShearBox, {"measure.duration=5.0"}) == 0);
         const std::string le = (runDir("cross-le") / "final.config").string();
-        REQUIRE(test::runText("cross-packing", c_packing, {"scene.initial_configuration=" + le}) == 0);
+        REQUIRE(test::runText("cross-packing", test::profiles::startPacking, {"scene.initial_configuration=" + le}) == 0);
         CHECK(test::readSummary("cross-packing")["status"].value_or(std::string()) == "completed");
-        REQUIRE(test::runText("cross-le-again", c_shearBox,
+        REQUIRE(test::runText("cross-le-again", test::profiles::startShearBox,
                               {"scene.initial_configuration=" + (runDir("cross-packing") / "final.data").string()}) == 0);
         CHECK(test::readSummary("cross-le-again")["status"].value_or(std::string()) == "completed");
 
-        REQUIRE(test::runText("cross-cell", c_cell, {"measure.duration=5.0"}) == 0);
+        REQUIRE(test::runText("cross-cell", test::profiles::startShearCell, {"measure.duration=5.0"}) == 0);
         const std::string cell = (runDir("cross-cell") / "final.config").string();
-        REQUIRE(test::runText("cross-micro", c_micro, {"scene.initial_configuration=" + cell}) == 0);
+        REQUIRE(test::runText("cross-micro", test::profiles::startMicrorheometer, {"scene.initial_configuration=" + cell}) == 0);
         const toml::table micro = test::readSummary("cross-micro");
         CHECK(micro["status"].value_or(std::string()) == "completed");
         CHECK(micro["scene"].value_or(std::string()) == "microrheometer");
@@ -211,36 +129,36 @@ TEST_SUITE("physics") {
 
 TEST_SUITE("unit") {
     TEST_CASE("states that do not fit a scene are refused with a clear message and nothing is written") {
-        REQUIRE(test::runText("refuse-cell", c_cell, {"measure.duration=1.0"}) == 0);
-        REQUIRE(test::runText("refuse-packing", c_packing, {"measure.duration=1.0"}) == 0);
+        REQUIRE(test::runText("refuse-cell", test::profiles::startShearCell, {"measure.duration=1.0"}) == 0);
+        REQUIRE(test::runText("refuse-packing", test::profiles::startPacking, {"measure.duration=1.0"}) == 0);
         const std::string cell = (runDir("refuse-cell") / "final.config").string();
         const std::string packing = (runDir("refuse-packing") / "final.data").string();
         const std::string profileBefore = test::readText(runDir("refuse-packing") / "profile.toml");
         const std::string summaryBefore = test::readText(runDir("refuse-packing") / "summary.toml");
 
         // into the existing run directory "refuse-packing": a refusal must leave it as it was
-        CHECK(refusal("refuse-packing", c_packing, {"scene.initial_configuration=" + cell})
+        CHECK(refusal("refuse-packing", test::profiles::startPacking, {"scene.initial_configuration=" + cell})
                   .find("needs a doubly periodic state without walls") != std::string::npos);
-        CHECK(refusal("refuse-packing", c_shearBox, {"scene.initial_configuration=" + cell})
+        CHECK(refusal("refuse-packing", test::profiles::startShearBox, {"scene.initial_configuration=" + cell})
                   .find("needs a doubly periodic state without walls") != std::string::npos);
         CHECK(test::readText(runDir("refuse-packing") / "profile.toml") == profileBefore);
         CHECK(test::readText(runDir("refuse-packing") / "summary.toml") == summaryBefore);
 
-        CHECK(refusal("refuse-2", c_cell, {"scene.initial_configuration=" + packing})
+        CHECK(refusal("refuse-2", test::profiles::startShearCell, {"scene.initial_configuration=" + packing})
                   .find("starts from a state with walls") != std::string::npos);
-        CHECK(refusal("refuse-3", c_cell, {"scene.initial_configuration=" + cell, "shear_cell.lx=12.0"})
+        CHECK(refusal("refuse-3", test::profiles::startShearCell, {"scene.initial_configuration=" + cell, "shear_cell.lx=12.0"})
                   .find("differs from shear_cell.lx") != std::string::npos);
-        CHECK(refusal("refuse-4", c_cell, {"scene.initial_configuration=" + cell, "shear_cell.h_b=6.0"})
+        CHECK(refusal("refuse-4", test::profiles::startShearCell, {"scene.initial_configuration=" + cell, "shear_cell.h_b=6.0"})
                   .find("gap between the wall surfaces") != std::string::npos);
-        CHECK(refusal("refuse-5", c_cell, {"scene.initial_configuration=/nonexistent.config"})
+        CHECK(refusal("refuse-5", test::profiles::startShearCell, {"scene.initial_configuration=/nonexistent.config"})
                   .find("cannot open") != std::string::npos);
-        CHECK(refusal("refuse-6", c_cell, {"scene.initial_configuration=state.xyz"}).find("unknown state file") !=
+        CHECK(refusal("refuse-6", test::profiles::startShearCell, {"scene.initial_configuration=state.xyz"}).find("unknown state file") !=
               std::string::npos);
         CHECK_FALSE(std::filesystem::exists(runDir("refuse-2")));
     }
 
     TEST_CASE("a refused profile runs nothing and leaves an existing run directory as it was") {
-        REQUIRE(test::runText("refuse-profile", c_packing, {"measure.duration=1.0"}) == 0);
+        REQUIRE(test::runText("refuse-profile", test::profiles::startPacking, {"measure.duration=1.0"}) == 0);
         const auto before = directoryContents(runDir("refuse-profile"));
         REQUIRE(before.count("summary.toml") == 1);
         REQUIRE(before.size() >= 5);
@@ -253,7 +171,7 @@ TEST_SUITE("unit") {
                                Bad{{"guards.max_overlap_fraction=1.5"}, "must be in (0, 1)"},
                                Bad{{"numerics.seed=-1", "contact.frction=0.1"}, "unknown key 'contact.frction'"}}) {
             CAPTURE(bad.expected);
-            CHECK(refusal("refuse-profile", c_packing, bad.overrides).find(bad.expected) != std::string::npos);
+            CHECK(refusal("refuse-profile", test::profiles::startPacking, bad.overrides).find(bad.expected) != std::string::npos);
             CHECK(directoryContents(runDir("refuse-profile")) == before);
         }
     }
@@ -263,7 +181,7 @@ TEST_SUITE("variant") {
     TEST_CASE("forces after loading a sheared state into each periodic scene equal an all-pairs computation") {
         // a Lees-Edwards state whose images are shifted by several d: pairs across the sheared
         // boundary must be found and placed by the cell search and the minimum image
-        REQUIRE(test::runText("oracle-le", c_shearBox,
+        REQUIRE(test::runText("oracle-le", test::profiles::startShearBox,
                               {"measure.duration=10.0", "lees_edwards.inertial_number=0.01",
                                "output.checkpoint_interval=1000000000"}) == 0);
         for (const char* file : {"final.config", "final.data", "checkpoint.dem2d"}) {
@@ -275,7 +193,7 @@ TEST_SUITE("variant") {
                 CAPTURE(file);
                 CAPTURE(type);
                 const RunProfile profile =
-                    loadProfileFromString(c_shearBox, "oracle", {std::string("scene.type=") + type});
+                    loadProfileFromString(test::profiles::startShearBox, "oracle", {std::string("scene.type=") + type});
                 auto scene = makeScene(profile);
                 std::unique_ptr<Simulation> sim = scene->fromState(state);
                 scene->begin(*sim);

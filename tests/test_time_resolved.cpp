@@ -14,6 +14,7 @@
 #include "ensemble_stats.hpp"
 #include "io/csv_table.hpp"
 #include "run_fixtures.hpp"
+#include "test_profiles.hpp"
 
 using namespace dem2d;
 
@@ -153,26 +154,7 @@ TEST_SUITE("unit") {
 
 TEST_SUITE("physics") {
     TEST_CASE("a run's time-resolved profiles average to its profiles, and summary.toml has each trend") {
-        const char* profile = R"(
-[scene]
-type = "periodic_packing"
-grains = 120
-lx = 16.0
-lz = 16.0
-[preparation]
-max_time = 10.0
-max_strain_rate = 0.2
-[measure]
-transient = 0.0
-duration = 4.0
-sample_interval = 20
-blocks = 5
-slab_width = 4.0
-[output]
-plots = false
-checkpoint_interval = 0
-)";
-        REQUIRE(test::runText("time-resolved", profile) == 0);
+        REQUIRE(test::runText("time-resolved", test::profiles::timeResolvedPacking) == 0);
         const auto dir = test::scratchDir("time-resolved") / "run";
         // profiles_blocks.csv: block, t_start, t_end, z, then the columns; phi of each slab averaged
         // over the blocks is profiles.csv's phi

@@ -8,33 +8,17 @@
 
 #include "run_fixtures.hpp"
 #include "verify_command.hpp"
+#include "test_profiles.hpp"
 
 using namespace dem2d;
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* c_box = R"(
-[scene]
-type = "lees_edwards"
-grains = 120
-lx = 14.0
-lz = 14.0
-[preparation]
-max_time = 10.0
-max_strain_rate = 0.2
-[lees_edwards]
-inertial_number = 0.05
-[numerics]
-kernel = "simd"
-[output]
-plots = false
-)";
-
 fs::path profileFile(const std::string& name) {
     const fs::path dir = test::scratchDir(name);
     fs::create_directories(dir);
-    std::ofstream(dir / "profile.toml") << c_box;
+    std::ofstream(dir / "profile.toml") << test::profiles::verifyShearBox;
     return dir / "profile.toml";
 }
 

@@ -21,6 +21,8 @@ template <class T>
 struct IsVector : std::false_type {};
 template <class T, class A>
 struct IsVector<std::vector<T, A>> : std::true_type {};
+template <>
+struct IsVector<std::string> : std::true_type {};  // saved as an array of chars
 }  // namespace detail
 
 // Writes each visited field as prefix + name.

@@ -47,6 +47,8 @@ void formatEntries(const toml::table& table, std::string& out) {
 
 }  // namespace
 
+std::string formatTomlValue(const toml::node& node) { return formatNode(node); }
+
 std::string formatToml(const toml::table& table, std::string_view header) {
     std::string out;
     std::istringstream lines{std::string(header)};

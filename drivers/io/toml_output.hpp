@@ -14,6 +14,9 @@ namespace dem2d {
 // plain keys first, then one [section] per sub-table. Keys must be bare (letters, digits, _ -).
 std::string formatToml(const toml::table& table, std::string_view header);
 
+// One value as formatToml writes it (a float as its shortest round-trip text, kept a float).
+std::string formatTomlValue(const toml::node& node);
+
 // v rounded to `digits` significant digits: how a summary shows a measured value.
 double significant(double v, int digits);
 

@@ -44,4 +44,15 @@ std::string sceneTypeNames() {
     return names;
 }
 
+std::string_view sceneTypeDoc() {
+    static const std::string doc = [] {
+        std::string d = "the scene:";
+        for (const SceneType& t : c_sceneTypes) {
+            d.append(d.back() == ':' ? " " : "; ").append(t.name).append(" (").append(t.description).append(")");
+        }
+        return d;
+    }();
+    return doc;
+}
+
 }  // namespace dem2d

@@ -33,4 +33,7 @@ const SceneType* findSceneType(std::string_view name);
 // The names, comma-separated (for messages).
 std::string sceneTypeNames();
 
+// "the scene: name (description), ..." for the profile's scene.type.
+std::string_view sceneTypeDoc();
+
 }  // namespace dem2d

@@ -15,6 +15,7 @@
 #include "analysis/block_estimators.hpp"
 #include "analysis/profile_fits.hpp"
 #include "analysis/stationarity.hpp"
+#include "io/saved_structs.hpp"
 #include "io/toml_output.hpp"
 
 namespace dem2d {
@@ -234,31 +235,19 @@ double ShearCellScene::strainRate(const Simulation& sim) const {
 }
 
 void ShearCellScene::save(FieldWriter& w) const {
-    w.put("bands.wall_surface", bands_.wallSurface);
-    w.put("bands.layer_thickness", bands_.layerThickness);
-    w.put("bands.layer_force", bands_.layerForce);
-    w.put("bands.line_offset", bands_.lineOffset);
-    w.put("bands.line_width", bands_.lineWidth);
-    w.put("bands.line_force", bands_.lineForce);
-    w.put("bands.lines", bands_.lines);
-    const YieldController::State s = controller_.state();
-    w.put("controller.tau_average", s.tauAverage);
-    w.put("controller.bulk_pressure", s.bulkPressure);
-    w.put("controller.frozen", s.frozen);
+    saveFields(w, "bands.", bands_);
+    saveFields(w, "controller.", controller_.state());
     for (const auto& [name, value] : carriedState()) w.put("scene_state." + name, value);
 }
 
 void ShearCellScene::load(FieldReader& r, Simulation& sim) {
-    bands_.wallSurface = r.get<double>("bands.wall_surface");
-    bands_.layerThickness = r.get<double>("bands.layer_thickness");
-    bands_.layerForce = r.get<double>("bands.layer_force");
-    bands_.lineOffset = r.get<double>("bands.line_offset");
-    bands_.lineWidth = r.get<double>("bands.line_width");
-    bands_.lineForce = r.get<double>("bands.line_force");
-    bands_.lines = r.get<bool>("bands.lines");
+    loadFields(r, "bands.", bands_);
+    requireFinite("bands.", bands_);
+    YieldController::State state{};
+    loadFields(r, "controller.", state);
+    requireFinite("controller.", state);
     controller_ = YieldController(profile_.shearCell, profile_.scene.pressure);
-    controller_.restore({r.get<double>("controller.tau_average"), r.get<double>("controller.bulk_pressure"),
-                         r.get<bool>("controller.frozen")});
+    controller_.restore(state);
     for (const auto& [name, value] : carriedState()) r.get<double>("scene_state." + name);  // derived: read, not used
     sim.setBodyForces(bands_);
 }

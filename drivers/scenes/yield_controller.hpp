@@ -38,6 +38,12 @@ public:
         bool frozen;
     };
     State state() const { return {tauAverage_, bulkPressure_, frozen_}; }
+    template <class V>
+    friend void visitFields(V& v, State& s) {  // its saved fields (io/saved_fields.hpp)
+        v("tau_average", s.tauAverage);
+        v("bulk_pressure", s.bulkPressure);
+        v("frozen", s.frozen);
+    }
     void restore(const State& s) { tauAverage_ = s.tauAverage, bulkPressure_ = s.bulkPressure, frozen_ = s.frozen; }
 
 private:

@@ -2,7 +2,7 @@
 # preset). ctest runs each for DEM2D_FUZZ_SECONDS over the committed seed corpus and the kept
 # regression inputs (label fuzz); scripts/fuzz.sh runs them for longer.
 set(DEM2D_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzz target runs under ctest")
-set(fuzz_targets profile campaign configuration lammps_data checkpoint resume profiles_csv)
+set(fuzz_targets profile profile_schema campaign configuration lammps_data checkpoint resume profiles_csv)
 foreach(target ${fuzz_targets})
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE dem2d_drivers)
