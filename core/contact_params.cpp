@@ -74,11 +74,13 @@ ContactParams deriveContactParams(const ContactSettings& s, double grainMass) {
     // central-difference limit for a damped oscillator, (2/omega)(sqrt(1+zeta^2) - zeta),
     // for the normal mode and, with friction, the tangential mode (whose effective
     // mass includes rotation: 1/m_t = 2/m + 2 R^2/I = 6/m for equal uniform disks)
-    double critical = 2 / omega0 * (std::sqrt(1 + p.zeta * p.zeta) - p.zeta);
+    // (sqrt(1+z^2) - z) written as 1/(sqrt(1+z^2) + z): no cancellation at strong damping
+    auto centralDifferenceLimit = [](double omega, double z) { return 2 / omega / (std::sqrt(1 + z * z) + z); };
+    double critical = centralDifferenceLimit(omega0, p.zeta);
     if (s.friction > 0 && p.kt > 0) {
         const double omegaT = std::sqrt(p.kt * 6 / grainMass);
         const double zetaT = p.zeta * s.tangentialDampingRatio * (p.kn / p.kt) * (omegaT / omega0);
-        critical = std::min(critical, 2 / omegaT * (std::sqrt(1 + zetaT * zetaT) - zetaT));
+        critical = std::min(critical, centralDifferenceLimit(omegaT, zetaT));
     }
     p.criticalTimeStep = critical;
     return p;
@@ -88,8 +90,9 @@ double timeStep(const ContactParams& params, double stepsPerCollision) {
     return params.collisionTime / stepsPerCollision;
 }
 
-int minimumStepsPerCollision(const ContactParams& params) {
-    return static_cast<int>(std::ceil(params.collisionTime / (0.5 * params.criticalTimeStep)));
+double minimumStepsPerCollision(const ContactParams& params) {
+    // a double: extreme damping makes the critical step tiny and the count beyond any int
+    return std::ceil(params.collisionTime / (0.5 * params.criticalTimeStep));
 }
 
 }  // namespace dem2d

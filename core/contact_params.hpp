@@ -49,6 +49,6 @@ double timeStep(const ContactParams& params, double collisionsSteps);
 
 // Smallest n_c accepted: dt must stay below half the critical step, the margin
 // covering a grain loaded by several contacts at once.
-int minimumStepsPerCollision(const ContactParams& params);
+double minimumStepsPerCollision(const ContactParams& params);
 
 }  // namespace dem2d

@@ -331,9 +331,15 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     if (c.kn > 0 && c.restitution > 0 && c.restitution <= 1 && c.friction >= 0 && c.ktOverKn >= 0 &&
         s.grainMass > 0 && c.tangentialDampingRatio >= 0 && !(c.friction > 0 && !(c.ktOverKn > 0))) {
         const ContactParams params = deriveContactParams(c, s.grainMass);
-        const int minimum = minimumStepsPerCollision(params);
+        const bool finiteTimes = std::isfinite(params.collisionTime) && params.collisionTime > 0 &&
+                                 std::isfinite(params.criticalTimeStep) && params.criticalTimeStep > 0;
+        b.require(finiteTimes, "scene.grain_mass",
+                  fmt::format("{:.6g} with contact.k_n = {:.6g} gives a contact time that is not a positive finite number",
+                              s.grainMass, c.kn));
+        if (!finiteTimes) return;
+        const double minimum = minimumStepsPerCollision(params);
         b.require(n.stepsPerCollision >= minimum, "numerics.n_c",
-                  "below the stability bound n_c >= " + std::to_string(minimum) +
+                  fmt::format("below the stability bound n_c >= {:.6g}", minimum) +
                       " for these contact parameters (half the velocity-Verlet critical step)");
     }
 }

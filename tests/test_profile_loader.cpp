@@ -85,6 +85,10 @@ TEST_SUITE("unit") {
             {"[contact]\nrestitution = 0\n", "contact.restitution = 0: must be in (0, 1]"},
             {"[contact]\nfriction = -0.1\n", "bad.toml:2: contact.friction = -0.1: must be in [0, inf)"},
             {"[numerics]\nn_c = 3\n", "bad.toml:2: numerics.n_c = 3: below the stability bound n_c >= 4"},
+            // found by fuzz_profile_schema: a subnormal mass made the contact frequency infinite
+            {"[scene]\ngrain_mass = 1e-312\n", "scene.grain_mass = 1e-312: 1e-312 with contact.k_n = 10000 gives a contact time"},
+            // and an extreme damping made the n_c bound overflow an int
+            {"[contact]\nrestitution = 1e-300\n", "below the stability bound n_c >= "},
             {"[scene]\ngrains = 100000\n", "bad.toml:2: scene.grains = 100000: more grains than fit the box"},
             {"[scene]\ndiameter_min = 1.3\n", "scene.diameter_max = 1.2: must be at least scene.diameter_min"},
             {"[numerics]\nkernel = \"fast\"\n", "bad.toml:2: numerics.kernel = 'fast': unknown kernel 'fast'"},
