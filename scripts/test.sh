@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Quick start 2: set up, build (ci preset: warnings are errors) and run every test but the `slow`
 # label; then build the fuzz targets (clang, libFuzzer, ASan + UBSan) and run each for a few
-# seconds over the committed corpus and regression inputs (scripts/fuzz.sh runs them longer).
+# seconds (a fixed mutation seed) over the committed corpus and regression inputs (scripts/fuzz.sh runs them longer).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install_deps.sh --fuzz
@@ -9,7 +9,7 @@ cmake --preset ci >/dev/null
 cmake --build --preset ci -j "$(nproc)"
 status=0
 ctest --preset ci -j "$(nproc)" || status=1
-cmake --preset fuzz -DDEM2D_FUZZ_SECONDS=10 >/dev/null
+cmake --preset fuzz -DDEM2D_FUZZ_SECONDS=10 -DDEM2D_FUZZ_SEED=1 >/dev/null  # the same draw every time
 cmake --build --preset fuzz -j "$(nproc)"
 ctest --preset fuzz -j "$(nproc)" || status=1
 exit $status

@@ -2,6 +2,9 @@
 # preset). ctest runs each for DEM2D_FUZZ_SECONDS over the committed seed corpus and the kept
 # regression inputs (label fuzz); scripts/fuzz.sh runs them for longer.
 set(DEM2D_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzz target runs under ctest")
+# A fixed mutation seed, so that the suite's short runs explore the same inputs every time (a CI
+# failure is then a change's, not the draw's); 0 draws a new seed per run, as scripts/fuzz.sh does.
+set(DEM2D_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed for the ctest runs (0: random)")
 set(fuzz_targets profile profile_schema campaign configuration lammps_data checkpoint resume profiles_csv)
 foreach(target ${fuzz_targets})
   add_executable(fuzz_${target} fuzz_${target}.cpp)
@@ -13,7 +16,7 @@ foreach(target ${fuzz_targets})
   set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${target})
   file(MAKE_DIRECTORY ${work} ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
   add_test(NAME fuzz.${target}
-           COMMAND fuzz_${target} -max_total_time=${DEM2D_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+           COMMAND fuzz_${target} -seed=${DEM2D_FUZZ_SEED} -max_total_time=${DEM2D_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
                    -malloc_limit_mb=1024 -print_final_stats=1
                    -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${target}-
                    ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}
