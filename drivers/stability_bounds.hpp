@@ -25,8 +25,10 @@ struct StabilityMap {
     static constexpr StiffnessLimit c_stiffnessLimits[] = {{100, 0.3}, {1000, 1.0}};
     // the rigid limit the model is meant for (PHYSICS.md)
     static constexpr double c_rigidStiffness = 1e3;
-    // at I >= 1 the height servo had not reached the imposed pressure after 20 t0 (P 5.8 to 8 P_w)
-    static constexpr double c_fastInertial = 1.0;
+    // from a static packing at I >= 0.3 the height servo of issue 21 (its gain sized for an elastic
+    // packing, the collisional one is far softer) takes ~11 t0 to dilate it (phi 0.81 -> 0.71):
+    // a run without 20 t0 of transient averaged 1.3 to 4.5 P_w (map of 2026-12-17)
+    static constexpr double c_fastInertial = 0.3;
     static constexpr double c_fastServoTime = 20;
 };
 

@@ -34,6 +34,10 @@ target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DI
 add_dependencies(dem_tests dem2d)  # the sweep tests run the program
 # passive waiting: OpenMP threads must not spin on a 2-core machine shared by parallel tests
 doctest_discover_tests(dem_tests ADD_LABELS 1 PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# every case must get its suite as a label (the presets filter by it): check_labels.py says why not
+add_test(NAME ctest.labels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_labels.py ${CMAKE_CTEST_COMMAND}
+                                   ${CMAKE_BINARY_DIR})
+set_tests_properties(ctest.labels PROPERTIES LABELS unit)
 
 # driver smoke tests: the dem2d program end to end
 add_test(NAME driver.run COMMAND dem2d run ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --quiet

@@ -74,7 +74,7 @@ TEST_SUITE("analysis") {
         CHECK(tau == doctest::Approx(19.5).epsilon(0.15));
     }
 
-    TEST_CASE("blocking of uncorrelated data keeps the naive error, and short series are flagged") {
+    TEST_CASE("blocking of uncorrelated data keeps the naive error -- and short series are flagged") {
         Random r(3);
         std::vector<double> x(4096);
         for (auto& v : x) v = normal(r);

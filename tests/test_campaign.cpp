@@ -42,7 +42,7 @@ std::string refusal(const fs::path& file) {
 }  // namespace
 
 TEST_SUITE("unit") {
-    TEST_CASE("a campaign expands crossed and zipped axes, seeds, chains and per-point overrides") {
+    TEST_CASE("a campaign expands crossed and zipped axes -- seeds -- chains and per-point overrides") {
         const fs::path file = campaignFile("expand", R"(
 [campaign]
 name = "expand"
@@ -92,7 +92,7 @@ mode = "zipped"
         CHECK(loadCampaign(file).fingerprint == plan.fingerprint);  // the same plan every time
     }
 
-    TEST_CASE("a start_from group starts each of its points from an earlier point's state, after it in its task") {
+    TEST_CASE("a start_from group starts each of its points from an earlier point's state -- after it in its task") {
         const fs::path file = campaignFile("start-from", R"(
 [campaign]
 name = "start-from"
@@ -130,7 +130,7 @@ start_from = "base/nowhere"
         CHECK(refusal(bad).find("start_from = 'base/nowhere' is not a point of an earlier group") != std::string::npos);
     }
 
-    TEST_CASE("bad campaigns are refused whole, every problem with the file and line") {
+    TEST_CASE("bad campaigns are refused whole -- every problem with the file and line") {
         const std::string message = refusal(campaignFile("bad", R"(
 [campaign]
 name = "bad"
@@ -169,7 +169,7 @@ base = "le.toml"
 }
 
 TEST_SUITE("physics") {
-    TEST_CASE("the adaptive stopping rule stops when the error target is met, or at max_duration") {
+    TEST_CASE("the adaptive stopping rule stops when the error target is met -- or at max_duration") {
         const std::string le = test::readText(c_campaigns / "le.toml");
         // a loose target is met after the first window (8 t0): the run stops there
         REQUIRE(test::runText("adaptive-met", le,
@@ -213,7 +213,7 @@ TEST_SUITE("physics") {
                              doctest::Contains("has no such observable (it has: mu, packing_fraction"), std::invalid_argument);
     }
 
-    TEST_CASE("a tiny sweep runs every point, continues chains, redoes a damaged point, refuses a foreign directory") {
+    TEST_CASE("a tiny sweep runs every point -- continues chains -- redoes a damaged point -- refuses a foreign directory") {
         ::setenv("DEM2D_EXECUTABLE", DEM2D_BINARY, 1);
         const fs::path out = test::scratchDir("sweep-tiny");
         fs::remove_all(out);
@@ -261,7 +261,7 @@ TEST_SUITE("physics") {
 }
 
 TEST_SUITE("unit") {
-    TEST_CASE("a tier lays its numerics under the campaign's and the group's sets, and may set nothing else") {
+    TEST_CASE("a tier lays its numerics under the campaign's and the group's sets -- and may set nothing else") {
         const fs::path file = campaignFile("tier", R"(
 [campaign]
 name = "tiered"

@@ -53,7 +53,7 @@ TEST_SUITE("unit") {
         CHECK(formatConfiguration(back.store, back.box, back.contacts) == text);
     }
 
-    TEST_CASE("a sheared state keeps its image offset, shear velocity and carried scene state (format 2)") {
+    TEST_CASE("a sheared state keeps its image offset -- shear velocity and carried scene state (format 2)") {
         PeriodicBox box{13.7, 11.3, true};
         box.shearOffset = 4.25;
         box.shearDisplacement = 4.25 + 3 * 13.7;  // the unwrapped total is not stored: the offset is what matters
@@ -73,7 +73,7 @@ TEST_SUITE("unit") {
         CHECK(parseConfiguration(shifted, "mem").box.shearOffset == doctest::Approx(4.25).epsilon(1e-14));
     }
 
-    TEST_CASE("version 1 configurations (no image offset, no scene state) are still read") {
+    TEST_CASE("version 1 configurations (no image offset -- no scene state) are still read") {
         const std::string v1 = "dem2d-configuration 1\nbox 10 8 1\ngrains 1\n0 0 1 2 0 0 0 0.5 1\ncontacts 0\n";
         const Configuration c = parseConfiguration(v1, "v1.config");
         CHECK(c.box.lx == 10);

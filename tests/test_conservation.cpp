@@ -86,7 +86,7 @@ TEST_SUITE("physics") {
 }
 
 TEST_SUITE("unit") {
-    TEST_CASE("the fused kick and drift equals a half kick then a drift bit for bit, and clears the forces") {
+    TEST_CASE("the fused kick and drift equals a half kick then a drift bit for bit -- and clears the forces") {
         // sheared Lees-Edwards box, so that wrapping also shifts velocities
         PeriodicBox box{10, 10, true};
         box.shearVelocity = 0.7;

@@ -13,7 +13,7 @@
 using namespace dem2d;
 
 TEST_SUITE("unit") {
-    TEST_CASE("every fuzz seed and kept crashing input is read or refused with a clear error, never crashes") {
+    TEST_CASE("every fuzz seed and kept crashing input is read or refused with a clear error -- never crashes") {
         const std::map<std::string, std::function<void(const std::string&)>> readers{
             {"profile", fuzz::readProfile},       {"profile_schema", fuzz::readProfileBySchema},
             {"campaign", fuzz::readCampaign},
@@ -38,7 +38,7 @@ TEST_SUITE("unit") {
         CHECK(regressions >= 8);  // an empty input per target and the crashes kept so far
     }
 
-    TEST_CASE("the checkpoint payloads of the corpus are accepted: the seeds are real, not refused at once") {
+    TEST_CASE("the checkpoint payloads of the corpus are accepted: the seeds are real -- not refused at once") {
         // a seed the reader refuses would leave the fuzzer mutating garbage; each one reads back
         for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(DEM2D_SOURCE_DIR) / "tests/fuzz/corpus/checkpoint")) {
             CAPTURE(entry.path().string());

@@ -325,7 +325,7 @@ TEST_SUITE("variant") {
 }
 
 TEST_SUITE("unit") {
-    TEST_CASE("the law's minimum image is PeriodicBox's, bit for bit") {
+    TEST_CASE("the law's minimum image is PeriodicBox's -- bit for bit") {
         // the kernels keep their own copy (per instruction set, contact_law.hpp): it must not drift
         Random random(5);
         for (const bool periodicZ : {false, true}) {

@@ -55,7 +55,7 @@ TEST_SUITE("physics") {
         CHECK(elasticGasEnergyError(20, 10.0) > 10 * elasticGasEnergyError(100, 10.0));
     }
 
-    TEST_CASE("overlap statistics: exact for a known pair, zero for open pairs") {
+    TEST_CASE("overlap statistics: exact for a known pair -- zero for open pairs") {
         ParticleStore store;
         GrainState a, b, c;
         a.x = 5, a.z = 5, a.radius = 0.5;
@@ -126,7 +126,7 @@ TEST_SUITE("physics") {
 }
 
 TEST_SUITE("physics") {
-    TEST_CASE("a step just beyond the time-step bound is stopped by a guard, never finishes silently") {
+    TEST_CASE("a step just beyond the time-step bound is stopped by a guard -- never finishes silently") {
         // The loader refuses n_c below the bound (4 at e = 0.9); the engine itself, given such a
         // step (n_c = 2: dt above the velocity-Verlet critical step of the stiffest contacts), must
         // stop on a guard rather than produce a state.

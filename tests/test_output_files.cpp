@@ -66,7 +66,7 @@ TEST_SUITE("unit") {
         CHECK(vtpArray(vtp, "offsets").back() == 23);
     }
 
-    TEST_CASE("extended XYZ snapshots parse back: count, lattice, properties, values") {
+    TEST_CASE("extended XYZ snapshots parse back: count -- lattice -- properties -- values") {
         const ParticleStore s = sampleStore();
         const PeriodicBox box{12.5, 9.25, true};
         std::istringstream in(formatExtendedXyz(s, box, 1.0));
@@ -175,7 +175,7 @@ TEST_SUITE("unit") {
         CHECK(reducedTilt(5.0, 10.0) == doctest::Approx(-5.0));
     }
 
-    TEST_CASE("a data file as LAMMPS' write_data writes it is read: origin, image flags, any tilt") {
+    TEST_CASE("a data file as LAMMPS' write_data writes it is read: origin -- image flags -- any tilt") {
         // LAMMPS: box origin anywhere, tilt beyond lx, image flags after each atom, 17-digit numbers
         const std::string lammps =
             "LAMMPS data file via write_data, version 29 Sep 2021, timestep = 2000\n\n2 atoms\n1 atom types\n\n"

@@ -106,7 +106,7 @@ TEST_SUITE("unit") {
         }
     }
 
-    TEST_CASE("values that used to run are refused: an infinite yield, an overlap fraction >= 1, a negative seed") {
+    TEST_CASE("values that used to run are refused: an infinite yield -- an overlap fraction >= 1 -- a negative seed") {
         CHECK(contains(errorOf("[shear_cell]\nyield_bulk = inf\n"), "bad.toml:2: shear_cell.yield_bulk = inf: must be a finite number"));
         CHECK(contains(errorOf("[contact]\nkn = nan\n"), "contact.kn = nan: must be a finite number"));
         CHECK(contains(errorOf("", {"measure.duration=-inf"}), "--set measure.duration=-inf: measure.duration = -inf: must be a finite number"));
@@ -115,7 +115,7 @@ TEST_SUITE("unit") {
         CHECK(contains(errorOf("[numerics]\nseed = -1\n"), "numerics.seed = -1: must be in [0, inf)"));
     }
 
-    TEST_CASE("every problem is reported at once, whatever phase finds it") {
+    TEST_CASE("every problem is reported at once -- whatever phase finds it") {
         // an unknown key and a wrong type (found while merging) no longer hide bad values
         // (found when checking ranges and rules)
         const std::string e = errorOf("[scene]\nbogus = 1\n[contact]\nkn = \"stiff\"\nfriction = -1.0\n[guards]\nmax_overlap_fraction = 3.0\n");
@@ -138,7 +138,7 @@ TEST_SUITE("unit") {
         CHECK(keys == profileSchema().size());
     }
 
-    TEST_CASE("the schema: every number has a range and a unit, every key a doc, each default inside its range") {
+    TEST_CASE("the schema: every number has a range and a unit -- every key a doc -- each default inside its range") {
         int numbers = 0;
         for (const ProfileField& f : profileSchema()) {
             CAPTURE(f.dotted());
@@ -194,7 +194,7 @@ TEST_SUITE("unit") {
         CHECK(contains(errorOf("", {"shear_cell.drive=torque"}), "shear_cell.drive = 'torque': must be one of: velocity, stress"));
     }
 
-    TEST_CASE("a resolved profile is in the schema's order, says each number's unit, and reads back to itself") {
+    TEST_CASE("a resolved profile is in the schema's order -- says each number's unit -- and reads back to itself") {
         const RunProfile p = loadProfileFromString("[contact]\nfriction = 0.25\n", "units.toml");
         CHECK(contains(p.resolvedToml, "lx = 60.0  # d\n"));
         CHECK(contains(p.resolvedToml, "max_time = 500.0  # t0\n"));
@@ -255,18 +255,18 @@ TEST_SUITE("unit") {
         CHECK(contains(joined(warnings({"contact.kn=1000.0", "lees_edwards.inertial_number=1.0", "measure.transient=50.0"})),
                        "k_n/P <= 1000 the overlap guard stopped the mapped runs from I = 1"));
         CHECK(warnings({"contact.kn=1001.0", "lees_edwards.inertial_number=1.0", "measure.transient=50.0"}).empty());
-        // I >= 1 needs a transient of 20 t0 for the height servo
-        CHECK(contains(joined(warnings({"lees_edwards.inertial_number=1.0", "measure.transient=19.0"})),
+        // I >= 0.3 needs a transient of 20 t0 for the height servo
+        CHECK(contains(joined(warnings({"lees_edwards.inertial_number=0.3", "measure.transient=19.0"})),
                        "the height servo had not reached the imposed pressure after 20 t0"));
         CHECK(warnings({"lees_edwards.inertial_number=1.0", "measure.transient=20.0"}).empty());
-        CHECK(warnings({"lees_edwards.inertial_number=0.99", "measure.transient=1.0"}).empty());
+        CHECK(warnings({"lees_edwards.inertial_number=0.29", "measure.transient=1.0"}).empty());
         // the Lees-Edwards bounds do not apply to the walled scenes
         CHECK(loadProfileFromString("[scene]\ntype = \"shear_cell\"\n", "map.toml",
                                     {"lees_edwards.inertial_number=1.0", "measure.transient=1.0"})
                   .warnings.empty());
     }
 
-    TEST_CASE("a retired key is refused for a new run with what replaced it, and ignored in a finished run's profile") {
+    TEST_CASE("a retired key is refused for a new run with what replaced it -- and ignored in a finished run's profile") {
         const std::string old = "[lees_edwards]\nheight_servo_rate = 0.05\nheight_servo_interval = 10\n";
         try {
             loadProfileFromString(old, "old.toml");

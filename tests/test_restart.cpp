@@ -53,7 +53,7 @@ TEST_SUITE("physics") {
         checkBitwiseContinuation("restart-packing", packing.c_str(), 12000);
     }
 
-    TEST_CASE("a frictionless shear cell, which stores no spin, resumed from a checkpoint continues bitwise") {
+    TEST_CASE("a frictionless shear cell -- which stores no spin -- resumed from a checkpoint continues bitwise") {
         // its checkpoint saves the spin fields empty, and the resumed store holds none either
         const std::string frictionless = std::string(test::profiles::restartMicrorheometer) + "[contact]\nfriction = 0.0\n";
         checkBitwiseContinuation("restart-frictionless-cell", frictionless.c_str(), 3000);
@@ -109,7 +109,7 @@ TEST_SUITE("unit") {
         CHECK(test::readText(dir / "final.config") == finalBefore);  // nothing overwritten
     }
 
-    TEST_CASE("states written by dem2d 25a23ec: its configuration starts a run, its checkpoint is refused naming writer and key") {
+    TEST_CASE("states written by dem2d 25a23ec: its configuration starts a run -- its checkpoint is refused naming writer and key") {
         // tests/golden/legacy_25a23ec: a Lees-Edwards cell of 60 grains run by the build of 25a23ec
         // (before this session's format and profile changes) and stopped by SIGTERM
         const std::filesystem::path legacy = std::filesystem::path(DEM2D_SOURCE_DIR) / "tests/golden/legacy_25a23ec";

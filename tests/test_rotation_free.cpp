@@ -115,7 +115,7 @@ TEST_SUITE("unit") {
         CHECK_THROWS_AS(halfKick<Rotation::On>(without, dt, {0, without.size()}), std::invalid_argument);
     }
 
-    TEST_CASE("a frictionless simulation stores no spin; a frictional one does") {
+    TEST_CASE("a frictionless simulation stores no spin -- a frictional one does") {
         const PeriodicBox box{12, 12, true};
         for (const double friction : {0.0, 0.4}) {
             CAPTURE(friction);

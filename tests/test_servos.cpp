@@ -92,7 +92,7 @@ TEST_SUITE("physics") {
         CHECK(number(f, "bulk_pressure_setpoint_Pw") == doctest::Approx(number(f, "bulk_pressure_measured_Pw")).epsilon(0.01));
     }
 
-    TEST_CASE("the height servo answers sigma_zz at once, proportionally, within its cap and never faster than 2 steps") {
+    TEST_CASE("the height servo answers sigma_zz at once -- proportionally -- within its cap and never faster than 2 steps") {
         HeightServoSettings settings;
         settings.targetPressure = 2.0;
         settings.knOverP = 5e3;
@@ -145,7 +145,7 @@ TEST_SUITE("physics") {
         }
     }
 
-    TEST_CASE("the yield controller averages tau over controller_time and sets P_b, the layers and the lines") {
+    TEST_CASE("the yield controller averages tau over controller_time and sets P_b -- the layers and the lines") {
         ShearCellSettings cell;
         cell.lx = 10;
         cell.muC = 0.28;

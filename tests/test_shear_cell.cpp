@@ -140,7 +140,7 @@ TEST_SUITE("physics") {
 }
 
 TEST_SUITE("physics") {
-    TEST_CASE("a cell whose walls have not closed is not steady, and says which criterion failed") {
+    TEST_CASE("a cell whose walls have not closed is not steady -- and says which criterion failed") {
         // 1 t0 of transient and 1 of measurement: the walls of a fresh insertion (~55 % dilated here)
         // are still far apart; the old rule (the wall shear stress's halves) called this steady
         REQUIRE(test::runText("unsettled-cell", test::profiles::smallShearCell, {"measure.transient=1.0", "measure.duration=1.0"}) == 0);

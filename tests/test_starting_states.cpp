@@ -85,27 +85,27 @@ std::map<std::string, std::string> directoryContents(const std::filesystem::path
 }  // namespace
 
 TEST_SUITE("physics") {
-    TEST_CASE("a periodic packing continues from its final.config, final.data and checkpoint") {
+    TEST_CASE("a periodic packing continues from its final.config -- final.data and checkpoint") {
         // a frictional packing at rest: springs from .config and checkpoints keep it as it was; without
         // them (.data) its tangential forces are released and it settles to another state of rest,
         // measured 4.5 % lower in P (0.852 against 0.892 P_w): the .data floor is 0.1 P_w
         checkContinuations("cont-packing", test::profiles::startPacking, {"pressure_box_Pw", "packing_fraction"}, 1.0, 0.1);
     }
 
-    TEST_CASE("a Lees-Edwards box continues from its final.config, final.data and checkpoint") {
+    TEST_CASE("a Lees-Edwards box continues from its final.config -- final.data and checkpoint") {
         checkContinuations("cont-le", test::profiles::startShearBox, {"pressure_box_Pw", "shear_stress_box_Pw", "mu", "packing_fraction"},
                            20.0);
     }
 
-    TEST_CASE("a shear cell continues from its final.config, final.data and checkpoint") {
+    TEST_CASE("a shear cell continues from its final.config -- final.data and checkpoint") {
         checkContinuations("cont-cell", test::profiles::startShearCell, {"wall_normal_stress_Pw", "wall_shear_stress_Pw", "gap_d"}, 40.0);
     }
 
-    TEST_CASE("a micro-rheometer continues from its final.config, final.data and checkpoint") {
+    TEST_CASE("a micro-rheometer continues from its final.config -- final.data and checkpoint") {
         checkContinuations("cont-micro", test::profiles::startMicrorheometer, {"wall_normal_stress_Pw", "wall_shear_stress_Pw", "gap_d"}, 40.0);
     }
 
-    TEST_CASE("states cross scenes: Lees-Edwards to periodic packing and back, shear cell to micro-rheometer") {
+    TEST_CASE("states cross scenes: Lees-Edwards to periodic packing and back -- shear cell to micro-rheometer") {
         REQUIRE(test::runText("cross-le", test::profiles::startShearBox, {"measure.duration=5.0"}) == 0);
         const std::string le = (runDir("cross-le") / "final.config").string();
         REQUIRE(test::runText("cross-packing", test::profiles::startPacking, {"scene.initial_configuration=" + le}) == 0);

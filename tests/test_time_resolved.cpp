@@ -19,7 +19,7 @@
 using namespace dem2d;
 
 TEST_SUITE("unit") {
-    TEST_CASE("the CSV table writes shortest round-trip numbers, quotes by RFC 4180 and refuses a short row") {
+    TEST_CASE("the CSV table writes shortest round-trip numbers -- quotes by RFC 4180 and refuses a short row") {
         CsvTable t({{"path", ""}, {"P", "Pw"}, {"n", ""}, {"ok", ""}, {"empty", ""}}, "a comment\nof two lines");
         t.addRow({std::string("runs/a,b \"c\""), 0.1, std::int64_t{3}, true, std::monostate{}});
         t.addRow({std::string("plain"), 1.0 / 3.0, std::int64_t{-1}, false, std::nan("")});
@@ -70,7 +70,7 @@ TEST_SUITE("unit") {
         CHECK_FALSE(trendOfBlockMeans(std::vector<double>{1.0, 2.0, 3.0}, 1.0).defined());  // fewer than 4 blocks
     }
 
-    TEST_CASE("per-block estimators: window means, two-sided slopes and the jackknife ratio") {
+    TEST_CASE("per-block estimators: window means -- two-sided slopes and the jackknife ratio") {
         SlabProfiles::BlockValues v;
         v.names = {"ux", "phi"};
         v.blocks = 3;
@@ -134,7 +134,7 @@ TEST_SUITE("unit") {
         CHECK(col("mean_diameter_d").mean[1] == 1.0);
     }
 
-    TEST_CASE("realization statistics: mean, s.d., standard error and the runs' own errors") {
+    TEST_CASE("realization statistics: mean -- s.d. -- standard error and the runs' own errors") {
         toml::table a, b, c;
         a.insert("x", 1.0), a.insert("x_err", 0.1);
         b.insert("x", 2.0), b.insert("x_err", 0.3);
@@ -153,7 +153,7 @@ TEST_SUITE("unit") {
 }
 
 TEST_SUITE("physics") {
-    TEST_CASE("a run's time-resolved profiles average to its profiles, and summary.toml has each trend") {
+    TEST_CASE("a run's time-resolved profiles average to its profiles -- and summary.toml has each trend") {
         REQUIRE(test::runText("time-resolved", test::profiles::timeResolvedPacking) == 0);
         const auto dir = test::scratchDir("time-resolved") / "run";
         // profiles_blocks.csv: block, t_start, t_end, z, then the columns; phi of each slab averaged

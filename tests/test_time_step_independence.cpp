@@ -46,7 +46,7 @@ void checkSame(const std::string& what, int nc, double a, double ea, double b, d
 }  // namespace
 
 TEST_SUITE("physics") {
-    TEST_CASE("mu and phi at I = 0.01 are the same at n_c = 10 and 20 as at n_c = 50 (500 grains, one seed)") {
+    TEST_CASE("mu and phi at I = 0.01 are the same at n_c = 10 and 20 as at n_c = 50 (500 grains -- one seed)") {
         // the CI-sized check: strain 0.5 + 2.7; the old servo's bias was ~ +0.04 in mu at n_c = 20 and
         // +0.008 in phi at n_c = 10, five to seven times this size's combined errors (0.007, 0.0011)
         const Rheology ref = rheologyAt(500, 28.3, 50, 1, 56.0, 300.0);
@@ -59,7 +59,9 @@ TEST_SUITE("physics") {
 }
 
 TEST_SUITE("slow") {
-    TEST_CASE("mu and phi at I = 0.01, f = 0.4 do not depend on n_c in {10, 20, 50} over two seeds") {
+    // (no comma in the name: doctest filters split on commas, and a name that the filter splits gets no
+    // CTest label, so the release and ci presets would run this slow test)
+    TEST_CASE("mu and phi at I = 0.01 and f = 0.4 do not depend on n_c from 10 to 50 over two seeds") {
         // 1000 grains, strain 0.6 + 5 per run; each n_c's value is the mean of two seeds, its error
         // half the root sum of their squared errors; the comparison is with n_c = 50
         Rheology mean[3]{};

@@ -34,7 +34,7 @@ const ContactKernel c_planted{"hooke.coulomb.planted-test", Friction::Coulomb, B
 }  // namespace
 
 TEST_SUITE("physics") {
-    TEST_CASE("dem2d verify passes a profile whose kernel, threads and resumption agree bit for bit") {
+    TEST_CASE("dem2d verify passes a profile whose kernel -- threads and resumption agree bit for bit") {
         VerifyOptions o;
         o.profilePath = profileFile("verify-pass").string();
         o.steps = 600;
@@ -60,7 +60,7 @@ TEST_SUITE("physics") {
         CHECK(r.goldenSummary.find("the same bits at all") != std::string::npos);
     }
 
-    TEST_CASE("dem2d verify reports a planted kernel difference at its first step, grain and field") {
+    TEST_CASE("dem2d verify reports a planted kernel difference at its first step -- grain and field") {
         // the planted force changes grain 7's velocity in the step's second half kick: the first
         // field to differ, scanning grains by id and x, z, vx, ... within a grain, is vx of grain 7,
         // at the first step verified

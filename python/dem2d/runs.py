@@ -15,6 +15,14 @@ import numpy.typing as npt
 Array = npt.NDArray[np.float64]
 
 
+def write_rows(path: str, rows: list[dict[str, Any]]) -> None:
+    """A list of dicts as one CSV (columns from the first row's keys)."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
 class RunError(Exception):
     """A run directory lacks a file or a field, or a file cannot be read; the message names it."""
 

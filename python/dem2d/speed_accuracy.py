@@ -20,13 +20,12 @@ from __future__ import annotations
 from typing import Any
 
 import argparse
-import csv
 import glob
 import math
 import os
 import sys
 from .plotting import DPI, plt
-from .runs import read_toml
+from .runs import read_toml, write_rows
 
 DEFAULT = {"n_c": 50, "kn": 1e4, "precision": "double", "skin": 0.3, "sample_interval": 50}
 REFERENCE = {"n_c": 200, "kn": 1e5}
@@ -234,15 +233,9 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit("speed_accuracy: no finished points (summary.toml) under " + ", ".join(args.directories))
     rows = comparisons(points)
     os.makedirs(args.out, exist_ok=True)
-    with open(os.path.join(args.out, "points.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(points[0]))
-        w.writeheader()
-        w.writerows(points)
+    write_rows(os.path.join(args.out, "points.csv"), points)
     if rows:
-        with open(os.path.join(args.out, "errors.csv"), "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        write_rows(os.path.join(args.out, "errors.csv"), rows)
     with open(os.path.join(args.out, "tables.md"), "w") as f:
         f.write(tables(points, rows))
     plot(rows, os.path.join(args.out, "speed_accuracy.png"))

@@ -1,7 +1,8 @@
 """The time-step rows of the speed/accuracy study (issue 21) from a `dem2d sweep` of
 profiles/campaigns/time_step.toml: for each scene, friction and inertial number, every n_c's
 realization mean (over seeds) against the largest n_c's, with the combined error of the runs'
-own (blocking) errors, and the cost per t0.
+own (blocking) errors and, beside it, that of the seeds' spread (realization standard errors),
+and the cost per t0.
 
 usage: /usr/bin/python3 -m dem2d.time_step_study CAMPAIGN_DIR [--out docs/results/speed_accuracy/time_step]
 Writes rows.csv (one row per scene, f, I, n_c and observable), tables.md and time_step.png.
@@ -9,7 +10,6 @@ Writes rows.csv (one row per scene, f, I, n_c and observable), tables.md and tim
 from __future__ import annotations
 
 import argparse
-import csv
 import glob
 import math
 import os
@@ -17,7 +17,7 @@ from collections import defaultdict
 from typing import Any
 
 from .plotting import plt, save
-from .runs import read_toml
+from .runs import read_toml, write_rows
 
 # observable -> (summary key of the value, key of its error, label with unit)
 OBSERVABLES: dict[str, dict[str, tuple[str, str, str]]] = {
@@ -52,7 +52,7 @@ def load(directory: str) -> list[dict[str, Any]]:
         point: dict[str, Any] = {
             "family": family, "f": p["contact"]["friction"],
             "I": p["lees_edwards"]["inertial_number"] if family == "le" else 0.0,
-            "n_c": p["numerics"]["n_c"], "seed": p["numerics"]["seed"],
+            "n_c": p["numerics"]["n_c"], "kn": p["contact"]["kn"], "seed": p["numerics"]["seed"],
             "wall_seconds_per_t0": s.get("wall_seconds_per_t0"), "steady": s.get("steady_state"),
         }
         for name, (key, err, _) in OBSERVABLES[family].items():
@@ -88,8 +88,13 @@ def rows_of(points: list[dict[str, Any]]) -> list[dict[str, Any]]:
         ref = means[(family, f, inertial, reference_nc, name)]
         d = r["mean"] - ref["mean"]
         s = math.hypot(r["own_err"], ref["own_err"])
+        # the same difference against the seeds' spread (the rule of PROTOCOL.md section 0 for the cells)
+        s_real = math.hypot(r["realization_sem"], ref["realization_sem"])
         rows.append(dict(r, reference_n_c=reference_nc, difference=d, difference_err=s,
-                         sigmas=d / s if s > 0 else math.nan, relative=d / ref["mean"] if ref["mean"] else math.nan,
+                         sigmas=d / s if s > 0 else math.nan,
+                         difference_err_realization=s_real,
+                         sigmas_realization=d / s_real if s_real > 0 else math.nan,
+                         relative=d / ref["mean"] if ref["mean"] else math.nan,
                          bound=abs(d) + 2 * s, work_vs_n_c50=r["n_c"] / 50))
     return rows
 
@@ -102,13 +107,14 @@ def fmt(v: Any, digits: int = 4) -> str:
 
 def tables(rows: list[dict[str, Any]]) -> str:
     out = ["| scene | f | I | n_c | seeds | observable | mean ± own error | realization s.e. | "
-           "d from the largest n_c ± s | d / s | wall s per t0 |", "|" + "---|" * 11]
+           "d from the largest n_c ± s | d / s | d / s (realization) | wall s per t0 |", "|" + "---|" * 12]
     for r in rows:
         d = f"{fmt(r['difference'], 2)} ± {fmt(r['difference_err'], 2)}"
         strong = abs(r["sigmas"]) >= 2 if not math.isnan(r["sigmas"]) else False
         out.append(f"| {r['family']} | {r['f']:g} | {fmt(r['I'])} | {r['n_c']:g} | {r['seeds']} | {r['observable']} | "
                    f"{fmt(r['mean'], 4)} ± {fmt(r['own_err'], 2)} | {fmt(r['realization_sem'], 2)} | "
-                   f"{'**' + d + '**' if strong else d} | {fmt(r['sigmas'], 2)} | {fmt(r['wall_seconds_per_t0'], 3)} |")
+                   f"{'**' + d + '**' if strong else d} | {fmt(r['sigmas'], 2)} | {fmt(r['sigmas_realization'], 2)} | "
+                   f"{fmt(r['wall_seconds_per_t0'], 3)} |")
     return "\n".join(out) + "\n"
 
 
@@ -145,10 +151,7 @@ def main(argv: list[str] | None = None) -> None:
     if not rows:
         raise SystemExit(f"{a.campaign}: no finished points")
     os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "rows.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(os.path.join(a.out, "rows.csv"), rows)
     with open(os.path.join(a.out, "tables.md"), "w") as f:
         f.write(tables(rows))
     plot(rows, os.path.join(a.out, "time_step.png"))
