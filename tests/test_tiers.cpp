@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "run_fixtures.hpp"
@@ -43,22 +44,23 @@ Measured runTier(const std::string& tier) {
 TEST_SUITE("slow") {
     TEST_CASE("the fast and default tiers stay inside their stated budgets against the reference tier") {
         const Measured reference = runTier("reference");
-        // the budgets of docs/speed_accuracy.md's tier table at I = 0.01, f = 0.4 (bounds |d| + 2 s)
-        struct Budget {
-            const char* tier;
-            double mu, phi;
-        };
-        for (const Budget& b : {Budget{"fast", 0.011, 0.0023}, Budget{"default", 0.0079, 0.0015}}) {
-            const std::string tier = b.tier;
+        // each tier's [budget] (profiles/tiers/<tier>.toml: the bounds |d| + 2 s of docs/speed_accuracy.md,
+        // the largest over I = 0.1 and 0.01, f = 0.4 and 0, written by python -m dem2d.tier_budgets)
+        const std::filesystem::path tiers = std::filesystem::path(DEM2D_SOURCE_DIR) / "profiles" / "tiers";
+        for (const std::string tier : {"fast", "default"}) {
             CAPTURE(tier);
+            const std::map<std::string, double> budget = tierBudget(tiers / (tier + ".toml"));
+            REQUIRE(budget.count("mu") == 1);
+            REQUIRE(budget.count("packing_fraction") == 1);
+            const double muBudget = budget.at("mu"), phiBudget = budget.at("packing_fraction");
             const Measured m = runTier(tier);
             CAPTURE(m.mu);
             CAPTURE(reference.mu);
             CAPTURE(m.phi);
             CAPTURE(reference.phi);
             // the budget plus 3 combined standard errors of these short runs
-            CHECK(std::abs(m.mu - reference.mu) < b.mu + 3 * std::hypot(m.muError, reference.muError));
-            CHECK(std::abs(m.phi - reference.phi) < b.phi + 3 * std::hypot(m.phiError, reference.phiError));
+            CHECK(std::abs(m.mu - reference.mu) < muBudget + 3 * std::hypot(m.muError, reference.muError));
+            CHECK(std::abs(m.phi - reference.phi) < phiBudget + 3 * std::hypot(m.phiError, reference.phiError));
         }
     }
 }
