@@ -66,7 +66,7 @@ StepSettings stepFor(const ContactKernel& kernel, const ContactParams& contact) 
 void stepBenchmark(benchmark::State& state, const ContactKernel* kernel, std::size_t n, int threads) {
     omp_set_num_threads(threads);
     const bench::Packing& packing = bench::packings().get(n, kernel->friction);
-    const ContactParams contact = deriveContactParams(bench::benchContact(kernel->friction), 1.0);
+    const ContactParams contact = deriveContactParams(bench::benchContact(kernel->friction, kernel->law), 1.0);
     ParticleStore store = packing.store;
     const double gammadot = 0.0886;
     for (std::size_t k = 0; k < store.size(); ++k) store.vx[k] = gammadot * (store.z[k] - 0.5 * packing.box.lz);
@@ -87,7 +87,9 @@ void cellBenchmark(benchmark::State& state, const ContactKernel* kernel, int thr
         return std::pair{buildShearCell(profile, random), profile};
     }();
     const auto& [scene, profile] = prepared;
-    const ContactParams contact = deriveContactParams(profile.contact, 1.0);
+    ContactSettings settings = profile.contact;
+    if (kernel->law == ContactLaw::Hertz) settings = bench::benchContact(kernel->friction, ContactLaw::Hertz);
+    const ContactParams contact = deriveContactParams(settings, 1.0);
     if ((kernel->friction == Friction::Coulomb) != (contact.friction > 0)) {
         state.SkipWithError("friction axis does not match the cell");
         return;
@@ -155,7 +157,7 @@ void stagesBenchmark(benchmark::State& state, StageScene scene) {
 void pairsBenchmark(benchmark::State& state, const ContactKernel* kernel, std::size_t n) {
     omp_set_num_threads(1);
     const bench::Packing& packing = bench::packings().get(n, kernel->friction);
-    const ContactParams contact = deriveContactParams(bench::benchContact(kernel->friction), 1.0);
+    const ContactParams contact = deriveContactParams(bench::benchContact(kernel->friction, kernel->law), 1.0);
     Simulation sim(packing.store, packing.box, contact, stepFor(*kernel, contact));
     ParticleStore store = sim.store();
     PairList pairs = sim.neighborList().pairs();

@@ -18,9 +18,16 @@ struct Packing {
     PeriodicBox box;
 };
 
-inline ContactSettings benchContact(Friction friction) {
+// The default law; Hertz with the k_n whose stiffness at the unit force equals the default Hooke k_n
+// (1.5 k_n sqrt(delta_1 / 4) = k_n,Hooke, i.e. k_n = (k_n,Hooke / (0.75 2^(1/3)))^(3/2)), so that the
+// Hooke-prepared packings carry Hertz contacts of about the same overlaps and count.
+inline ContactSettings benchContact(Friction friction, ContactLaw law = ContactLaw::Hooke) {
     ContactSettings c = loadProfileFromString("", "bench").contact;
     if (friction == Friction::Off) c.friction = 0;
+    if (law == ContactLaw::Hertz) {
+        c.law = law;
+        c.kn = std::pow(c.kn / (0.75 * std::cbrt(2.0)), 1.5);
+    }
     return c;
 }
 

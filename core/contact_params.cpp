@@ -48,6 +48,21 @@ double dampingRatioForRestitution(double restitution) {
     return 0.5 * (lo + hi);
 }
 
+// The Hertz law linearised at the unit force (reduced: P_w d = 1) of an equal-disk pair of diameter 1:
+// the overlap delta_1 where k_n sqrt(R delta_1) delta_1 = 1, and the factor sqrt(R delta_1) there.
+struct HertzScale {
+    double overlap, factor;
+};
+HertzScale hertzAtUnitForce(double kn) {
+    const double rEff = 0.25;
+    const double overlap = std::cbrt(1 / (kn * kn * rEff));  // (1 / (k_n sqrt(R)))^(2/3)
+    return {overlap, std::sqrt(rEff * overlap)};
+}
+
+double stiffnessScale(const ContactSettings& s) {
+    return s.law == ContactLaw::Hertz ? 1.5 * s.kn * hertzAtUnitForce(s.kn).factor : s.kn;
+}
+
 ContactParams deriveContactParams(const ContactSettings& s, double grainMass) {
     if (!(s.kn > 0)) throw std::invalid_argument("k_n must be positive");
     if (!(s.ktOverKn >= 0)) throw std::invalid_argument("k_t / k_n must be non-negative");
@@ -56,17 +71,24 @@ ContactParams deriveContactParams(const ContactSettings& s, double grainMass) {
     if (!(grainMass > 0)) throw std::invalid_argument("grain mass must be positive");
 
     ContactParams p;
+    p.law = s.law;
     p.kn = s.kn;
     p.kt = s.ktOverKn * s.kn;
     p.invKt = p.kt > 0 ? 1 / p.kt : 0;
     p.friction = s.friction;
     p.zeta = dampingRatioForRestitution(s.restitution);
-    p.dampingPrefactor = 2 * p.zeta * std::sqrt(s.kn);
     p.tangentialDampingRatio = s.tangentialDampingRatio;
+    // Hertz: the law's stiffness and its dashpot are k_n and eta_n times sqrt(R delta); at the unit
+    // force that factor is hertz.factor, and the slope of the force 1.5 times the secant
+    const HertzScale hertz = hertzAtUnitForce(s.kn);
+    p.stiffnessScale = stiffnessScale(s);
+    // eta_n = dampingPrefactor sqrt(m_eff) gives the damping ratio zeta to a law of stiffness
+    // stiffnessScale; Hertz multiplies it by sqrt(R delta) again, so it is divided out here
+    p.dampingPrefactor = 2 * p.zeta * std::sqrt(p.stiffnessScale) / (s.law == ContactLaw::Hertz ? hertz.factor : 1.0);
 
     // free-free pair of equal masses
     const double mEff = grainMass / 2;
-    const double omega0 = std::sqrt(s.kn / mEff);
+    const double omega0 = std::sqrt(p.stiffnessScale / mEff);
     p.collisionTime = clampedCollision(p.zeta).overlapTime / omega0;
     p.dampedHalfPeriod = p.zeta < 1 ? std::numbers::pi / (omega0 * std::sqrt(1 - p.zeta * p.zeta))
                                     : std::numeric_limits<double>::infinity();
@@ -78,7 +100,8 @@ ContactParams deriveContactParams(const ContactSettings& s, double grainMass) {
     auto centralDifferenceLimit = [](double omega, double z) { return 2 / omega / (std::sqrt(1 + z * z) + z); };
     double critical = centralDifferenceLimit(omega0, p.zeta);
     if (s.friction > 0 && p.kt > 0) {
-        const double omegaT = std::sqrt(p.kt * 6 / grainMass);
+        const double ktScale = s.law == ContactLaw::Hertz ? 1.5 * p.kt * hertz.factor : p.kt;  // as k_n's
+        const double omegaT = std::sqrt(ktScale * 6 / grainMass);
         const double zetaT = p.zeta * s.tangentialDampingRatio * (p.kn / p.kt) * (omegaT / omega0);
         critical = std::min(critical, centralDifferenceLimit(omegaT, zetaT));
     }

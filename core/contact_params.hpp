@@ -1,12 +1,19 @@
-// Parameters of the linear spring-dashpot contact law with Coulomb friction, and the derived
-// damping ratio, collision time and time step (PHYSICS.md section 3).
+// Parameters of the contact laws (linear Hooke, or Hertz-Mindlin as LAMMPS's gran/hertz/history)
+// with Coulomb friction, and the derived damping ratio, collision time and time step (PHYSICS.md
+// section 3; the Hertz convention in docs/contact_laws.md).
 #pragma once
 
 namespace dem2d {
 
+// Hooke:  F_n = k_n delta - eta_n v_n, F_t = -k_t xi - eta_t v_t.
+// Hertz:  both multiplied by sqrt(R_eff delta), R_eff = R_i R_j / (R_i + R_j) (LAMMPS's
+//         gran/hertz/history; in 2D the disks are given the sphere-like factor, as LAMMPS does).
+enum class ContactLaw { Hooke, Hertz };
+
 // What a user sets (profile section [contact]); all values reduced by d, m, P_w.
 struct ContactSettings {
-    double kn = 0;                      // normal stiffness (reduced, P_w)
+    ContactLaw law = ContactLaw::Hooke;
+    double kn = 0;                      // normal stiffness (reduced: P_w for Hooke, P_w / d^(1/2) for Hertz)
     double ktOverKn = 0;                // k_t / k_n
     double restitution = 0;             // binary-collision restitution coefficient e, in (0, 1]
     double friction = 0;                // Coulomb coefficient f >= 0
@@ -29,7 +36,13 @@ double dampingRatioForRestitution(double restitution);
 
 // Everything the kernels need, derived once from ContactSettings.
 struct ContactParams {
+    ContactLaw law = ContactLaw::Hooke;
     double kn = 0, kt = 0;
+    // The stiffness of the law at the unit force P_w d (reduced, P_w): k_n for Hooke; for Hertz the
+    // slope dF_n/d(delta) = 1.5 k_n sqrt(R delta_1) of an equal-disk pair (R_eff = d/4) at the
+    // overlap delta_1 where F_n = 1. Everything timed by the law (t_c, the damping ratio, the critical
+    // step, the servo's stiffness scale) is that of a Hooke law of this stiffness.
+    double stiffnessScale = 0;
     double invKt = 0;                   // 1 / kt (0 without a tangential spring): the law multiplies
     double friction = 0;
     double zeta = 0;                    // damping ratio
@@ -43,6 +56,9 @@ struct ContactParams {
 // grainMass: mass of a free grain (reduced, m). Throws std::invalid_argument on
 // values outside the law's domain.
 ContactParams deriveContactParams(const ContactSettings& settings, double grainMass);
+
+// ContactParams::stiffnessScale of these settings (k_n for Hooke, Hertz's slope at the unit force).
+double stiffnessScale(const ContactSettings& settings);
 
 // Time step dt = collisionTime / n_c.
 double timeStep(const ContactParams& params, double collisionsSteps);

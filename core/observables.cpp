@@ -25,7 +25,14 @@ double elasticEnergy(const ParticleStore& s, const PairList& pairs, const Period
         double dx = s.x[i] - s.x[j], dz = s.z[i] - s.z[j];
         box.minimumImage(dx, dz);
         const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dz * dz);
-        if (delta > 0) e += 0.5 * params.kn * delta * delta + 0.5 * params.kt * pairs.xi[p] * pairs.xi[p];
+        if (!(delta > 0)) continue;
+        if (params.law == ContactLaw::Hertz) {
+            // V_n = (2/5) k_n sqrt(R_eff) delta^(5/2); the tangential spring's stiffness k_t sqrt(R_eff delta)
+            const double factor = std::sqrt(s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]) * delta);
+            e += 0.4 * params.kn * factor * delta * delta + 0.5 * params.kt * factor * pairs.xi[p] * pairs.xi[p];
+        } else {
+            e += 0.5 * params.kn * delta * delta + 0.5 * params.kt * pairs.xi[p] * pairs.xi[p];
+        }
     }
     return e;
 }

@@ -145,15 +145,17 @@ int listKernels() {
                    dem2d::runsHere(k) ? "yes" : "no");
     fmt::print("\nkernel = \"simd\" picks the fastest variant on this CPU, measured at start-up (ns per listed "
                "pair, one sweep of a synthetic 8192-grain packing, best of 15):\n");
-    for (const auto friction : {dem2d::Friction::Coulomb, dem2d::Friction::Off})
-        for (const auto precision : {dem2d::Precision::Double, dem2d::Precision::Mixed, dem2d::Precision::Float}) {
-            const auto timings = dem2d::timeSimdKernels(friction, precision);
-            const auto& chosen = dem2d::fastestSimdKernel(friction, precision);
-            std::string line;
-            for (const auto& t : timings) line += fmt::format("  {} {:.2f}", t.kernel->name, t.nsPerPair);
-            fmt::print("{:5} {:6}{}  -> {}\n", friction == dem2d::Friction::Coulomb ? "f > 0" : "f = 0",
-                       dem2d::precisionName(precision), line, chosen.name);
-        }
+    for (const auto law : {dem2d::ContactLaw::Hooke, dem2d::ContactLaw::Hertz})
+        for (const auto friction : {dem2d::Friction::Coulomb, dem2d::Friction::Off})
+            for (const auto precision : {dem2d::Precision::Double, dem2d::Precision::Mixed, dem2d::Precision::Float}) {
+                const auto timings = dem2d::timeSimdKernels(law, friction, precision);
+                const auto& chosen = dem2d::fastestSimdKernel(law, friction, precision);
+                std::string line;
+                for (const auto& t : timings) line += fmt::format("  {} {:.2f}", t.kernel->name, t.nsPerPair);
+                fmt::print("{:5} {:5} {:6}{}  -> {}\n", law == dem2d::ContactLaw::Hertz ? "hertz" : "hooke",
+                           friction == dem2d::Friction::Coulomb ? "f > 0" : "f = 0", dem2d::precisionName(precision),
+                           line, chosen.name);
+            }
     return 0;
 }
 

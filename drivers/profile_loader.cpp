@@ -291,12 +291,13 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     try {
         const Precision precision = precisionByName(n.precision);
         if (n.kernel == "reference" || n.kernel == "simd") {
-            selectKernel(backendByName(n.kernel), c.friction > 0 ? Friction::Coulomb : Friction::Off, precision);
+            selectKernel(backendByName(n.kernel), c.friction > 0 ? Friction::Coulomb : Friction::Off, precision, c.law);
         } else {
             const ContactKernel& k = kernelByName(n.kernel);
             b.require(runsHere(k), "numerics.kernel", "this CPU cannot run it");
             b.require((k.friction == Friction::Coulomb) == (c.friction > 0), "numerics.kernel",
                       "its friction axis does not match contact.friction");
+            b.require(k.law == c.law, "numerics.kernel", "its law does not match contact.law");
             b.require(k.precision == precision, "numerics.kernel",
                       "its precision is " + std::string(precisionName(k.precision)) + " but numerics.precision is " +
                           n.precision);

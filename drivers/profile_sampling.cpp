@@ -9,7 +9,7 @@ namespace dem2d {
 
 namespace {
 
-template <Friction friction>
+template <ContactLaw law, Friction friction>
 void sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) {
     const ParticleStore& s = sim.store();
     const PairList& pairs = sim.neighborList().pairs();
@@ -19,7 +19,7 @@ void sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) 
         const PairState<double> pair = gatherPair(s, box, i, j);
         // dt = 0: the spring already holds this step's update (and its Coulomb cap)
         double xi = pairs.xi[p];
-        const PairForce<double> f = hookeContact<friction>(sim.contact(), pair, xi, 0.0);
+        const PairForce<double> f = pairContact<law, friction>(sim.contact(), pair, xi, 0.0);
         if (f.overlap <= 0) continue;
         ContactSample c{pair.dx, pair.dz, f.fx, f.fz, s.z[i], s.z[j]};
         c.freeI = s.kind[i] == GrainKind::Free;
@@ -39,8 +39,13 @@ void sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) 
 
 void sampleContacts(const Simulation& sim, std::vector<ContactSample>& out) {
     out.clear();
-    if (sim.kernel().friction == Friction::Coulomb) sampleContactsWith<Friction::Coulomb>(sim, out);
-    else sampleContactsWith<Friction::Off>(sim, out);
+    const bool coulomb = sim.kernel().friction == Friction::Coulomb;
+    if (sim.kernel().law == ContactLaw::Hertz)
+        coulomb ? sampleContactsWith<ContactLaw::Hertz, Friction::Coulomb>(sim, out)
+                : sampleContactsWith<ContactLaw::Hertz, Friction::Off>(sim, out);
+    else
+        coulomb ? sampleContactsWith<ContactLaw::Hooke, Friction::Coulomb>(sim, out)
+                : sampleContactsWith<ContactLaw::Hooke, Friction::Off>(sim, out);
 }
 
 void sampleBodyForces(const Simulation& sim, std::vector<BodyForceSample>& out) {

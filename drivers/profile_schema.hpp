@@ -35,6 +35,7 @@ struct FieldSpec {
 
 // The names of an enumerated setting, in the order of its values.
 constexpr std::array<std::string_view, 2> enumNames(ShearDrive) { return {"velocity", "stress"}; }
+constexpr std::array<std::string_view, 2> enumNames(ContactLaw) { return {"hooke", "hertz"}; }
 
 template <class V>
 void visitSceneKeys(V& v, PackingSceneSettings& s) {
@@ -65,7 +66,9 @@ void visitPreparationKeys(V& v, PreparationSettings& s) {
 template <class V>
 void visitContactKeys(V& v, ContactSettings& c) {
     v.section("contact");
-    v(c.kn, 1e4, {"kn", "(0, inf)", "P_w", "normal stiffness; the rigid limit needs kn > 1e3"});
+    v(c.law, ContactLaw::Hooke, {"law", "", "", "hooke: F_n = kn delta - eta_n v_n; hertz: that times sqrt(R_eff delta), "
+                                                "and F_t likewise (LAMMPS gran/hertz/history; docs/contact_laws.md)"});
+    v(c.kn, 1e4, {"kn", "(0, inf)", "P_w (hertz: P_w d^-1/2)", "normal stiffness; the rigid limit needs kn > 1e3"});
     v(c.ktOverKn, 0.5, {"kt_over_kn", "[0, inf)", "1", "tangential / normal stiffness"});
     v(c.restitution, 0.9, {"restitution", "(0, 1]", "1", "binary-collision restitution coefficient e"});
     v(c.friction, 0.4, {"friction", "[0, inf)", "1", "Coulomb friction coefficient f (0: frictionless, no rotation)"});

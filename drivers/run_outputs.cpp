@@ -100,7 +100,9 @@ toml::table trendTable(const Measurements& m, std::size_t blocks) {
 toml::table contactTable(const ContactParams& c, double grainMass) {
     const double pairMass = 0.5 * grainMass;  // m_eff of two free grains
     toml::table law;
-    law.insert("kn_Pw", c.kn);
+    law.insert("law", c.law == ContactLaw::Hertz ? "hertz" : "hooke");
+    law.insert("kn_Pw", c.kn);  // Hertz: P_w / d^(1/2), the number LAMMPS's gran/hertz/history takes
+    law.insert("stiffness_scale_Pw", c.stiffnessScale);  // dF_n/d(delta) at the unit force (Hooke: k_n)
     law.insert("kt_Pw", c.kt);
     law.insert("friction", c.friction);
     law.insert("damping_ratio", c.zeta);

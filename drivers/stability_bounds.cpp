@@ -9,7 +9,14 @@ namespace dem2d {
 
 std::vector<std::string> stabilityWarnings(const RunProfile& p) {
     std::vector<std::string> warnings;
-    const double stiffness = p.contact.kn / p.scene.pressure;
+    // the map was drawn for Hooke; a Hertz law is judged by its stiffness at the unit force
+    const bool hertz = p.contact.law == ContactLaw::Hertz;
+    if (hertz)
+        warnings.push_back(fmt::format("contact.law = hertz: the stability map was drawn for the Hooke law; its bounds "
+                                       "are applied to Hertz's stiffness at the unit force, {:.4g} P_w "
+                                       "(docs/contact_laws.md)",
+                                       stiffnessScale(p.contact)));
+    const double stiffness = stiffnessScale(p.contact) / p.scene.pressure;
     const SceneType* type = findSceneType(p.scene.type);
     const bool leesEdwards = type && type->sheared;
     const double inertial = p.leesEdwards.inertialNumber;

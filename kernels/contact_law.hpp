@@ -1,4 +1,5 @@
-// The contact law of PHYSICS.md section 3, written once for any value type (double or a SIMD batch).
+// The contact laws of PHYSICS.md section 3 (Hooke) and docs/contact_laws.md (Hertz), written once for
+// any value type (double or a SIMD batch).
 #pragma once
 
 #include <cmath>
@@ -104,7 +105,10 @@ inline ContactGeometry<T> contactGeometry(const PairState<T>& s) {
 // Contact point: the middle of the overlap, at lever arms R_i - delta/2 and
 // R_j - delta/2 that add up to the centre distance, so that torques conserve
 // angular momentum exactly.
-template <Friction friction, class T>
+// Hertz (as LAMMPS's gran/hertz/history): spring and dashpot, normal and tangential, times
+// sqrt(R_eff delta); the Coulomb cap and the spring's rescaling act on the scaled force. For Hooke
+// the factor is not formed at all (if constexpr): Hooke's arithmetic is what it was before Hertz.
+template <ContactLaw law, Friction friction, class T>
 inline PairForce<T> contactForce(const ContactParams& p, const PairState<T>& s, const ContactGeometry<T>& g, T& xi,
                                  double dt) {
     using std::abs;
@@ -117,7 +121,14 @@ inline PairForce<T> contactForce(const ContactParams& p, const PairState<T>& s, 
     const T vn = s.dvx * nx + s.dvz * nz;  // > 0 when separating
 
     // normal force: spring + dashpot, clamped at zero (no attraction)
-    const T fn = select(touching, max(T(p.kn) * delta - eta * vn, zero), zero);
+    T fn;
+    [[maybe_unused]] T hertz;  // sqrt(R_eff delta); 1 where not touching, so that it can divide
+    if constexpr (law == ContactLaw::Hertz) {
+        hertz = select(touching, sqrt(s.ri * s.rj / (s.ri + s.rj) * delta), T(1.0));
+        fn = select(touching, max(hertz * (T(p.kn) * delta - eta * vn), zero), zero);
+    } else {
+        fn = select(touching, max(T(p.kn) * delta - eta * vn, zero), zero);
+    }
 
     PairForce<T> out{fn * nx, fn * nz, zero, zero, delta};
     if constexpr (friction == Friction::Coulomb) {
@@ -127,13 +138,21 @@ inline PairForce<T> contactForce(const ContactParams& p, const PairState<T>& s, 
         const T vt = s.dvz * nx - s.dvx * nz - (ai * s.omegai + aj * s.omegaj);
         const T etaT = T(p.tangentialDampingRatio) * eta;
         const T xiTrial = xi + vt * T(dt);
-        const T ftTrial = -T(p.kt) * xiTrial - etaT * vt;
+        T ftTrial;
+        if constexpr (law == ContactLaw::Hertz)
+            ftTrial = -hertz * (T(p.kt) * xiTrial + etaT * vt);
+        else
+            ftTrial = -T(p.kt) * xiTrial - etaT * vt;
         // Coulomb: cap |F_t| at f F_n and rescale the spring to match (Cundall & Strack)
         const T limit = T(p.friction) * fn;
         const auto slips = abs(ftTrial) > limit;
         const T ftCapped = select(ftTrial < zero, -limit, limit);
         const T ft = select(touching, select(slips, ftCapped, ftTrial), zero);
-        const T xiSlid = -(ftCapped + etaT * vt) * T(p.invKt);
+        T xiSlid;
+        if constexpr (law == ContactLaw::Hertz)
+            xiSlid = -(ftCapped / hertz + etaT * vt) * T(p.invKt);
+        else
+            xiSlid = -(ftCapped + etaT * vt) * T(p.invKt);
         xi = select(touching, select(slips, xiSlid, xiTrial), zero);
         out.fx = out.fx - ft * nz;
         out.fz = out.fz + ft * nx;
@@ -146,9 +165,9 @@ inline PairForce<T> contactForce(const ContactParams& p, const PairState<T>& s, 
 }
 
 // One evaluation of the whole law (geometry, then forces) in the precision of T.
-template <Friction friction, class T>
-inline PairForce<T> hookeContact(const ContactParams& p, const PairState<T>& s, T& xi, double dt) {
-    return contactForce<friction>(p, s, contactGeometry(s), xi, dt);
+template <ContactLaw law, Friction friction, class T>
+inline PairForce<T> pairContact(const ContactParams& p, const PairState<T>& s, T& xi, double dt) {
+    return contactForce<law, friction>(p, s, contactGeometry(s), xi, dt);
 }
 
 }  // namespace DEM2D_KERNEL_ARCH

@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <tuple>
 
 #include "core/neighbor_list.hpp"
 #include "core/random.hpp"
@@ -26,7 +27,7 @@ struct SyntheticPacking {
     ContactParams params;
 };
 
-SyntheticPacking makePacking(Friction friction) {
+SyntheticPacking makePacking(ContactLaw contactLaw, Friction friction) {
     SyntheticPacking p;
     Random random(2024);
     for (int row = 0; row < 64; ++row)
@@ -46,6 +47,7 @@ SyntheticPacking makePacking(Friction friction) {
         p.store.z[k] += random.uniform(-0.1, 0.1);
     }
     ContactSettings law;
+    law.law = contactLaw;
     law.kn = 1e4;
     law.ktOverKn = 0.5;
     law.restitution = 0.9;
@@ -68,13 +70,14 @@ double sweep(const ContactKernel& k, SyntheticPacking& p, const std::vector<doub
 
 }  // namespace
 
-std::vector<KernelTiming> timeSimdKernels(Friction friction, Precision precision) {
+std::vector<KernelTiming> timeSimdKernels(ContactLaw law, Friction friction, Precision precision) {
     std::vector<KernelTiming> timings;
     for (const ContactKernel& k : contactKernels())
-        if (k.backend == Backend::Simd && k.friction == friction && k.precision == precision && runsHere(k))
+        if (k.backend == Backend::Simd && k.law == law && k.friction == friction && k.precision == precision &&
+            runsHere(k))
             timings.push_back({&k, std::numeric_limits<double>::infinity()});
     if (timings.empty()) return timings;
-    SyntheticPacking packing = makePacking(friction);
+    SyntheticPacking packing = makePacking(law, friction);
     const std::vector<double> springs(packing.list.pairs().xi.begin(), packing.list.pairs().xi.end());
     const double pairs = static_cast<double>(packing.list.pairs().size());
     for (int round = 0; round < 15; ++round)
@@ -82,13 +85,13 @@ std::vector<KernelTiming> timeSimdKernels(Friction friction, Precision precision
     return timings;
 }
 
-const ContactKernel& fastestSimdKernel(Friction friction, Precision precision) {
+const ContactKernel& fastestSimdKernel(ContactLaw law, Friction friction, Precision precision) {
     static std::mutex mutex;
-    static std::map<std::pair<Friction, Precision>, const ContactKernel*> chosen;
+    static std::map<std::tuple<ContactLaw, Friction, Precision>, const ContactKernel*> chosen;
     const std::lock_guard<std::mutex> lock(mutex);
-    const ContactKernel*& choice = chosen[{friction, precision}];
+    const ContactKernel*& choice = chosen[{law, friction, precision}];
     if (!choice) {
-        const std::vector<KernelTiming> timings = timeSimdKernels(friction, precision);
+        const std::vector<KernelTiming> timings = timeSimdKernels(law, friction, precision);
         if (timings.empty())
             throw std::invalid_argument("no SIMD kernel runs on this CPU (needs AVX2 or AVX-512): use kernel = \"reference\"");
         choice = std::min_element(timings.begin(), timings.end(), [](const KernelTiming& a, const KernelTiming& b) {

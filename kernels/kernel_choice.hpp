@@ -17,9 +17,9 @@ struct KernelTiming {
 // Times every SIMD variant of these axes that runs here on a fixed synthetic packing (8192
 // grains on a jittered lattice, ~40 % of listed pairs touching, moved since the list was built),
 // interleaved, best of 15 rounds (a sweep's time varies by 10-20 % on a shared host). ~30 ms.
-std::vector<KernelTiming> timeSimdKernels(Friction friction, Precision precision);
+std::vector<KernelTiming> timeSimdKernels(ContactLaw law, Friction friction, Precision precision);
 
 // The fastest of them, measured once per process and then remembered.
-const ContactKernel& fastestSimdKernel(Friction friction, Precision precision);
+const ContactKernel& fastestSimdKernel(ContactLaw law, Friction friction, Precision precision);
 
 }  // namespace dem2d

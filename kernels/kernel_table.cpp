@@ -1,7 +1,9 @@
 // Kernel variant table (no self-registration: every variant is listed here) and run-time selection.
 #include "kernel_table.hpp"
 
-#include <array>
+#include <deque>
+#include <type_traits>
+#include <vector>
 #include <stdexcept>
 #include <string>
 
@@ -14,57 +16,59 @@
 namespace dem2d {
 
 // explicit instantiations live in simd_kernel_avx2.cpp and simd_kernel_avx512.cpp
-extern template struct SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Double>;
-extern template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Double>;
-extern template struct SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Mixed>;
-extern template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Mixed>;
-extern template struct SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Float>;
-extern template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Float>;
-extern template struct SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Double>;
-extern template struct SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Double>;
-extern template struct SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Mixed>;
-extern template struct SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Mixed>;
-extern template struct SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Float>;
-extern template struct SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Float>;
+#define DEM2D_DECLARE(Arch, law, friction, precision) extern template struct SimdContactKernel<Arch, law, friction, precision>;
+DEM2D_SIMD_VARIANTS(DEM2D_DECLARE, xsimd::avx2)
+DEM2D_SIMD_VARIANTS(DEM2D_DECLARE, xsimd::avx512f)
+#undef DEM2D_DECLARE
 
 namespace {
 
-// Double-precision SIMD names carry no suffix (they are the default and keep the benchmark
-// history); the mixed and float variants end in ".mixed" and ".float".
-const std::array<ContactKernel, 14> c_kernels{{
-    {"hooke.frictionless.reference", Friction::Off, Backend::Reference, SimdArch::None, Precision::Double,
-     &referenceContactForces<Friction::Off>},
-    {"hooke.coulomb.reference", Friction::Coulomb, Backend::Reference, SimdArch::None, Precision::Double,
-     &referenceContactForces<Friction::Coulomb>},
-    {"hooke.frictionless.simd-avx2", Friction::Off, Backend::Simd, SimdArch::Avx2, Precision::Double,
-     &SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Double>::compute},
-    {"hooke.coulomb.simd-avx2", Friction::Coulomb, Backend::Simd, SimdArch::Avx2, Precision::Double,
-     &SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Double>::compute},
-    {"hooke.frictionless.simd-avx2.mixed", Friction::Off, Backend::Simd, SimdArch::Avx2, Precision::Mixed,
-     &SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Mixed>::compute},
-    {"hooke.coulomb.simd-avx2.mixed", Friction::Coulomb, Backend::Simd, SimdArch::Avx2, Precision::Mixed,
-     &SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Mixed>::compute},
-    {"hooke.frictionless.simd-avx2.float", Friction::Off, Backend::Simd, SimdArch::Avx2, Precision::Float,
-     &SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Float>::compute},
-    {"hooke.coulomb.simd-avx2.float", Friction::Coulomb, Backend::Simd, SimdArch::Avx2, Precision::Float,
-     &SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Float>::compute},
-    {"hooke.frictionless.simd-avx512", Friction::Off, Backend::Simd, SimdArch::Avx512, Precision::Double,
-     &SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Double>::compute},
-    {"hooke.coulomb.simd-avx512", Friction::Coulomb, Backend::Simd, SimdArch::Avx512, Precision::Double,
-     &SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Double>::compute},
-    {"hooke.frictionless.simd-avx512.mixed", Friction::Off, Backend::Simd, SimdArch::Avx512, Precision::Mixed,
-     &SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Mixed>::compute},
-    {"hooke.coulomb.simd-avx512.mixed", Friction::Coulomb, Backend::Simd, SimdArch::Avx512, Precision::Mixed,
-     &SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Mixed>::compute},
-    {"hooke.frictionless.simd-avx512.float", Friction::Off, Backend::Simd, SimdArch::Avx512, Precision::Float,
-     &SimdContactKernel<xsimd::avx512f, Friction::Off, Precision::Float>::compute},
-    {"hooke.coulomb.simd-avx512.float", Friction::Coulomb, Backend::Simd, SimdArch::Avx512, Precision::Float,
-     &SimdContactKernel<xsimd::avx512f, Friction::Coulomb, Precision::Float>::compute},
-}};
+template <class Arch>
+constexpr SimdArch c_archOf = std::is_same_v<Arch, xsimd::avx2> ? SimdArch::Avx2 : SimdArch::Avx512;
+
+// "<law>.<friction>.<backend>[.<precision>]": double-precision SIMD names carry no suffix (they are
+// the default and keep the benchmark history); the mixed and float variants end in ".mixed" and ".float".
+std::string variantName(ContactLaw law, Friction friction, SimdArch arch, Precision precision) {
+    std::string name = law == ContactLaw::Hertz ? "hertz" : "hooke";
+    name += friction == Friction::Coulomb ? ".coulomb" : ".frictionless";
+    name += arch == SimdArch::None ? ".reference" : arch == SimdArch::Avx2 ? ".simd-avx2" : ".simd-avx512";
+    if (precision != Precision::Double) name.append(".").append(precisionName(precision));  // (GCC 12: -Wrestrict on "." + string)
+    return name;
+}
+
+// Every variant built into this program, in one list: DEM2D_REFERENCE_VARIANTS, then each
+// architecture's DEM2D_SIMD_VARIANTS. The names live as long as the table.
+struct KernelTable {
+    std::deque<std::string> names;
+    std::vector<ContactKernel> kernels;
+
+    void add(ContactLaw law, Friction friction, Backend backend, SimdArch arch, Precision precision,
+             ContactForceFunction compute) {
+        names.push_back(variantName(law, friction, arch, precision));
+        kernels.push_back({names.back(), law, friction, backend, arch, precision, compute});
+    }
+
+    KernelTable() {
+#define DEM2D_ADD_REFERENCE(law, friction) \
+    add(law, friction, Backend::Reference, SimdArch::None, Precision::Double, &referenceContactForces<law, friction>);
+        DEM2D_REFERENCE_VARIANTS(DEM2D_ADD_REFERENCE)
+#undef DEM2D_ADD_REFERENCE
+#define DEM2D_ADD(Arch, law, friction, precision) \
+    add(law, friction, Backend::Simd, c_archOf<Arch>, precision, &SimdContactKernel<Arch, law, friction, precision>::compute);
+        DEM2D_SIMD_VARIANTS(DEM2D_ADD, xsimd::avx2)
+        DEM2D_SIMD_VARIANTS(DEM2D_ADD, xsimd::avx512f)
+#undef DEM2D_ADD
+    }
+};
+
+const std::vector<ContactKernel>& table() {
+    static const KernelTable t;
+    return t.kernels;
+}
 
 }  // namespace
 
-std::span<const ContactKernel> contactKernels() { return c_kernels; }
+std::span<const ContactKernel> contactKernels() { return table(); }
 
 bool runsHere(const ContactKernel& kernel) {
     // every instruction-set flag its translation unit is compiled with (kernels/CMakeLists.txt)
@@ -79,21 +83,22 @@ bool runsHere(const ContactKernel& kernel) {
     return false;
 }
 
-const ContactKernel& selectKernel(Backend backend, Friction friction, Precision precision) {
+const ContactKernel& selectKernel(Backend backend, Friction friction, Precision precision, ContactLaw law) {
     if (backend == Backend::Reference && precision != Precision::Double)
         throw std::invalid_argument("the reference kernel is double precision only: use kernel = \"simd\" for "
                                     "precision = \"" + std::string(precisionName(precision)) + "\"");
-    if (backend == Backend::Simd) return fastestSimdKernel(friction, precision);
+    if (backend == Backend::Simd) return fastestSimdKernel(law, friction, precision);
     const ContactKernel* best = nullptr;
-    for (const auto& k : c_kernels)
-        if (k.backend == backend && k.friction == friction && k.precision == precision && runsHere(k)) best = &k;
+    for (const auto& k : table())
+        if (k.backend == backend && k.law == law && k.friction == friction && k.precision == precision && runsHere(k))
+            best = &k;
     if (!best) throw std::invalid_argument("no contact kernel built for the requested backend and friction");
     return *best;
 }
 
 const ContactKernel& kernelByName(std::string_view name) {
     std::string names;
-    for (const auto& k : c_kernels) {
+    for (const auto& k : table()) {
         if (k.name == name) return k;
         names += std::string(names.empty() ? "" : ", ") + std::string(k.name);
     }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "core/contact_params.hpp"
@@ -18,7 +19,8 @@ using ContactForceFunction = void (*)(const ContactParams&, ParticleStore&, Pair
                                       PairRange, ForceDiagnostics&);
 
 struct ContactKernel {
-    std::string_view name;  // e.g. "hooke.coulomb.simd-avx512"
+    std::string_view name;  // e.g. "hooke.coulomb.simd-avx512", "hertz.frictionless.reference"
+    ContactLaw law;
     Friction friction;
     Backend backend;
     SimdArch arch;
@@ -37,7 +39,8 @@ bool runsHere(const ContactKernel& kernel);
 
 // The variant for these axes (for Simd, the fastest this CPU runs, measured once per process:
 // kernel_choice.hpp); throws std::invalid_argument if none is usable (the reference is double only).
-const ContactKernel& selectKernel(Backend backend, Friction friction, Precision precision = Precision::Double);
+const ContactKernel& selectKernel(Backend backend, Friction friction, Precision precision = Precision::Double,
+                                  ContactLaw law = ContactLaw::Hooke);
 
 // A variant by its name; throws std::invalid_argument listing the names.
 const ContactKernel& kernelByName(std::string_view name);

@@ -5,14 +5,14 @@
 
 namespace dem2d {
 
-template <Friction friction>
+template <ContactLaw law, Friction friction>
 void referenceContactForces(const ContactParams& params, ParticleStore& s, PairList& pairs,
                             const PeriodicBox& box, double dt, PairRange range, ForceDiagnostics& diag) {
     for (std::size_t p = range.begin; p < range.end; ++p) {
         const auto i = pairs.i[p], j = pairs.j[p];
         const PairState<double> pair = gatherPair(s, box, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
 
-        const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[p], dt);
+        const PairForce<double> f = pairContact<law, friction>(params, pair, pairs.xi[p], dt);
         if (f.overlap <= 0) continue;
 
         s.fx[i] += f.fx;
@@ -38,9 +38,10 @@ void referenceContactForces(const ContactParams& params, ParticleStore& s, PairL
     }
 }
 
-template void referenceContactForces<Friction::Off>(const ContactParams&, ParticleStore&, PairList&,
-                                                     const PeriodicBox&, double, PairRange, ForceDiagnostics&);
-template void referenceContactForces<Friction::Coulomb>(const ContactParams&, ParticleStore&, PairList&,
+#define DEM2D_REFERENCE_INSTANTIATE(law, friction)                                                  \
+    template void referenceContactForces<law, friction>(const ContactParams&, ParticleStore&, PairList&, \
                                                          const PeriodicBox&, double, PairRange, ForceDiagnostics&);
+DEM2D_REFERENCE_VARIANTS(DEM2D_REFERENCE_INSTANTIATE)
+#undef DEM2D_REFERENCE_INSTANTIATE
 
 }  // namespace dem2d

@@ -14,14 +14,22 @@ namespace dem2d {
 // Adds the contact force and torque of every pair of the range, in list order, to
 // the store's accumulators (which the caller zeroes) and updates the pairs'
 // tangential springs.
-template <Friction friction>
+template <ContactLaw law, Friction friction>
 void referenceContactForces(const ContactParams& params, ParticleStore& store, PairList& pairs,
                             const PeriodicBox& box, double dt, PairRange range, ForceDiagnostics& diagnostics);
 
-extern template void referenceContactForces<Friction::Off>(const ContactParams&, ParticleStore&, PairList&,
-                                                            const PeriodicBox&, double, PairRange, ForceDiagnostics&);
-extern template void referenceContactForces<Friction::Coulomb>(const ContactParams&, ParticleStore&, PairList&,
-                                                                const PeriodicBox&, double, PairRange,
-                                                                ForceDiagnostics&);
+// The reference's (law, friction) points: X(law, friction) for each (declared here, instantiated in
+// reference_kernel.cpp, listed in kernel_table.cpp).
+#define DEM2D_REFERENCE_VARIANTS(X)              \
+    X(ContactLaw::Hooke, Friction::Off)          \
+    X(ContactLaw::Hooke, Friction::Coulomb)      \
+    X(ContactLaw::Hertz, Friction::Off)          \
+    X(ContactLaw::Hertz, Friction::Coulomb)
+
+#define DEM2D_REFERENCE_DECLARE(law, friction)                                                                 \
+    extern template void referenceContactForces<law, friction>(const ContactParams&, ParticleStore&, PairList&, \
+                                                                const PeriodicBox&, double, PairRange, ForceDiagnostics&);
+DEM2D_REFERENCE_VARIANTS(DEM2D_REFERENCE_DECLARE)
+#undef DEM2D_REFERENCE_DECLARE
 
 }  // namespace dem2d

@@ -3,10 +3,7 @@
 #include "simd_kernel_impl.hpp"
 
 namespace dem2d {
-template struct SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Double>;
-template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Double>;
-template struct SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Mixed>;
-template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Mixed>;
-template struct SimdContactKernel<xsimd::avx2, Friction::Off, Precision::Float>;
-template struct SimdContactKernel<xsimd::avx2, Friction::Coulomb, Precision::Float>;
+#define DEM2D_INSTANTIATE(Arch, law, friction, precision) template struct SimdContactKernel<Arch, law, friction, precision>;
+DEM2D_SIMD_VARIANTS(DEM2D_INSTANTIATE, xsimd::avx2)
+#undef DEM2D_INSTANTIATE
 }  // namespace dem2d

@@ -151,8 +151,8 @@ void compressStore(const xsimd::batch<T, Arch>& v, std::uint32_t mask, T* out) {
 }  // namespace DEM2D_KERNEL_ARCH
 }  // namespace simd_detail
 
-template <class Arch, Friction friction, Precision precision>
-void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& params, ParticleStore& s,
+template <class Arch, ContactLaw law, Friction friction, Precision precision>
+void SimdContactKernel<Arch, law, friction, precision>::compute(const ContactParams& params, ParticleStore& s,
                                                            PairList& pairs, const PeriodicBox& box, double dt,
                                                            PairRange range, ForceDiagnostics& diag) {
     using Real = xsimd::batch<double, Arch>;
@@ -233,7 +233,7 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
     for (; p < range.end; ++p) {
         const auto i = pairs.i[p], j = pairs.j[p];
         const PairState<double> pair = gatherPair(s, box, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
-        const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[p], dt);
+        const PairForce<double> f = pairContact<law, friction>(params, pair, pairs.xi[p], dt);
         simd_detail::accumulatePair<friction>(s, i, j, pair.dx, pair.dz, pair.ri, pair.rj, f.fx, f.fz, f.torqueI, f.torqueJ,
                                     f.overlap, diag);
     }
@@ -266,7 +266,7 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
         PairForce<Real> f;
         if constexpr (precision == Precision::Double) {
             const PairState<Real> st{dx, dz, dvx, dvz, ri, rj, omegai, omegaj, invMassSum};
-            f = hookeContact<friction>(params, st, xi, dt);
+            f = pairContact<law, friction>(params, st, xi, dt);
         } else {
             // the law in float on the lanes' relative state; springs and sums stay double
             using Narrow = simd_detail::NarrowBatch<Arch>;
@@ -283,7 +283,7 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
                 g = contactGeometry(st);
             }
             Narrow nxi = narrow(xi);
-            const PairForce<Narrow> nf = contactForce<friction>(params, st, g, nxi, dt);
+            const PairForce<Narrow> nf = contactForce<law, friction>(params, st, g, nxi, dt);
             xi = widen(nxi);
             f = {widen(nf.fx), widen(nf.fz), widen(nf.torqueI), widen(nf.torqueJ), widen(nf.overlap)};
         }
@@ -333,7 +333,7 @@ void SimdContactKernel<Arch, friction, precision>::compute(const ContactParams& 
         const auto i = buffer.i[c], j = buffer.j[c];
         const auto q = static_cast<std::size_t>(buffer.pair[c]);
         const PairState<double> pair = gatherPair(s, box, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
-        const PairForce<double> f = hookeContact<friction>(params, pair, pairs.xi[q], dt);
+        const PairForce<double> f = pairContact<law, friction>(params, pair, pairs.xi[q], dt);
         simd_detail::accumulatePair<friction>(s, i, j, pair.dx, pair.dz, pair.ri, pair.rj, f.fx, f.fz, f.torqueI, f.torqueJ,
                                     f.overlap, diag);
     }

@@ -1,6 +1,8 @@
 // The axes along which contact-force kernels vary; each variant is a point on these axes.
 #pragma once
 
+#include "core/contact_params.hpp"  // ContactLaw: Hooke or Hertz, an axis like Friction
+
 namespace dem2d {
 
 // Friction::Off skips the tangential spring, its history and the torques.

@@ -35,8 +35,8 @@ inline AllPairsForces allPairsForces(const ParticleStore& s, const PeriodicBox& 
             const auto found = xiOf.find({s.id[i], s.id[j]});
             double xi = found == xiOf.end() ? 0.0 : found->second;
             const PairState<double> pair = gatherPair(s, box, i, j);
-            const PairForce<double> f = params.friction > 0 ? hookeContact<Friction::Coulomb>(params, pair, xi, 0.0)
-                                                            : hookeContact<Friction::Off>(params, pair, xi, 0.0);
+            const PairForce<double> f = params.friction > 0 ? pairContact<ContactLaw::Hooke, Friction::Coulomb>(params, pair, xi, 0.0)
+                                                            : pairContact<ContactLaw::Hooke, Friction::Off>(params, pair, xi, 0.0);
             if (f.overlap <= 0) continue;
             ++out.contacts;
             out.fx[i] += f.fx;

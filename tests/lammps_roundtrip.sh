@@ -38,7 +38,8 @@ s = tomllib.load(open("le/summary.toml", "rb"))
 c = s["contact"]
 print(c["kn_Pw"], c["kt_Pw"], c["lammps_gamma_n_per_t0"], s["dt_t0"])')
 
-lammps_forces() {  # data file, output prefix, xmu, boundary: LAMMPS' setup forces and masses
+lammps_forces() {  # data file, output prefix, xmu, boundary[, pair style]: LAMMPS' setup forces and masses
+  local style=${5:-"gran/hooke/history $kn $kt $gamman 0.0 $3 1 limit_damping"}
   cat > "$2.in" <<LMP
 units lj
 dimension 2
@@ -49,7 +50,7 @@ read_data $1
 group walls type 2
 comm_modify vel yes
 neighbor 0.3 bin
-pair_style gran/hooke/history $kn $kt $gamman 0.0 $3 1 limit_damping
+pair_style $style
 pair_coeff * *
 fix freeze walls freeze
 timestep $dt
@@ -79,6 +80,19 @@ $py "$here/lammps_compare_forces.py" --random-velocities le/final.data le1.data
 lammps_forces le1.data lmp1 0.4 "p p p"
 dem2d_forces le1.data d1 default.toml
 $compare lmp1.dump d1/final.xyz "sheared state, random velocities"
+
+# 3b. the Hertz law (issue 27): gran/hertz/history, the same state with random velocities (spring and
+#     dashpot times sqrt(R_eff delta)); k_n chosen so that its stiffness at the unit force is the Hooke
+#     k_n of the run (docs/contact_laws.md), gamma_n from dem2d's own [contact] table
+hertz_kn=$($py -c "print(repr(($kn / (0.75 * 2 ** (1 / 3))) ** 1.5))")
+dem2d_forces le1.data dh default.toml --set contact.law=hertz --set contact.kn="$hertz_kn"
+read -r hkn hkt hgamman < <($py -c '
+import tomllib
+c = tomllib.load(open("dh/summary.toml", "rb"))["contact"]
+assert c["law"] == "hertz", c
+print(c["kn_Pw"], c["kt_Pw"], c["lammps_gamma_n_per_t0"])')
+lammps_forces le1.data lmph 0.4 "p p p" "gran/hertz/history $hkn $hkt $hgamman 0.0 0.4 1 limit_damping"
+$compare lmph.dump dh/final.xyz "Hertz law, sheared state, random velocities"
 
 # 4. a shear cell: LAMMPS reads its walls (type 2, frozen); elastic forces on the free grains
 "$dem2d" run "$here/../profiles/shear_cell.toml" --quiet --out cell --set shear_cell.lx=10.0 \

@@ -10,6 +10,27 @@
 
 using namespace dem2d;
 
+namespace {
+
+// The largest |E / E_0 - 1| over 100 blocks of 1000 steps (kinetic + elastic energy, the law's own
+// elastic energy), and how many contacts the blocks' last steps saw.
+std::pair<double, std::size_t> energyExcursion(Simulation& sim) {
+    auto energy = [&] {
+        return kineticEnergy(sim.store()) + elasticEnergy(sim.store(), sim.neighborList().pairs(), sim.box(), sim.contact());
+    };
+    const double e0 = energy();
+    double worst = 0;
+    std::size_t collisionsSeen = 0;
+    for (int block = 0; block < 100; ++block) {
+        sim.run(1000);
+        collisionsSeen += sim.forces().contacts;
+        worst = std::max(worst, std::abs(energy() / e0 - 1));
+    }
+    return {worst, collisionsSeen};
+}
+
+}  // namespace
+
 TEST_SUITE("physics") {
     TEST_CASE("an elastic frictionless dense gas conserves energy over 1e5 steps") {
         // 150 grains at packing fraction 0.45 in a periodic box, speeds ~ 1.
@@ -22,20 +43,26 @@ TEST_SUITE("physics") {
         // frictionless: the simulation keeps no spin (the gas's random ones are dropped), so the
         // energy is translational and elastic only
         REQUIRE(!sim.store().hasRotation());
-        auto energy = [&] {
-            return kineticEnergy(sim.store()) +
-                   elasticEnergy(sim.store(), sim.neighborList().pairs(), sim.box(), sim.contact());
-        };
-        const double e0 = energy();
-        double worst = 0;
-        std::size_t collisionsSeen = 0;
-        for (int block = 0; block < 100; ++block) {
-            sim.run(1000);
-            collisionsSeen += sim.forces().contacts;
-            worst = std::max(worst, std::abs(energy() / e0 - 1));
-        }
+        const auto [worst, collisionsSeen] = energyExcursion(sim);
         CAPTURE(worst);
         CHECK(collisionsSeen > 10);  // it is a gas that collides, not free flight
+        CHECK(worst < 1e-6);
+    }
+
+    TEST_CASE("an elastic frictionless Hertz gas conserves energy over 1e5 steps") {
+        // as above with the Hertz law: V = (2/5) k_n sqrt(R) delta^(5/2) is conservative too. Its
+        // collisions at speeds ~1 overlap ~8 times delta_1, where the law is ~2.8 times stiffer than its
+        // time scale says: n_c = 1000 keeps the error below the same 1e-6.
+        ContactSettings settings = test::paperContact(1.0, 0.0);
+        settings.law = ContactLaw::Hertz;
+        const ContactParams params = deriveContactParams(settings, 1.0);
+        const PeriodicBox box{16, 16, true};
+        Simulation sim(test::randomGas(150, box, 7), box, params, test::stepSettings(params, 1000));
+        REQUIRE(sim.kernel().law == ContactLaw::Hertz);
+        const auto [worst, collisionsSeen] = energyExcursion(sim);
+        CAPTURE(worst);
+        MESSAGE("Hertz elastic gas: largest relative energy excursion " << worst);
+        CHECK(collisionsSeen > 10);
         CHECK(worst < 1e-6);
     }
 

@@ -32,7 +32,7 @@ struct ForcesById {
 ForcesById evaluate(const Simulation& sim, ParticleStore store, NeighborList list) {
     store.clearForces();
     ForceDiagnostics diag;
-    referenceContactForces<Friction::Coulomb>(sim.contact(), store, list.pairs(), sim.box(), sim.dt(),
+    referenceContactForces<ContactLaw::Hooke, Friction::Coulomb>(sim.contact(), store, list.pairs(), sim.box(), sim.dt(),
                                               {0, list.pairs().size()}, diag);
     ForcesById out;
     out.fx.resize(store.size());

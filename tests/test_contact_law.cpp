@@ -6,6 +6,7 @@
 // and say so in the commit): DEM2D_WRITE_GOLDEN=1 build/release/tests/dem_tests -tc="*golden*"
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -58,7 +59,7 @@ TEST_SUITE("unit") {
             // the force on i (at x = 5) from j: along -x for a repulsion; its normal component along n = (i - j)/|.|
             PairState<double> s = gatherPair(t.store, t.box, 0, 1);
             double spring = xi;
-            const PairForce<double> f = hookeContact<Friction::Coulomb>(p, s, spring, 0.0);
+            const PairForce<double> f = pairContact<ContactLaw::Hooke, Friction::Coulomb>(p, s, spring, 0.0);
             const double fn = -f.fx;  // n = -x: the normal component
             const double ft = f.fz * (-1.0);  // t = (-n_z, n_x) = (0, -1)
             auto energy = [&](double distance, double springLength) {
@@ -72,6 +73,60 @@ TEST_SUITE("unit") {
             CHECK(ft == doctest::Approx(-dVdxi).epsilon(1e-6));
             // delta = 0.95 - ((5 + r) - 5): the positions round at 1e-15 d, delta to ~1e-11 of itself
             CHECK(fn == doctest::Approx(p.kn * delta).epsilon(1e-10));
+        }
+    }
+
+    TEST_CASE("the elastic Hertz forces are minus the derivative of the Hertz elastic energy") {
+        // e = 1, at rest: F_n = k_n sqrt(R delta) delta with V_n = (2/5) k_n sqrt(R) delta^(5/2), and at a
+        // fixed overlap F_t = -k_t sqrt(R delta) xi with V_t = k_t sqrt(R delta) xi^2 / 2 (observables.cpp).
+        // The normal check with xi = 0 (the tangential stiffness depends on delta: with a loaded spring
+        // -dV/dr is not the normal force, for Hertz in LAMMPS either). Tolerances as the Hooke case.
+        ContactSettings settings = test::paperContact(1.0, 0.4, 1e4);
+        settings.law = ContactLaw::Hertz;
+        const ContactParams p = deriveContactParams(settings, 1.0);
+        const double rEff = 0.5 * 0.45 / 0.95;
+        for (const double delta : {1e-4, 3e-3, 2e-2}) {
+            const double r = 0.95 - delta, h = 1e-7;
+            auto energy = [&](double distance, double springLength) {
+                const TwoGrains u = twoGrainsAt(distance, springLength);
+                return elasticEnergy(u.store, u.pairs, u.box, p);
+            };
+            TwoGrains t = twoGrainsAt(r, 0.0);
+            PairState<double> s = gatherPair(t.store, t.box, 0, 1);
+            double spring = 0.0;
+            const double fn = -pairContact<ContactLaw::Hertz, Friction::Coulomb>(p, s, spring, 0.0).fx;
+            const double dVdr = (energy(r + h, 0.0) - energy(r - h, 0.0)) / (2 * h);
+            CAPTURE(delta);
+            CHECK(fn == doctest::Approx(-dVdr).epsilon(1e-6));
+            CHECK(fn == doctest::Approx(p.kn * std::sqrt(rEff * delta) * delta).epsilon(1e-10));
+            // the tangential spring at this overlap
+            const double xi = 0.3 * delta;
+            TwoGrains loaded = twoGrainsAt(r, xi);
+            s = gatherPair(loaded.store, loaded.box, 0, 1);
+            spring = xi;
+            const double ft = -pairContact<ContactLaw::Hertz, Friction::Coulomb>(p, s, spring, 0.0).fz;
+            const double dVdxi = (energy(r, xi + h) - energy(r, xi - h)) / (2 * h);
+            CHECK(ft == doctest::Approx(-dVdxi).epsilon(1e-6));
+        }
+    }
+
+    TEST_CASE("the Hertz time scale is that of its stiffness at the unit force") {
+        // at F_n = 1 (P_w d) an equal-disk pair (R_eff = 1/4) overlaps by delta_1 = (1 / (k_n / 2))^(2/3),
+        // where dF/d(delta) = 1.5 k_n sqrt(delta_1 / 4): t_c and the damping are those of Hooke at that
+        // stiffness; the dashpot, multiplied by sqrt(R delta_1) in the law, gives the same damping there
+        for (const double kn : {1e3, 1e4, 1e5}) {
+            ContactSettings hertz = test::paperContact(0.9, 0.4, kn);
+            hertz.law = ContactLaw::Hertz;
+            const ContactParams h = deriveContactParams(hertz, 1.0);
+            const double delta1 = std::pow(2.0 / kn, 2.0 / 3.0);
+            CAPTURE(kn);
+            CHECK(kn * std::sqrt(0.25 * delta1) * delta1 == doctest::Approx(1.0).epsilon(1e-12));
+            const double stiffness = 1.5 * kn * std::sqrt(0.25 * delta1);
+            CHECK(h.stiffnessScale == doctest::Approx(stiffness).epsilon(1e-12));
+            const ContactParams hooke = deriveContactParams(test::paperContact(0.9, 0.4, stiffness), 1.0);
+            CHECK(h.collisionTime == doctest::Approx(hooke.collisionTime).epsilon(1e-12));
+            CHECK(h.criticalTimeStep == doctest::Approx(hooke.criticalTimeStep).epsilon(1e-12));
+            CHECK(h.dampingPrefactor * std::sqrt(0.25 * delta1) == doctest::Approx(hooke.dampingPrefactor).epsilon(1e-12));
         }
     }
 

@@ -24,15 +24,26 @@ struct Fixture {
     ParticleStore store;
     PeriodicBox box;
     NeighborList list{0.3};
+    ContactSettings settings;  // what params were derived from
     ContactParams params;
     double dt = 0;
 };
+
+// The same state under the Hertz law (the springs as they are, the time step Hertz's t_c / 50).
+Fixture asHertz(Fixture f) {
+    f.name += ", Hertz";
+    f.settings.law = ContactLaw::Hertz;
+    f.params = deriveContactParams(f.settings, 1.0);
+    f.dt = timeStep(f.params, 50);
+    return f;
+}
 
 // A compressed frictional (or frictionless) packing, then agitated: stick and slip.
 Fixture densePacking(double friction) {
     Fixture f;
     f.name = friction > 0 ? "dense frictional packing" : "dense frictionless packing";
-    f.params = deriveContactParams(test::paperContact(0.9, friction), 1.0);
+    f.settings = test::paperContact(0.9, friction);
+    f.params = deriveContactParams(f.settings, 1.0);
     const PeriodicBox box{14, 14, true};
     Simulation sim(test::randomGas(101, box, 9, 2.0), box, f.params, test::stepSettings(f.params, 50));
     PreparationSettings squeeze{0.2, 0.02, 1e-9, 40.0};
@@ -54,7 +65,8 @@ Fixture shearCell() {
                                                       "layer_thickness = 3.0\nh_b = 4.0\n", "fixture");
     Random random(4);
     GeneratedShearCell cell = buildShearCell(profile, random);
-    f.params = deriveContactParams(profile.contact, 1.0);
+    f.settings = profile.contact;
+    f.params = deriveContactParams(f.settings, 1.0);
     Simulation sim(std::move(cell.store), cell.box, f.params, test::stepSettings(f.params, 50));
     sim.attachWalls(cell.walls);
     sim.run(45000);  // 20 t0: the walls close in on the grains
@@ -81,7 +93,8 @@ Fixture leesEdwards() {
 Fixture smallCluster() {
     Fixture f;
     f.name = "7 grains, a zero-overlap pair";
-    f.params = deriveContactParams(test::paperContact(0.9, 0.4), 1.0);
+    f.settings = test::paperContact(0.9, 0.4);
+    f.params = deriveContactParams(f.settings, 1.0);
     f.box = PeriodicBox{20, 20, true};
     Random random(12);
     for (int k = 0; k < 7; ++k) {
@@ -126,8 +139,13 @@ double largestContactForce(const Fixture& f) {
     for (std::size_t p = 0; p < pairs.size(); ++p) {
         double xi = pairs.xi[p];
         const auto pair = gatherPair(f.store, f.box, static_cast<std::uint32_t>(pairs.i[p]), static_cast<std::uint32_t>(pairs.j[p]));
-        const PairForce<double> c = f.params.friction > 0 ? hookeContact<Friction::Coulomb>(f.params, pair, xi, 0.0)
-                                                          : hookeContact<Friction::Off>(f.params, pair, xi, 0.0);
+        const bool coulomb = f.params.friction > 0;
+        const PairForce<double> c =
+            f.params.law == ContactLaw::Hertz
+                ? (coulomb ? pairContact<ContactLaw::Hertz, Friction::Coulomb>(f.params, pair, xi, 0.0)
+                           : pairContact<ContactLaw::Hertz, Friction::Off>(f.params, pair, xi, 0.0))
+                : (coulomb ? pairContact<ContactLaw::Hooke, Friction::Coulomb>(f.params, pair, xi, 0.0)
+                           : pairContact<ContactLaw::Hooke, Friction::Off>(f.params, pair, xi, 0.0));
         largest = std::max(largest, std::hypot(c.fx, c.fz));
     }
     return largest;
@@ -147,13 +165,15 @@ double worstRelativeDifference(const Fixture& got, const Fixture& expected) {
 
 void compareWithReference(Fixture base) {
     const Friction friction = base.params.friction > 0 ? Friction::Coulomb : Friction::Off;
-    const ContactKernel& reference = selectKernel(Backend::Reference, friction);
+    const ContactKernel& reference = selectKernel(Backend::Reference, friction, Precision::Double, base.params.law);
+    REQUIRE(reference.law == base.params.law);
     Fixture expected = base;
     ForceDiagnostics expectedDiag;
     runKernel(reference, expected, 0, expectedDiag);
     int variants = 0;
     for (const ContactKernel& k : contactKernels()) {
-        if (k.backend != Backend::Simd || k.friction != friction || k.precision != Precision::Double || !runsHere(k))
+        if (k.backend != Backend::Simd || k.law != base.params.law || k.friction != friction ||
+            k.precision != Precision::Double || !runsHere(k))
             continue;
         for (std::size_t chunk : {std::size_t{3}, std::size_t{2048}}) {  // lane tails, and whole colours
             Fixture got = base;
@@ -195,23 +215,30 @@ void compareWithReference(Fixture base) {
 //  - mixed: the geometry is double, so only the force arithmetic rounds: a few tens of eps_f
 //    of the largest contact force; bound 100 eps_f. The contact set is the double one, exactly.
 //  - float: positions are rounded to float first, an error up to eps_f |x| per coordinate,
-//    so the separation can be off by 2 eps_f max|x| and a normal force by kn times that;
-//    bound 4 kn eps_f max|x| of the largest contact force (and 100 eps_f, whichever is larger).
+//    so the separation can be off by 2 eps_f max|x| and a normal force by dF/d(delta) times that
+//    (k_n for Hooke; for Hertz at the largest overlap); bound 4 dF/d(delta) eps_f max|x| of the
+//    largest contact force (and 100 eps_f, whichever is larger).
 //    Contacts this close to touching may open or close: at most 1 % of them.
 void compareReducedPrecision(Fixture base) {
     const Friction friction = base.params.friction > 0 ? Friction::Coulomb : Friction::Off;
     Fixture expected = base;
     ForceDiagnostics expectedDiag;
-    runKernel(selectKernel(Backend::Reference, friction), expected, 0, expectedDiag);
+    runKernel(selectKernel(Backend::Reference, friction, Precision::Double, base.params.law), expected, 0, expectedDiag);
     const double epsF = std::ldexp(1.0, -24);
     double maxAbsPosition = 0;
     const double largestForce = largestContactForce(base);
     for (std::size_t g = 0; g < base.store.size(); ++g) {
         maxAbsPosition = std::max({maxAbsPosition, std::abs(base.store.x[g]), std::abs(base.store.z[g])});
     }
+    // dF_n / d(delta) at the largest overlap: k_n for Hooke, 1.5 k_n sqrt(R_eff delta) for Hertz
+    // (R_eff <= 0.3 d for diameters up to 1.2 d, delta <= the largest overlap fraction times 1.2 d)
+    const double largestOverlap = expectedDiag.maxOverlapFraction * 1.2;
+    const double stiffness = base.params.law == ContactLaw::Hertz ? 1.5 * base.params.kn * std::sqrt(0.3 * largestOverlap)
+                                                                  : base.params.kn;
     int variants = 0;
     for (const ContactKernel& k : contactKernels()) {
-        if (k.backend != Backend::Simd || k.friction != friction || k.precision == Precision::Double || !runsHere(k))
+        if (k.backend != Backend::Simd || k.law != base.params.law || k.friction != friction ||
+            k.precision == Precision::Double || !runsHere(k))
             continue;
         // 11 pairs: whole batches and a (double) tail for 4 and 8 lanes; 2048: whole colours
         for (std::size_t chunk : {std::size_t{11}, std::size_t{2048}}) {
@@ -221,7 +248,7 @@ void compareReducedPrecision(Fixture base) {
             const double worst = worstRelativeDifference(got, expected);
             const double bound = k.precision == Precision::Mixed
                                      ? 100 * epsF
-                                     : std::max(100 * epsF, 4 * base.params.kn * epsF * maxAbsPosition / largestForce);
+                                     : std::max(100 * epsF, 4 * stiffness * epsF * maxAbsPosition / largestForce);
             CAPTURE(base.name);
             CAPTURE(k.name);
             CAPTURE(chunk);
@@ -264,6 +291,27 @@ TEST_SUITE("variant") {
     TEST_CASE("SIMD kernels equal the reference across Lees-Edwards images") { compareWithReference(leesEdwards()); }
     TEST_CASE("SIMD kernels equal the reference on lane tails and a zero overlap") {
         compareWithReference(smallCluster());
+    }
+
+    // the Hertz law (issue 27): the same states, every SIMD variant bitwise or within its bounds
+    TEST_CASE("Hertz SIMD kernels equal the Hertz reference on a dense frictional packing") {
+        compareWithReference(asHertz(densePacking(0.4)));
+    }
+    TEST_CASE("Hertz SIMD kernels equal the Hertz reference on a dense frictionless packing") {
+        compareWithReference(asHertz(densePacking(0.0)));
+    }
+    TEST_CASE("Hertz SIMD kernels equal the Hertz reference with walls") { compareWithReference(asHertz(shearCell())); }
+    TEST_CASE("Hertz SIMD kernels equal the Hertz reference across Lees-Edwards images") {
+        compareWithReference(asHertz(leesEdwards()));
+    }
+    TEST_CASE("Hertz SIMD kernels equal the Hertz reference on lane tails and a zero overlap") {
+        compareWithReference(asHertz(smallCluster()));
+    }
+    TEST_CASE("mixed and float Hertz kernels stay within their rounding bounds on a dense frictional packing") {
+        compareReducedPrecision(asHertz(densePacking(0.4)));
+    }
+    TEST_CASE("mixed and float Hertz kernels stay within their rounding bounds with walls") {
+        compareReducedPrecision(asHertz(shearCell()));
     }
 
     TEST_CASE("the pair colouring never puts a grain twice in one colour and keeps every pair") {

@@ -94,6 +94,9 @@ TEST_SUITE("unit") {
             {"[numerics]\nkernel = \"fast\"\n", "bad.toml:2: numerics.kernel = 'fast': unknown kernel 'fast'"},
             {"[scene]\ntype = \"hourglass\"\n", "bad.toml:2: scene.type = 'hourglass': unknown scene"},
             {"[numerics]\nprecision = \"quad\"\n", "numerics.precision = 'quad': unknown precision 'quad'"},
+            {"[contact]\nlaw = \"jkr\"\n", "contact.law = 'jkr': must be one of: hooke, hertz"},
+            {"[contact]\nlaw = \"hertz\"\n[numerics]\nkernel = \"hooke.coulomb.reference\"\n",
+             "numerics.kernel = 'hooke.coulomb.reference': its law does not match contact.law"},
             {"[numerics]\nkernel = \"reference\"\nprecision = \"mixed\"\n", "the reference kernel is double precision only"},
             {"[numerics]\nkernel = \"hooke.coulomb.simd-avx2.float\"\n",
              "its precision is float but numerics.precision is double"},
@@ -255,6 +258,10 @@ TEST_SUITE("unit") {
         CHECK(contains(joined(warnings({"contact.kn=1000.0", "lees_edwards.inertial_number=1.0", "measure.transient=50.0"})),
                        "k_n/P <= 1000 the overlap guard stopped the mapped runs from I = 1"));
         CHECK(warnings({"contact.kn=1001.0", "lees_edwards.inertial_number=1.0", "measure.transient=50.0"}).empty());
+        // a Hertz law is judged by its stiffness at the unit force: k_n = 1e4 is 438 P_w, below the rigid limit
+        CHECK(contains(joined(warnings({"contact.law=hertz", "contact.kn=1e4"})), "is below the rigid limit"));
+        CHECK(contains(joined(warnings({"contact.law=hertz", "contact.kn=1.1e6"})), "drawn for the Hooke law"));
+        CHECK_FALSE(contains(joined(warnings({"contact.law=hertz", "contact.kn=1.1e6"})), "rigid limit"));
         // I >= 0.3 needs a transient of 20 t0 for the height servo
         CHECK(contains(joined(warnings({"lees_edwards.inertial_number=0.3", "measure.transient=19.0"})),
                        "the height servo had not reached the imposed pressure after 20 t0"));

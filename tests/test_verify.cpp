@@ -28,7 +28,7 @@ void plantedCompute(const ContactParams& p, ParticleStore& s, PairList& pairs, c
     selectKernel(Backend::Reference, Friction::Coulomb).compute(p, s, pairs, box, dt, range, diag);
     s.fx[s.indexOfId(7)] += 1e-12;
 }
-const ContactKernel c_planted{"hooke.coulomb.planted-test", Friction::Coulomb, Backend::Reference, SimdArch::None,
+const ContactKernel c_planted{"hooke.coulomb.planted-test", ContactLaw::Hooke, Friction::Coulomb, Backend::Reference, SimdArch::None,
                               Precision::Double, plantedCompute};
 
 }  // namespace

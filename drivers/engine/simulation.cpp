@@ -29,13 +29,15 @@ Simulation::Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, 
       kernel_(settings.kernel ? settings.kernel
               : settings.kernelName.empty()
                   ? &selectKernel(settings.backend, contact.friction > 0 ? Friction::Coulomb : Friction::Off,
-                                  settings.precision)
+                                  settings.precision, contact.law)
                   : &kernelByName(settings.kernelName)),
       rotation_(contact.friction > 0 ? Rotation::On : Rotation::Off),
       neighbors_(settings.skin) {
     if (!(settings.dt > 0)) throw std::invalid_argument("time step must be positive");
     if ((kernel_->friction == Friction::Coulomb) != (contact.friction > 0))
         throw std::invalid_argument("kernel " + std::string(kernel_->name) + " does not match the friction coefficient");
+    if (kernel_->law != contact.law)
+        throw std::invalid_argument("kernel " + std::string(kernel_->name) + " does not match the contact law");
     if (!runsHere(*kernel_)) throw std::invalid_argument("kernel " + std::string(kernel_->name) + " does not run on this CPU");
     // a frictionless scene has no torques: it stores and integrates no spin
     store_.setRotation(rotation_ == Rotation::On);

@@ -27,7 +27,7 @@ std::string LeesEdwardsScene::stateRule() const {
 HeightServoSettings LeesEdwardsScene::servoSettings() const {
     HeightServoSettings servo;
     servo.targetPressure = profile_.scene.pressure;
-    servo.knOverP = contact_.kn / profile_.scene.pressure;
+    servo.knOverP = contact_.stiffnessScale / profile_.scene.pressure;  // Hertz: its stiffness at the unit force
     servo.responseTime = profile_.leesEdwards.servoResponse * contact_.collisionTime;
     servo.maxRate = profile_.leesEdwards.servoMaxRate * shearRate();
     servo.dt = step_.dt;
