@@ -105,6 +105,10 @@ ContactParams deriveContactParams(const ContactSettings& s, double grainMass) {
         const double zetaT = p.zeta * s.tangentialDampingRatio * (p.kn / p.kt) * (omegaT / omega0);
         critical = std::min(critical, centralDifferenceLimit(omegaT, zetaT));
     }
+    // Hertz stiffens as it is pressed (dF/d(delta) ~ sqrt(delta)): the bound is taken where a contact
+    // overlaps c_hertzBoundOverlap times delta_1, sqrt of that stiffer. The stability map's Hertz slice
+    // (docs/results/stability) found runs between the unit-force bound and this one stopped by guards.
+    if (s.law == ContactLaw::Hertz) critical /= std::pow(c_hertzBoundOverlap, 0.25);
     p.criticalTimeStep = critical;
     return p;
 }

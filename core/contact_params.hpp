@@ -50,12 +50,16 @@ struct ContactParams {
     double tangentialDampingRatio = 0;  // eta_t / eta_n
     double collisionTime = 0;           // overlap duration of a free-free binary collision (reduced, t0)
     double dampedHalfPeriod = 0;        // pi / omega_d, PHYSICS.md's t_c formula (unclamped limit)
-    double criticalTimeStep = 0;        // velocity-Verlet stability limit of the stiffest free pair
+    double criticalTimeStep = 0;        // velocity-Verlet stability limit of the stiffest free pair (Hertz:
+                                        // at c_hertzBoundOverlap delta_1)
 };
 
 // grainMass: mass of a free grain (reduced, m). Throws std::invalid_argument on
 // values outside the law's domain.
 ContactParams deriveContactParams(const ContactSettings& settings, double grainMass);
+
+// Hertz's critical step is that of its stiffness at this many times the unit-force overlap delta_1.
+inline constexpr double c_hertzBoundOverlap = 8;
 
 // ContactParams::stiffnessScale of these settings (k_n for Hooke, Hertz's slope at the unit force).
 double stiffnessScale(const ContactSettings& settings);

@@ -125,7 +125,8 @@ TEST_SUITE("unit") {
             CHECK(h.stiffnessScale == doctest::Approx(stiffness).epsilon(1e-12));
             const ContactParams hooke = deriveContactParams(test::paperContact(0.9, 0.4, stiffness), 1.0);
             CHECK(h.collisionTime == doctest::Approx(hooke.collisionTime).epsilon(1e-12));
-            CHECK(h.criticalTimeStep == doctest::Approx(hooke.criticalTimeStep).epsilon(1e-12));
+            // the critical step at 8 delta_1, where the law is sqrt(8) times stiffer
+            CHECK(h.criticalTimeStep == doctest::Approx(hooke.criticalTimeStep / std::pow(8.0, 0.25)).epsilon(1e-12));
             CHECK(h.dampingPrefactor * std::sqrt(0.25 * delta1) == doctest::Approx(hooke.dampingPrefactor).epsilon(1e-12));
         }
     }

@@ -45,7 +45,12 @@ SLICES: dict[str, tuple[str, list[float], str, list[float]]] = {
     "A": ("n_c", [4, 5, 6, 7, 8, 10, 15, 20, 30, 50, 100, 200], "e", [0.01, 0.1, 0.3, 0.5, 0.9, 1.0]),
     "B": ("kn", [10.0, 30.0, 100.0, 300.0, 1e3, 1e4, 1e5], "I", [0.01, 0.1, 0.3, 1.0]),
     "C": ("n_c", [4, 5, 6, 7, 8, 10, 15], "f", [0.0, 0.1, 0.4, 1.0, 10.0]),
+    # the Hertz law (issue 27) at the k_n whose stiffness at the unit force is slice A's 1e4
+    "H": ("n_c", [4, 5, 6, 8, 10, 20, 50], "e", [0.1, 0.5, 0.9, 1.0]),
 }
+# what a slice sets beyond its two knobs: its own fixed knobs and profile keys
+SLICE_DEFAULTS: dict[str, dict[str, float]] = {"H": {"kn": (1e4 / (0.75 * 2 ** (1 / 3))) ** 1.5}}
+SLICE_SETS: dict[str, list[str]] = {"H": ["contact.law=hertz"]}
 KEYS = {"n_c": "numerics.n_c", "kn": "contact.kn", "e": "contact.restitution", "f": "contact.friction",
         "I": "lees_edwards.inertial_number"}
 GUARD_OVERLAP = 0.1  # guards.max_overlap_fraction of defaults.toml
@@ -112,7 +117,7 @@ def run_cell(binary: Any, start: Any, out_dir: Any, slice_name: Any, knobs: Any)
     os.makedirs(cell, exist_ok=True)
     duration = max(20.0, 2.0 / shear_rate(knobs["I"]))
     sets = COMMON + [f"scene.initial_configuration={start}", f"measure.duration={duration}"]
-    sets += [f"{KEYS[k]}={v}" for k, v in knobs.items()]
+    sets += [f"{KEYS[k]}={v}" for k, v in knobs.items()] + SLICE_SETS.get(slice_name, [])
     cmd = [binary, "run", BASE, "--quiet", "--out", cell] + [a for s in sets for a in ("--set", s)]
     env = dict(os.environ, OMP_NUM_THREADS="1")
     p = subprocess.run(cmd, capture_output=True, text=True, env=env)
@@ -150,8 +155,10 @@ def plot(records: Any, path: Any) -> Any:
         ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
         ax.set_xlabel({"n_c": "n_c (steps per collision)", "kn": "k_n / P (reduced)"}[kx])
         ax.set_ylabel({"e": "restitution e", "I": "inertial number I", "f": "friction f"}[ky])
-        fixed = ", ".join(f"{k} = {v:g}" for k, v in DEFAULT.items() if k not in (kx, ky))
-        ax.set_title(f"slice {name}: {fixed}", fontsize=9)
+        fixed = ", ".join(f"{k} = {v:.4g}" for k, v in dict(DEFAULT, **SLICE_DEFAULTS.get(name, {})).items()
+                          if k not in (kx, ky))
+        law = " (Hertz)" if name in SLICE_SETS else ""
+        ax.set_title(f"slice {name}{law}: {fixed}", fontsize=9)
     handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in colours.values()]
     fig.legend(handles, list(colours), loc="lower center", ncol=len(colours), frameon=False)
     fig.suptitle("dem2d stability map: 400-grain Lees-Edwards runs, max(20 t0, strain 2) each")
@@ -173,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
         kx, xs, ky, ys = SLICES[name]
         for x in xs:
             for y in ys:
-                cells.append((name, dict(DEFAULT, **{kx: x, ky: y})))
+                cells.append((name, dict(DEFAULT, **SLICE_DEFAULTS.get(name, {}), **{kx: x, ky: y})))
     records = []
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         futures = [pool.submit(run_cell, args.dem2d, start, args.out, n, k) for n, k in cells]
