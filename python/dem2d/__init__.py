@@ -2,6 +2,6 @@
 block) as numpy arrays, the rheology models, and the figure and report scripts as entry points
 (``/usr/bin/python3 -m dem2d.<module> --help``)."""
 
-from .runs import Profiles, Run, read_csv_columns, read_run
+from .runs import Campaign, Profiles, Run, read_campaign, read_csv_columns, read_run
 
-__all__ = ["Profiles", "Run", "read_csv_columns", "read_run"]
+__all__ = ["Campaign", "Profiles", "Run", "read_campaign", "read_csv_columns", "read_run"]

@@ -163,3 +163,54 @@ def read_run(directory: str) -> Run:
     """The run in directory: profile.toml and summary.toml now, profiles on first use."""
     return Run(directory, read_toml(os.path.join(directory, "profile.toml")),
                read_toml(os.path.join(directory, "summary.toml")))
+
+
+@dataclass
+class Campaign:
+    """A campaign directory of `dem2d sweep` (or its compact copy): its plan, its campaign.csv and
+    every point that has a summary, by "group/point"."""
+
+    directory: str
+    plan: dict[str, Any]
+    table: list[dict[str, str]]
+    runs: dict[str, Run]
+
+    def column(self, name: str) -> Array:
+        """A column of campaign.csv as floats (NaN where empty or not a number); RunError if absent."""
+        if self.table and name not in self.table[0]:
+            raise RunError(f"{self.directory}/campaign.csv: no column '{name}'")
+
+        def number(text: str) -> float:
+            try:
+                return float(text)
+            except ValueError:
+                return math.nan
+
+        return np.array([number(row[name]) for row in self.table])
+
+    def where(self, **settings: Any) -> list[Run]:
+        """The runs whose resolved profile has these settings (dotted keys with '__' for '.')."""
+        wanted = {k.replace("__", "."): v for k, v in settings.items()}
+        return [r for r in self.runs.values() if all(r.setting(k) == v for k, v in wanted.items())]
+
+
+def read_campaign(directory: str) -> Campaign:
+    """plan.toml and campaign.csv if present, and every <group>/<point> with a summary.toml."""
+    plan_path = os.path.join(directory, "plan.toml")
+    plan = read_toml(plan_path) if os.path.exists(plan_path) else {}
+    table: list[dict[str, str]] = []
+    csv_path = os.path.join(directory, "campaign.csv")
+    if os.path.exists(csv_path):
+        with open(csv_path, newline="") as f:
+            table = list(csv.DictReader(f))
+    runs = {}
+    for group in sorted(os.listdir(directory)):
+        group_dir = os.path.join(directory, group)
+        if not os.path.isdir(group_dir):
+            continue
+        for point in sorted(os.listdir(group_dir)):
+            if os.path.exists(os.path.join(group_dir, point, "summary.toml")):
+                runs[f"{group}/{point}"] = read_run(os.path.join(group_dir, point))
+    if not runs and not table:
+        raise RunError(f"{directory}: not a campaign directory (no campaign.csv and no <group>/<point>/summary.toml)")
+    return Campaign(directory, plan, table, runs)

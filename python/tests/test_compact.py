@@ -60,3 +60,20 @@ def test_a_directory_that_is_not_a_campaign_is_refused(tmp_path: object) -> None
     make_sweep(src, None)
     with pytest.raises(SystemExit, match="not a campaign directory"):
         compact.main([os.path.join(src, "chain"), os.path.join(str(tmp_path), "out")])
+
+
+def test_a_campaign_directory_reads_into_its_plan_table_and_runs() -> None:
+    import os
+
+    import numpy as np
+
+    from dem2d.runs import read_campaign
+    root = os.path.join(os.path.dirname(__file__), "..", "..", "docs", "results", "campaigns", "calibration")
+    c = read_campaign(root)
+    assert len(c.runs) == 16 and len(c.table) == 16
+    # campaign.csv's mu is each run's summary mu, point by point
+    for row, mu in zip(c.table, c.column("mu")):
+        run = c.runs[f"{row['group']}/{row['point']}"]
+        assert np.isclose(mu, run.number("mu"))
+    frictional = c.where(contact__friction=0.4)
+    assert len(frictional) == 8 and all(r.setting("contact.friction") == 0.4 for r in frictional)
