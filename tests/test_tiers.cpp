@@ -41,6 +41,25 @@ Measured runTier(const std::string& tier) {
 
 }  // namespace
 
+TEST_SUITE("unit") {
+    TEST_CASE("the fast and default tiers state budgets for mu and phi -- the reference tier none") {
+        // written from the measured rows by python -m dem2d.tier_budgets (docs/speed_accuracy.md);
+        // a budget must be a positive number smaller than the quantity (mu ~ 0.1-0.4, phi ~ 0.8)
+        const std::filesystem::path tiers = std::filesystem::path(DEM2D_SOURCE_DIR) / "profiles" / "tiers";
+        for (const std::string tier : {"fast", "default"}) {
+            CAPTURE(tier);
+            const std::map<std::string, double> budget = tierBudget(tiers / (tier + ".toml"));
+            REQUIRE(budget.count("mu") == 1);
+            REQUIRE(budget.count("packing_fraction") == 1);
+            CHECK(budget.at("mu") > 0);
+            CHECK(budget.at("mu") < 0.05);
+            CHECK(budget.at("packing_fraction") > 0);
+            CHECK(budget.at("packing_fraction") < 0.01);
+        }
+        CHECK(tierBudget(tiers / "reference.toml").empty());
+    }
+}
+
 TEST_SUITE("slow") {
     TEST_CASE("the fast and default tiers stay inside their stated budgets against the reference tier") {
         const Measured reference = runTier("reference");
