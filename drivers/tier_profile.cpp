@@ -22,16 +22,20 @@ const std::set<std::string>& tierKeys() {
     return keys;
 }
 
-}  // namespace
-
-std::vector<std::string> tierOverrides(const std::filesystem::path& tierFile) {
-    toml::table root;
+// The tier file, or a ProfileError naming its line.
+toml::table parseTierFile(const std::filesystem::path& tierFile) {
     try {
-        root = toml::parse_file(tierFile.string());
+        return toml::parse_file(tierFile.string());
     } catch (const toml::parse_error& e) {
         throw ProfileError(fmt::format("{}:{}: TOML syntax error: {}", tierFile.string(), e.source().begin.line,
                                        e.description()));
     }
+}
+
+}  // namespace
+
+std::vector<std::string> tierOverrides(const std::filesystem::path& tierFile) {
+    const toml::table root = parseTierFile(tierFile);
     std::vector<std::pair<int, std::string>> ordered;
     std::string problems;
     for (auto&& [section, table] : root) {
@@ -62,13 +66,7 @@ std::vector<std::string> tierOverrides(const std::filesystem::path& tierFile) {
 }
 
 std::map<std::string, double> tierBudget(const std::filesystem::path& tierFile) {
-    toml::table root;
-    try {
-        root = toml::parse_file(tierFile.string());
-    } catch (const toml::parse_error& e) {
-        throw ProfileError(fmt::format("{}:{}: TOML syntax error: {}", tierFile.string(), e.source().begin.line,
-                                       e.description()));
-    }
+    const toml::table root = parseTierFile(tierFile);
     std::map<std::string, double> out;
     if (const toml::table* b = root["budget"].as_table())
         for (auto&& [key, value] : *b) {

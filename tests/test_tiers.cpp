@@ -39,24 +39,33 @@ Measured runTier(const std::string& tier) {
             *s["blocking"]["packing_fraction"].value<double>(), *s["blocking"]["packing_fraction_err"].value<double>()};
 }
 
+std::filesystem::path tierFile(const std::string& tier) {
+    return std::filesystem::path(DEM2D_SOURCE_DIR) / "profiles" / "tiers" / (tier + ".toml");
+}
+
+// The tier's [budget], which must state mu and phi (a missing one fails here, it is not 0).
+std::map<std::string, double> statedBudget(const std::string& tier) {
+    const std::map<std::string, double> budget = tierBudget(tierFile(tier));
+    REQUIRE(budget.count("mu") == 1);
+    REQUIRE(budget.count("packing_fraction") == 1);
+    return budget;
+}
+
 }  // namespace
 
 TEST_SUITE("unit") {
     TEST_CASE("the fast and default tiers state budgets for mu and phi -- the reference tier none") {
         // written from the measured rows by python -m dem2d.tier_budgets (docs/speed_accuracy.md);
         // a budget must be a positive number smaller than the quantity (mu ~ 0.1-0.4, phi ~ 0.8)
-        const std::filesystem::path tiers = std::filesystem::path(DEM2D_SOURCE_DIR) / "profiles" / "tiers";
         for (const std::string tier : {"fast", "default"}) {
             CAPTURE(tier);
-            const std::map<std::string, double> budget = tierBudget(tiers / (tier + ".toml"));
-            REQUIRE(budget.count("mu") == 1);
-            REQUIRE(budget.count("packing_fraction") == 1);
+            const std::map<std::string, double> budget = statedBudget(tier);
             CHECK(budget.at("mu") > 0);
             CHECK(budget.at("mu") < 0.05);
             CHECK(budget.at("packing_fraction") > 0);
             CHECK(budget.at("packing_fraction") < 0.01);
         }
-        CHECK(tierBudget(tiers / "reference.toml").empty());
+        CHECK(tierBudget(tierFile("reference")).empty());
     }
 }
 
@@ -65,12 +74,9 @@ TEST_SUITE("slow") {
         const Measured reference = runTier("reference");
         // each tier's [budget] (profiles/tiers/<tier>.toml: the bounds |d| + 2 s of docs/speed_accuracy.md,
         // the largest over I = 0.1 and 0.01, f = 0.4 and 0, written by python -m dem2d.tier_budgets)
-        const std::filesystem::path tiers = std::filesystem::path(DEM2D_SOURCE_DIR) / "profiles" / "tiers";
         for (const std::string tier : {"fast", "default"}) {
             CAPTURE(tier);
-            const std::map<std::string, double> budget = tierBudget(tiers / (tier + ".toml"));
-            REQUIRE(budget.count("mu") == 1);
-            REQUIRE(budget.count("packing_fraction") == 1);
+            const std::map<std::string, double> budget = statedBudget(tier);
             const double muBudget = budget.at("mu"), phiBudget = budget.at("packing_fraction");
             const Measured m = runTier(tier);
             CAPTURE(m.mu);
