@@ -94,6 +94,42 @@ print(c["kn_Pw"], c["kt_Pw"], c["lammps_gamma_n_per_t0"])')
 lammps_forces le1.data lmph 0.4 "p p p" "gran/hertz/history $hkn $hkt $hgamman 0.0 0.4 1 limit_damping"
 $compare lmph.dump dh/final.xyz "Hertz law, sheared state, random velocities"
 
+# 3c. Hertz after one real step, history advanced on both sides: e = 1 (no dashpot, so that LAMMPS's
+#     setup forces after `run 1` -- which use the full-step velocities -- are the step's forces), the
+#     random velocities, no spin at the start (so the first step's tangential increment does not see
+#     the codes' different lever arms); both integrate one velocity-Verlet step, LAMMPS's `run 0`
+#     then evaluates the law with the spring it advanced, dem2d writes the forces of its one step
+$py "$here/lammps_compare_forces.py" --random-velocities-no-spin le/final.data le2.data
+dem2d_forces le2.data dh1e default.toml --set contact.law=hertz --set contact.kn="$hertz_kn" --set contact.restitution=1.0
+read -r dt1 ekt < <($py -c '
+import tomllib
+s = tomllib.load(open("dh1e/summary.toml", "rb"))
+print(repr(s["dt_t0"]), s["contact"]["kt_Pw"])')
+dem2d_forces le2.data dh1 default.toml --set contact.law=hertz --set contact.kn="$hertz_kn" --set contact.restitution=1.0 \
+  --set measure.duration="$dt1"
+grep -q "^steps = 1$" dh1/summary.toml || { echo "dem2d did not run exactly one step"; grep "^steps" dh1/summary.toml; exit 1; }
+cat > step1.in <<LMP
+units lj
+dimension 2
+atom_style sphere
+atom_modify map array
+boundary p p p
+read_data le2.data
+comm_modify vel yes
+neighbor 0.3 bin
+pair_style gran/hertz/history $hertz_kn $ekt 0.0 0.0 0.4 1 limit_damping
+pair_coeff * *
+fix move all nve/sphere disc
+fix plane all enforce2d
+timestep $dt1
+run 1
+dump forces all custom 1 lmph1.dump id type mass fx fy tqz
+dump_modify forces format float %.17g sort id
+run 0
+LMP
+lmp -in step1.in -log step1.log >/dev/null || { echo "LAMMPS failed on the Hertz step:"; tail -5 step1.log; exit 1; }
+$compare lmph1.dump dh1/final.xyz "Hertz law after one step (history advanced), e = 1" --with-torques
+
 # 4. a shear cell: LAMMPS reads its walls (type 2, frozen); elastic forces on the free grains
 "$dem2d" run "$here/../profiles/shear_cell.toml" --quiet --out cell --set shear_cell.lx=10.0 \
   --set shear_cell.layer_thickness=2.0 --set shear_cell.h_b=3.0 --set measure.transient=20.0 \
