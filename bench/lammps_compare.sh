@@ -5,7 +5,7 @@
 # remap v) and dem2d (reference and SIMD, 1 thread; SIMD 2 threads; LAMMPS 2 ranks) continue that
 # same state for the same number of steps. Repetitions alternate between the codes; medians.
 # Usage: bench/lammps_compare.sh [steps] [repetitions]
-# Results: bench/results/lammps_compare.json (read by bench/dashboard.py) and lammps_compare.txt.
+# Results: bench/results/lammps_compare.json (read by python -m dem2d.dashboard) and lammps_compare.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steps=${1:-20000}

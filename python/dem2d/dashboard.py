@@ -3,8 +3,11 @@ commit, written by bench/run_benchmarks.sh) and writes docs/dashboard/index.html
 summary, scaling, threads, stages, history, speed-accuracy; bench/dashboard_page.py),
 docs/benchmarks.md (the tables) and docs/benchmarks.png (ns/particle-step against N).
 
-Usage: bench/dashboard.py [--results DIR] [--out DIR]   (defaults: bench/results, docs)
-A file that is not valid JSON, or not a dem2d benchmark run, is refused with its name (exit 2)."""
+Usage: python -m dem2d.dashboard [--results DIR] [--out DIR] [--check]   (defaults: bench/results, docs)
+A file that is not valid JSON, or not a dem2d benchmark run, is refused with its name (exit 2).
+--check writes nothing: it exits 1 when the newest suite run of a headline benchmark is slower than
+the previous run that has it beyond both runs' spreads of repetitions (its fastest repetition slower
+than the previous one's slowest), and says which."""
 from __future__ import annotations
 
 from typing import Any
@@ -145,10 +148,38 @@ def stage_table(runs: Any) -> Any:
     return out
 
 
+# the benchmarks a regression of which fails --check: the step of the double SIMD kernels, one thread
+HEADLINE = r"BM_step/h(ooke|ertz)\.(coulomb|frictionless)\.simd-avx(2|512)/\d+/threads:1"
+
+
+def regressions(runs: Any, spreads: Any) -> tuple[list[str], list[str]]:
+    """(findings, compared): each headline benchmark of the newest suite run against the previous run
+    that has it; a finding where the newest fastest repetition is slower than the previous slowest."""
+    suites = [r for r in runs if any(n.startswith("BM_step") for n in r[2])]
+    if len(suites) < 2:
+        return [], []
+    newest_file, _, newest = suites[-1]
+    findings, compared = [], []
+    for name in sorted(n for n in newest if re.fullmatch(HEADLINE, n)):
+        earlier = [(f, rows) for f, _, rows in suites[:-1] if ns(rows, name) is not None]
+        if not earlier or ns(newest, name) is None:
+            continue
+        previous_file, previous = earlier[-1]
+        now_low, _, _ = spreads.get((newest_file, name), (ns(newest, name),) * 3)
+        _, before_high, _ = spreads.get((previous_file, name), (ns(previous, name),) * 3)
+        line = (f"{name}: {ns(newest, name):.2f} ns/particle-step in {newest_file} against "
+                f"{ns(previous, name):.2f} in {previous_file}")
+        compared.append(line)
+        if now_low > before_high:
+            findings.append(f"{line}: slower beyond the spreads ({now_low:.2f} > {before_high:.2f})")
+    return findings, compared
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description="dem2d benchmark dashboard")
     parser.add_argument("--results", default=os.path.join(ROOT, "bench", "results"))
     parser.add_argument("--out", default=os.path.join(ROOT, "docs"))
+    parser.add_argument("--check", action="store_true", help="exit 1 on a regression of a headline benchmark")
     args = parser.parse_args(argv)
     # Google Benchmark runs: bench_step-<commit>.json (the suite), bench_stages-<commit>.json (stages only)
     files = glob.glob(os.path.join(args.results, "bench_*.json"))
@@ -162,6 +193,15 @@ def main(argv: list[str] | None = None) -> None:
     except ResultsError as e:
         print(f"dashboard: refused: {e}", file=sys.stderr)
         sys.exit(2)
+    if args.check:
+        findings, compared = regressions(runs, spreads)
+        for line in compared:
+            print("dashboard --check:", line)
+        for line in findings:
+            print("dashboard --check: REGRESSION", line, file=sys.stderr)
+        if not compared:
+            print("dashboard --check: fewer than two suite runs share a headline benchmark: nothing compared")
+        sys.exit(1 if findings else 0)
     suites = [r for r in runs if any(n.startswith("BM_step") for n in r[2])]
     name, context, latest = suites[-1] if suites else runs[-1]
     lines = ["# dem2d benchmarks", "",

@@ -1,0 +1,47 @@
+"""dashboard --check: a slowed headline benchmark beyond the repetitions' spread fails, noise does not."""
+from __future__ import annotations
+
+import json
+import os
+from typing import Any
+
+import pytest
+
+from dem2d import dashboard
+
+NAME = "BM_step/hooke.coulomb.simd-avx2/32000/threads:1"
+
+
+def write_run(directory: str, commit: str, date: str, low: float, median: float, high: float) -> None:
+    def entry(aggregate: str, value: float) -> dict[str, Any]:
+        return {"name": f"{NAME}/real_time_{aggregate}", "run_name": f"{NAME}/real_time",
+                "aggregate_name": aggregate, "ns_per_particle_step": value, "real_time": value}
+    data = {"context": {"dem2d_version": "0.1.0", "date": date, "git_hash": commit},
+            "benchmarks": [entry("median", median), entry("min", low), entry("max", high)]}
+    with open(os.path.join(directory, f"bench_step-{commit}.json"), "w") as f:
+        json.dump(data, f)
+
+
+def check(directory: str) -> int:
+    with pytest.raises(SystemExit) as exit_info:
+        dashboard.main(["--results", directory, "--check"])
+    return int(exit_info.value.code or 0)
+
+
+def test_a_run_slower_beyond_the_spreads_fails(tmp_path: Any) -> None:
+    write_run(str(tmp_path), "aaa", "2026-12-01T10:00:00", 20.0, 21.0, 22.0)
+    write_run(str(tmp_path), "bbb", "2026-12-02T10:00:00", 30.0, 31.5, 33.0)  # 1.5x slower
+    assert check(str(tmp_path)) == 1
+
+
+def test_a_run_within_the_spreads_passes(tmp_path: Any) -> None:
+    write_run(str(tmp_path), "aaa", "2026-12-01T10:00:00", 20.0, 21.0, 22.0)
+    write_run(str(tmp_path), "bbb", "2026-12-02T10:00:00", 21.5, 22.5, 24.0)  # slower median, spreads overlap
+    assert check(str(tmp_path)) == 0
+
+
+def test_the_order_is_the_runs_dates_not_the_file_names(tmp_path: Any) -> None:
+    # the slow run is the older one: no regression
+    write_run(str(tmp_path), "zzz", "2026-12-01T10:00:00", 30.0, 31.5, 33.0)
+    write_run(str(tmp_path), "aaa", "2026-12-02T10:00:00", 20.0, 21.0, 22.0)
+    assert check(str(tmp_path)) == 0
