@@ -108,7 +108,8 @@ def targets(rows: Any, extra: Any) -> Any:
         small = ns(rows, f"BM_step/hooke.coulomb.simd-{arch}/32000/threads:1")
         large = ns(rows, f"BM_step/hooke.coulomb.simd-{arch}/2048000/threads:1")
         if small and large:
-            out.append(("2M / 32k ns per particle-step", "<= 1.3x", large / small, f"simd-{arch}", large / small <= 1.3))
+            out.append((f"2M / 32k ns per particle-step, {arch.upper()} kernel", "<= 1.3x", large / small,
+                        f"simd-{arch}", large / small <= 1.3))
     sizes = [b["bytes_per_grain"] for b in rows.values() if "bytes_per_grain" in b]
     if sizes:
         out.append(("bytes per grain (largest)", "<= 250", max(sizes), "", max(sizes) <= 250))
