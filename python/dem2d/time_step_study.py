@@ -133,11 +133,12 @@ def plot(rows: list[dict[str, Any]], path: str) -> None:
         ax.axhline(0, color="k", lw=0.5)
         ax.set_xscale("log")
         ax.set_xlabel("steps per collision n_c")
-        ax.set_ylabel(f"relative difference of {name} from the largest n_c")
+        ax.set_ylabel(f"({name} - {name}_ref) / {name}_ref")
         ax.set_title({"le": "Lees-Edwards", "cell": "shear cell, Y_b = 0.9",
                       "band": "micro-rheometer, Y_m = -0.5"}[family], fontsize=9)
         ax.legend(fontsize=6)
-    fig.suptitle("time step: seed means against the largest n_c (errors: the runs' own, combined)", fontsize=9)
+    fig.suptitle("time step: seed means against the largest n_c (ref); errors: the runs' own, combined "
+                 "(a band rate is negative: below 0 is a slower band)", fontsize=9)
     fig.tight_layout()
     save(fig, path)
 
