@@ -36,6 +36,7 @@ struct FieldSpec {
 // The names of an enumerated setting, in the order of its values.
 constexpr std::array<std::string_view, 2> enumNames(ShearDrive) { return {"velocity", "stress"}; }
 constexpr std::array<std::string_view, 2> enumNames(ContactLaw) { return {"hooke", "hertz"}; }
+constexpr std::array<std::string_view, 2> enumNames(LeesEdwardsControl) { return {"pressure", "volume"}; }
 
 template <class V>
 void visitSceneKeys(V& v, PackingSceneSettings& s) {
@@ -141,6 +142,11 @@ template <class V>
 void visitLeesEdwardsKeys(V& v, LeesEdwardsSettings& s) {
     v.section("lees_edwards");
     v(s.inertialNumber, 0.1, {"inertial_number", "(0, inf)", "1", "imposed I = gammadot d / sqrt(P / rho); sets gammadot"});
+    v(s.control, LeesEdwardsControl::Pressure,
+      {"control", "", "",
+       "pressure: the height servo holds sigma_zz = scene.pressure; volume: the height stays that of the starting "
+       "state (fixed packing fraction; I and mu are measured, gammadot is still set by inertial_number and "
+       "scene.pressure): the ensemble another code without a servo can run (tests/lammps_rheology.sh)"});
     v(s.servoResponse, 0.2,
       {"servo_response", "(0, inf)", "t_c",
        "the height servo reads sigma_zz at every step and corrects a pressure error in this many contact times "

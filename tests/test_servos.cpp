@@ -52,6 +52,32 @@ TEST_SUITE("physics") {
         CHECK(after.box.lz != before.box.lz);
     }
 
+    TEST_CASE("at lees_edwards.control = volume the box keeps its height and the pressure is measured not imposed") {
+        // the same packing (made at P = 1) and the same request of P = 2 as above, at fixed volume:
+        // the height stays bitwise, and the pressure is whatever the sheared packing at its packing
+        // fraction has (measured 4.3 +- 0.9: at fixed volume near jamming the pressure swings by
+        // tens of per cent, so no bound on it here), and I is reported from that measured pressure;
+        // the LAMMPS comparison (tests/lammps_rheology.sh) checks the fixed-volume physics itself
+        REQUIRE(test::runText("volume-packing", test::profiles::packing150) == 0);
+        const std::string state = (test::scratchDir("volume-packing") / "run" / "final.config").string();
+        REQUIRE(test::runText("volume-le", test::profiles::servoShearBox,
+                              {"scene.initial_configuration=" + state, "scene.pressure=2.0", "lees_edwards.control=volume"}) == 0);
+        const toml::table s = test::readSummary("volume-le");
+        const double p = number(s, "pressure_box_Pw");
+        CAPTURE(p);
+        CHECK(p > 0);
+        const double rho = 1 / (std::numbers::pi / 4);  // grain mass 1 per unit-diameter disk
+        CHECK(number(s, "inertial_number") ==
+              doctest::Approx(number(s, "shear_rate_per_t0") / std::sqrt(p / rho)).epsilon(1e-5));
+        CHECK(s["lees_edwards_control"].value_or(std::string()) == "volume");
+        CHECK_FALSE(s.contains("height_servo_response_time_t0"));
+        CHECK_FALSE(s.contains("pressure_settled"));
+        const Configuration before = readConfiguration(state);
+        const Configuration after = readConfiguration((test::scratchDir("volume-le") / "run" / "final.config").string());
+        CHECK(after.box.lx == before.box.lx);
+        CHECK(after.box.lz == before.box.lz);
+    }
+
     TEST_CASE("the yield controller reaches the targets Y_b and Y_m in a micro-rheometer") {
         // Under the stress drive the wall shear stress is imposed, so the controller's input is
         // exact: P_b = tau / (mu_c Y_b) and the line force follow, and the profile's Y (the

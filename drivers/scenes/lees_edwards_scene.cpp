@@ -21,7 +21,7 @@ double LeesEdwardsScene::shearRate() const {
 
 std::string LeesEdwardsScene::stateRule() const {
     return "kept: positions, spins, contact springs, box and image offset; set: the state's mean flow replaced by "
-           "the imposed affine shear, the images' velocity, the height servo";
+           "the imposed affine shear, the images' velocity, the height servo (held at control = volume)";
 }
 
 HeightServoSettings LeesEdwardsScene::servoSettings() const {
@@ -34,17 +34,20 @@ HeightServoSettings LeesEdwardsScene::servoSettings() const {
     return servo;
 }
 
+bool LeesEdwardsScene::servoed() const { return profile_.leesEdwards.control == LeesEdwardsControl::Pressure; }
+
 void LeesEdwardsScene::begin(Simulation& sim) {
     const double gammadot = shearRate();
     sim.setShearRate(gammadot);
     ParticleStore& s = sim.store();
     for (std::size_t k = 0; k < s.size(); ++k) s.vx[k] += gammadot * (s.z[k] - 0.5 * sim.box().lz);
     sim.refreshForces();
-    sim.trackStressZZ(true);
+    sim.trackStressZZ(servoed());
     servo_ = HeightServo(servoSettings());
 }
 
 void LeesEdwardsScene::beforeStep(Simulation& sim) {
+    if (!servoed()) return;  // fixed volume: the height stays
     // sigma_zz at the end of the last step, from the step's own sums; the rate is applied at this
     // step, smoothly (an affine strain of every contact by one step's worth)
     sim.deformAffinely(1.0, 1.0 + servo_.update(sim.stressZZ()) * sim.dt());
@@ -53,7 +56,7 @@ void LeesEdwardsScene::beforeStep(Simulation& sim) {
 // The servo keeps nothing between steps but its counters: a restart re-creates sigma_zz exactly
 // (trackStressZZ sums the restored velocities as the kick did).
 void LeesEdwardsScene::load(FieldReader&, Simulation& sim) {
-    sim.trackStressZZ(true);
+    sim.trackStressZZ(servoed());
     servo_ = HeightServo(servoSettings());
 }
 
@@ -71,6 +74,8 @@ void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, t
     summary.insert("shear_rate_per_t0", sim.shearRate());
     summary.insert("inertial_number", significant(sim.shearRate() / std::sqrt(p.mean / rho), 6));
     summary.insert("strain_measured", significant(sim.shearRate() * m.measuredTime(), 6));
+    summary.insert("lees_edwards_control", servoed() ? "pressure" : "volume");
+    if (!servoed()) return;  // no servo, no imposed pressure to have settled to
     summary.insert("height_servo_response_time_t0", significant(servo_.responseTime(), 6));
     summary.insert("height_servo_max_rate_per_t0", significant(servoSettings().maxRate, 6));
     // how often the cap bound (this session's steps): near 0, the servo held P as designed
@@ -81,6 +86,7 @@ void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, t
 }
 
 std::vector<Scene::SettleCheck> LeesEdwardsScene::settleChecks(const Simulation&, const Measurements& m) const {
+    if (!servoed()) return {};  // fixed volume: the pressure is measured, not imposed
     // the height servo holds the imposed normal stress: if the averaged pressure is off by more than
     // 5 % and 2 blocking errors (honest for a drifting series, unlike the fixed blocks' error), the
     // run did not measure the state it was asked for (its transient was too short)

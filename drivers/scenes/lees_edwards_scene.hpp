@@ -18,17 +18,18 @@ public:
     void begin(Simulation& sim) override;
     // Height servo (height_servo.hpp): the box height follows sigma_zz toward P, read at every
     // step, with a response time of lees_edwards.servo_response contact times and a strain rate of
-    // at most lees_edwards.servo_max_rate times the shear rate.
+    // at most lees_edwards.servo_max_rate times the shear rate; none at lees_edwards.control = volume.
     void beforeStep(Simulation& sim) override;
     void load(FieldReader& r, Simulation& sim) override;
     double strainRate(const Simulation& sim) const override { return sim.shearRate(); }
     // the periodic packing's observables and mu (sigma_xz / -sigma_zz of the sample)
     void sample(const Simulation& sim, Measurements& m) const override;
     void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const override;
-    // the box pressure at the imposed normal stress
+    // the box pressure at the imposed normal stress (none at fixed volume)
     std::vector<SettleCheck> settleChecks(const Simulation& sim, const Measurements& m) const override;
 
 private:
+    bool servoed() const;  // lees_edwards.control = pressure
     double shearRate() const;
     HeightServoSettings servoSettings() const;
     HeightServo servo_;

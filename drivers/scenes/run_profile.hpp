@@ -41,8 +41,13 @@ struct ShearCellSettings {
     double gap() const { return 2 * layerThickness + 2 * (hB + hM); }  // between the wall surfaces
 };
 
+// What holds the Lees-Edwards box: the height servo at the imposed normal stress (the ensemble
+// mu(I) and phi(I) are defined in), or a fixed height (fixed packing fraction: I and mu measured).
+enum class LeesEdwardsControl { Pressure, Volume };
+
 struct LeesEdwardsSettings {
     double inertialNumber = 0;
+    LeesEdwardsControl control = LeesEdwardsControl::Pressure;
     double servoResponse = 0;  // response time of the height servo (contact times t_c)
     double servoMaxRate = 0;   // its largest strain rate (imposed shear rate)
 };
