@@ -3,6 +3,9 @@ commit, written by bench/run_benchmarks.sh) and writes docs/dashboard/index.html
 summary, scaling, threads, stages, history, speed-accuracy; bench/dashboard_page.py),
 docs/benchmarks.md (the tables) and docs/benchmarks.png (ns/particle-step against N).
 
+bench_laws-<commit>.json (bench/run_benchmarks.sh --laws: Hooke and Hertz side by side) feeds the
+contact-law panel only.
+
 Usage: python -m dem2d.dashboard [--results DIR] [--out DIR] [--check]   (defaults: bench/results, docs)
 A file that is not valid JSON, or not a dem2d benchmark run, is refused with its name (exit 2).
 --check writes nothing: it exits 1 when the newest suite run of a headline benchmark is slower than
@@ -65,6 +68,13 @@ def load(path: Any, spreads: Any = None) -> Any:
             elif "median" in st and "stddev" in st:
                 spreads[(base, name)] = (st["median"] - st["stddev"], st["median"] + st["stddev"], "stddev")
     return context, rows
+
+
+def suite_runs(runs: Any) -> Any:
+    """The full suite's runs (bench_step-<commit>.json, bench/run_benchmarks.sh), in order: the ones
+    the summary, targets and history read. A subset (bench_stages-*, bench_laws-*: one question,
+    a few benchmarks) feeds only its own panel."""
+    return [r for r in runs if r[0].startswith("bench_step-") and any(n.startswith("BM_step") for n in r[2])]
 
 
 def ns(rows: Any, name: Any) -> Any:
@@ -156,7 +166,7 @@ HEADLINE = r"BM_step/h(ooke|ertz)\.(coulomb|frictionless)\.simd-avx(2|512)/\d+/t
 def regressions(runs: Any, spreads: Any) -> tuple[list[str], list[str]]:
     """(findings, compared): each headline benchmark of the newest suite run against the previous run
     that has it; a finding where the newest fastest repetition is slower than the previous slowest."""
-    suites = [r for r in runs if any(n.startswith("BM_step") for n in r[2])]
+    suites = suite_runs(runs)
     if len(suites) < 2:
         return [], []
     newest_file, _, newest = suites[-1]
@@ -203,7 +213,7 @@ def main(argv: list[str] | None = None) -> None:
         if not compared:
             print("dashboard --check: fewer than two suite runs share a headline benchmark: nothing compared")
         sys.exit(1 if findings else 0)
-    suites = [r for r in runs if any(n.startswith("BM_step") for n in r[2])]
+    suites = suite_runs(runs)
     name, context, latest = suites[-1] if suites else runs[-1]
     lines = ["# dem2d benchmarks", "",
              f"Latest: `{name}` (git {context.get('git_hash', '?')}, {context.get('simd_architectures', '?')}, "

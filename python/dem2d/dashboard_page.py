@@ -67,39 +67,86 @@ def figure_png(fig: Any) -> Any:
     return base64.b64encode(buffer.getvalue()).decode("ascii")
 
 
+def law_of(kernel: Any) -> Any:
+    """'hertz.coulomb.simd-avx2' -> 'hertz' (the contact law, kernels/contact_law.hpp)."""
+    return kernel.split(".")[0]
+
+
 def scaling_series(rows: Any) -> Any:
-    """{(friction, precision): {(variant, threads): [(N, ns/particle-step)]}} of one run."""
+    """{(law, friction, precision): {(variant, threads): [(N, ns/particle-step)]}} of one run."""
     series: dict[Any, Any] = {}
     for bench_name, b in rows.items():
         m = re.match(r"BM_step/([^/]+)/(\d+)/threads:(\d+)$", bench_name)
         if m and "ns_per_particle_step" in b:
             friction, variant, precision = split_kernel(m.group(1))
-            series.setdefault((friction, precision), {}).setdefault((variant, int(m.group(3))), []).append(
-                (int(m.group(2)), b["ns_per_particle_step"]))
+            series.setdefault((law_of(m.group(1)), friction, precision), {}).setdefault(
+                (variant, int(m.group(3))), []).append((int(m.group(2)), b["ns_per_particle_step"]))
     return series
 
 
 def scaling_panels(suites: Any) -> Any:
-    """ns/particle-step against N, one panel per (friction, precision), variant x threads, each
-    from the newest run that measured it (named under the panel)."""
+    """ns/particle-step against N, one panel per (law, friction, precision), variant x threads,
+    each from the newest run that measured it (named under the panel)."""
     chosen: dict[Any, Any] = {}
     for name, context, rows in reversed(suites):
         for key, curves in scaling_series(rows).items():
             chosen.setdefault(key, (name, context, curves))
     panels = []
-    for (friction, precision), (name, context, curves) in sorted(chosen.items(), key=lambda kv: (kv[0][0], kv[0][1] != "double", kv[0][1])):
+    order = lambda kv: (kv[0][0] != "hooke", kv[0][1], kv[0][2] != "double", kv[0][2])  # noqa: E731
+    for (law, friction, precision), (name, context, curves) in sorted(chosen.items(), key=order):
         fig, ax = plt.subplots(figsize=(8.5, 3.6))
         for (variant, threads), points in sorted(curves.items()):
             points.sort()
             ax.plot([p[0] for p in points], [p[1] for p in points], "o-" if threads == 1 else "s--",
                     color=VARIANT_COLOURS.get(variant, "#8c564b"),
                     label=f"{variant}, {threads} thread{'s' if threads > 1 else ''}")
-        finish(fig, ax, "grains N", "ns per particle-step", f"{friction}, {precision}: dense sheared packing, full step",
-               log_x=True)
-        panels.append((f"scaling-{friction}-{precision}", f"Scaling: {friction}, {precision}",
+        finish(fig, ax, "grains N", "ns per particle-step",
+               f"{law}, {friction}, {precision}: dense sheared packing, full step", log_x=True)
+        panels.append((f"scaling-{law}-{friction}-{precision}", f"Scaling: {law}, {friction}, {precision}",
                        f"Run {name} ({context.get('date', '?')}), {machine_label(context)}. Medians of the repetitions.",
                        figure_png(fig)))
     return panels
+
+
+def law_ratios(rows: Any) -> Any:
+    """Hertz against Hooke in one run: {benchmark with the law left out: (hooke ns, hertz ns)} for
+    every benchmark both laws ran with the same friction, variant, precision, size and threads."""
+    out: dict[Any, Any] = {}
+    for bench_name, b in rows.items():
+        if not bench_name.startswith(("BM_step", "BM_pairs")) or "/hertz." not in bench_name:
+            continue
+        twin = rows.get(bench_name.replace("/hertz.", "/hooke."))
+        value = b.get("ns_per_particle_step", b.get("real_time"))
+        base = twin.get("ns_per_particle_step", twin.get("real_time")) if twin else None
+        if value and base:
+            out[bench_name.replace("/hertz.", "/")] = (base, value)
+    return out
+
+
+def laws_panel(runs: Any) -> Any:
+    """The Hertz kernel's cost beside Hooke's (issue 27): the ratio per benchmark, from the newest
+    run that measured both laws."""
+    for name, context, rows in reversed(runs):
+        ratios = law_ratios(rows)
+        if ratios:
+            break
+    else:
+        return None
+    labels = sorted(ratios)
+    fig, ax = plt.subplots(figsize=(8.5, 0.6 + 0.28 * len(labels)))
+    values = [ratios[n][1] / ratios[n][0] for n in labels]
+    ax.barh(labels, values, color=["C3" if v > 1.1 else "C0" for v in values])
+    ax.axvline(1.0, color="k", lw=0.8)
+    for y, (n, v) in enumerate(zip(labels, values)):
+        ax.text(v, y, f" {v:.2f}  ({ratios[n][0]:.3g} -> {ratios[n][1]:.3g})", va="center", fontsize=7)
+    ax.set_xlim(0, max(values) * 1.6)
+    ax.tick_params(axis="y", labelsize=7)
+    ax.set_xlabel("Hertz / Hooke time (same friction, variant, size, threads; ns/particle-step or us)")
+    ax.set_title("The Hertz law's cost: its square root and division per contact")
+    fig.tight_layout()
+    return ("laws", "Contact laws: Hertz against Hooke",
+            f"Run {name} ({context.get('date', '?')}), {machine_label(context)}. Medians of the repetitions; each bar "
+            "is a ratio within that run (BM_step in ns/particle-step, BM_pairs in us per pass).", figure_png(fig))
 
 
 def throughput_panel(extra: Any) -> Any:
@@ -234,7 +281,7 @@ def render(root: Any, runs: Any, suites: Any, spreads: Any, target_rows: Any, ex
     name, context, latest = suites[-1] if suites else runs[-1]
     panels = scaling_panels(suites or runs)
     history, _ = history_panel(suites, spreads)
-    for p in (throughput_panel(extra), stages_panel(runs), history, speed_accuracy_panel(root)):
+    for p in (throughput_panel(extra), stages_panel(runs), laws_panel(runs), history, speed_accuracy_panel(root)):
         if p:
             panels.append(p)
     summary = summary_rows(name, context, target_rows, extra)
