@@ -159,6 +159,22 @@ def stage_table(runs: Any) -> Any:
     return out
 
 
+def law_table(runs: Any) -> Any:
+    """Hertz against Hooke (issue 27), from the newest run that measured both laws."""
+    for name, _, rows in reversed(runs):
+        ratios = dashboard_page.law_ratios(rows)
+        if ratios:
+            break
+    else:
+        return []
+    out = ["", f"## Hertz against Hooke ({name}, one run, medians)", "",
+           "| benchmark (law left out) | Hooke | Hertz | Hertz / Hooke |", "| --- | ---: | ---: | ---: |"]
+    for n, (hooke, hertz) in sorted(ratios.items()):
+        unit = "ns/particle-step" if n.startswith("BM_step") else "us"
+        out.append(f"| `{n}` | {hooke:.3g} {unit} | {hertz:.3g} {unit} | {hertz / hooke:.3f} |")
+    return out
+
+
 # the benchmarks a regression of which fails --check: the step of the double SIMD kernels, one thread
 HEADLINE = r"BM_step/h(ooke|ertz)\.(coulomb|frictionless)\.simd-avx(2|512)/\d+/threads:1"
 
@@ -242,6 +258,7 @@ def main(argv: list[str] | None = None) -> None:
         for code, value in lammps["median"].items():
             block.append(f"| {code} | {value:.1f} | {base / value:.2f} |")
     block += stage_table(runs)
+    block += law_table(runs)
     block += ["", "Where the time goes and why targets are missed (perf profile): "
               "[performance.md](performance.md).", "", "## All benchmarks", ""]
     lines[4:4] = block
