@@ -130,4 +130,23 @@ TEST_SUITE("determinism") {
         CHECK(stateAfterSteps(threads, phases, blocks) == one);
         omp_set_num_threads(threads);
     }
+
+    TEST_CASE("stage timing on the task graph counts every step and leaves the trajectory bit for bit") {
+        // the stage table's one runner times either path; on the task graph each stage task's wall time
+        const int threads = std::max(2, omp_get_max_threads());
+        omp_set_num_threads(threads);
+        dem2d::Simulation plain = largeShearedBox(), timed = largeShearedBox();
+        timed.setStageTiming(true);
+        plain.run(40);
+        timed.run(40);
+        const dem2d::StageTimes& t = timed.stageTimes();
+        CHECK(t.steps == 40);
+        CHECK(t.kickDrift > 0);
+        CHECK(t.contacts > 0);
+        CHECK(t.kick > 0);
+        CHECK(plain.stageTimes().steps == 0);
+        CHECK(plain.store().x == timed.store().x);
+        CHECK(plain.store().vx == timed.store().vx);
+        CHECK(plain.store().fx == timed.store().fx);
+    }
 }

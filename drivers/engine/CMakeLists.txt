@@ -2,11 +2,11 @@
 # Uses kernels and core; knows no scene, no profile and no file format.
 add_library(dem2d_engine STATIC
   simulation.cpp
-  step_tasks.cpp)
+  step_stages.cpp)
 target_include_directories(dem2d_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dem2d_engine PUBLIC dem2d_kernels OpenMP::OpenMP_CXX)
 if(DEM2D_FUZZ)
   # clang 14 crashes compiling this file's OpenMP taskloop; the fuzz targets never step a
   # simulation in parallel, so there the task graph is compiled as plain sequential code
-  set_source_files_properties(step_tasks.cpp PROPERTIES COMPILE_OPTIONS "-fno-openmp;-Wno-unknown-pragmas")
+  set_source_files_properties(step_stages.cpp PROPERTIES COMPILE_OPTIONS "-fno-openmp;-Wno-unknown-pragmas")
 endif()

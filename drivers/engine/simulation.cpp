@@ -1,4 +1,5 @@
-// The simulation: construction, stages, the sequential step and the box stress.
+// The simulation: construction, the stages' building blocks, the step's guards and the box stress
+// (the stage table and its runner: step_stages.cpp).
 #include "simulation.hpp"
 
 #include <algorithm>
@@ -81,29 +82,10 @@ void Simulation::computeForces(double springDt) {
     evaluateForces(springDt);
 }
 
-// Adds the time since the previous lap to a stage's total; does nothing when timing is off.
-class StageClock {
-public:
-    explicit StageClock(bool on) : on_(on), last_(on ? std::chrono::steady_clock::now() : Clock::time_point{}) {}
-    void lap(double& total) {
-        if (!on_) return;
-        const auto now = Clock::now();
-        total += std::chrono::duration<double>(now - last_).count();
-        last_ = now;
-    }
-
-private:
-    using Clock = std::chrono::steady_clock;
-    bool on_;
-    Clock::time_point last_;
-};
-
-void Simulation::evaluateForces(double springDt, StageClock* clock) {
+void Simulation::evaluateForces(double springDt) {
     diagnostics_.clear();
     contactForcesByColour(springDt);
-    if (clock) clock->lap(stageTimes_.contacts);
     bodyAndWallForces();
-    if (clock) clock->lap(stageTimes_.wallsBodies);
 }
 
 void Simulation::bodyAndWallForces() {
@@ -180,48 +162,14 @@ PeriodicBox Simulation::boxAfterStep() const {
     return after;
 }
 
-void Simulation::stepSequential() {
-    const std::size_t n = store_.size();
-    StageClock clock(timing_);
-    // the walls first: their grains' velocities are set before the grains drift
-    kickWalls();
-    // kick, drift (clearing the forces) and the rebuild test chunk by chunk, while the chunk is in
-    // cache; the test measures against the box as it is after this step (its images advanced)
-    const PeriodicBox after = boxAfterStep();
-    bool moved = false;
-    for (std::size_t begin = 0; begin < n; begin += c_grainChunk) {
-        const GrainRange r{begin, std::min(n, begin + c_grainChunk)};
-        kickAndDriftGrains(r);
-        if (!moved) moved = neighbors_.movedTooFar(store_, after, r.begin, r.end);
-    }
-    if (walls_) {
-        walls_->bottom.z += settings_.dt * walls_->bottom.vz;
-        walls_->top.z += settings_.dt * walls_->top.vz;
-    }
-    box_ = after;
-    clock.lap(stageTimes_.kickDrift);
-    if (moved) neighbors_.rebuild(store_, box_);
-    clock.lap(stageTimes_.rebuild);
-    evaluateForces(settings_.dt, &clock);
-    if (trackStressZZ_) {
-        for (std::size_t k = 0; k < kineticZZChunks_.size(); ++k) finalKickChunk(k);
-        mergeKineticZZ();
-    } else {
-        kickGrains({0, n});
-    }
-    kickWalls();
-    clock.lap(stageTimes_.kick);
-}
-
 void Simulation::step() {
     const bool sequential = !(threads() > 1 && kernel_->colourParallel() && store_.size() >= settings_.parallelMinGrains);
     try {
-        if (sequential) stepSequential();
-        else stepTasks();
+        runStages(!sequential);
     } catch (const InstabilityError& e) {
         throw InstabilityError(steps_ + 1, e.quantity(), "step " + std::to_string(steps_ + 1) + ": " + e.what());
     }
-    StageClock clock(timing_ && sequential);
+    const auto guardsStart = timing_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     ++steps_;
     // one comparison per step: the guard judges the largest overlap of its whole interval
     const ForceDiagnostics& d = diagnostics_;
@@ -235,8 +183,9 @@ void Simulation::step() {
         guardPeak_ = {};
         checkStability(store_, judged, settings_.guards, steps_);
     }
-    clock.lap(stageTimes_.guards);
-    if (timing_ && sequential) ++stageTimes_.steps;
+    if (!timing_) return;
+    stageTimes_.guards += std::chrono::duration<double>(std::chrono::steady_clock::now() - guardsStart).count();
+    ++stageTimes_.steps;
 }
 
 void Simulation::run(std::uint64_t steps) {

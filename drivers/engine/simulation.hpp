@@ -1,6 +1,6 @@
 // The engine: grain store, box, neighbour list and the step pipeline (kick, drift, rebuild
-// when needed, contact forces, walls, body forces, kick, guards), run sequentially or as an
-// OpenMP task graph (step_tasks.cpp, the one place that creates tasks). A scene attaches only
+// when needed, contact forces, walls, body forces, kick, guards), its stages declared once in a
+// table run in order or as an OpenMP task graph (step_stages.cpp, the one place that creates tasks). A scene attaches only
 // the stages it uses; an absent stage costs nothing. Knows no scene, no file and no profile.
 #pragma once
 
@@ -45,7 +45,8 @@ struct OverlapPeak {
     std::uint32_t idI = 0, idJ = 0;
 };
 
-// Wall time spent in each stage of the sequential step, when timing is on (seconds).
+// Wall time spent in each stage of the step, when timing is on (seconds; on the task graph, each
+// stage task's own wall time: the stages form a chain, so they add up to the step).
 struct StageTimes {
     double kickDrift = 0;    // first half kick, drift, rebuild test
     double rebuild = 0;      // neighbour-list rebuilds
@@ -56,7 +57,8 @@ struct StageTimes {
     std::uint64_t steps = 0;
 };
 
-class StageClock;  // times the stages of the sequential step (simulation.cpp)
+struct StepContext;  // one step's shared state (step_stages.hpp)
+struct StepStage;    // a row of the stage table (step_stages.hpp)
 
 class Simulation {
 public:
@@ -130,8 +132,8 @@ public:
     // outside). The springs are not advanced: the forces are those of the state as it is.
     void refreshForces();
 
-    // Times each stage of the sequential step (two clock reads per stage: off by default; the
-    // task pipeline is not timed). For the benchmarks' stage breakdown.
+    // Times each stage of the step, on either path (two clock reads per stage: off by default).
+    // For the benchmarks' stage breakdown.
     void setStageTiming(bool on) { timing_ = on; }
     const StageTimes& stageTimes() const { return stageTimes_; }
 
@@ -140,8 +142,18 @@ public:
 
 private:
     struct RestoreTag {};
-    void stepSequential();
-    void stepTasks();
+    friend struct StepStageTable;  // the stage table (step_stages.cpp) names the stage bodies
+    // Runs the stage table once: in order, or (parallel) as an OpenMP task graph.
+    void runStages(bool parallel);
+    // The stage bodies, one row each of the table (step_stages.cpp).
+    void stageWallsFirstKick(StepContext& step);
+    void stageKickDrift(StepContext& step);
+    void stageAdvanceWallsAndBox(StepContext& step);
+    void stageRebuild(StepContext& step);
+    void stageContacts(StepContext& step);
+    void stageWallsAndBodies(StepContext& step);
+    void stageFinalKick(StepContext& step);
+    void stageWallsLastKick(StepContext& step);
     // springDt advances the tangential springs: dt in a step, 0 to evaluate a given state
     void contactForcesByColour(double springDt);
     void bodyAndWallForces();
@@ -156,8 +168,7 @@ private:
     // Forces from scratch (cleared first); evaluateForces expects them cleared (the step's fused
     // kick and drift does it).
     void computeForces(double springDt);
-    // With a clock, the contact and the wall/body-force stages are timed (the sequential step).
-    void evaluateForces(double springDt, StageClock* clock = nullptr);
+    void evaluateForces(double springDt);
     // The box at the end of this step: Lees-Edwards images advanced by one dt.
     PeriodicBox boxAfterStep() const;
 

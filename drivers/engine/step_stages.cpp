@@ -1,0 +1,185 @@
+// The step's stage table and its one runner (in order, or as an OpenMP task graph), the stage
+// bodies, and the contact forces phase by phase: the one place in dem2d that creates OpenMP tasks.
+#include "step_stages.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <iterator>
+
+#include <omp.h>
+
+#include "work_chunks.hpp"
+
+namespace dem2d {
+
+// The step, declared once. Order is execution order; reads and writes are what the task graph's
+// dependences are built from (a write is an inout dependence), and they are the whole truth of
+// what a stage touches: two stages that share no written datum may run at the same time.
+struct StepStageTable {
+    static constexpr StepStage c_rows[] = {
+        // the walls first: their grains' velocities are set before the grains drift
+        {"walls_first_kick", c_forces, c_velocities | c_walls, &Simulation::stageWallsFirstKick, &StageTimes::kickDrift},
+        // kick, drift, clear the forces and test for a rebuild, chunk by chunk while it is in cache
+        {"kick_drift", c_walls, c_velocities | c_positions | c_forces, &Simulation::stageKickDrift, &StageTimes::kickDrift},
+        {"advance_walls_box", 0, c_walls | c_positions, &Simulation::stageAdvanceWallsAndBox, &StageTimes::kickDrift},
+        {"rebuild", 0, c_positions | c_pairs, &Simulation::stageRebuild, &StageTimes::rebuild},
+        {"contacts", c_positions, c_pairs | c_forces, &Simulation::stageContacts, &StageTimes::contacts},
+        {"walls_bodies", c_positions, c_forces | c_walls, &Simulation::stageWallsAndBodies, &StageTimes::wallsBodies},
+        {"final_kick", c_forces, c_velocities, &Simulation::stageFinalKick, &StageTimes::kick},
+        {"walls_last_kick", c_forces, c_velocities | c_walls, &Simulation::stageWallsLastKick, &StageTimes::kick},
+    };
+};
+
+namespace {
+
+constexpr std::size_t c_stageCount = std::size(StepStageTable::c_rows);
+
+// The token indices of a set of StepData bits, for an iterator dependence.
+struct TokenList {
+    int count = 0;
+    std::array<int, c_stepDataCount> index{};
+};
+
+constexpr TokenList tokensOf(unsigned bits) {
+    TokenList list;
+    for (int k = 0; k < c_stepDataCount; ++k)
+        if (bits & (1u << k)) list.index[static_cast<std::size_t>(list.count++)] = k;
+    return list;
+}
+
+// A stage's dependences: what it only reads (in) and what it writes (inout).
+constexpr std::array<std::array<TokenList, 2>, c_stageCount> c_dependences = [] {
+    std::array<std::array<TokenList, 2>, c_stageCount> out{};
+    for (std::size_t s = 0; s < c_stageCount; ++s) {
+        const StepStage& stage = StepStageTable::c_rows[s];
+        out[s] = {tokensOf(static_cast<unsigned>(stage.reads & ~stage.writes)), tokensOf(stage.writes)};
+    }
+    return out;
+}();
+
+// A stage's loop over the fixed grain chunks: a taskloop inside the task graph, a plain loop
+// otherwise. The chunks are the same either way, so the results do not depend on the path.
+template <class Body>
+void forEachGrainChunk(const StepContext& step, std::size_t grains, Body&& body) {
+    const auto count = static_cast<long>(chunks(grains, c_grainChunk));
+    if (!step.parallel) {
+        for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
+        return;
+    }
+#pragma omp taskloop default(shared) grainsize(1)
+    for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
+}
+
+GrainRange chunkRange(std::size_t k, std::size_t grains) {
+    return {k * c_grainChunk, std::min(grains, (k + 1) * c_grainChunk)};
+}
+
+}  // namespace
+
+int Simulation::threads() { return omp_get_max_threads(); }
+
+void Simulation::runStages(bool parallel) {
+    StepContext step;
+    step.after = boxAfterStep();
+    step.moved.assign(chunks(store_.size(), c_grainChunk), 0);
+    step.parallel = parallel;
+    std::array<double, c_stageCount> seconds{};
+    auto run = [&](std::size_t s) {
+        if (step.failure) return;  // a stage failed: the step is abandoned, its error rethrown below
+        const auto start = timing_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+        try {
+            (this->*StepStageTable::c_rows[s].body)(step);
+        } catch (...) {
+            if (!parallel) throw;
+#pragma omp critical(dem2d_step_failure)
+            if (!step.failure) step.failure = std::current_exception();
+        }
+        if (timing_) seconds[s] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    if (!parallel) {
+        for (std::size_t s = 0; s < c_stageCount; ++s) run(s);
+    } else {
+        // dependence tokens: only their addresses matter (GCC 12 calls them unused)
+        [[maybe_unused]] char tokens[c_stepDataCount] = {};
+#pragma omp parallel default(shared)
+#pragma omp single
+        for (std::size_t s = 0; s < c_stageCount; ++s) {
+            [[maybe_unused]] const TokenList& in = c_dependences[s][0];
+            [[maybe_unused]] const TokenList& out = c_dependences[s][1];
+#pragma omp task default(shared) firstprivate(s) depend(iterator(k = 0 : in.count), in : tokens[in.index[k]]) \
+    depend(iterator(k = 0 : out.count), inout : tokens[out.index[k]])
+            run(s);
+        }
+    }
+    if (step.failure) std::rethrow_exception(step.failure);
+    if (timing_)
+        for (std::size_t s = 0; s < c_stageCount; ++s) stageTimes_.*(StepStageTable::c_rows[s].slot) += seconds[s];
+}
+
+void Simulation::stageWallsFirstKick(StepContext&) { kickWalls(); }
+
+void Simulation::stageKickDrift(StepContext& step) {
+    const std::size_t n = store_.size();
+    forEachGrainChunk(step, n, [&](std::size_t k) {
+        const GrainRange r = chunkRange(k, n);
+        kickAndDriftGrains(r);
+        // in order, once a chunk moved too far the later ones need not be tested
+        const bool known = !step.parallel && k > 0 && step.moved[k - 1];
+        step.moved[k] = known || neighbors_.movedTooFar(store_, step.after, r.begin, r.end) ? 1 : 0;
+    });
+}
+
+void Simulation::stageAdvanceWallsAndBox(StepContext& step) {
+    if (walls_) {
+        walls_->bottom.z += settings_.dt * walls_->bottom.vz;
+        walls_->top.z += settings_.dt * walls_->top.vz;
+    }
+    box_ = step.after;
+}
+
+void Simulation::stageRebuild(StepContext& step) {
+    if (std::find(step.moved.begin(), step.moved.end(), 1) != step.moved.end()) neighbors_.rebuild(store_, box_);
+}
+
+void Simulation::stageContacts(StepContext&) {
+    diagnostics_.clear();  // the forces were cleared by the kick and drift
+    contactForcesByColour(settings_.dt);
+}
+
+void Simulation::stageWallsAndBodies(StepContext&) { bodyAndWallForces(); }
+
+void Simulation::stageFinalKick(StepContext& step) {
+    forEachGrainChunk(step, store_.size(), [&](std::size_t k) { finalKickChunk(k); });
+    mergeKineticZZ();
+}
+
+void Simulation::stageWallsLastKick(StepContext&) { kickWalls(); }
+
+// Contact forces phase by phase: the blocks of a phase share no grain and run as a
+// taskloop (its implicit taskgroup is the barrier before the next phase); inside a
+// block its colour segments run in order. Diagnostics are kept per block and merged
+// in block order, so nothing depends on the thread count. Creates no tasks but the
+// taskloop, which the pipeline's task owns.
+void Simulation::contactForcesByColour(double springDt) {
+    PairList& pairs = neighbors_.pairs();
+    if (!kernel_->colourParallel()) {
+        kernel_->compute(contact_, store_, pairs, box_, springDt, {0, pairs.size()}, diagnostics_);
+        return;
+    }
+    chunkDiagnostics_.assign(pairs.blocks(), ForceDiagnostics{});
+    for (std::size_t k = 0; k < pairs.phases(); ++k) {
+        const auto first = static_cast<long>(pairs.phaseBlockStart[k]);
+        const auto last = static_cast<long>(pairs.phaseBlockStart[k + 1]);
+#pragma omp taskloop default(shared) grainsize(1) if (threads() > 1)
+        for (long b = first; b < last; ++b) {
+            const auto block = static_cast<std::size_t>(b);
+            for (std::size_t seg = pairs.blockSegmentStart[block]; seg < pairs.blockSegmentStart[block + 1]; ++seg)
+                kernel_->compute(contact_, store_, pairs, box_, springDt,
+                                 {pairs.colourStart[seg], pairs.colourStart[seg + 1]}, chunkDiagnostics_[block]);
+        }
+    }
+    for (const auto& part : chunkDiagnostics_) mergeDiagnostics(diagnostics_, part);
+}
+
+}  // namespace dem2d
