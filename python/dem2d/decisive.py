@@ -1,0 +1,254 @@
+"""The decisive micro-rheometer campaign read by its protocol (issue 22; docs/results/paper/PROTOCOL.md
+sections 3-5, fixed before the first run): every run's acceptance, every condition's realization
+mean and standard error, the ratio r = gammadot_b / |gammadot_m| with gammadot_b at Y = 1 and
+gammadot_m the band core's direct slope, R in both conventions, and Eq. 5 with its model band
+(nu at the three ends of mu_c's band, Y re-expressed with the settled mu_c). Works on a campaign
+in progress: conditions with fewer than 3 accepted realizations are reported as undecided.
+
+usage: /usr/bin/python3 -m dem2d.decisive CAMPAIGN_DIR [--out DIR] [--mu-c MU --nu NU_LOW NU NU_HIGH]
+Writes runs.csv (one row per run, acceptance and the failed criterion), conditions.csv,
+report.md and ratio.png under --out (default CAMPAIGN_DIR/report).
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import re
+import sys
+from dataclasses import dataclass, field
+from typing import Any
+
+from . import models
+from .plotting import plt, save
+from .runs import Run, RunError, read_campaign, write_rows
+
+# the settled calibration (PROTOCOL.md section 1; docs/results/campaigns/calibration_v2): f = 0.4
+# mu_c = 0.2627 +- 0.0011 (stat) +- 0.0006 (forms); nu from chi(kappa) of the ell_of_Y cells
+# re-expressed with mu_c at its three band ends (dem2d analyze --mu-c, this commit's notes)
+SETTLED_MU_C = 0.2627
+NU_BAND = (4.55, 4.83, 5.11)
+YIELD_TOLERANCE = 0.01  # |Y - target| of an accepted run (section 4)
+MIN_REALIZATIONS = 3    # a condition is decided with at least this many accepted runs
+SETTINGS = {"Y_b": "shear_cell.yield_bulk", "Y_m": "shear_cell.yield_band", "Delta": "shear_cell.layer_thickness",
+            "line_width": "shear_cell.line_width", "n_c": "numerics.n_c", "f": "contact.friction"}
+
+
+def optional(run: Run, key: str) -> float:
+    """A number of summary.toml: at the top level, else in [blocking] (the time series' estimates);
+    nan where the run has neither."""
+    for path in (key, "blocking." + key):
+        try:
+            return run.number(path)
+        except RunError:
+            continue
+    return math.nan
+
+
+def acceptance(run: Run) -> tuple[bool, str]:
+    """Section 4: completed, both set points within 0.01, steady, the wall pressure within 2 errors."""
+    s = run.summary
+    if s.get("status") != "completed":
+        return False, f"status {s.get('status')}"
+    for measured, target, name in (("yield_bulk_measured", "yield_bulk_target", "Y_b"),
+                                   ("yield_band_measured", "yield_band_target", "Y_m")):
+        off = optional(run, measured) - optional(run, target)
+        if not abs(off) <= YIELD_TOLERANCE:
+            return False, f"{name} {off:+.4f} off its target"
+    if s.get("steady_state") is not True:
+        return False, "not steady (the band's rate drifts across blocks or its halves disagree)"
+    pressure = float(run.setting("scene.pressure"))
+    wall, error = optional(run, "wall_normal_stress_Pw"), optional(run, "wall_normal_stress_Pw_err")
+    if not abs(wall - pressure) <= 2 * error:
+        return False, f"wall normal stress {wall:.5g} +- {error:.2g} for {pressure:g}"
+    return True, ""
+
+
+def condition_of(group: str, run: Run) -> tuple[Any, ...]:
+    """Points that differ only by seed (and by the seed-range suffix of their group) share it."""
+    base = re.sub(r"_s\d+$", "", group)
+    return (base, *(float(run.setting(key)) for key in SETTINGS.values()))
+
+
+@dataclass
+class Condition:
+    key: tuple[Any, ...]
+    runs: list[dict[str, Any]] = field(default_factory=list)
+
+    def accepted(self) -> list[dict[str, Any]]:
+        return [r for r in self.runs if r["accepted"]]
+
+
+def run_row(name: str, run: Run) -> dict[str, Any]:
+    ok, why = acceptance(run)
+    top, bottom = optional(run, "gammadot_b_top_per_t0"), optional(run, "gammadot_b_bottom_per_t0")
+    row: dict[str, Any] = {"run": name, "seed": run.setting("numerics.seed") if "numerics" in run.profile else ""}
+    row.update({label: float(run.setting(key)) for label, key in SETTINGS.items()})
+    row.update({
+        "accepted": ok, "rejected_because": why,
+        "Y_b_measured": optional(run, "yield_bulk_measured"), "Y_m_measured": optional(run, "yield_band_measured"),
+        "mu_c_run": optional(run, "mu_c"),
+        "gammadot_m": optional(run, "gammadot_band_per_t0"), "gammadot_m_err": optional(run, "gammadot_band_per_t0_err"),
+        "gammadot_m_core_blocks": optional(run, "gammadot_m_core_per_t0"),
+        "gammadot_b_Y1": 0.5 * (top + bottom), "gammadot_b_top": top, "gammadot_b_bottom": bottom,
+        "R_outer_over_inner": optional(run, "R_edge_outer_over_inner"),
+        "R_inner_over_outer": optional(run, "R_edge_inner_over_outer"),
+        "phi_band": optional(run, "phi_band"), "phi_beside_band": optional(run, "phi_beside_band"),
+        "phi_middle": optional(run, "phi_middle"), "Z_band": optional(run, "Z_band"),
+        "sliding_fraction_band": optional(run, "sliding_fraction_band"), "band_layering": optional(run, "band_layering"),
+        "ell_d": optional(run, "ell_d"), "wall_time_s": optional(run, "wall_time_s"),
+    })
+    return row
+
+
+def mean_se(values: list[float]) -> tuple[float, float]:
+    """The realization mean and its standard error sd / sqrt(n) (nan below 2 values)."""
+    finite = [v for v in values if math.isfinite(v)]
+    n = len(finite)
+    if n == 0:
+        return math.nan, math.nan
+    mean = sum(finite) / n
+    if n < 2:
+        return mean, math.nan
+    return mean, math.sqrt(sum((v - mean) ** 2 for v in finite) / (n - 1) / n)
+
+
+def eq5_band(y_b: float, y_m: float, h_b: float, h_m: float, mu_c_run: float,
+             mu_c: float = SETTLED_MU_C, nus: tuple[float, ...] = NU_BAND) -> tuple[float, float, float]:
+    """Eq. 5's r at the measured set points re-expressed with the settled mu_c (Y ~ 1/mu_c), at the
+    low, central and high nu: (lowest, central, highest)."""
+    scale = mu_c_run / mu_c
+    values = [models.eq5(h_b, h_m, models.ell_of(nu, y_b * scale), models.ell_of(nu, y_m * scale)) for nu in nus]
+    return min(values), values[len(values) // 2], max(values)
+
+
+def condition_row(c: Condition, h_b: float, h_m: float, mu_c: float = SETTLED_MU_C,
+                  nus: tuple[float, ...] = NU_BAND) -> dict[str, Any]:
+    acc = c.accepted()
+    row: dict[str, Any] = {"group": c.key[0]}
+    row.update({label: value for label, value in zip(SETTINGS, c.key[1:])})
+    row.update({"runs": len(c.runs), "accepted": len(acc)})
+    for name in ("gammadot_m", "gammadot_b_Y1", "R_outer_over_inner", "R_inner_over_outer", "phi_band",
+                 "phi_beside_band", "phi_middle", "Z_band", "sliding_fraction_band", "band_layering", "ell_d",
+                 "Y_b_measured", "Y_m_measured"):
+        mean, se = mean_se([r[name] for r in acc])
+        row[name], row[name + "_se"] = mean, se
+    # the runs' own errors beside the realization spread
+    own = [r["gammadot_m_err"] for r in acc if math.isfinite(r["gammadot_m_err"])]
+    row["gammadot_m_own_err"] = math.sqrt(sum(e * e for e in own)) / len(own) if own else math.nan
+    gm, gm_se, gb, gb_se = row["gammadot_m"], row["gammadot_m_se"], row["gammadot_b_Y1"], row["gammadot_b_Y1_se"]
+    row["resolved"] = bool(math.isfinite(gm_se) and abs(gm) >= 2 * gm_se)
+    row["ratio"] = gb / abs(gm) if row["resolved"] else math.nan
+    row["ratio_rel_err"] = math.hypot(gb_se / gb, gm_se / gm) if row["resolved"] else math.nan
+    # unresolved: |gammadot_m| < |mean| + 2 s.e., so r > gammadot_b / that
+    row["ratio_lower_limit"] = gb / (abs(gm) + 2 * gm_se) if math.isfinite(gm_se) and not row["resolved"] else math.nan
+    mu_c_run = mean_se([r["mu_c_run"] for r in acc])[0] if acc else math.nan
+    if acc and math.isfinite(row["Y_b_measured"]) and math.isfinite(row["Y_m_measured"]):
+        low, mid, high = eq5_band(row["Y_b_measured"], row["Y_m_measured"], h_b, h_m, mu_c_run, mu_c, nus)
+    else:
+        low = mid = high = math.nan
+    row.update({"eq5": mid, "eq5_low": low, "eq5_high": high})
+    row["decided"] = len(acc) >= MIN_REALIZATIONS
+    return row
+
+
+def collect(directory: str, mu_c: float = SETTLED_MU_C,
+            nus: tuple[float, ...] = NU_BAND) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    campaign = read_campaign(directory)
+    conditions: dict[tuple[Any, ...], Condition] = {}
+    runs = []
+    geometry: dict[tuple[Any, ...], tuple[float, float]] = {}
+    for name, run in sorted(campaign.runs.items()):
+        if run.profile.get("scene", {}).get("type") != "microrheometer":
+            continue
+        row = run_row(name, run)
+        runs.append(row)
+        key = condition_of(name.split("/")[0], run)
+        conditions.setdefault(key, Condition(key)).runs.append(row)
+        geometry[key] = (float(run.setting("shear_cell.h_b")), float(run.setting("shear_cell.h_m")))
+    rows = [condition_row(c, *geometry[k], mu_c, nus) for k, c in conditions.items()]
+    return runs, rows
+
+
+def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_c: float = SETTLED_MU_C,
+             nus: tuple[float, ...] = NU_BAND) -> str:
+    def g(v: float, spec: str = ".3g") -> str:
+        return "—" if not math.isfinite(v) else format(v, spec)
+    out = ["# The decisive campaign by its protocol (PROTOCOL.md sections 3-5)", "",
+           f"{len(runs)} runs read, {sum(r['accepted'] for r in runs)} accepted. Errors are standard errors across "
+           f"accepted realizations (sd/sqrt(n)); a condition needs >= {MIN_REALIZATIONS} of them to be decided. "
+           f"Eq. 5 with the settled mu_c = {mu_c} (Y re-expressed from the runs' mu_c) and nu = "
+           f"{nus[1]} (band {nus[0]}-{nus[2]}: mu_c's band).", "",
+           "| group | Y_b | Y_m | Delta | line | n_c | accepted/runs | gammadot_m (1/t0) | own err | gammadot_b(Y=1) | r | Eq. 5 [band] | R out/in | phi_band | state |",
+           "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: | --- |"]
+    for r in sorted(rows, key=lambda r: (r["group"], r["Y_b"], r["Y_m"], r["Delta"], r["line_width"], r["n_c"])):
+        if r["resolved"]:
+            ratio = f"{r['ratio']:.3g} ± {r['ratio'] * r['ratio_rel_err']:.2g}"
+        elif math.isfinite(r["ratio_lower_limit"]):
+            ratio = f"> {r['ratio_lower_limit']:.3g} (unresolved)"
+        else:
+            ratio = "—"
+        state = "decided" if r["decided"] else f"undecided ({r['accepted']} accepted)"
+        out.append(f"| {r['group']} | {r['Y_b']:g} | {r['Y_m']:g} | {r['Delta']:g} | {r['line_width']:g} | {r['n_c']:g} | "
+                   f"{r['accepted']}/{r['runs']} | {g(r['gammadot_m'])} ± {g(r['gammadot_m_se'], '.2g')} | "
+                   f"{g(r['gammadot_m_own_err'], '.2g')} | {g(r['gammadot_b_Y1'])} ± {g(r['gammadot_b_Y1_se'], '.2g')} | "
+                   f"{ratio} | {g(r['eq5'])} [{g(r['eq5_low'])}, {g(r['eq5_high'])}] | "
+                   f"{g(r['R_outer_over_inner'])} ± {g(r['R_outer_over_inner_se'], '.2g')} | {g(r['phi_band'], '.4f')} | {state} |")
+    rejected = [r for r in runs if not r["accepted"]]
+    if rejected:
+        out += ["", "Runs not accepted (kept out of every verdict):", ""]
+        out += [f"- `{r['run']}`: {r['rejected_because']}" for r in rejected]
+    return "\n".join(out) + "\n"
+
+
+def plot(rows: list[dict[str, Any]], path: str) -> str:
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    main = [r for r in rows if r["group"] == "Yb_Ym" and r["Delta"] == 5.0]
+    for k, y_m in enumerate(sorted({r["Y_m"] for r in main if r["Y_m"] < 0.7}) + ["Y_b"]):
+        pick = [r for r in main if (r["Y_m"] == r["Y_b"]) == (y_m == "Y_b") and (y_m == "Y_b" or r["Y_m"] == y_m)]
+        pick.sort(key=lambda r: r["Y_b"])
+        colour = f"C{k}"
+        label = f"Y_m = {y_m}"
+        xs = [r["Y_b"] for r in pick]
+        ax.fill_between(xs, [r["eq5_low"] for r in pick], [r["eq5_high"] for r in pick], color=colour, alpha=0.2)
+        ax.plot(xs, [r["eq5"] for r in pick], "-", color=colour, label=f"Eq. 5, {label}")
+        for r in pick:
+            face = colour if r["decided"] else "none"
+            if r["resolved"]:
+                ax.errorbar(r["Y_b"], r["ratio"], r["ratio"] * r["ratio_rel_err"], fmt="o", color=colour, mfc=face)
+            elif math.isfinite(r["ratio_lower_limit"]):
+                ax.errorbar(r["Y_b"], r["ratio_lower_limit"], yerr=[[0], [0.3 * r["ratio_lower_limit"]]],
+                            lolims=True, fmt="v", color=colour, mfc="none")
+    ax.set(yscale="log", xlabel="Y_b (set point)", ylabel="r = gammadot_b(Y=1) / |gammadot_m|",
+           title="Decisive campaign: r against Eq. 5 (open: undecided)")
+    ax.legend(fontsize=8)
+    return save(fig, path)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("campaign", help="the decisive campaign's directory (dem2d sweep --out)")
+    parser.add_argument("--out", default=None, help="where to write (default CAMPAIGN/report)")
+    parser.add_argument("--mu-c", type=float, default=SETTLED_MU_C, help="the settled mu_c (reduced)")
+    parser.add_argument("--nu", type=float, nargs=3, default=list(NU_BAND), metavar=("LOW", "NU", "HIGH"),
+                        help="nu at mu_c's band ends and centre")
+    args = parser.parse_args(argv)
+    nus = tuple(args.nu)
+    out = args.out or os.path.join(args.campaign, "report")
+    os.makedirs(out, exist_ok=True)
+    runs, rows = collect(args.campaign, args.mu_c, nus)
+    if not runs:
+        print(f"{args.campaign}: no finished micro-rheometer run yet", file=sys.stderr)
+        return 1
+    write_rows(os.path.join(out, "runs.csv"), runs)
+    write_rows(os.path.join(out, "conditions.csv"), rows)
+    text = markdown(runs, rows, args.mu_c, nus)
+    with open(os.path.join(out, "report.md"), "w") as f:
+        f.write(text)
+    plot(rows, os.path.join(out, "ratio.png"))
+    print(text, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,72 @@
+"""The decisive campaign's protocol arithmetic: acceptance, conditions across seed groups, the
+realization error, Eq. 5's band and the unresolved band rate as a limit."""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from dem2d import models
+from dem2d.decisive import Condition, acceptance, condition_of, condition_row, eq5_band, mean_se
+from dem2d.runs import Run
+
+
+def cell(seed: int, **summary: object) -> Run:
+    base = {"status": "completed", "yield_bulk_measured": 0.902, "yield_bulk_target": 0.9,
+            "yield_band_measured": -0.495, "yield_band_target": -0.5, "steady_state": True,
+            "wall_normal_stress_Pw": 1.0001, "wall_normal_stress_Pw_err": 0.0001, "mu_c": 0.2624}
+    base.update(summary)
+    profile = {"scene": {"type": "microrheometer", "pressure": 1.0}, "numerics": {"seed": seed, "n_c": 20.0},
+               "contact": {"friction": 0.4},
+               "shear_cell": {"yield_bulk": 0.9, "yield_band": -0.5, "layer_thickness": 5.0, "line_width": 1.0,
+                              "h_b": 19.0, "h_m": 2.5}}
+    return Run(f"run{seed}", profile, base)
+
+
+def test_acceptance_names_the_failed_criterion() -> None:
+    assert acceptance(cell(1)) == (True, "")
+    assert "Y_m" in acceptance(cell(1, yield_band_measured=-0.485))[1]
+    assert "steady" in acceptance(cell(1, steady_state=False))[1]
+    assert "wall normal stress" in acceptance(cell(1, wall_normal_stress_Pw=1.0003))[1]  # 3 errors off
+    assert "status" in acceptance(cell(1, status="checkpointed"))[1]
+
+
+def test_seed_groups_of_one_condition_merge() -> None:
+    assert condition_of("Yb_Ym_s12", cell(1)) == condition_of("Yb_Ym_s34", cell(3))
+    assert condition_of("Yb_Ym_s12", cell(1)) != condition_of("layers", cell(1))
+
+
+def test_mean_and_standard_error_across_realizations() -> None:
+    mean, se = mean_se([1.0, 2.0, 3.0, math.nan])
+    assert mean == 2.0 and se == pytest.approx(1 / math.sqrt(3))
+    assert math.isnan(mean_se([1.0])[1])
+
+
+def test_eq5_band_brackets_the_central_nu_and_rescales_y() -> None:
+    low, mid, high = eq5_band(0.9, -0.5, 19.0, 2.5, mu_c_run=0.2627, mu_c=0.2627, nus=(4.5, 4.8, 5.1))
+    assert low < mid < high
+    assert mid == pytest.approx(models.eq5(19.0, 2.5, models.ell_of(4.8, 0.9), models.ell_of(4.8, -0.5)))
+    # the same set point measured with a larger mu_c is a larger Y once re-expressed: a longer ell, a smaller r
+    assert eq5_band(0.9, -0.5, 19.0, 2.5, mu_c_run=0.27, mu_c=0.2627, nus=(4.8,) * 3)[1] < mid
+
+
+def rows_of(rates: list[float]) -> dict[str, object]:
+    c = Condition(("Yb_Ym", 0.9, -0.5, 5.0, 1.0, 20.0, 0.4))
+    for k, g in enumerate(rates):
+        c.runs.append({"accepted": True, "gammadot_m": g, "gammadot_m_err": 1e-5, "gammadot_b_Y1": 0.03,
+                       "R_outer_over_inner": 1.0, "R_inner_over_outer": 1.0, "phi_band": 0.83,
+                       "phi_beside_band": 0.82, "phi_middle": 0.82, "Z_band": 3.5, "sliding_fraction_band": 0.1,
+                       "band_layering": 0.1, "ell_d": math.nan, "Y_b_measured": 0.9, "Y_m_measured": -0.5,
+                       "mu_c_run": 0.2627})
+    return condition_row(c, 19.0, 2.5)
+
+
+def test_a_resolved_condition_has_a_ratio_and_an_unresolved_one_a_lower_limit() -> None:
+    resolved = rows_of([-3e-4, -2.5e-4, -3.5e-4])
+    assert resolved["decided"] and resolved["resolved"]
+    assert resolved["ratio"] == pytest.approx(0.03 / 3e-4)
+    unresolved = rows_of([-3e-4, 2e-4, 1e-4])  # the mean is within 2 s.e. of zero
+    assert not unresolved["resolved"] and math.isnan(unresolved["ratio"])
+    mean, se = mean_se([-3e-4, 2e-4, 1e-4])
+    assert unresolved["ratio_lower_limit"] == pytest.approx(0.03 / (abs(mean) + 2 * se))
+    assert not rows_of([-3e-4, -2.5e-4])["decided"]  # two realizations decide nothing
