@@ -16,6 +16,13 @@ void sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) 
     const PeriodicBox& box = sim.box();
     for (std::size_t p = 0; p < pairs.size(); ++p) {
         const auto i = pairs.i[p], j = pairs.j[p];
+        // most pairs of the list are apart: skip them before the law (a sample's largest cost). The
+        // bound is loose by 1e-9 so that no pair the law would find touching is skipped: the samples
+        // are bitwise those of evaluating every pair
+        double dx = s.x[i] - s.x[j], dz = s.z[i] - s.z[j];
+        minimumImage(box, dx, dz);
+        const double reach = s.radius[i] + s.radius[j];
+        if (dx * dx + dz * dz > reach * reach * (1 + 1e-9)) continue;
         const PairState<double> pair = gatherPair(s, box, i, j);
         // dt = 0: the spring already holds this step's update (and its Coulomb cap)
         double xi = pairs.xi[p];

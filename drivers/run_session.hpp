@@ -73,6 +73,9 @@ private:
     std::string startedFrom_ = "generated";  // or the state file the run started from
     std::uint64_t transientEnd_ = 0, measureEnd_ = 0;
     Measurements measured_;
+    // a sample's contact and body-force samples, kept so that their storage is reused
+    std::vector<ContactSample> contactSamples_;
+    std::vector<BodyForceSample> bodySamples_;
     std::string timeseries_;
     double wallSeconds_ = 0;  // compute time spent so far, all sessions (s)
 

@@ -11,6 +11,8 @@
 #include "io/lammps_data_file.hpp"
 #include "scene_fixtures.hpp"
 #include "io/snapshot_files.hpp"
+#include "kernels/contact_law.hpp"
+#include "profile_sampling.hpp"
 
 using namespace dem2d;
 
@@ -224,5 +226,37 @@ TEST_SUITE("unit") {
         CHECK(area == doctest::Approx(expected).epsilon(1e-12));
         CHECK(diskAreaBetween(0.0, 0.5, -1, 1) == doctest::Approx(std::numbers::pi / 4).epsilon(1e-15));
         CHECK(diskAreaBetween(0.0, 0.5, 0, 1) == doctest::Approx(std::numbers::pi / 8).epsilon(1e-15));
+    }
+}
+
+TEST_SUITE("unit") {
+    TEST_CASE("the contact samples skip apart pairs early and are bitwise those of every pair through the law") {
+        // a sheared, compressed gas (contacts and pairs apart in one list): the sampler's early skip
+        // of apart pairs must leave exactly the samples of evaluating every pair with the law
+        const PeriodicBox box{15, 15, true};
+        const ContactParams params = deriveContactParams(test::paperContact(), 1.0);
+        Simulation sim(test::randomGas(150, box, 5), box, params, test::stepSettings(params, 50));
+        sim.deformAffinely(0.8, 0.8);
+        sim.setShearRate(0.1);
+        sim.refreshForces();
+        sim.run(200);
+        std::vector<ContactSample> sampled;
+        sampleContacts(sim, sampled);
+        std::vector<ContactSample> every;
+        const PairList& pairs = sim.neighborList().pairs();
+        for (std::size_t p = 0; p < pairs.size(); ++p) {
+            const PairState<double> pair = gatherPair(sim.store(), sim.box(), pairs.i[p], pairs.j[p]);
+            double xi = pairs.xi[p];
+            const PairForce<double> f = pairContact<ContactLaw::Hooke, Friction::Coulomb>(sim.contact(), pair, xi, 0.0);
+            if (f.overlap > 0) every.push_back({pair.dx, pair.dz, f.fx, f.fz, 0, 0});
+        }
+        CAPTURE(pairs.size());
+        REQUIRE(every.size() > 20);
+        CHECK(pairs.size() > 2 * every.size());  // most of the list is apart: the skip matters
+        REQUIRE(sampled.size() == every.size());
+        std::size_t equal = 0;
+        for (std::size_t k = 0; k < every.size(); ++k)
+            equal += sampled[k].dx == every[k].dx && sampled[k].fx == every[k].fx && sampled[k].fz == every[k].fz ? 1 : 0;
+        CHECK(equal == every.size());
     }
 }
