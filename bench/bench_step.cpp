@@ -63,7 +63,9 @@ StepSettings stepFor(const ContactKernel& kernel, const ContactParams& contact) 
 }
 
 // A dense packing sheared at I = 0.1 (gammadot = 0.0886 / t0) with affine velocities.
-void stepBenchmark(benchmark::State& state, const ContactKernel* kernel, std::size_t n, int threads) {
+void setStageCounters(benchmark::State& state, const Simulation& sim);
+
+void stepBenchmark(benchmark::State& state, const ContactKernel* kernel, std::size_t n, int threads, bool stages = false) {
     omp_set_num_threads(threads);
     const bench::Packing& packing = bench::packings().get(n, kernel->friction);
     const ContactParams contact = deriveContactParams(bench::benchContact(kernel->friction, kernel->law), 1.0);
@@ -73,8 +75,10 @@ void stepBenchmark(benchmark::State& state, const ContactKernel* kernel, std::si
     Simulation sim(std::move(store), packing.box, contact, stepFor(*kernel, contact));
     sim.setShearRate(gammadot);
     sim.run(std::max<std::size_t>(10, 400000 / n));  // past the start-up (fewer steps for large N)
+    sim.setStageTiming(stages);
     for (auto _ : state) sim.step();
-    setCounters(state, sim, static_cast<double>(n));
+    if (stages) setStageCounters(state, sim);
+    else setCounters(state, sim, static_cast<double>(n));
     state.counters["threads"] = threads;
 }
 
@@ -104,7 +108,7 @@ void cellBenchmark(benchmark::State& state, const ContactKernel* kernel, int thr
     state.counters["threads"] = threads;
 }
 
-// The stages of the sequential step (Simulation's stage timing) for a scene-like simulation.
+// The stages of the step (Simulation's stage timing, either path) for a scene-like simulation.
 void setStageCounters(benchmark::State& state, const Simulation& sim) {
     const StageTimes& t = sim.stageTimes();
     const double particleSteps = static_cast<double>(t.steps) * static_cast<double>(sim.store().size());
@@ -256,6 +260,15 @@ int main(int argc, char** argv) {
             withSpread(benchmark::RegisterBenchmark(fmt::format("BM_pairs/{}/{}", kernel.name, n).c_str(),
                                                     [k = &kernel, n](benchmark::State& s) { pairsBenchmark(s, k, n); }));
         }
+        // where a thread count's time goes, stage by stage (the stage table's timers, either path):
+        // the headline kernel only
+        if (kernel.friction == Friction::Coulomb && kernel.law == ContactLaw::Hooke && kernel.colourParallel() &&
+            kernel.precision == Precision::Double)
+            for (const std::size_t n : sizes)
+                for (const std::size_t t : threads)
+                    withSpread(benchmark::RegisterBenchmark(
+                        fmt::format("BM_step_stages/{}/{}/threads:{}", kernel.name, n, t).c_str(),
+                        [k = &kernel, n, t](benchmark::State& s) { stepBenchmark(s, k, n, static_cast<int>(t), true); }));
         if (kernel.friction == Friction::Coulomb && withCell)
             for (const std::size_t t : threads) {
                 if (t > 1 && !kernel.colourParallel()) continue;
