@@ -80,7 +80,7 @@ add_test(NAME lammps.roundtrip
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lammps_roundtrip.sh $<TARGET_FILE:dem2d> ${CMAKE_CURRENT_BINARY_DIR}/lammps-roundtrip)
 set_tests_properties(lammps.roundtrip PROPERTIES LABELS lammps SKIP_RETURN_CODE 77)
 # mu(I) and phi(I) of the Hertz law side by side with LAMMPS at fixed volume from one state (issue 27;
-# ~3 min; the full study: lammps_rheology.sh DEM2D WORK full, docs/contact_laws.md)
+# ~3 min on a free core, ~10 beside a campaign; the full study: lammps_rheology.sh DEM2D WORK full, docs/contact_laws.md)
 add_test(NAME lammps.rheology_hertz
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lammps_rheology.sh $<TARGET_FILE:dem2d> ${CMAKE_CURRENT_BINARY_DIR}/lammps-rheology)
 set_tests_properties(lammps.rheology_hertz PROPERTIES LABELS "lammps;slow" SKIP_RETURN_CODE 77)
