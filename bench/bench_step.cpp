@@ -158,6 +158,28 @@ void stagesBenchmark(benchmark::State& state, StageScene scene) {
     setStageCounters(state, *sim);
 }
 
+// The fixed cost of a step on the task graph: 16 grains far apart (no pair, nearly no work), the
+// graph at every size (parallel_min_grains = 0); one thread takes the sequential path. The
+// difference of the two is the per-step parallel overhead (issue 23: <= 10 us is the target).
+void overheadBenchmark(benchmark::State& state, int threads) {
+    omp_set_num_threads(threads);
+    RunProfile profile = loadProfileFromString("", "bench");
+    profile.scene.grains = 16;
+    PeriodicBox box{40, 40, true};
+    Random random(profile.numerics.seed);
+    ParticleStore store = insertRandomGrains(profile.scene, box, random);
+    const ContactParams contact = deriveContactParams(bench::benchContact(Friction::Coulomb), 1.0);
+    StepSettings step = bench::benchStep(contact);
+    step.backend = Backend::Simd;
+    step.parallelMinGrains = 0;
+    Simulation sim(std::move(store), box, contact, step);
+    sim.run(100);
+    for (auto _ : state) sim.step();
+    state.counters["threads"] = threads;
+    state.counters["us_per_step"] =
+        benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void pairsBenchmark(benchmark::State& state, const ContactKernel* kernel, std::size_t n) {
     omp_set_num_threads(1);
     const bench::Packing& packing = bench::packings().get(n, kernel->friction);
@@ -278,6 +300,9 @@ int main(int argc, char** argv) {
                                                         }));
             }
     }
+    for (const std::size_t t : threads)
+        withSpread(benchmark::RegisterBenchmark(fmt::format("BM_step_overhead/threads:{}", t).c_str(),
+                                                [t](benchmark::State& s) { overheadBenchmark(s, static_cast<int>(t)); }));
     for (const std::size_t n : sizes)
         withSpread(benchmark::RegisterBenchmark(fmt::format("BM_rebuild/{}", n).c_str(),
                                                 [n](benchmark::State& s) { rebuildBenchmark(s, n); }));
