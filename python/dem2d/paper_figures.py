@@ -25,6 +25,7 @@ from typing import Any
 
 import argparse
 import math
+import tomllib
 import os
 import sys
 
@@ -155,9 +156,21 @@ def friction_nu(points: Any, friction: Any) -> Any:
 
 # --- figures ------------------------------------------------------------------------------------
 
+def nu_of(calibration_path: str) -> tuple[float, float]:
+    """nu and its error from an analysis' calibration.toml (wherever its table puts them)."""
+    with open(calibration_path, "rb") as f:
+        data = tomllib.load(f)
+    tables = [data] + [v for v in data.values() if isinstance(v, dict)]
+    for t in tables:
+        if isinstance(t.get("nu"), (int, float)):
+            return float(t["nu"]), float(t.get("nu_err", math.nan))
+    return math.nan, math.nan
+
+
 def fig1c(campaigns: Any, out: Any, plt: Any) -> Any:
-    fig = Figure("fig1c_ell", "x = Y_b (measured), y = ell (d); series data_f*/nu_law_f*")
-    ax = plt.figure(figsize=(5.2, 4.2)).gca()
+    fig = Figure("fig1c_ell", "panel a: x = Y_b (measured), y = ell (d), series data_f*/nu_law_f*; panel b: x = kappa "
+                 "= d^2/ell^2, y = chi = 1 - |Y_b|, series chi_kappa_f*/chi_fit_f* (chi = nu kappa)")
+    fig_, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
     for friction, colour, marker in (("0.0", "C3", "o"), ("0.4", "C2", "s")):
         base = os.path.join(campaigns, "ell_of_Y", f"analysis_f{friction}")
         pts, model = read_csv(os.path.join(base, "ell_points.csv"), True), read_csv(os.path.join(base, "ell_model.csv"), True)
@@ -171,6 +184,18 @@ def fig1c(campaigns: Any, out: Any, plt: Any) -> Any:
         ax.plot(model["Y"], model["ell_nu_law_d"], "-", color=colour, lw=1, label=f"sqrt(nu / (1 - Y)), f = {friction}")
         fig.add(f"data_f{friction}", x, y, e)
         fig.add(f"nu_law_f{friction}", model["Y"], model["ell_nu_law_d"])
+        # the paper's Fig. 1c inset: chi against kappa, the line chi = nu kappa through the origin
+        kappa = [pts["kappa"][k] for k in keep]
+        chi = [pts["chi"][k] for k in keep]
+        bx.errorbar(kappa, chi, xerr=[pts["kappa_err"][k] for k in keep], yerr=[pts["chi_err"][k] for k in keep],
+                    fmt=marker, color=colour, capsize=3, label=f"DEM, f = {friction}")
+        fig.add(f"chi_kappa_f{friction}", kappa, chi, [pts["chi_err"][k] for k in keep])
+        nu, nu_err = nu_of(os.path.join(base, "calibration.toml"))
+        if math.isfinite(nu):
+            line = [0.0, max(kappa) * 1.2]
+            bx.plot(line, [nu * k for k in line], "-", color=colour, lw=1,
+                    label=f"chi = nu kappa, nu = {nu:.2f} +- {nu_err:.2f}")
+            fig.add(f"chi_fit_f{friction}", line, [nu * k for k in line])
     ax.set_xlabel("Y_b (reduced)")
     ax.set_ylabel("ell (d)")
     ax.set_ylim(0, 25)
@@ -178,7 +203,14 @@ def fig1c(campaigns: Any, out: Any, plt: Any) -> Any:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     ax.set_title("Fig. 1c: relaxation length (cells with error < 50 %)", fontsize=9)
-    save(plt, fig, out)
+    bx.set_xlabel("kappa = d^2 / ell^2")
+    bx.set_ylabel("chi = 1 - |Y_b|")
+    bx.set_xlim(left=0)
+    bx.set_ylim(bottom=0)
+    bx.grid(alpha=0.3)
+    bx.legend(fontsize=7)
+    bx.set_title("chi(kappa) (the paper's inset; nu of the committed analysis)", fontsize=9)
+    save(plt, fig, out, fig_)
 
 
 def model_curve(nu: Any, h_b: Any, h_m: Any, y_ms: Any, form: Any) -> Any:
