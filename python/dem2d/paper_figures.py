@@ -332,42 +332,56 @@ def fig3b(points: Any, out: Any, plt: Any) -> Any:
     save(plt, fig, out, fig_)
 
 
+def gammadot_b_sides(point: Any) -> tuple[float, float]:
+    """gammadot_b at Y = 1 as the mean of the two walls' crossings and its error, half their
+    difference (the standard error of two estimates); nan where the run lacks them."""
+    with open(os.path.join(point["dir"], "summary.toml"), "rb") as f:
+        s = tomllib.load(f)
+    top, bottom = s.get("gammadot_b_top_per_t0"), s.get("gammadot_b_bottom_per_t0")
+    if not isinstance(top, float) or not isinstance(bottom, float):
+        return math.nan, math.nan
+    return 0.5 * (top + bottom), 0.5 * abs(top - bottom)
+
+
 def fig3a(points: Any, out: Any, plt: Any) -> Any:
-    """Linearity: |gammadot_m| against gammadot_b over the wall speeds of one geometry and Y_m, for
-    each linearity campaign (the frozen-controller chain and the controlled starts from rest)."""
-    runs = {"microrheometer_linearity": "chain 1 -> 2 -> 0.5, controller frozen",
-            "microrheometer_linearity_controlled": "from rest, controller acting"}
-    if not any(p["campaign"] in runs for p in points):
+    """Linearity: |gammadot_m| against gammadot_b over the wall speeds of one geometry and Y_m, the
+    controlled series only (each wall speed from rest, the controller acting: the frozen-controller
+    chain's points sit off their set points); gammadot_b with its two-wall error."""
+    campaign, what = "microrheometer_linearity_controlled", "from rest, controller acting"
+    pts = sorted((p for p in points if p["campaign"] == campaign), key=lambda p: p["row"]["gammadot_b_per_t0"])
+    if len(pts) < 2:
         return
-    fig = Figure("fig3a_linearity", "x = gammadot_b (1/t0, where Y crosses 1), y = |gammadot_m| (1/t0); "
-                 "series <campaign>_data, <campaign>_proportional (weighted least squares through 0); "
-                 "y_err of the proportional rows: none")
+    fig = Figure("fig3a_linearity", "x = gammadot_b (1/t0, where Y crosses 1: the mean of the two walls' crossings), "
+                 "y = |gammadot_m| (1/t0); series <campaign>_data (y_err: gammadot_m's; x errors in "
+                 "<campaign>_gammadot_b_err as y), <campaign>_proportional (weighted least squares through 0)")
     ax = plt.figure(figsize=(6.4, 4.6)).gca()
-    title = ""
-    for k, (campaign, what) in enumerate(runs.items()):
-        pts = sorted((p for p in points if p["campaign"] == campaign), key=lambda p: p["row"]["gammadot_b_per_t0"])
-        if len(pts) < 2:
-            continue
-        rows = [p["row"] for p in pts]
-        xs = [r["gammadot_b_per_t0"] for r in rows]
-        ys = [abs(r["gammadot_m_per_t0"]) for r in rows]
-        es = [r["gammadot_m_per_t0_err"] for r in rows]
-        for p, x, y, e in zip(pts, xs, ys, es):
-            r = p["row"]
-            ax.errorbar([x], [y], yerr=[e], fmt="os"[k], color=f"C{k}", mfc=f"C{k}" if steady(r) else "none", capsize=3)
-            ax.annotate(f"V = {p['cell']['wall_speed']:g}, Y_b = {r['yield_bulk_measured']:.3f}", (x, y), fontsize=6,
-                        xytext=(4, 4), textcoords="offset points")
-        fig.add(f"{campaign}_data", xs, ys, es)
-        w = [1 / e ** 2 for e in es]
+    rows = [p["row"] for p in pts]
+    sides = [gammadot_b_sides(p) for p in pts]
+    xs = [x if math.isfinite(x) else r["gammadot_b_per_t0"] for (x, _), r in zip(sides, rows)]
+    xe = [e for _, e in sides]
+    ys = [abs(r["gammadot_m_per_t0"]) for r in rows]
+    es = [r["gammadot_m_per_t0_err"] for r in rows]
+    for p, x, y, e, ex in zip(pts, xs, ys, es, xe):
+        r = p["row"]
+        ax.errorbar([x], [y], yerr=[e], xerr=[ex] if math.isfinite(ex) else None, fmt="o", color="C1",
+                    mfc="C1" if steady(r) else "none", capsize=3)
+        ax.annotate(f"V = {p['cell']['wall_speed']:g}, Y_b = {r['yield_bulk_measured']:.3f}", (x, y), fontsize=6,
+                    xytext=(4, 4), textcoords="offset points")
+    fig.add(f"{campaign}_data", xs, ys, es)
+    fig.add(f"{campaign}_gammadot_b_err", xs, xe)
+    # the weights take both errors: var(y - s x) = e_y^2 + s^2 e_x^2, iterated from the y-only slope
+    slope = sum(x * y / e ** 2 for x, y, e in zip(xs, ys, es)) / sum(x * x / e ** 2 for x, e in zip(xs, es))
+    for _ in range(20):
+        w = [1 / (e ** 2 + (slope * ex) ** 2 if math.isfinite(ex) else e ** 2) for e, ex in zip(es, xe)]
         slope = sum(wi * x * y for wi, x, y in zip(w, xs, ys)) / sum(wi * x * x for wi, x in zip(w, xs))
-        chi2 = sum(wi * (y - slope * x) ** 2 for wi, x, y in zip(w, xs, ys)) / (len(rows) - 1)
-        grid = [0, 1.15 * max(xs)]
-        ax.plot(grid, [slope * g for g in grid], "-", color=f"C{k}", lw=1,
-                label=f"{what}: |gammadot_m| = gammadot_b / {1 / slope:.3g}, chi2/dof {chi2:.2g}")
-        fig.add(f"{campaign}_proportional", grid, [slope * g for g in grid])
-        c = pts[0]["cell"]
-        title = f"Y_m = {c['yield_band']:g}, H_b = {c['h_b']:g} d, 2H_m = {2 * c['h_m']:g} d"
-    ax.set_xlabel("gammadot_b (1/t0)")
+    chi2 = sum(wi * (y - slope * x) ** 2 for wi, x, y in zip(w, xs, ys)) / (len(rows) - 1)
+    grid = [0, 1.15 * max(xs)]
+    ax.plot(grid, [slope * g for g in grid], "-", color="C1", lw=1,
+            label=f"{what}: |gammadot_m| = gammadot_b / {1 / slope:.3g}, chi2/dof {chi2:.2g} (both errors)")
+    fig.add(f"{campaign}_proportional", grid, [slope * g for g in grid])
+    c = pts[0]["cell"]
+    title = f"Y_m = {c['yield_band']:g}, H_b = {c['h_b']:g} d, 2H_m = {2 * c['h_m']:g} d"
+    ax.set_xlabel("gammadot_b (1/t0; error: half the two walls' difference)")
     ax.set_ylabel("|gammadot_m| (1/t0)")
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
