@@ -76,7 +76,10 @@ void stepBenchmark(benchmark::State& state, const ContactKernel* kernel, std::si
     sim.setShearRate(gammadot);
     sim.run(std::max<std::size_t>(10, 400000 / n));  // past the start-up (fewer steps for large N)
     sim.setStageTiming(stages);
-    for (auto _ : state) sim.step();
+    // the steps in one thread team, as the drivers take them (no fork and join per step)
+    sim.withThreadTeam([&] {
+        for (auto _ : state) sim.step();
+    });
     if (stages) setStageCounters(state, sim);
     else setCounters(state, sim, static_cast<double>(n));
     state.counters["threads"] = threads;
@@ -103,7 +106,9 @@ void cellBenchmark(benchmark::State& state, const ContactKernel* kernel, int thr
     sim.attachWalls(cell.walls);
     sim.setBodyForces(cell.bands);
     sim.run(20000);  // the walls close in on the grains
-    for (auto _ : state) sim.step();
+    sim.withThreadTeam([&] {
+        for (auto _ : state) sim.step();
+    });
     setCounters(state, sim, static_cast<double>(sim.store().size()));
     state.counters["threads"] = threads;
 }
@@ -158,9 +163,10 @@ void stagesBenchmark(benchmark::State& state, StageScene scene) {
     setStageCounters(state, *sim);
 }
 
-// The fixed cost of a step on the task graph: 16 grains far apart (no pair, nearly no work), the
-// graph at every size (parallel_min_grains = 0); one thread takes the sequential path. The
-// difference of the two is the per-step parallel overhead (issue 23: <= 10 us is the target).
+// The fixed cost of a step on the parallel path: 16 grains far apart (no pair, nearly no work), the
+// parallel path at every size (parallel_min_grains = 0), the steps in one thread team as the
+// drivers take them; one thread takes the sequential path. The difference of the two is the
+// per-step parallel overhead (issue 23: <= 10 us is the target).
 void overheadBenchmark(benchmark::State& state, int threads) {
     omp_set_num_threads(threads);
     RunProfile profile = loadProfileFromString("", "bench");
@@ -174,7 +180,9 @@ void overheadBenchmark(benchmark::State& state, int threads) {
     step.parallelMinGrains = 0;
     Simulation sim(std::move(store), box, contact, step);
     sim.run(100);
-    for (auto _ : state) sim.step();
+    sim.withThreadTeam([&] {
+        for (auto _ : state) sim.step();
+    });
     state.counters["threads"] = threads;
     state.counters["us_per_step"] =
         benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

@@ -167,23 +167,26 @@ int RunSession::run(std::uint64_t stopAfterStep) {
                 std::max<std::uint64_t>(static_cast<std::uint64_t>(ms.sampleInterval),
                                         stepsFor(ms.duration / static_cast<double>(ms.blocks), sim.dt()));
             const std::uint64_t longest = transientEnd_ + stepsFor(ms.maxDuration, sim.dt());
-            while (sim.steps() < measureEnd_) {
-                scene_->beforeStep(sim);
-                sim.step();
-                afterStep();
-                meter.update(sim.steps());
-                if ((sim.steps() & 255) == 0) reportProgress(begin, firstStep);
-                // adaptive length: at the end of the window, one more block unless the target is met
-                if (ms.adaptive() && sim.steps() == measureEnd_ && measureEnd_ + blockSteps <= longest) {
-                    bool met = false;
-                    adaptiveVerdict(met);
-                    if (!met) {
-                        measureEnd_ += blockSteps;
-                        meter.setTotal(measureEnd_);
+            // the whole loop in one thread team (the parallel path): no fork and join per step
+            sim.withThreadTeam([&] {
+                while (sim.steps() < measureEnd_) {
+                    scene_->beforeStep(sim);
+                    sim.step();
+                    afterStep();
+                    meter.update(sim.steps());
+                    if ((sim.steps() & 255) == 0) reportProgress(begin, firstStep);
+                    // adaptive length: at the end of the window, one more block unless the target is met
+                    if (ms.adaptive() && sim.steps() == measureEnd_ && measureEnd_ + blockSteps <= longest) {
+                        bool met = false;
+                        adaptiveVerdict(met);
+                        if (!met) {
+                            measureEnd_ += blockSteps;
+                            meter.setTotal(measureEnd_);
+                        }
                     }
+                    if (g_stopSignal != 0 || (stopAfterStep > 0 && sim.steps() >= stopAfterStep)) break;
                 }
-                if (g_stopSignal != 0 || (stopAfterStep > 0 && sim.steps() >= stopAfterStep)) break;
-            }
+            });
         } catch (const InstabilityError& e) {
             status = std::string("stopped: ") + e.what();
             stoppedBy_ = e.quantity();

@@ -69,7 +69,7 @@ TEST_SUITE("determinism") {
 namespace {
 
 // A dense sheared box of 16000 grains: a compressed packing of 1000 grains tiled 4 x 4.
-dem2d::Simulation largeShearedBox() {
+dem2d::Simulation largeShearedBox(bool stageTaskGraph = false) {
     using namespace dem2d;
     static const std::pair<ParticleStore, PeriodicBox> packing = [] {
         RunProfile profile = loadProfileFromString("[scene]\ngrains = 1000\nlx = 46.0\nlz = 46.0\n", "large");
@@ -87,7 +87,9 @@ dem2d::Simulation largeShearedBox() {
     }();
     RunProfile profile = loadProfileFromString("[numerics]\nkernel = \"simd\"\nparallel_min_grains = 0\n", "large");
     const ContactParams contact = deriveContactParams(profile.contact, 1.0);
-    Simulation sim(packing.first, packing.second, contact, stepSettingsOf(profile, contact));
+    StepSettings step = stepSettingsOf(profile, contact);
+    step.stageTaskGraph = stageTaskGraph;
+    Simulation sim(packing.first, packing.second, contact, step);
     sim.setShearRate(0.05);
     sim.trackStressZZ(true);  // the kick's per-chunk sums take part
     return sim;
@@ -129,6 +131,41 @@ TEST_SUITE("determinism") {
         CHECK(blocks >= 8);
         CHECK(stateAfterSteps(threads, phases, blocks) == one);
         omp_set_num_threads(threads);
+    }
+
+    TEST_CASE("the stage table in order or as a task graph and in one region or one per step step bitwise alike") {
+        // the parallel path's two runners (StepSettings::stageTaskGraph) and the two ways of
+        // holding the thread team (a region per step, or one across steps: run, withThreadTeam)
+        const int threads = std::max(2, omp_get_max_threads());
+        omp_set_num_threads(threads);
+        dem2d::Simulation inOrder = largeShearedBox(false), graph = largeShearedBox(true), perStep = largeShearedBox(false);
+        REQUIRE(inOrder.parallelStep());
+        inOrder.run(60);
+        graph.run(60);
+        for (int k = 0; k < 60; ++k) perStep.step();  // outside any region: a region per step
+        for (const dem2d::Simulation* other : {&graph, &perStep}) {
+            CHECK(other->store().x == inOrder.store().x);
+            CHECK(other->store().vx == inOrder.store().vx);
+            CHECK(other->store().fx == inOrder.store().fx);
+            CHECK(other->store().omega == inOrder.store().omega);
+            CHECK(other->neighborList().pairs().xi == inOrder.neighborList().pairs().xi);
+        }
+    }
+
+    TEST_CASE("an exception thrown inside the thread team reaches the caller unchanged") {
+        const int threads = std::max(2, omp_get_max_threads());
+        omp_set_num_threads(threads);
+        dem2d::Simulation sim = largeShearedBox();
+        bool caught = false;
+        try {
+            sim.withThreadTeam([&] {
+                sim.step();
+                throw dem2d::InstabilityError(sim.steps(), "overlap", "planted");
+            });
+        } catch (const dem2d::InstabilityError& e) {
+            caught = e.quantity() == "overlap" && e.step() == 1;
+        }
+        CHECK(caught);
     }
 
     TEST_CASE("stage timing on the task graph counts every step and leaves the trajectory bit for bit") {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <stdexcept>
 
 #include <string>
@@ -162,8 +163,12 @@ PeriodicBox Simulation::boxAfterStep() const {
     return after;
 }
 
+bool Simulation::parallelStep() const {
+    return threads() > 1 && kernel_->colourParallel() && store_.size() >= settings_.parallelMinGrains;
+}
+
 void Simulation::step() {
-    const bool sequential = !(threads() > 1 && kernel_->colourParallel() && store_.size() >= settings_.parallelMinGrains);
+    const bool sequential = !parallelStep();
     try {
         runStages(!sequential);
     } catch (const InstabilityError& e) {
@@ -189,7 +194,9 @@ void Simulation::step() {
 }
 
 void Simulation::run(std::uint64_t steps) {
-    for (std::uint64_t k = 0; k < steps; ++k) step();
+    withThreadTeam([&] {
+        for (std::uint64_t k = 0; k < steps; ++k) step();
+    });
 }
 
 void Simulation::deformAffinely(double sx, double sz) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,11 @@ struct StepSettings {
     // Below this many grains the step runs sequentially even with several threads:
     // the task graph's fixed cost per step outweighs the gain on small systems.
     std::size_t parallelMinGrains = 8000;
+    // The parallel path runs the stage table in order, each stage's loops spread over the team, or
+    // (true) as a task graph built from the stages' reads and writes. The rows form a chain, so the
+    // graph overlaps nothing and costs its tasks: 12.6 against 4.0 us of fixed cost per step
+    // (BM_step_overhead, 2 threads, passive waiting). Both give bitwise the same steps (tested).
+    bool stageTaskGraph = false;
     GuardLimits guards{0.1, 1e3};
     std::int64_t guardInterval = 50;  // steps between guard checks
 };
@@ -81,7 +87,15 @@ public:
 
     // One velocity-Verlet step. Throws InstabilityError when a guard trips.
     void step();
+    // steps steps; on the parallel path inside one OpenMP region (no fork and join per step)
     void run(std::uint64_t steps);
+    // Calls body once, on one thread; on the parallel path inside one OpenMP region whose team the
+    // steps taken in body use, so that a driver's step loop pays no fork and join per step.
+    // Exceptions thrown by body are rethrown here, unchanged.
+    void withThreadTeam(const std::function<void()>& body);
+    // whether a step takes the task graph (more than one thread, a colour-parallel kernel and at
+    // least parallel_min_grains grains)
+    bool parallelStep() const;
 
     // Stages a scene may attach.
     void attachWalls(const WallPair& walls);
@@ -143,7 +157,8 @@ public:
 private:
     struct RestoreTag {};
     friend struct StepStageTable;  // the stage table (step_stages.cpp) names the stage bodies
-    // Runs the stage table once: in order, or (parallel) as an OpenMP task graph.
+    // Runs the stage table once: sequentially, or (parallel) with the thread team: in order, each
+    // stage's loops spread over the team, or as a task graph (StepSettings::stageTaskGraph).
     void runStages(bool parallel);
     // The stage bodies, one row each of the table (step_stages.cpp).
     void stageWallsFirstKick(StepContext& step);

@@ -79,6 +79,19 @@ GrainRange chunkRange(std::size_t k, std::size_t grains) {
 
 int Simulation::threads() { return omp_get_max_threads(); }
 
+void Simulation::withThreadTeam(const std::function<void()>& body) {
+    if (!parallelStep() || omp_in_parallel()) return body();
+    std::exception_ptr failure;
+#pragma omp parallel default(shared)
+#pragma omp single
+    try {
+        body();
+    } catch (...) {
+        failure = std::current_exception();  // an exception may not leave the region
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
 void Simulation::runStages(bool parallel) {
     StepContext step;
     step.after = boxAfterStep();
@@ -102,14 +115,26 @@ void Simulation::runStages(bool parallel) {
     } else {
         // dependence tokens: only their addresses matter (GCC 12 calls them unused)
         [[maybe_unused]] char tokens[c_stepDataCount] = {};
-#pragma omp parallel default(shared)
-#pragma omp single
-        for (std::size_t s = 0; s < c_stageCount; ++s) {
-            [[maybe_unused]] const TokenList& in = c_dependences[s][0];
-            [[maybe_unused]] const TokenList& out = c_dependences[s][1];
+        auto stages = [&] {
+            if (!settings_.stageTaskGraph) {
+                for (std::size_t s = 0; s < c_stageCount; ++s) run(s);
+                return;
+            }
+            for (std::size_t s = 0; s < c_stageCount; ++s) {
+                [[maybe_unused]] const TokenList& in = c_dependences[s][0];
+                [[maybe_unused]] const TokenList& out = c_dependences[s][1];
 #pragma omp task default(shared) firstprivate(s) depend(iterator(k = 0 : in.count), in : tokens[in.index[k]]) \
     depend(iterator(k = 0 : out.count), inout : tokens[out.index[k]])
-            run(s);
+                run(s);
+            }
+#pragma omp taskwait
+        };
+        if (omp_in_parallel()) {
+            stages();  // inside a region that lives across steps (withThreadTeam)
+        } else {
+#pragma omp parallel default(shared)
+#pragma omp single
+            stages();
         }
     }
     if (step.failure) std::rethrow_exception(step.failure);

@@ -1,6 +1,7 @@
 // The step's stages, declared once: what each reads and writes, its body and its timer slot. One
-// runner (Simulation::runStages, step_stages.cpp) executes the table in order, or as an OpenMP task
-// graph whose dependences are built from the same reads and writes.
+// runner (Simulation::runStages, step_stages.cpp) executes the table in order (on the parallel path
+// each stage's loops spread over the thread team), or as an OpenMP task graph whose dependences are
+// built from the same reads and writes (StepSettings::stageTaskGraph).
 #pragma once
 
 #include <cstdint>
