@@ -7,11 +7,13 @@ in progress: conditions with fewer than 3 accepted realizations are reported as 
 
 usage: /usr/bin/python3 -m dem2d.decisive CAMPAIGN_DIR [--out DIR] [--mu-c MU --nu NU_LOW NU NU_HIGH]
 Writes runs.csv (one row per run, acceptance and the failed criterion), conditions.csv,
-report.md and ratio.png under --out (default CAMPAIGN_DIR/report).
+report.md, ratio.png and (section 2.3) aging.png under --out (default CAMPAIGN_DIR/report).
 """
 from __future__ import annotations
 
 import argparse
+import csv
+import glob
 import math
 import os
 import re
@@ -225,6 +227,40 @@ def plot(rows: list[dict[str, Any]], path: str) -> str:
     return save(fig, path)
 
 
+def read_blocks(path: str) -> dict[str, list[float]]:
+    """A run's blocks.csv (python -m dem2d.time_resolved) as columns."""
+    with open(path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    return {key: [float(r[key]) for r in rows] for key in rows[0]} if rows else {}
+
+
+AGING_PANELS = [("phi_band", "phi in the band core"), ("gammadot_m_core_per_t0", "gammadot_m (1/t0, block slope)"),
+                ("Z_band", "Z in the band"), ("sliding_fraction_band", "sliding fraction in the band")]
+
+
+def plot_aging(directory: str, path: str) -> str | None:
+    """Section 2.3: each aging run's blocks against the time since the switch (None without runs)."""
+    runs = sorted(glob.glob(os.path.join(directory, "aging", "*", "blocks.csv")))
+    if not runs:
+        return None
+    fig, axes = plt.subplots(2, 2, figsize=(9, 6), sharex=True)
+    for k, run in enumerate(runs):
+        blocks = read_blocks(run)
+        if not blocks:
+            continue
+        t = [0.5 * (a + b) for a, b in zip(blocks["t_start_t0"], blocks["t_end_t0"])]
+        label = os.path.basename(os.path.dirname(run)).replace("yield_band", "Y_m -> ")
+        for ax, (key, title) in zip(axes.flat, AGING_PANELS):
+            ax.plot(t, blocks[key], "o-", ms=3, color=f"C{k}", label=label)
+            ax.set_title(title, fontsize=9)
+            ax.grid(alpha=0.3)
+    for ax in axes[1]:
+        ax.set_xlabel("t since the switch from Y_m = 0.9 (t0)")
+    axes[0][0].legend(fontsize=8)
+    fig.suptitle("Decisive campaign 2.3, aging and sign (one realization each)", fontsize=10)
+    return save(fig, path)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("campaign", help="the decisive campaign's directory (dem2d sweep --out)")
@@ -246,6 +282,7 @@ def main(argv: list[str] | None = None) -> int:
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(text)
     plot(rows, os.path.join(out, "ratio.png"))
+    plot_aging(args.campaign, os.path.join(out, "aging.png"))
     print(text, end="")
     return 0
 

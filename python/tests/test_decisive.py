@@ -70,3 +70,19 @@ def test_a_resolved_condition_has_a_ratio_and_an_unresolved_one_a_lower_limit() 
     mean, se = mean_se([-3e-4, 2e-4, 1e-4])
     assert unresolved["ratio_lower_limit"] == pytest.approx(0.03 / (abs(mean) + 2 * se))
     assert not rows_of([-3e-4, -2.5e-4])["decided"]  # two realizations decide nothing
+
+
+def test_the_aging_figure_reads_each_runs_blocks(tmp_path: "os.PathLike[str]") -> None:
+    import os
+
+    from dem2d.decisive import plot_aging, read_blocks
+    run = os.path.join(tmp_path, "aging", "yield_band-0.5")
+    os.makedirs(run)
+    with open(os.path.join(run, "blocks.csv"), "w") as f:
+        f.write("# per-block estimators\nblock,t_start_t0,t_end_t0,phi_band,gammadot_m_core_per_t0,Z_band,sliding_fraction_band\n")
+        f.write("0,0,500,0.835,-7e-4,2.7,0.08\n1,500,1000,0.836,-2e-4,2.85,0.07\n")
+    blocks = read_blocks(os.path.join(run, "blocks.csv"))
+    assert blocks["gammadot_m_core_per_t0"] == [-7e-4, -2e-4]
+    out = plot_aging(str(tmp_path), os.path.join(tmp_path, "aging.png"))
+    assert out is not None and os.path.getsize(out) > 0
+    assert plot_aging(os.path.join(tmp_path, "nothing"), os.path.join(tmp_path, "x.png")) is None
