@@ -18,13 +18,7 @@ work=$2
 scale=${3:-test}
 here=$(cd "$(dirname "$0")" && pwd)
 py=/usr/bin/python3
-if ! command -v lmp >/dev/null; then
-  if [ "$(id -u)" -ne 0 ] || ! (apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
-      apt-get install -y -qq --no-install-recommends lammps >/dev/null); then
-    echo "SKIPPED: LAMMPS (Debian package lammps) is not installed and cannot be installed here"
-    exit 77
-  fi
-fi
+. "$here/require_lammps.sh"
 case $scale in
   # the servo run's transient and measured strains, then the fixed-volume runs' transient and measured strains
   test) grains=400 side=28.0 servo_transient=3 servo_strain=3 transient_strain=1 strain=8 ;;

@@ -16,13 +16,7 @@ set -euo pipefail
 dem2d=$1
 work=$2
 here=$(cd "$(dirname "$0")" && pwd)
-if ! command -v lmp >/dev/null; then
-  if [ "$(id -u)" -ne 0 ] || ! (apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
-      apt-get install -y -qq --no-install-recommends lammps >/dev/null); then
-    echo "SKIPPED: LAMMPS (Debian package lammps) is not installed and cannot be installed here"
-    exit 77
-  fi
-fi
+. "$here/require_lammps.sh"
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 py=/usr/bin/python3
 compare="$py $here/lammps_compare_forces.py"

@@ -200,6 +200,7 @@ private:
     std::size_t bandCounts_[4] = {0, 0, 0, 0};
     ForceBand lastBands_[4] = {};
     std::vector<ForceDiagnostics> chunkDiagnostics_;
+    std::vector<char> movedChunks_;  // the step's rebuild test per grain chunk (StepContext::moved)
     bool trackStressZZ_ = false;
     std::vector<double> kineticZZChunks_;
     double kineticZZ_ = 0;  // sum of m v_z^2 at the end of the last step (with trackStressZZ_)

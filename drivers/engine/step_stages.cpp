@@ -95,7 +95,8 @@ void Simulation::withThreadTeam(const std::function<void()>& body) {
 void Simulation::runStages(bool parallel) {
     StepContext step;
     step.after = boxAfterStep();
-    step.moved.assign(chunks(store_.size(), c_grainChunk), 0);
+    movedChunks_.assign(chunks(store_.size(), c_grainChunk), 0);  // kept: no allocation per step
+    step.moved = movedChunks_;
     step.parallel = parallel;
     std::array<double, c_stageCount> seconds{};
     auto run = [&](std::size_t s) {

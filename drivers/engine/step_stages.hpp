@@ -6,8 +6,8 @@
 
 #include <cstdint>
 #include <exception>
+#include <span>
 #include <string_view>
-#include <vector>
 
 #include "core/periodic_box.hpp"
 #include "simulation.hpp"
@@ -27,7 +27,7 @@ inline constexpr int c_stepDataCount = 5;
 // One step's shared state, handed to every stage.
 struct StepContext {
     PeriodicBox after;        // the box at the end of the step (the rebuild test measures against it)
-    std::vector<char> moved;  // per grain chunk: a grain of it moved far enough to need a rebuild
+    std::span<char> moved;    // per grain chunk: a grain of it moved far enough to need a rebuild
     bool parallel = false;    // inside the task graph: a stage's chunk loop is a taskloop
     std::exception_ptr failure;  // an exception may not leave an OpenMP task: kept, rethrown after
 };

@@ -24,6 +24,7 @@ from typing import Any
 from . import models
 from .plotting import plt, save
 from .runs import Run, RunError, read_campaign, write_rows
+from .stats import mean_se
 
 # the settled calibration (PROTOCOL.md section 1; docs/results/campaigns/calibration_v2): f = 0.4
 # mu_c = 0.2627 +- 0.0011 (stat) +- 0.0006 (forms); nu from chi(kappa) of the ell_of_Y cells
@@ -101,18 +102,6 @@ def run_row(name: str, run: Run) -> dict[str, Any]:
         "ell_d": optional(run, "ell_d"), "wall_time_s": optional(run, "wall_time_s"),
     })
     return row
-
-
-def mean_se(values: list[float]) -> tuple[float, float]:
-    """The realization mean and its standard error sd / sqrt(n) (nan below 2 values)."""
-    finite = [v for v in values if math.isfinite(v)]
-    n = len(finite)
-    if n == 0:
-        return math.nan, math.nan
-    mean = sum(finite) / n
-    if n < 2:
-        return mean, math.nan
-    return mean, math.sqrt(sum((v - mean) ** 2 for v in finite) / (n - 1) / n)
 
 
 def eq5_band(y_b: float, y_m: float, h_b: float, h_m: float, mu_c_run: float,
@@ -212,8 +201,12 @@ def plot(rows: list[dict[str, Any]], path: str) -> str:
         colour = f"C{k}"
         label = f"Y_m = {y_m}"
         xs = [r["Y_b"] for r in pick]
-        ax.fill_between(xs, [r["eq5_low"] for r in pick], [r["eq5_high"] for r in pick], color=colour, alpha=0.2)
-        ax.plot(xs, [r["eq5"] for r in pick], "-", color=colour, label=f"Eq. 5, {label}")
+        if len(xs) > 1:
+            ax.fill_between(xs, [r["eq5_low"] for r in pick], [r["eq5_high"] for r in pick], color=colour, alpha=0.2)
+            ax.plot(xs, [r["eq5"] for r in pick], "-", color=colour, label=f"Eq. 5, {label}")
+        else:  # one Y_b so far: Eq. 5 and its nu band as a bar
+            ax.errorbar(xs, [r["eq5"] for r in pick], [[r["eq5"] - r["eq5_low"] for r in pick],
+                        [r["eq5_high"] - r["eq5"] for r in pick]], fmt="_", ms=14, color=colour, label=f"Eq. 5, {label}")
         for r in pick:
             face = colour if r["decided"] else "none"
             if r["resolved"]:
@@ -221,8 +214,13 @@ def plot(rows: list[dict[str, Any]], path: str) -> str:
             elif math.isfinite(r["ratio_lower_limit"]):
                 ax.errorbar(r["Y_b"], r["ratio_lower_limit"], yerr=[[0], [0.3 * r["ratio_lower_limit"]]],
                             lolims=True, fmt="v", color=colour, mfc="none")
+            elif r["accepted"] == 1 and r["gammadot_m"] != 0:
+                # one realization: its own error only (no realization spread yet), drawn as a diamond
+                ratio = r["gammadot_b_Y1"] / abs(r["gammadot_m"])
+                ax.errorbar(r["Y_b"] + 0.004 * (k - 1), ratio, ratio * r["gammadot_m_own_err"] / abs(r["gammadot_m"]),
+                            fmt="D", color=colour, mfc="none", ms=5)
     ax.set(yscale="log", xlabel="Y_b (set point)", ylabel="r = gammadot_b(Y=1) / |gammadot_m|",
-           title="Decisive campaign: r against Eq. 5 (open: undecided)")
+           xlim=(0.76, 0.99), title="Decisive campaign: r against Eq. 5\n(open: undecided; diamonds: one realization, its own error)")
     ax.legend(fontsize=8)
     return save(fig, path)
 

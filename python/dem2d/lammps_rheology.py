@@ -28,6 +28,7 @@ from typing import Any
 
 from .plotting import plt, save
 from .runs import write_rows
+from .stats import mean_se
 
 TOLERANCE_SIGMAS = 3.0  # two codes, each a statistical estimate: 3 combined errors, six comparisons
 
@@ -52,19 +53,13 @@ def read_blocks(path: str) -> tuple[list[float], list[float]]:
     return pressures, mus
 
 
-def mean_error(values: list[float]) -> tuple[float, float]:
-    n = len(values)
-    mean = sum(values) / n
-    return mean, math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1) / n)
-
-
 def row_of(work: str, inertial: float) -> dict[str, Any]:
     tag = f"{inertial:g}"
     servo = read_summary(os.path.join(work, "P" + tag))
     fixed = read_summary(os.path.join(work, "V" + tag))
     lammps_p, lammps_mu = read_blocks(os.path.join(work, f"L{tag}.blocks"))
-    p_l, p_l_err = mean_error(lammps_p)
-    mu_l, mu_l_err = mean_error(lammps_mu)
+    p_l, p_l_err = mean_se(lammps_p)
+    mu_l, mu_l_err = mean_se(lammps_mu)
     p_d, p_d_err = fixed["pressure_box_Pw"], fixed["pressure_box_Pw_err"]
     mu_d, mu_d_err = fixed["mu"], fixed["mu_err"]
     # I = gammadot d / sqrt(P / rho): the same gammadot and rho on both sides

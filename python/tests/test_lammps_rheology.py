@@ -6,7 +6,8 @@ import os
 
 import pytest
 
-from dem2d.lammps_rheology import mean_error, rescale, row_of
+from dem2d.lammps_rheology import rescale, row_of
+from dem2d.stats import mean_se
 
 DATA = """LAMMPS data file (a test)
 
@@ -51,7 +52,7 @@ def test_rescale_scales_the_height_to_the_packing_fraction_and_keeps_the_streami
 
 
 def test_mean_error_is_the_standard_error_of_the_blocks() -> None:
-    mean, error = mean_error([1.0, 2.0, 3.0, 4.0])
+    mean, error = mean_se([1.0, 2.0, 3.0, 4.0])
     assert mean == 2.5
     assert error == pytest.approx(math.sqrt(5 / 3 / 4))
 
