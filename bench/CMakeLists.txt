@@ -5,10 +5,11 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
 target_compile_definitions(bench_step PRIVATE
   DEM2D_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   DEM2D_COMPILE_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}"
-  DEM2D_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+  DEM2D_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_test(NAME bench.step-smoke COMMAND bench_step --sizes=200 --threads=1,2 --benchmark_min_time=0.01
-         --benchmark_filter=-BM_step_cell)
+         "--benchmark_filter=-BM_step_(cell|campaign)")
 set_tests_properties(bench.step-smoke PROPERTIES LABELS bench-smoke ENVIRONMENT OMP_WAIT_POLICY=passive)
 
 # the time step's accuracy where the answer is exact (binary restitution, elastic-gas energy)

@@ -1,6 +1,10 @@
 // Benchmarks, registered at run time from the kernel table:
 //   BM_step/<kernel>/<N>/threads:<t>  full step of a dense sheared packing (Lees-Edwards, I ~ 0.1)
-//   BM_step_cell/<kernel>/threads:<t> full step of the paper's shear cell (walls, body forces, ~2000 grains)
+//   BM_step_cell/<kernel>/threads:<t> full step of the paper's shear cell (walls, body forces, ~2000 grains),
+//                                     from the walls closing in on the inserted grains (not yet sheared)
+//   BM_step_campaign/<kernel>/threads:<t> the step a campaign point pays: the micro-rheometer in its
+//                                     sheared steady state (a committed decisive-campaign state, n_c = 20),
+//                                     walls, body forces and the yield controller; no profile samples
 //   BM_pairs/<kernel>/<N>             the contact kernel alone over the whole pair list
 //   BM_rebuild/<N>                    neighbour-list rebuild (Morton sort, cell search, colouring, history)
 //   BM_stages/<scene>                 one thread, the fastest kernel: each stage of the step per scene
@@ -23,7 +27,10 @@
 #include <xsimd/xsimd.hpp>
 
 #include "packing_cache.hpp"
+#include "profile_loader.hpp"
+#include "scenes/scene.hpp"
 #include "scenes/shear_cell_scene.hpp"
+#include "scenes/starting_state.hpp"
 #include "version.hpp"
 
 using namespace dem2d;
@@ -53,6 +60,9 @@ void setCounters(benchmark::State& state, const Simulation& sim, double particle
     state.counters["bytes_per_grain"] = bytesPerGrain(sim);
     state.counters["contacts_per_grain"] =
         static_cast<double>(sim.forces().contacts) / static_cast<double>(sim.store().size());
+    // listed pairs per grain: with contacts_per_grain, the kernel's loads per grain (docs/performance.md, the floor)
+    state.counters["pairs_per_grain"] =
+        static_cast<double>(sim.neighborList().pairs().i.size()) / static_cast<double>(sim.store().size());
 }
 
 StepSettings stepFor(const ContactKernel& kernel, const ContactParams& contact) {
@@ -110,6 +120,38 @@ void cellBenchmark(benchmark::State& state, const ContactKernel* kernel, int thr
         for (auto _ : state) sim.step();
     });
     setCounters(state, sim, static_cast<double>(sim.store().size()));
+    state.counters["threads"] = threads;
+}
+
+// A campaign point's step: the decisive campaign's (Y_b, Y_m) = (0.9, 0.9) seed-1 point after its
+// 20 300 t0 (committed: its resolved profile and final state), continued as `dem2d run` continues it --
+// the scene's hooks around each step (the yield controller acting), without the profile samples.
+// The cell benchmark above starts before any shear; this is the state the campaigns pay for.
+void campaignBenchmark(benchmark::State& state, const ContactKernel* kernel, int threads) {
+    omp_set_num_threads(threads);
+    const std::string point = std::string(DEM2D_SOURCE_DIR) +
+                              "/docs/results/campaigns/decisive/Yb_Ym_s12/yield_bulk0.9_yield_band0.9_seed1/";
+    std::unique_ptr<Scene> scene;
+    std::unique_ptr<Simulation> sim;
+    try {
+        const RunProfile profile = loadProfile(point + "point.toml", {"numerics.kernel=" + std::string(kernel->name)});
+        scene = makeScene(profile);
+        sim = scene->fromState(readStartingState(point + "final.config"));
+    } catch (const std::exception& e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    scene->begin(*sim);
+    auto step = [&] {
+        scene->beforeStep(*sim);
+        sim->step();
+        scene->afterStep(*sim, false, false);
+    };
+    for (int k = 0; k < 2000; ++k) step();  // past the first rebuilds of the read state
+    sim->withThreadTeam([&] {
+        for (auto _ : state) step();
+    });
+    setCounters(state, *sim, static_cast<double>(sim->store().size()));
     state.counters["threads"] = threads;
 }
 
@@ -306,6 +348,10 @@ int main(int argc, char** argv) {
                                                         [k = &kernel, t](benchmark::State& s) {
                                                             cellBenchmark(s, k, static_cast<int>(t));
                                                         }));
+                if (kernel.law == ContactLaw::Hooke)
+                    withSpread(benchmark::RegisterBenchmark(
+                        fmt::format("BM_step_campaign/{}/threads:{}", kernel.name, t).c_str(),
+                        [k = &kernel, t](benchmark::State& s) { campaignBenchmark(s, k, static_cast<int>(t)); }));
             }
     }
     for (const std::size_t t : threads)

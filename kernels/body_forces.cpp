@@ -2,6 +2,7 @@
 #include "body_forces.hpp"
 
 #include <stdexcept>
+#include <vector>
 
 #include "core/load_time_clones.hpp"
 
@@ -11,29 +12,29 @@ namespace {
 
 // Both passes without branches, for a fixed number of bands, so that they vectorise: a grain's
 // membership of band b is a 0/1 number, and a grain outside a band adds 0 (the same sums, in
-// band order, as adding only where it belongs).
+// band order, as adding only where it belongs). The free grains' 0/1 weights are taken from the
+// kinds first, in a loop of their own: mixing the byte-wide kinds into the double comparisons made
+// the compiler widen every byte, three times slower (the same sums either way).
 template <std::size_t m>
 DEM2D_AVX2_CLONE void bandLoops(
     const double* __restrict z, const GrainKind* __restrict kind, double* __restrict fx, double* __restrict fz,
-    std::size_t n, const ForceBand* bands, std::size_t* counts) {
+    std::size_t n, const ForceBand* bands, std::size_t* counts, double* __restrict freeWeight) {
+    for (std::size_t k = 0; k < n; ++k) freeWeight[k] = kind[k] == GrainKind::Free ? 1.0 : 0.0;
     double zLow[m], zHigh[m];
     for (std::size_t b = 0; b < m; ++b) zLow[b] = bands[b].zLow, zHigh[b] = bands[b].zHigh;
-    std::size_t count[m] = {};
-    for (std::size_t k = 0; k < n; ++k) {
-        const bool free = kind[k] == GrainKind::Free;
-        for (std::size_t b = 0; b < m; ++b) count[b] += free & (z[k] >= zLow[b]) & (z[k] < zHigh[b]) ? 1 : 0;
-    }
+    double count[m] = {};  // whole numbers, exact in double far beyond any grain count
+    for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t b = 0; b < m; ++b) count[b] += (z[k] >= zLow[b]) & (z[k] < zHigh[b]) ? freeWeight[k] : 0.0;
     double shareX[m], shareZ[m];
     for (std::size_t b = 0; b < m; ++b) {
-        counts[b] = count[b];
-        shareX[b] = count[b] > 0 ? bands[b].totalFx / static_cast<double>(count[b]) : 0.0;
-        shareZ[b] = count[b] > 0 ? bands[b].totalFz / static_cast<double>(count[b]) : 0.0;
+        counts[b] = static_cast<std::size_t>(count[b]);
+        shareX[b] = counts[b] > 0 ? bands[b].totalFx / count[b] : 0.0;
+        shareZ[b] = counts[b] > 0 ? bands[b].totalFz / count[b] : 0.0;
     }
     for (std::size_t k = 0; k < n; ++k) {
-        const bool free = kind[k] == GrainKind::Free;
         double x = fx[k], y = fz[k];
         for (std::size_t b = 0; b < m; ++b) {
-            const double inside = free & (z[k] >= zLow[b]) & (z[k] < zHigh[b]) ? 1.0 : 0.0;
+            const double inside = (z[k] >= zLow[b]) & (z[k] < zHigh[b]) ? freeWeight[k] : 0.0;
             x += inside * shareX[b];
             y += inside * shareZ[b];
         }
@@ -46,9 +47,11 @@ DEM2D_AVX2_CLONE void bandLoops(
 
 void applyBandForces(ParticleStore& s, std::span<const ForceBand> bands, std::span<std::size_t> counts) {
     if (counts.size() < bands.size()) throw std::invalid_argument("applyBandForces: fewer counts than bands");
+    static thread_local std::vector<double> freeWeight;  // scratch, one per thread
+    freeWeight.resize(s.size());
     auto run = [&](auto bandCount) {
         bandLoops<decltype(bandCount)::value>(s.z.data(), s.kind.data(), s.fx.data(), s.fz.data(), s.size(),
-                                               bands.data(), counts.data());
+                                               bands.data(), counts.data(), freeWeight.data());
     };
     switch (bands.size()) {
         case 0: return;

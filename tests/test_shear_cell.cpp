@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "kernels/body_forces.hpp"
 #include "run_fixtures.hpp"
 #include "test_profiles.hpp"
 
@@ -157,5 +158,46 @@ TEST_SUITE("physics") {
         CHECK(settled["settled"]["gap"].value_or(false));
         CHECK(settled["settled"]["wall_pressure"].value_or(false));
         CHECK(settled["settled"]["yield_bulk"].value_or(false));
+    }
+}
+
+TEST_SUITE("unit") {
+    TEST_CASE("band body forces equal a plain count-then-share over the free grains of each band") {
+        // Independent of the branch-free loops: each band counts its free grains in [zLow, zHigh) and
+        // adds total / count to each of them, skipping the others; bands overlap and a wall grain
+        // sits inside one. Exact (==): the loops add 0 where the plain loop skips, which changes at
+        // most the sign of a zero.
+        ParticleStore s;
+        for (int k = 0; k < 37; ++k) {
+            GrainState g;
+            g.z = -9.0 + 0.5 * k;  // 0.5 apart: band edges fall on grains (zLow in, zHigh out)
+            g.x = 0.1 * k;
+            g.radius = 0.5;
+            g.kind = k == 20 ? GrainKind::Wall : GrainKind::Free;
+            s.add(g);
+            s.fx.back() = 0.01 * k;
+            s.fz.back() = -0.02 * k;
+        }
+        const std::vector<ForceBand> bands = {{-9.0, 0.0, 0.3, 0.0}, {-1.0, 2.5, -1.1, 0.25}, {1.0, 9.5, 0.7, -0.4}};
+        std::vector<double> fx(s.fx.begin(), s.fx.begin() + 37), fz(s.fz.begin(), s.fz.begin() + 37);
+        std::vector<std::size_t> expectedCounts;
+        for (const ForceBand& b : bands) {
+            std::vector<std::size_t> members;
+            for (std::size_t k = 0; k < s.size(); ++k)
+                if (s.kind[k] == GrainKind::Free && s.z[k] >= b.zLow && s.z[k] < b.zHigh) members.push_back(k);
+            for (const std::size_t k : members) {
+                fx[k] += b.totalFx / static_cast<double>(members.size());
+                fz[k] += b.totalFz / static_cast<double>(members.size());
+            }
+            expectedCounts.push_back(members.size());
+        }
+        std::vector<std::size_t> counts(bands.size());
+        applyBandForces(s, bands, counts);
+        CHECK(counts == expectedCounts);
+        CHECK(expectedCounts == std::vector<std::size_t>{18, 6, 16});  // by hand: k = 0-17, 16-22 and 20-36, less the wall grain 20
+        for (std::size_t k = 0; k < s.size(); ++k) {
+            CHECK(s.fx[k] == fx[k]);
+            CHECK(s.fz[k] == fz[k]);
+        }
     }
 }

@@ -105,13 +105,18 @@ def targets(rows: Any, extra: Any) -> Any:
     out = []
     double_simd = r"hooke\.coulomb\.simd-avx(2|512)"
     cell, cell_name = best(rows, rf"BM_step_cell/{double_simd}/threads:1")
-    out.append(("paper's cell, double, friction, 1 thread (ns/particle-step)", "<= 15", cell, cell_name,
-                cell is not None and cell <= 15))
+    out.append(("paper's cell as the walls close in (not sheared), double, friction, 1 thread (ns/particle-step)",
+                "<= 15", cell, cell_name, cell is not None and cell <= 15))
+    # issue 23's target is for the step the campaigns pay: the sheared steady state
+    point, point_name = best(rows, rf"BM_step_campaign/{double_simd}/threads:1")
+    out.append(("paper's cell sheared, a campaign point's step, double, friction, 1 thread (ns/particle-step)",
+                "<= 10", point, point_name, point is not None and point <= 10))
     lammps = extra.get("lammps_compare")
     if lammps:
         ratio = lammps["speedup_simd_vs_lammps_1"]
         out.append((f"2000-grain sheared LE, SIMD 1 thread vs LAMMPS 1 rank ({lammps['date']}, {lammps['cpu']})",
                     ">= 3x", ratio, "bench/lammps_compare.sh", ratio >= 3))
+        out.append(("the same against issue 23's target", ">= 4x", ratio, "bench/lammps_compare.sh", ratio >= 4))
     k32, k32_name = best(rows, rf"BM_step/{double_simd}/32000/threads:1")
     out.append(("32k, double, friction, 1 thread (ns/particle-step)", "<= 20", k32, k32_name, k32 is not None and k32 <= 20))
     for arch in ("avx2", "avx512"):
@@ -176,7 +181,8 @@ def law_table(runs: Any) -> Any:
 
 
 # the benchmarks a regression of which fails --check: the step of the double SIMD kernels, one thread
-HEADLINE = r"BM_step/h(ooke|ertz)\.(coulomb|frictionless)\.simd-avx(2|512)/\d+/threads:1"
+HEADLINE = (r"BM_step/h(ooke|ertz)\.(coulomb|frictionless)\.simd-avx(2|512)/\d+/threads:1"
+            r"|BM_step_campaign/hooke\.coulomb\.simd-avx(2|512)/threads:1")
 
 
 def regressions(runs: Any, spreads: Any) -> tuple[list[str], list[str]]:

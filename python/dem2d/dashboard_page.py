@@ -192,11 +192,12 @@ def stages_panel(runs: Any) -> Any:
 
 
 def headline_names(rows: Any) -> Any:
-    """The history's headline benchmarks: the paper's cell and the dense packing at 32k and 2M,
+    """The history's headline benchmarks: the paper's cell (as the walls close in, and sheared: a
+    campaign point's step) and the dense packing at 32k and 2M,
     friction, double, one thread, for each SIMD variant present."""
     out = []
     for n in sorted(rows):
-        if re.fullmatch(r"BM_step_cell/hooke\.coulomb\.simd-[a-z0-9]+/threads:1", n) or \
+        if re.fullmatch(r"BM_step_(cell|campaign)/hooke\.coulomb\.simd-[a-z0-9]+/threads:1", n) or \
                 re.fullmatch(r"BM_step/hooke\.coulomb\.simd-[a-z0-9]+/(32000|2048000)/threads:1", n):
             out.append(n)
     return out
@@ -210,7 +211,7 @@ def history_panel(suites: Any, spreads: Any) -> Any:
     latest_machine = machine_of(suites[-1][1])
     same = [s for s in suites if machine_of(s[1]) == latest_machine]
     left_out = [s[0] for s in suites if machine_of(s[1]) != latest_machine]
-    names = headline_names(suites[-1][2])[:6]
+    names = headline_names(suites[-1][2])[:8]
     fig, ax = plt.subplots(figsize=(8.5, 3.8))
     for name in names:
         xs, ys, lo, hi, kinds = [], [], [], [], []

@@ -12,9 +12,10 @@ from dem2d import dashboard
 NAME = "BM_step/hooke.coulomb.simd-avx2/32000/threads:1"
 
 
-def write_run(directory: str, commit: str, date: str, low: float, median: float, high: float) -> None:
+def write_run(directory: str, commit: str, date: str, low: float, median: float, high: float,
+              name: str = NAME) -> None:
     def entry(aggregate: str, value: float) -> dict[str, Any]:
-        return {"name": f"{NAME}/real_time_{aggregate}", "run_name": f"{NAME}/real_time",
+        return {"name": f"{name}/real_time_{aggregate}", "run_name": f"{name}/real_time",
                 "aggregate_name": aggregate, "ns_per_particle_step": value, "real_time": value}
     data = {"context": {"dem2d_version": "0.1.0", "date": date, "git_hash": commit},
             "benchmarks": [entry("median", median), entry("min", low), entry("max", high)]}
@@ -45,3 +46,11 @@ def test_the_order_is_the_runs_dates_not_the_file_names(tmp_path: Any) -> None:
     write_run(str(tmp_path), "zzz", "2026-12-01T10:00:00", 30.0, 31.5, 33.0)
     write_run(str(tmp_path), "aaa", "2026-12-02T10:00:00", 20.0, 21.0, 22.0)
     assert check(str(tmp_path)) == 0
+
+
+def test_the_campaign_step_is_a_headline_benchmark(tmp_path: Any) -> None:
+    # the sheared cell's step (what campaigns pay) is judged like the packings' steps
+    name = "BM_step_campaign/hooke.coulomb.simd-avx2/threads:1"
+    write_run(str(tmp_path), "aaa", "2026-12-01T10:00:00", 20.0, 21.0, 22.0, name)
+    write_run(str(tmp_path), "bbb", "2026-12-02T10:00:00", 30.0, 31.5, 33.0, name)
+    assert check(str(tmp_path)) == 1
