@@ -170,20 +170,42 @@ void SimdContactKernel<Arch, law, friction, precision>::compute(const ContactPar
     buffer.reserve(range.end - range.begin + c_lanes);
     std::size_t contacts = 0;
 
+    // The arrays' addresses and each batch's lane indices in locals: the intrinsics' stores may
+    // alias anything, so indices and data pointers read through memory were read again for every
+    // gather (about 87 loads per grain-step, where the load ports were the bound). The same
+    // loads of the same values, once: the same bits.
+    const double* const radius = s.radius.data();
+    const double* const posX = s.x.data();
+    const double* const posZ = s.z.data();
+    const double* const velX = s.vx.data();
+    const double* const velZ = s.vz.data();
+    const double* const spin = s.omega.data();
+    const double* const invMass = s.invMass.data();
+    double* const forceX = s.fx.data();
+    double* const forceZ = s.fz.data();
+    double* const torque = s.torque.data();
+    double* const spring = pairs.xi.data();
+    const std::int64_t* const listI = pairs.i.data();
+    const std::int64_t* const listJ = pairs.j.data();
+    auto lanesOf = [](const std::int64_t* from, std::int64_t* to) {
+        for (std::size_t l = 0; l < c_lanes; ++l) to[l] = from[l];
+    };
+
     // ---- pass 1: which listed pairs touch, and their separation --------------------------------
     std::size_t p = range.begin;
     for (; p + c_lanes <= range.end; p += c_lanes) {
-        const Index i = Index::load_unaligned(&pairs.i[p]);
-        const Index j = Index::load_unaligned(&pairs.j[p]);
+        const Index i = Index::load_unaligned(listI + p);
+        const Index j = Index::load_unaligned(listJ + p);
         using simd_detail::gather;
-        const std::int64_t* pi = &pairs.i[p];
-        const std::int64_t* pj = &pairs.j[p];
-        const Real ri = gather<Arch>(s.radius.data(), pi), rj = gather<Arch>(s.radius.data(), pj);
+        alignas(64) std::int64_t pi[c_lanes], pj[c_lanes];
+        lanesOf(listI + p, pi);
+        lanesOf(listJ + p, pj);
+        const Real ri = gather<Arch>(radius, pi), rj = gather<Arch>(radius, pj);
         const Real sumR = ri + rj;
         // separation and minimum image, as PeriodicBox::minimumImage does it, in double
         // except for the float variant, which rounds the positions first
-        const Real xI = gather<Arch>(s.x.data(), pi), xJ = gather<Arch>(s.x.data(), pj);
-        const Real zI = gather<Arch>(s.z.data(), pi), zJ = gather<Arch>(s.z.data(), pj);
+        const Real xI = gather<Arch>(posX, pi), xJ = gather<Arch>(posX, pj);
+        const Real zI = gather<Arch>(posZ, pi), zJ = gather<Arch>(posZ, pj);
         Real dx, dz, image(0.0);
         if constexpr (precision == Precision::Float) {
             using Narrow = simd_detail::NarrowBatch<Arch>;
@@ -216,8 +238,8 @@ void SimdContactKernel<Arch, law, friction, precision>::compute(const ContactPar
         const std::uint32_t mask = simd_detail::laneMask<Arch>(touching);
         if (mask != c_allLanes) {
             // open pairs lose their spring, as the law does to them; touching ones are rewritten in pass 2
-            const Real xi = Real::load_unaligned(&pairs.xi[p]);
-            xsimd::select(touching, xi, zero).store_unaligned(&pairs.xi[p]);
+            const Real xi = Real::load_unaligned(spring + p);
+            xsimd::select(touching, xi, zero).store_unaligned(spring + p);
         }
         if (mask == 0) continue;
         simd_detail::compressStore<Arch>(i, mask, &buffer.i[contacts]);
@@ -247,22 +269,23 @@ void SimdContactKernel<Arch, law, friction, precision>::compute(const ContactPar
     for (; c + c_lanes <= contacts; c += c_lanes) {
         using simd_detail::gather;
         using simd_detail::scatter;
-        const std::int64_t* i = &buffer.i[c];
-        const std::int64_t* j = &buffer.j[c];
-        const std::int64_t* pair = &buffer.pair[c];
+        alignas(64) std::int64_t i[c_lanes], j[c_lanes], pair[c_lanes];
+        lanesOf(&buffer.i[c], i);
+        lanesOf(&buffer.j[c], j);
+        lanesOf(&buffer.pair[c], pair);
         const Real dx = Real::load_aligned(&buffer.dx[c]), dz = Real::load_aligned(&buffer.dz[c]);
         const Real image = Real::load_aligned(&buffer.image[c]);
-        const Real ri = gather<Arch>(s.radius.data(), i), rj = gather<Arch>(s.radius.data(), j);
-        const Real dvx = gather<Arch>(s.vx.data(), i) - gather<Arch>(s.vx.data(), j) - image * shearVelocity;
-        const Real dvz = gather<Arch>(s.vz.data(), i) - gather<Arch>(s.vz.data(), j);
+        const Real ri = gather<Arch>(radius, i), rj = gather<Arch>(radius, j);
+        const Real dvx = gather<Arch>(velX, i) - gather<Arch>(velX, j) - image * shearVelocity;
+        const Real dvz = gather<Arch>(velZ, i) - gather<Arch>(velZ, j);
         Real omegai = zero, omegaj = zero;
         if constexpr (friction == Friction::Coulomb) {
-            omegai = gather<Arch>(s.omega.data(), i);
-            omegaj = gather<Arch>(s.omega.data(), j);
+            omegai = gather<Arch>(spin, i);
+            omegaj = gather<Arch>(spin, j);
         }
-        const Real invMassSum = gather<Arch>(s.invMass.data(), i) + gather<Arch>(s.invMass.data(), j);
+        const Real invMassSum = gather<Arch>(invMass, i) + gather<Arch>(invMass, j);
 
-        Real xi = gather<Arch>(pairs.xi.data(), pair);
+        Real xi = gather<Arch>(spring, pair);
         PairForce<Real> f;
         if constexpr (precision == Precision::Double) {
             const PairState<Real> st{dx, dz, dvx, dvz, ri, rj, omegai, omegaj, invMassSum};
@@ -287,17 +310,17 @@ void SimdContactKernel<Arch, law, friction, precision>::compute(const ContactPar
             xi = widen(nxi);
             f = {widen(nf.fx), widen(nf.fz), widen(nf.torqueI), widen(nf.torqueJ), widen(nf.overlap)};
         }
-        scatter<Arch>(xi, pairs.xi.data(), pair);
+        scatter<Arch>(xi, spring, pair);
 
         // conflict-free scatter: within a colour every grain sits in one lane at most; a lane
         // whose float overlap rounded to zero adds exactly zero, as the reference skips it
-        scatter<Arch>(gather<Arch>(s.fx.data(), i) + f.fx, s.fx.data(), i);
-        scatter<Arch>(gather<Arch>(s.fz.data(), i) + f.fz, s.fz.data(), i);
-        scatter<Arch>(gather<Arch>(s.fx.data(), j) - f.fx, s.fx.data(), j);
-        scatter<Arch>(gather<Arch>(s.fz.data(), j) - f.fz, s.fz.data(), j);
+        scatter<Arch>(gather<Arch>(forceX, i) + f.fx, forceX, i);
+        scatter<Arch>(gather<Arch>(forceZ, i) + f.fz, forceZ, i);
+        scatter<Arch>(gather<Arch>(forceX, j) - f.fx, forceX, j);
+        scatter<Arch>(gather<Arch>(forceZ, j) - f.fz, forceZ, j);
         if constexpr (friction == Friction::Coulomb) {
-            scatter<Arch>(gather<Arch>(s.torque.data(), i) + f.torqueI, s.torque.data(), i);
-            scatter<Arch>(gather<Arch>(s.torque.data(), j) + f.torqueJ, s.torque.data(), j);
+            scatter<Arch>(gather<Arch>(torque, i) + f.torqueI, torque, i);
+            scatter<Arch>(gather<Arch>(torque, j) + f.torqueJ, torque, j);
         }
 
         const auto touching = f.overlap > zero;
@@ -309,7 +332,7 @@ void SimdContactKernel<Arch, law, friction, precision>::compute(const ContactPar
         const Real fraction = f.overlap / (ri + rj);
         const auto better = fraction > bestFraction;
         bestFraction = xsimd::select(better, fraction, bestFraction);
-        bestPair = simd_detail::selectIndex<Arch>(better, Index::load_aligned(pair), bestPair);
+        bestPair = simd_detail::selectIndex<Arch>(better, Index::load_unaligned(pair), bestPair);
     }
     diag.contacts += static_cast<std::size_t>(xsimd::hadd(contactCount));
     diag.virialXX += xsimd::hadd(virialXX);
