@@ -189,11 +189,34 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_c: float
     if rejected:
         out += ["", "Runs not accepted (kept out of every verdict):", ""]
         out += [f"- `{r['run']}`: {r['rejected_because']}" for r in rejected]
+    out += ["", "CPU time (each point runs on one core; `wall_time_s` of its summary):", "",
+            "| group | points | core-hours | per point (s) |", "| --- | ---: | ---: | ---: |"]
+    for group, seconds in cpu_time_by_group(runs):
+        out.append(f"| {group} | {len(seconds)} | {sum(seconds) / 3600:.2f} | {sum(seconds) / len(seconds):.0f} |")
     return "\n".join(out) + "\n"
 
 
-def plot(rows: list[dict[str, Any]], path: str) -> str:
+def cpu_time_by_group(runs: list[dict[str, Any]]) -> list[tuple[str, list[float]]]:
+    """Each campaign group's points' wall times (one core each), and the whole campaign's as 'all'."""
+    groups: dict[str, list[float]] = {}
+    for r in runs:
+        if math.isfinite(r["wall_time_s"]):
+            groups.setdefault(r["run"].split("/")[0], []).append(r["wall_time_s"])
+    out = sorted(groups.items())
+    if out:
+        out.append(("all", [t for _, times in out for t in times]))
+    return out
+
+
+def plot(rows: list[dict[str, Any]], path: str, runs: list[dict[str, Any]] | None = None) -> str:
     fig, ax = plt.subplots(figsize=(6.5, 4))
+    # the runs the acceptance rule kept out: shown, never averaged (grey crosses, their own errors)
+    rejected = [r for r in runs or [] if not r["accepted"] and r["run"].startswith("Yb_Ym")
+                and r["Delta"] == 5.0 and r["gammadot_m"] != 0 and math.isfinite(r["gammadot_m"])]
+    for n, r in enumerate(rejected):
+        ratio = r["gammadot_b_Y1"] / abs(r["gammadot_m"])
+        ax.errorbar(r["Y_b"], ratio, ratio * r["gammadot_m_err"] / abs(r["gammadot_m"]), fmt="x", color="0.5",
+                    label="not accepted (one run, shown only)" if n == 0 else None)
     main = [r for r in rows if r["group"] == "Yb_Ym" and r["Delta"] == 5.0]
     for k, y_m in enumerate(sorted({r["Y_m"] for r in main if r["Y_m"] < 0.7}) + ["Y_b"]):
         pick = [r for r in main if (r["Y_m"] == r["Y_b"]) == (y_m == "Y_b") and (y_m == "Y_b" or r["Y_m"] == y_m)]
@@ -220,7 +243,9 @@ def plot(rows: list[dict[str, Any]], path: str) -> str:
                 ax.errorbar(r["Y_b"] + 0.004 * (k - 1), ratio, ratio * r["gammadot_m_own_err"] / abs(r["gammadot_m"]),
                             fmt="D", color=colour, mfc="none", ms=5)
     ax.set(yscale="log", xlabel="Y_b (set point)", ylabel="r = gammadot_b(Y=1) / |gammadot_m|",
-           xlim=(0.76, 0.99), title="Decisive campaign: r against Eq. 5\n(open: undecided; diamonds: one realization, its own error)")
+           xlim=(0.76, 0.99))
+    ax.set_title("Decisive campaign: r against Eq. 5\nopen: undecided; diamonds: one realization (its own error); "
+                 "crosses: not accepted", fontsize=9)
     ax.legend(fontsize=8)
     return save(fig, path)
 
@@ -279,7 +304,7 @@ def main(argv: list[str] | None = None) -> int:
     text = markdown(runs, rows, args.mu_c, nus)
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(text)
-    plot(rows, os.path.join(out, "ratio.png"))
+    plot(rows, os.path.join(out, "ratio.png"), runs)
     plot_aging(args.campaign, os.path.join(out, "aging.png"))
     print(text, end="")
     return 0

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from dem2d import models
+from dem2d import decisive, models
 from dem2d.decisive import Condition, acceptance, condition_of, condition_row, eq5_band, mean_se
 from dem2d.runs import Run
 
@@ -86,3 +86,13 @@ def test_the_aging_figure_reads_each_runs_blocks(tmp_path: "os.PathLike[str]") -
     out = plot_aging(str(tmp_path), os.path.join(tmp_path, "aging.png"))
     assert out is not None and os.path.getsize(out) > 0
     assert plot_aging(os.path.join(tmp_path, "nothing"), os.path.join(tmp_path, "x.png")) is None
+
+
+def test_cpu_time_is_summed_per_group_and_in_all() -> None:
+    runs = [{"run": "Yb_Ym_s12/a", "wall_time_s": 1800.0}, {"run": "Yb_Ym_s34/b", "wall_time_s": 3600.0},
+            {"run": "Yb_Ym_s12/c", "wall_time_s": 1800.0}, {"run": "aging/d", "wall_time_s": math.nan}]
+    table = dict(decisive.cpu_time_by_group(runs))
+    assert table["Yb_Ym_s12"] == [1800.0, 1800.0]
+    assert table["Yb_Ym_s34"] == [3600.0]
+    assert "aging" not in table  # no recorded time: not counted as zero
+    assert sum(table["all"]) == 7200.0
