@@ -45,7 +45,7 @@ double bytesPerGrain(const Simulation& sim) {
     const double store = static_cast<double>(s.x.capacity()) * doubleArrays * sizeof(double) +
                          static_cast<double>(s.id.capacity()) * (sizeof(std::uint32_t) * 2 + sizeof(GrainKind));
     const double list = static_cast<double>(p.i.capacity() + p.j.capacity()) * sizeof(std::int64_t) +
-                        static_cast<double>(p.xi.capacity()) * sizeof(double) +
+                        static_cast<double>(p.xi.capacity() + p.sumRadii.capacity()) * sizeof(double) +
                         2.0 * static_cast<double>(s.size()) * sizeof(double);  // reference positions
     return (store + list) / static_cast<double>(s.size());
 }

@@ -214,9 +214,17 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
         }
     }
 
+    deriveSumRadii(store);
     x0_.assign(store.x.begin(), store.x.begin() + static_cast<std::ptrdiff_t>(n));
     z0_.assign(store.z.begin(), store.z.begin() + static_cast<std::ptrdiff_t>(n));
     ++rebuildCount_;
+}
+
+void NeighborList::deriveSumRadii(const ParticleStore& store) {
+    pairs_.sumRadii.resize(pairs_.size());
+    for (std::size_t p = 0; p < pairs_.size(); ++p)
+        pairs_.sumRadii[p] = store.radius[static_cast<std::size_t>(pairs_.i[p])] +
+                             store.radius[static_cast<std::size_t>(pairs_.j[p])];
 }
 
 void NeighborList::touchingFirstInEachColour(const ParticleStore& store, const PeriodicBox& box) {

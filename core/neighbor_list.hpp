@@ -24,6 +24,10 @@ namespace dem2d {
 struct PairList {
     AlignedVector<std::int64_t> i, j;
     AlignedVector<double> xi;  // tangential elastic displacement (reduced, d); 0 = no contact yet
+    // r_i + r_j (reduced, d), the distance below which the pair touches: derived from the store at
+    // each build and restore, so that the SIMD kernel's distance pass loads it instead of gathering
+    // both radii (never written to checkpoints)
+    AlignedVector<double> sumRadii;
     std::vector<std::size_t> colourStart;        // segment s: pairs [colourStart[s], colourStart[s+1])
     std::vector<std::size_t> blockSegmentStart;  // block b: segments [blockSegmentStart[b], ...[b+1])
     std::vector<std::size_t> phaseBlockStart;    // phase k: blocks [phaseBlockStart[k], ...[k+1])
@@ -55,8 +59,10 @@ public:
         void validate(const ParticleStore& store) const;
     };
     State state() const { return {pairs_, x0_, z0_, cutoff_, offset0_, rebuildCount_}; }
-    void restore(State s) {
+    // The list as saved, with its derived data recomputed from the store it belongs to.
+    void restore(State s, const ParticleStore& store) {
         pairs_ = std::move(s.pairs);
+        deriveSumRadii(store);
         x0_ = std::move(s.x0);
         z0_ = std::move(s.z0);
         cutoff_ = s.cutoff;
@@ -93,6 +99,7 @@ private:
     void touchingFirstInEachColour(const ParticleStore& store, const PeriodicBox& box);
 
     double skin_;
+    void deriveSumRadii(const ParticleStore& store);
     PairList pairs_;
     std::vector<ContactRecord> seeded_;
     AlignedVector<double> x0_, z0_;  // positions at the last build

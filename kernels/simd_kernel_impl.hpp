@@ -10,6 +10,7 @@
 #pragma once
 
 #include <bit>
+#include <stdexcept>
 #include <immintrin.h>
 
 #include <xsimd/xsimd.hpp>
@@ -187,6 +188,8 @@ void SimdContactKernel<Arch, law, friction, precision>::compute(const ContactPar
     double* const spring = pairs.xi.data();
     const std::int64_t* const listI = pairs.i.data();
     const std::int64_t* const listJ = pairs.j.data();
+    if (pairs.sumRadii.size() < range.end) throw std::logic_error("SIMD contact kernel: a pair list without its sums of radii");
+    const double* const sumRadii = pairs.sumRadii.data();
     auto lanesOf = [](const std::int64_t* from, std::int64_t* to) {
         for (std::size_t l = 0; l < c_lanes; ++l) to[l] = from[l];
     };
@@ -200,8 +203,8 @@ void SimdContactKernel<Arch, law, friction, precision>::compute(const ContactPar
         alignas(64) std::int64_t pi[c_lanes], pj[c_lanes];
         lanesOf(listI + p, pi);
         lanesOf(listJ + p, pj);
-        const Real ri = gather<Arch>(radius, pi), rj = gather<Arch>(radius, pj);
-        const Real sumR = ri + rj;
+        // r_i + r_j from the list (the same sum, made at the build): two gathers fewer
+        const Real sumR = Real::load_unaligned(sumRadii + p);
         // separation and minimum image, as PeriodicBox::minimumImage does it, in double
         // except for the float variant, which rounds the positions first
         const Real xI = gather<Arch>(posX, pi), xJ = gather<Arch>(posX, pj);

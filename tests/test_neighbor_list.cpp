@@ -76,6 +76,31 @@ TEST_SUITE("unit") {
         }
     }
 
+    TEST_CASE("each listed pair carries its sum of radii after a build and after a restore") {
+        // the SIMD distance pass reads r_i + r_j from the list: it must be the store's sum, pair by
+        // pair, also when the list comes back from a checkpoint (which does not save it)
+        const PeriodicBox box{20, 20, true};
+        ParticleStore store = test::randomGas(250, box, 4);
+        NeighborList list(0.3);
+        list.rebuild(store, box);
+        auto expected = [&](const PairList& pairs) {
+            std::vector<double> sums;
+            for (std::size_t p = 0; p < pairs.size(); ++p)
+                sums.push_back(store.radius[static_cast<std::size_t>(pairs.i[p])] +
+                               store.radius[static_cast<std::size_t>(pairs.j[p])]);
+            return sums;
+        };
+        REQUIRE(list.pairs().size() > 50);
+        const std::vector<double> built(list.pairs().sumRadii.begin(), list.pairs().sumRadii.end());
+        CHECK(built == expected(list.pairs()));
+        NeighborList::State saved = list.state();
+        saved.pairs.sumRadii.clear();  // as read from a checkpoint
+        NeighborList restored(0.3);
+        restored.restore(std::move(saved), store);
+        const std::vector<double> back(restored.pairs().sumRadii.begin(), restored.pairs().sumRadii.end());
+        CHECK(back == expected(restored.pairs()));
+    }
+
     TEST_CASE("under Lees-Edwards shear the list equals an explicit search over sheared images") {
         // independent oracle: every image (m lx + k offset, k lz), k, m in {-1, 0, 1}
         for (double offset : {0.0, 0.37, 3.9, 7.99}) {

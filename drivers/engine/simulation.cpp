@@ -48,7 +48,7 @@ Simulation::Simulation(RestoreTag, ParticleStore store, const PeriodicBox& box, 
 Simulation Simulation::restored(ParticleStore store, const PeriodicBox& box, const ContactParams& contact,
                                 const StepSettings& settings, SavedState state) {
     Simulation sim(RestoreTag{}, std::move(store), box, contact, settings);
-    sim.neighbors_.restore(std::move(state.list));
+    sim.neighbors_.restore(std::move(state.list), sim.store_);
     sim.diagnostics_ = state.diagnostics;
     sim.steps_ = state.steps;
     sim.walls_ = std::move(state.walls);
