@@ -20,7 +20,18 @@ std::uint64_t pairKey(std::uint32_t idLow, std::uint32_t idHigh) {
     return (static_cast<std::uint64_t>(idLow) << 32) | idHigh;
 }
 
+// Pieces of the cell search and of the history transfer: enough to share among threads, few
+// enough that joining them costs nothing measurable.
+constexpr std::size_t c_searchCellsPerPiece = 256;
+constexpr std::size_t c_pairsPerPiece = 8192;
+
+std::size_t piecesOf(std::size_t items, std::size_t perPiece) { return (items + perPiece - 1) / perPiece; }
+
 }  // namespace
+
+void inOrder(std::size_t count, const std::function<void(std::size_t)>& body) {
+    for (std::size_t k = 0; k < count; ++k) body(k);
+}
 
 namespace {
 
@@ -147,7 +158,7 @@ bool NeighborList::movedTooFar(const ParticleStore& store, const PeriodicBox& bo
     return over > 0;
 }
 
-void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
+void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box, const ForEachPiece& forEach) {
     const std::size_t n = store.size();
 
     // live contacts before the re-sort, keyed by stable ids; a seeded history (a saved state's
@@ -180,38 +191,53 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box) {
     grid.sortByCell(store, order, cellStart);
     store.permute(order);
 
-    pairs_.i.clear();
-    pairs_.j.clear();
-    std::vector<std::uint32_t> cells;
-    for (std::uint32_t rank = 0; rank < grid.cellCount(); ++rank) {
-        grid.neighbourCells(rank, cells);
-        for (std::uint32_t a = cellStart[rank]; a < cellStart[rank + 1]; ++a) {
-            for (const std::uint32_t c : cells) {
-                for (std::uint32_t b = cellStart[c]; b < cellStart[c + 1]; ++b) {
-                    if (b <= a) continue;  // each unordered pair once
-                    double dx = store.x[a] - store.x[b];
-                    double dz = store.z[a] - store.z[b];
-                    box.minimumImage(dx, dz);
-                    const double reach = store.radius[a] + store.radius[b] + skin_;
-                    if (dx * dx + dz * dz >= reach * reach) continue;
-                    if (store.invMass[a] == 0 && store.invMass[b] == 0) continue;  // two immovable grains
-                    const bool aFirst = store.id[a] < store.id[b];
-                    pairs_.i.push_back(static_cast<std::int64_t>(aFirst ? a : b));
-                    pairs_.j.push_back(static_cast<std::int64_t>(aFirst ? b : a));
+    // the cell search, a piece per run of cell ranks, each into its own part; the parts joined in
+    // rank order are the list a single pass over the ranks would make
+    const std::size_t searchPieces = piecesOf(grid.cellCount(), c_searchCellsPerPiece);
+    std::vector<std::vector<std::int64_t>> partI(searchPieces), partJ(searchPieces);
+    forEach(searchPieces, [&](std::size_t piece) {
+        std::vector<std::uint32_t> cells;
+        const auto firstRank = static_cast<std::uint32_t>(piece * c_searchCellsPerPiece);
+        const auto endRank = static_cast<std::uint32_t>(std::min<std::size_t>(grid.cellCount(), (piece + 1) * c_searchCellsPerPiece));
+        for (std::uint32_t rank = firstRank; rank < endRank; ++rank) {
+            grid.neighbourCells(rank, cells);
+            for (std::uint32_t a = cellStart[rank]; a < cellStart[rank + 1]; ++a) {
+                for (const std::uint32_t c : cells) {
+                    for (std::uint32_t b = cellStart[c]; b < cellStart[c + 1]; ++b) {
+                        if (b <= a) continue;  // each unordered pair once
+                        double dx = store.x[a] - store.x[b];
+                        double dz = store.z[a] - store.z[b];
+                        box.minimumImage(dx, dz);
+                        const double reach = store.radius[a] + store.radius[b] + skin_;
+                        if (dx * dx + dz * dz >= reach * reach) continue;
+                        if (store.invMass[a] == 0 && store.invMass[b] == 0) continue;  // two immovable grains
+                        const bool aFirst = store.id[a] < store.id[b];
+                        partI[piece].push_back(static_cast<std::int64_t>(aFirst ? a : b));
+                        partJ[piece].push_back(static_cast<std::int64_t>(aFirst ? b : a));
+                    }
                 }
             }
         }
+    });
+    pairs_.i.clear();
+    pairs_.j.clear();
+    for (std::size_t piece = 0; piece < searchPieces; ++piece) {
+        pairs_.i.insert(pairs_.i.end(), partI[piece].begin(), partI[piece].end());
+        pairs_.j.insert(pairs_.j.end(), partJ[piece].begin(), partJ[piece].end());
     }
 
     colourPairs(pairs_, n);
-    touchingFirstInEachColour(store, box);
+    touchingFirstInEachColour(store, box, forEach);
     pairs_.xi.assign(pairs_.size(), 0.0);
     if (!history.empty()) {
-        for (std::size_t p = 0; p < pairs_.size(); ++p) {
-            const std::uint64_t key = pairKey(store.id[pairs_.i[p]], store.id[pairs_.j[p]]);
-            auto it = std::lower_bound(history.begin(), history.end(), std::make_pair(key, -1e300));
-            if (it != history.end() && it->first == key) pairs_.xi[p] = it->second;
-        }
+        forEach(piecesOf(pairs_.size(), c_pairsPerPiece), [&](std::size_t piece) {
+            const std::size_t end = std::min(pairs_.size(), (piece + 1) * c_pairsPerPiece);
+            for (std::size_t p = piece * c_pairsPerPiece; p < end; ++p) {
+                const std::uint64_t key = pairKey(store.id[pairs_.i[p]], store.id[pairs_.j[p]]);
+                auto it = std::lower_bound(history.begin(), history.end(), std::make_pair(key, -1e300));
+                if (it != history.end() && it->first == key) pairs_.xi[p] = it->second;
+            }
+        });
     }
 
     deriveSumRadii(store);
@@ -227,17 +253,17 @@ void NeighborList::deriveSumRadii(const ParticleStore& store) {
                              store.radius[static_cast<std::size_t>(pairs_.j[p])];
 }
 
-void NeighborList::touchingFirstInEachColour(const ParticleStore& store, const PeriodicBox& box) {
+void NeighborList::touchingFirstInEachColour(const ParticleStore& store, const PeriodicBox& box,
+                                             const ForEachPiece& forEach) {
     // Most listed pairs are within the skin but not touching, and most contacts last longer
     // than a list does: with the touching pairs first, a SIMD batch is mostly all-touching or
     // all-open, and open batches are skipped after the distance test. Inside one colour no
     // grain appears twice, so this order changes no grain's summation order: forces and
     // trajectories are what they were, for every kernel.
-    std::vector<std::int64_t> i, j;
-    for (std::size_t c = 0; c + 1 < pairs_.colourStart.size(); ++c) {
+    // one piece per colour segment: the segments are disjoint ranges of the list
+    forEach(pairs_.colours(), [&](std::size_t c) {
+        std::vector<std::int64_t> i, j;
         const std::size_t begin = pairs_.colourStart[c], end = pairs_.colourStart[c + 1];
-        i.clear();
-        j.clear();
         for (int touching = 1; touching >= 0; --touching)
             for (std::size_t p = begin; p < end; ++p) {
                 const auto a = static_cast<std::size_t>(pairs_.i[p]), b = static_cast<std::size_t>(pairs_.j[p]);
@@ -252,7 +278,7 @@ void NeighborList::touchingFirstInEachColour(const ParticleStore& store, const P
             }
         std::copy(i.begin(), i.end(), pairs_.i.begin() + static_cast<std::ptrdiff_t>(begin));
         std::copy(j.begin(), j.end(), pairs_.j.begin() + static_cast<std::ptrdiff_t>(begin));
-    }
+    });
 }
 
 std::vector<ContactRecord> NeighborList::history(const ParticleStore& store) const {

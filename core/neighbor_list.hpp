@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "aligned_allocator.hpp"
@@ -43,6 +44,12 @@ struct ContactRecord {
     double xi;
 };
 
+// Runs body(0), ..., body(count - 1): pieces of work that touch disjoint data, so that they may run
+// in any order or at once. How is the caller's business (the engine passes a taskloop); core knows
+// no thread. The default runs them in order.
+using ForEachPiece = std::function<void(std::size_t count, const std::function<void(std::size_t)>& body)>;
+void inOrder(std::size_t count, const std::function<void(std::size_t)>& body);
+
 class NeighborList {
 public:
     // Everything the list holds, for checkpoints: restoring it continues bitwise.
@@ -80,8 +87,10 @@ public:
     bool movedTooFar(const ParticleStore& store, const PeriodicBox& box, std::size_t begin, std::size_t end) const;
 
     // Sorts the grains by Morton cell, lists every pair closer than the sum of
-    // radii plus the skin, and carries each live contact's xi over by stable ids.
-    void rebuild(ParticleStore& store, const PeriodicBox& box);
+    // radii plus the skin, and carries each live contact's xi over by stable ids. The cell
+    // search, the touching-first order and the history transfer run as pieces through forEach,
+    // each into its own part, joined in a fixed order: the list is the same however they ran.
+    void rebuild(ParticleStore& store, const PeriodicBox& box, const ForEachPiece& forEach = inOrder);
 
     // Springs to restore at the next rebuild (stable ids, idLow < idHigh), e.g. from a file;
     // they replace the list's own.
@@ -96,7 +105,7 @@ public:
 
 private:
     // Within each colour segment, pairs touching now come first (stable); see the definition.
-    void touchingFirstInEachColour(const ParticleStore& store, const PeriodicBox& box);
+    void touchingFirstInEachColour(const ParticleStore& store, const PeriodicBox& box, const ForEachPiece& forEach);
 
     double skin_;
     void deriveSumRadii(const ParticleStore& store);

@@ -107,6 +107,10 @@ std::string stateAfterSteps(int threads, std::size_t& phases, std::size_t& block
         bytes.append(reinterpret_cast<const char*>(field->data()), s.size() * sizeof(double));
     const auto& xi = sim.neighborList().pairs().xi;
     bytes.append(reinterpret_cast<const char*>(xi.data()), xi.size() * sizeof(double));
+    // the list itself: rebuilt on the parallel path (its pieces as a taskloop), pair for pair the same
+    CHECK(sim.neighborList().rebuildCount() >= 2);
+    for (const auto* index : {&sim.neighborList().pairs().i, &sim.neighborList().pairs().j})
+        bytes.append(reinterpret_cast<const char*>(index->data()), index->size() * sizeof(std::int64_t));
     // sigma_zz from the step's sums: the same bits on every thread count, and the stress of the state
     const double zz = sim.stressZZ();
     CHECK(zz == doctest::Approx(sim.stress().zz).epsilon(1e-12));

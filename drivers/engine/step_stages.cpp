@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <functional>
 #include <iterator>
 
 #include <omp.h>
@@ -165,7 +166,14 @@ void Simulation::stageAdvanceWallsAndBox(StepContext& step) {
 }
 
 void Simulation::stageRebuild(StepContext& step) {
-    if (std::find(step.moved.begin(), step.moved.end(), 1) != step.moved.end()) neighbors_.rebuild(store_, box_);
+    if (std::find(step.moved.begin(), step.moved.end(), 1) == step.moved.end()) return;
+    if (!step.parallel) return neighbors_.rebuild(store_, box_);
+    // the list's pieces (cell search, colour segments, history) as a taskloop over the team
+    neighbors_.rebuild(store_, box_, [](std::size_t count, const std::function<void(std::size_t)>& body) {
+        const auto pieces = static_cast<long>(count);
+#pragma omp taskloop default(shared) grainsize(1)
+        for (long k = 0; k < pieces; ++k) body(static_cast<std::size_t>(k));
+    });
 }
 
 void Simulation::stageContacts(StepContext&) {
