@@ -104,12 +104,18 @@ def run_row(name: str, run: Run) -> dict[str, Any]:
     return row
 
 
+def eq5_values(y_b: float, y_m: float, h_b: float, h_m: float, mu_c_run: float,
+               mu_c: float = SETTLED_MU_C, nus: tuple[float, ...] = NU_BAND) -> list[float]:
+    """Eq. 5's r at the measured set points re-expressed with the settled mu_c (Y ~ 1/mu_c), at each
+    nu of the band, in the band's order."""
+    scale = mu_c_run / mu_c
+    return [models.eq5(h_b, h_m, models.ell_of(nu, y_b * scale), models.ell_of(nu, y_m * scale)) for nu in nus]
+
+
 def eq5_band(y_b: float, y_m: float, h_b: float, h_m: float, mu_c_run: float,
              mu_c: float = SETTLED_MU_C, nus: tuple[float, ...] = NU_BAND) -> tuple[float, float, float]:
-    """Eq. 5's r at the measured set points re-expressed with the settled mu_c (Y ~ 1/mu_c), at the
-    low, central and high nu: (lowest, central, highest)."""
-    scale = mu_c_run / mu_c
-    values = [models.eq5(h_b, h_m, models.ell_of(nu, y_b * scale), models.ell_of(nu, y_m * scale)) for nu in nus]
+    """Eq. 5 over the nu band: (lowest, central, highest)."""
+    values = eq5_values(y_b, y_m, h_b, h_m, mu_c_run, mu_c, nus)
     return min(values), values[len(values) // 2], max(values)
 
 
@@ -135,10 +141,14 @@ def condition_row(c: Condition, h_b: float, h_m: float, mu_c: float = SETTLED_MU
     row["ratio_lower_limit"] = gb / (abs(gm) + 2 * gm_se) if math.isfinite(gm_se) and not row["resolved"] else math.nan
     mu_c_run = mean_se([r["mu_c_run"] for r in acc])[0] if acc else math.nan
     if acc and math.isfinite(row["Y_b_measured"]) and math.isfinite(row["Y_m_measured"]):
-        low, mid, high = eq5_band(row["Y_b_measured"], row["Y_m_measured"], h_b, h_m, mu_c_run, mu_c, nus)
+        by_nu = eq5_values(row["Y_b_measured"], row["Y_m_measured"], h_b, h_m, mu_c_run, mu_c, nus)
+        low, mid, high = min(by_nu), by_nu[len(by_nu) // 2], max(by_nu)
+        first_nu, last_nu = by_nu[0], by_nu[-1]
     else:
-        low = mid = high = math.nan
-    row.update({"eq5": mid, "eq5_low": low, "eq5_high": high})
+        low = mid = high = first_nu = last_nu = math.nan
+    # Eq. 5 at the band's first and last nu (not min and max): a difference between two conditions
+    # at one nu keeps the model's correlation between them (property 7's slope test)
+    row.update({"eq5": mid, "eq5_low": low, "eq5_high": high, "eq5_first_nu": first_nu, "eq5_last_nu": last_nu})
     row["decided"] = len(acc) >= MIN_REALIZATIONS
     return row
 
@@ -189,6 +199,8 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_c: float
     if rejected:
         out += ["", "Runs not accepted (kept out of every verdict):", ""]
         out += [f"- `{r['run']}`: {r['rejected_because']}" for r in rejected]
+    out += ["", "Property 7 by PROTOCOL.md section 5 (on ln r; errors: the realization s.e. and Eq. 5's nu band "
+            "in quadrature):", ""] + property7(rows)
     out += ["", "CPU time (each point runs on one core; `wall_time_s` of its summary):", "",
             "| group | points | core-hours | per point (s) |", "| --- | ---: | ---: | ---: |"]
     for group, seconds in cpu_time_by_group(runs):
@@ -205,6 +217,59 @@ def cpu_time_by_group(runs: list[dict[str, Any]]) -> list[tuple[str, list[float]
     out = sorted(groups.items())
     if out:
         out.append(("all", [t for _, times in out for t in times]))
+    return out
+
+
+SERIES = (("-0.5", lambda r: r["Y_m"] == -0.5), ("+0.6", lambda r: r["Y_m"] == 0.6),
+          ("Y_b", lambda r: r["Y_m"] == r["Y_b"]))
+
+
+def property7(rows: list[dict[str, Any]]) -> list[str]:
+    """PROTOCOL.md section 5's rule for property 7 (Eq. 5), on ln r, per Y_m series of section 2.1
+    (Delta = 5, line 1, n_c = 20): lines of text, one verdict per series and one per condition."""
+    out = []
+    main = [r for r in rows if r["group"] == "Yb_Ym" and r["Delta"] == 5.0 and r["line_width"] == 1.0 and r["n_c"] == 20.0]
+    for label, member in SERIES:
+        series = {r["Y_b"]: r for r in main if member(r)}
+        usable = {y: r for y, r in series.items() if r["decided"] and r["resolved"]}
+        checks = []
+        for y_b, r in sorted(usable.items()):
+            offset = math.log(r["ratio"]) - math.log(r["eq5"])
+            band = 0.5 * (math.log(r["eq5_high"]) - math.log(r["eq5_low"]))
+            err = math.hypot(r["ratio_rel_err"], band)
+            checks.append((y_b, offset, err))
+            out.append(f"- Y_m = {label}, Y_b = {y_b:g}: ln r - ln Eq. 5 = {offset:+.2f} ± {err:.2f} "
+                       f"({'within' if abs(offset) <= 2 * err else 'beyond'} 2 combined errors)")
+        if 0.8 not in usable or 0.95 not in usable:
+            missing = ", ".join(f"{y:g}" for y in (0.8, 0.95) if y not in usable)
+            out.append(f"- Y_m = {label}: **undecided** (Y_b = {missing} not decided and resolved)")
+            continue
+        lo, hi = usable[0.8], usable[0.95]
+        fall = math.log(lo["ratio"]) - math.log(hi["ratio"])
+        fall_err = math.hypot(lo["ratio_rel_err"], hi["ratio_rel_err"])
+        model = [math.log(lo[k]) - math.log(hi[k]) for k in ("eq5_first_nu", "eq5", "eq5_last_nu")]
+        model_err = 0.5 * abs(model[2] - model[0])
+        slope_ok = abs(fall - model[1]) <= 2 * math.hypot(fall_err, model_err)
+        every = all(abs(o) <= 2 * e for _, o, e in checks)
+        one_sign = len(checks) >= 2 and (all(o > 0 for _, o, _ in checks) or all(o < 0 for _, o, _ in checks))
+        # an offset common to every Y_b: each within 2 errors of the weighted mean, the mean beyond 2 of 0
+        weights = [1 / (e * e) for _, _, e in checks]
+        mean = sum(w * o for w, (_, o, _) in zip(weights, checks)) / sum(weights)
+        mean_err = 1 / math.sqrt(sum(weights))
+        common = all(abs(o - mean) <= 2 * e for _, o, e in checks) and abs(mean) > 2 * mean_err
+        if slope_ok and every:
+            verdict = "Eq. 5 reproduced with no adjustable parameter"
+        elif slope_ok and common:
+            verdict = (f"Eq. 5's dependence on Y_b reproduced, with an amplitude gap: r = {math.exp(mean):.2g} x Eq. 5 "
+                       f"(ln offset {mean:+.2f} ± {mean_err:.2f} common to every Y_b)")
+        elif slope_ok:
+            verdict = "Eq. 5's dependence on Y_b reproduced; the amplitudes disagree, not by a common factor"
+        else:
+            verdict = "Eq. 5's dependence on Y_b not reproduced"
+        if one_sign and not every:
+            verdict += "; a systematic gap (every deviation of one sign)"
+        out.append(f"- Y_m = {label}: ln r(0.80) - ln r(0.95) = {fall:.2f} ± {fall_err:.2f} against Eq. 5's "
+                   f"{model[1]:.2f} ± {model_err:.2f}: **{verdict}**")
     return out
 
 

@@ -96,3 +96,38 @@ def test_cpu_time_is_summed_per_group_and_in_all() -> None:
     assert table["Yb_Ym_s34"] == [3600.0]
     assert "aging" not in table  # no recorded time: not counted as zero
     assert sum(table["all"]) == 7200.0
+
+
+def series_row(y_b: float, ratio: float, eq5: float, rel_err: float = 0.05) -> dict[str, object]:
+    # a decided, resolved condition of section 2.1 at Y_m = -0.5 with Eq. 5's nu band at +-5 %
+    return {"group": "Yb_Ym", "Y_b": y_b, "Y_m": -0.5, "Delta": 5.0, "line_width": 1.0, "n_c": 20.0,
+            "decided": True, "resolved": True, "ratio": ratio, "ratio_rel_err": rel_err,
+            "eq5": eq5, "eq5_low": 0.95 * eq5, "eq5_high": 1.05 * eq5, "eq5_first_nu": 1.05 * eq5, "eq5_last_nu": 0.95 * eq5}
+
+
+EQ5 = {0.8: 68.0, 0.9: 26.0, 0.95: 15.0}  # PROTOCOL.md section 5's r at Y_m = -0.5
+
+
+def verdict(rows: list[dict[str, object]]) -> str:
+    return next(line for line in decisive.property7(rows) if line.startswith("- Y_m = -0.5: ln r(0.80)"))
+
+
+def test_property7_agreement_within_errors_is_reproduction() -> None:
+    rows = [series_row(y, 1.03 * r, r) for y, r in EQ5.items()]
+    assert "reproduced with no adjustable parameter" in verdict(rows)
+
+
+def test_property7_a_common_factor_is_an_amplitude_gap_not_agreement() -> None:
+    rows = [series_row(y, 6.5 * r, r) for y, r in EQ5.items()]
+    line = verdict(rows)
+    assert "amplitude gap" in line and "6.5 x Eq. 5" in line and "systematic gap" in line
+
+
+def test_property7_a_flat_ratio_does_not_reproduce_the_dependence() -> None:
+    rows = [series_row(y, 150.0, r) for y, r in EQ5.items()]  # no fall with Y_b where Eq. 5 falls 4.5x
+    assert "not reproduced" in verdict(rows)
+
+
+def test_property7_waits_for_both_ends() -> None:
+    rows = [series_row(0.9, 150.0, 26.0)]
+    assert any("Y_m = -0.5: **undecided**" in line for line in decisive.property7(rows))
