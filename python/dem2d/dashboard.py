@@ -280,12 +280,14 @@ def main(argv: list[str] | None = None) -> None:
     with open(os.path.join(args.out, "benchmarks.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    # the summary figure: Hooke in double precision only (the reference and each SIMD width, both
+    # frictions, 1 and 2 threads); Hertz and the reduced precisions have their own dashboard panels
+    fig, ax = plt.subplots(figsize=(9, 4.5))
     series: dict[Any, Any] = {}
     for bench_name, b in latest.items():
-        m = re.match(r"BM_step/([^/]+)/(\d+)/threads:(\d+)", bench_name)
+        m = re.match(r"BM_step/(hooke\.[a-z]+\.(reference|simd-avx(2|512)))/(\d+)/threads:(\d+)", bench_name)
         if m and "ns_per_particle_step" in b:
-            series.setdefault((m.group(1), m.group(3)), []).append((int(m.group(2)), b["ns_per_particle_step"]))
+            series.setdefault((m.group(1), m.group(5)), []).append((int(m.group(4)), b["ns_per_particle_step"]))
     for (kernel, threads), points in sorted(series.items()):
         points.sort()
         ax.plot([p[0] for p in points], [p[1] for p in points], "o-" if threads == "1" else "s--",
@@ -294,9 +296,9 @@ def main(argv: list[str] | None = None) -> None:
     ax.set_yscale("log")
     ax.set_xlabel("grains N")
     ax.set_ylabel("ns per particle-step")
-    ax.set_title(f"dense sheared packing, full step ({name})")
+    ax.set_title(f"dense sheared packing, full step, Hooke, double ({name})")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, "benchmarks.png"), dpi=110)
     page, panels = dashboard_page.render(ROOT, runs, suites, spreads, targets(latest, extra), extra,
