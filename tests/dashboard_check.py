@@ -47,15 +47,21 @@ for path in glob.glob(os.path.join(src, "bench", "results", "bench_step-*.json")
     data = json.load(open(path))
     suites.append((data["context"]["date"], path))
 latest = median_rows(sorted(suites)[-1][1])
-cell = min(b["ns_per_particle_step"] for n, b in latest.items()
-           if re.fullmatch(r"BM_step_cell/hooke\.coulomb\.simd-avx(2|512)/threads:1", n))
-expected = {"paper's cell, double, friction, 1 thread (ns/particle-step)": cell,
-            "bytes per grain (largest)": max(b["bytes_per_grain"] for b in latest.values() if "bytes_per_grain" in b)}
+def fastest(pattern):
+    return min(b["ns_per_particle_step"] for n, b in latest.items() if re.fullmatch(pattern, n))
+
+
+expected = {
+    "paper's cell as the walls close in (not sheared), double, friction, 1 thread (ns/particle-step)":
+        fastest(r"BM_step_cell/hooke\.coulomb\.simd-avx(2|512)/threads:1"),
+    "paper's cell sheared, a campaign point's step, double, friction, 1 thread (ns/particle-step)":
+        fastest(r"BM_step_campaign/hooke\.coulomb\.simd-avx(2|512)/threads:1"),
+    "bytes per grain (largest)": max(b["bytes_per_grain"] for b in latest.values() if "bytes_per_grain" in b)}
 lammps = json.load(open(os.path.join(src, "bench", "results", "lammps_compare.json")))
 for label in by_label:
-    if label.startswith("2000-grain sheared LE, SIMD 1 thread vs LAMMPS"):
+    if label.startswith("2000-grain sheared LE, SIMD 1 thread vs LAMMPS") or label == "the same against issue 23's target":
         expected[label] = lammps["speedup_simd_vs_lammps_1"]
-if len(expected) != 3:
+if len(expected) != 5:
     failures.append(f"summary rows missing: found {sorted(by_label)}")
 for label, value in expected.items():
     shown = by_label.get(label)
