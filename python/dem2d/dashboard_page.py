@@ -62,7 +62,7 @@ def finish(fig: Any, ax: Any, xlabel: Any, ylabel: Any, title: Any, log_x: Any =
 
 def figure_png(fig: Any) -> Any:
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=85)
+    fig.savefig(buffer, format="png", dpi=70)
     plt.close(fig)
     return base64.b64encode(buffer.getvalue()).decode("ascii")
 
