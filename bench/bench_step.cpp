@@ -352,7 +352,7 @@ int main(int argc, char** argv) {
                                                         [k = &kernel, t](benchmark::State& s) {
                                                             cellBenchmark(s, k, static_cast<int>(t));
                                                         }));
-                if (kernel.law == ContactLaw::Hooke)
+                if (kernel.law == ContactLaw::Hooke && kernel.precision == Precision::Double)  // the state's profile is double
                     withSpread(benchmark::RegisterBenchmark(
                         fmt::format("BM_step_campaign/{}/threads:{}", kernel.name, t).c_str(),
                         [k = &kernel, t](benchmark::State& s) { campaignBenchmark(s, k, static_cast<int>(t)); }));
