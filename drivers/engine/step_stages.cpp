@@ -61,15 +61,21 @@ constexpr std::array<std::array<TokenList, 2>, c_stageCount> c_dependences = [] 
 
 // A stage's loop over the fixed grain chunks: a taskloop inside the task graph, a plain loop
 // otherwise. The chunks are the same either way, so the results do not depend on the path.
+// Pieces 0 .. count - 1 of a stage: a taskloop on the parallel path, a plain loop otherwise.
 template <class Body>
-void forEachGrainChunk(const StepContext& step, std::size_t grains, Body&& body) {
-    const auto count = static_cast<long>(chunks(grains, c_grainChunk));
-    if (!step.parallel) {
+void forEachPiece(bool parallel, std::size_t pieces, Body&& body) {
+    const auto count = static_cast<long>(pieces);
+    if (!parallel) {
         for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
         return;
     }
 #pragma omp taskloop default(shared) grainsize(1)
     for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
+}
+
+template <class Body>
+void forEachGrainChunk(const StepContext& step, std::size_t grains, Body&& body) {
+    forEachPiece(step.parallel, chunks(grains, c_grainChunk), body);
 }
 
 GrainRange chunkRange(std::size_t k, std::size_t grains) {
@@ -167,12 +173,9 @@ void Simulation::stageAdvanceWallsAndBox(StepContext& step) {
 
 void Simulation::stageRebuild(StepContext& step) {
     if (std::find(step.moved.begin(), step.moved.end(), 1) == step.moved.end()) return;
-    if (!step.parallel) return neighbors_.rebuild(store_, box_);
-    // the list's pieces (cell search, colour segments, history) as a taskloop over the team
-    neighbors_.rebuild(store_, box_, [](std::size_t count, const std::function<void(std::size_t)>& body) {
-        const auto pieces = static_cast<long>(count);
-#pragma omp taskloop default(shared) grainsize(1)
-        for (long k = 0; k < pieces; ++k) body(static_cast<std::size_t>(k));
+    // the list's pieces (cell search, colour segments, history) as the stages' other pieces run
+    neighbors_.rebuild(store_, box_, [&](std::size_t count, const std::function<void(std::size_t)>& body) {
+        forEachPiece(step.parallel, count, body);
     });
 }
 
