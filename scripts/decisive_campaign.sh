@@ -4,10 +4,12 @@
 # binary of its commit (b88faf9: a later build computes another plan and the sweep refuses it) and
 # the compact copy of its finished points (their final.config is what start_from reads) -- and goes
 # on in two lanes in the order of docs/results/campaigns/decisive/README.md (the Y_m = -0.5 column
-# first). Points running when the session ends are lost; finished ones are kept by `compact`.
+# first). Points running when the session ends resume from their checkpoints if the machine kept
+# RUNS_DIR, and are lost if it is fresh; finished ones are kept by `compact`.
 #
 # Usage: scripts/decisive_campaign.sh start [RUNS_DIR]    build and install b88faf9 if missing, seed
 #                                                          RUNS_DIR (default /work/runs), start the lanes
+#                                                          (the order is RUNS_DIR/queue: edit it to reorder)
 #        scripts/decisive_campaign.sh seed [RUNS_DIR]     the same without starting the lanes
 #        scripts/decisive_campaign.sh status [RUNS_DIR]   the points and what runs now
 #        scripts/decisive_campaign.sh compact [RUNS_DIR]  the finished points into the repository and
@@ -22,9 +24,15 @@ prefix=${DECISIVE_PREFIX:-/work/prefix/dec}
 dem2d=$prefix/bin/dem2d
 committed=$root/docs/results/campaigns/decisive
 py=/usr/bin/python3
-# the README's order: the Y_m = -0.5 column over seeds 1-4 first, then the rest in the plan's order
-lane_a="4 10 16 22 28 34 0 3 6 9 12 15 18 21 24 27 30 33 36 38 40 42 44 46 48"
-lane_b="7 13 19 25 31 1 2 5 8 11 14 17 20 23 26 29 32 35 37 39 41 43 45 47 49"
+# The README's order (its deviations section), as `dem2d sweep --task` numbers: the Y_m = -0.5 column
+# over seeds 1-4 first; then Y_m = Y_b condition by condition, three realizations of one before the
+# next (0.80, 0.95, 0.90), and task 0's aging and line points; the Y_m = +0.6 column the same way;
+# the layers; the tier check. Tasks 0-17 are seeds 1-2 and 18-35 seeds 3-4, each seed in the order
+# Y_b = 0.9, 0.8, 0.95 with Y_m = Y_b, -0.5, +0.6 (task 0 also holds the aging and line points).
+queue_order="4 10 16 22 28 34 7 13 19 25 31 1
+3 12 21 6 15 24 9 18 30 33 27 0
+5 14 23 8 17 26 2 11 20 32 35 29
+36 37 38 39 40 41 42 43 44 45 46 47 48 49"
 
 install_binary() {
     [ -x "$dem2d" ] && return
@@ -54,16 +62,26 @@ seed_runs() {
 lane_script() {
     cat <<EOF
 #!/bin/bash
-# one lane of the decisive campaign: the listed tasks in order, one point at a time (resumable)
+# one lane of the decisive campaign: the next task from queue (taken under a lock, so that two lanes
+# never take the same one) until the queue is empty, one point at a time; the sweep skips a done point
+# and resumes a checkpointed one. Editing queue reorders what has not started.
+# Usage: lane.sh [PID]   first wait for process PID (a point an earlier lane left running)
 cd "$runs"
-for t in "\$@"; do
+[ -z "\${1:-}" ] || while kill -0 "\$1" 2>/dev/null; do sleep 20; done
+while t=\$(flock queue.lock sh -c 'head -n 1 queue; sed -i 1d queue') && [ -n "\$t" ]; do
   echo "\$(date -u +%FT%TZ) task \$t start"
   "$dem2d" sweep profiles_dec/campaigns/decisive.toml --out decisive --jobs 1 --task "\$t" || echo "task \$t failed rc=\$?"
 done
+echo "\$(date -u +%FT%TZ) queue empty"
 EOF
 }
 
-lane_groups() { pgrep -f "$runs/lane.sh" | xargs -r -n1 ps -o pgid= -p | sort -u | tr -d ' '; }
+start_lane() { # LOG [PID]
+    (cd "$runs" && nohup setsid nice -n 5 "$runs/lane.sh" "${@:2}" >> "$1" 2>&1 < /dev/null &)
+}
+
+# the lanes and any point an earlier lane left running (its own process group)
+lane_groups() { pgrep -f "$runs/lane.sh|$dem2d (sweep|run|resume)" | xargs -r -n1 ps -o pgid= -p | sort -u | tr -d ' '; }
 
 case "$command" in
     start)
@@ -72,11 +90,12 @@ case "$command" in
         seed_runs
         lane_script > "$runs/lane.sh"
         chmod +x "$runs/lane.sh"
-        # shellcheck disable=SC2086  # the lists are words
-        (cd "$runs" && nohup setsid nice -n 5 "$runs/lane.sh" $lane_a >> laneA.out 2>&1 &)
-        # shellcheck disable=SC2086
-        (cd "$runs" && nohup setsid nice -n 5 "$runs/lane.sh" $lane_b >> laneB.out 2>&1 &)
-        echo "lanes started under $runs (logs laneA.out, laneB.out); $("$dem2d" --version)"
+        # the whole order every time: the sweep skips a done task in a second, and a task that was
+        # running when the last session ended (taken from the queue, left checkpointed) comes back
+        tr ' ' '\n' <<< "$queue_order" > "$runs/queue"
+        start_lane laneA.out
+        start_lane laneB.out
+        echo "lanes started under $runs (logs laneA.out, laneB.out; order in queue); $("$dem2d" --version)"
         ;;
     seed)
         install_binary
@@ -85,7 +104,8 @@ case "$command" in
         ;;
     status)
         "$dem2d" sweep --status "$runs/decisive" | grep -v pending || true
-        pgrep -af "dem2d run" || echo "no point running"
+        pgrep -af "dem2d (run|resume)" || echo "no point running"
+        [ ! -s "$runs/queue" ] || echo "queued next: $(head -n 6 "$runs/queue" | tr '\n' ' ')..."
         ;;
     compact)
         PYTHONPATH=$root/python $py -m dem2d.compact "$runs/decisive" "$committed"
