@@ -10,14 +10,27 @@
 
 namespace dem2d {
 
-double diskAreaBetween(double zc, double r, double a, double b) {
-    // area of the disk below height h: r^2 (t sqrt(1 - t^2) + asin t + pi/2), t = (h - zc)/r
-    auto below = [&](double h) {
-        const double t = std::clamp((h - zc) / r, -1.0, 1.0);
-        return r * r * (t * std::sqrt(1 - t * t) + std::asin(t) + 0.5 * std::numbers::pi);
-    };
-    return below(b) - below(a);
+namespace {
+
+// The part of a unit disk below t (its centre at 0), t in [-1, 1]: the formula of every area here.
+double unitDiskBelow(double t) { return t * std::sqrt(1 - t * t) + std::asin(t) + 0.5 * std::numbers::pi; }
+
+// The formula's values at the clamps, computed by it once at run time (a volatile argument keeps the
+// compiler from folding them another way): a boundary that misses the disk costs no asin.
+double unitDiskBelowAt(double t) {
+    volatile double v = t;
+    return unitDiskBelow(v);
 }
+const double c_belowNone = unitDiskBelowAt(-1.0), c_belowAll = unitDiskBelowAt(1.0);
+
+}  // namespace
+
+double diskAreaBelow(double zc, double r, double h) {
+    const double t = std::clamp((h - zc) / r, -1.0, 1.0);
+    return r * r * (t == -1.0 ? c_belowNone : t == 1.0 ? c_belowAll : unitDiskBelow(t));
+}
+
+double diskAreaBetween(double zc, double r, double a, double b) { return diskAreaBelow(zc, r, b) - diskAreaBelow(zc, r, a); }
 
 SlabProfiles::SlabProfiles(double zMin, double width, std::size_t count, double lx, std::size_t blocks,
                            std::size_t samplesPerBlock)
@@ -49,9 +62,16 @@ void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPer
             if (zc + r < zMin_ || zc - r > zMax) continue;
             const long first = std::max(0L, slabOf(std::max(zc - r, zMin_)));
             const long last = slabOf(std::min(zc + r, zMax - 1e-12 * width_));
+            // diskAreaBetween(zc, r, a, a + width) slab by slab, the area below a slab's lower boundary
+            // taken from the slab beneath where the two boundaries are the same number (bitwise the
+            // same sums: the same function of the same arguments)
+            double shared = std::numeric_limits<double>::quiet_NaN(), belowShared = 0;
             for (long j = first; j >= 0 && j <= last; ++j) {
-                const double a = zMin_ + static_cast<double>(j) * width_;
-                sum(static_cast<std::size_t>(j), c_area) += diskAreaBetween(zc, r, a, a + width_);
+                const double a = zMin_ + static_cast<double>(j) * width_, b = a + width_;
+                const double belowA = a == shared ? belowShared : diskAreaBelow(zc, r, a);
+                belowShared = diskAreaBelow(zc, r, b);
+                shared = b;
+                sum(static_cast<std::size_t>(j), c_area) += belowShared - belowA;
             }
         }
         const long slab = slabOf(z);

@@ -98,7 +98,8 @@ private:
     std::size_t samplesInBlock_ = 0, blocksDone_ = 0;
 };
 
-// Area of the part of a disk (centre zc, radius r) between heights a < b.
+// Area of the part of a disk (centre zc, radius r) below height h, and between heights a < b.
+double diskAreaBelow(double zc, double r, double h);
 double diskAreaBetween(double zc, double r, double a, double b);
 
 }  // namespace dem2d

@@ -126,8 +126,16 @@ void RunSession::afterStep() {
         writeFileAtomically((snapshots / fmt::format("snapshot_{:010d}.xyz", step)).string(),
                             formatExtendedXyz(sim.store(), sim.box(), sim.time()));
     }
-    if (profile_.output.checkpointInterval > 0 && step % static_cast<std::uint64_t>(profile_.output.checkpointInterval) == 0)
+    if (profile_.output.checkpointInterval > 0 && step % static_cast<std::uint64_t>(profile_.output.checkpointInterval) == 0) {
+        accountWallTime();
         writeCheckpoint();
+    }
+}
+
+void RunSession::accountWallTime() {
+    const auto now = std::chrono::steady_clock::now();
+    wallSeconds_ += std::chrono::duration<double>(now - accountedUntil_).count();
+    accountedUntil_ = now;
 }
 
 void RunSession::reportProgress(std::chrono::steady_clock::time_point begin, std::uint64_t firstStep) {
@@ -153,6 +161,7 @@ int RunSession::run(std::uint64_t stopAfterStep) {
     std::string status = "completed";
     int code = 0;
     const auto begin = std::chrono::steady_clock::now();
+    accountedUntil_ = begin;
     const std::uint64_t firstStep = sim.steps();
     if (!preparationFailure_.empty()) {
         status = "stopped: " + preparationFailure_ + " (during preparation)";
@@ -196,8 +205,8 @@ int RunSession::run(std::uint64_t stopAfterStep) {
         }
     }
     stepsThisSession_ = sim.steps() - firstStep;
-    sessionSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-    wallSeconds_ += sessionSeconds_;
+    accountWallTime();
+    sessionSeconds_ = std::chrono::duration<double>(accountedUntil_ - begin).count();
     const bool interrupted = code == 0 && sim.steps() < measureEnd_;
     if (interrupted) {
         const int signal = g_stopSignal;

@@ -77,7 +77,11 @@ private:
     std::vector<ContactSample> contactSamples_;
     std::vector<BodyForceSample> bodySamples_;
     std::string timeseries_;
-    double wallSeconds_ = 0;  // compute time spent so far, all sessions (s)
+    double wallSeconds_ = 0;  // compute time spent so far, all sessions (s), up to accountedUntil_
+    // when wallSeconds_ was last brought up to date: a periodic checkpoint carries the time spent so far,
+    // so that a run killed after it and resumed reports its whole cost
+    std::chrono::steady_clock::time_point accountedUntil_{};
+    void accountWallTime();
 
     // The run's progress as saved in a checkpoint ("run." fields), declared once.
     template <class V>

@@ -56,6 +56,10 @@ add_test(NAME driver.sigterm-checkpoint
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signal_checkpoint.sh $<TARGET_FILE:dem2d>
                  ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml ${CMAKE_CURRENT_BINARY_DIR}/sigterm-run)
 set_tests_properties(driver.sigterm-checkpoint PROPERTIES LABELS driver-smoke)
+add_test(NAME driver.sigkill-wall-time
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_checkpoint_time.sh $<TARGET_FILE:dem2d>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml ${CMAKE_CURRENT_BINARY_DIR}/sigkill-run)
+set_tests_properties(driver.sigkill-wall-time PROPERTIES LABELS driver-smoke)
 
 # determinism matrix: each thread count against one thread (the tests compare OMP_NUM_THREADS threads
 # with 1), under OMP_NUM_THREADS = 2, 3 and 4

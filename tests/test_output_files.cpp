@@ -2,7 +2,10 @@
 // slab profiles' exact disk areas.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <regex>
 #include <sstream>
@@ -226,6 +229,37 @@ TEST_SUITE("unit") {
         CHECK(area == doctest::Approx(expected).epsilon(1e-12));
         CHECK(diskAreaBetween(0.0, 0.5, -1, 1) == doctest::Approx(std::numbers::pi / 4).epsilon(1e-15));
         CHECK(diskAreaBetween(0.0, 0.5, 0, 1) == doctest::Approx(std::numbers::pi / 8).epsilon(1e-15));
+    }
+
+    TEST_CASE("a sample's slab areas are bitwise the plain formula's slab by slab") {
+        // the sampler skips asin at boundaries that miss a disk and reuses a boundary shared by two
+        // slabs; neither may change a bit of the plain r^2 (t sqrt(1 - t^2) + asin t + pi/2) per slab
+        auto plainBelow = [](double zc, double r, double h) {
+            const double t = std::clamp((h - zc) / r, -1.0, 1.0);
+            return r * r * (t * std::sqrt(1 - t * t) + std::asin(t) + 0.5 * std::numbers::pi);
+        };
+        auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+        for (const double h : {-2.0, -0.6, -0.5, -0.31, 0.0, 0.2, 0.5, 0.6, 3.0})
+            CHECK(bits(diskAreaBelow(0.05, 0.5, h)) == bits(plainBelow(0.05, 0.5, h)));
+        const PeriodicBox box{15, 15, true};
+        const ParticleStore s = test::randomGas(120, box, 5);
+        for (const double width : {0.5, 0.37}) {  // boundaries shared exactly, and rounded apart
+            const auto count = static_cast<std::size_t>(std::ceil(15 / width));
+            const double zMin = -0.5 * width * static_cast<double>(count);
+            SlabProfiles profiles(zMin, width, count, box.lx, 2, 2);  // the sample stays in the open block
+            profiles.addSample(s, 7.5, 0.0, {}, {});
+            std::vector<double> expected(count, 0.0);
+            for (std::size_t k = 0; k < s.size(); ++k) {
+                const double zc = s.z[k] - 7.5, r = s.radius[k];
+                for (std::size_t j = 0; j < count; ++j) {
+                    const double a = zMin + static_cast<double>(j) * width;
+                    if (a + width < zc - r || a > zc + r) continue;  // untouched slabs add nothing (+0 or 0)
+                    expected[j] += plainBelow(zc, r, a + width) - plainBelow(zc, r, a);
+                }
+            }
+            for (std::size_t j = 0; j < count; ++j)
+                CHECK(bits(profiles.rawSums()[j * SlabProfiles::c_fieldCount + SlabProfiles::c_area]) == bits(expected[j]));
+        }
     }
 }
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import base64
 import csv
 import html
 import io
@@ -60,11 +59,13 @@ def finish(fig: Any, ax: Any, xlabel: Any, ylabel: Any, title: Any, log_x: Any =
     fig.tight_layout()
 
 
-def figure_png(fig: Any) -> Any:
+def figure_png(fig: Any) -> bytes:
+    """The figure as PNG bytes; the page links each panel's figure as a file of its own beside it (a page
+    with the figures inlined was over a megabyte, and its history diffs were unreadable)."""
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=70)
     plt.close(fig)
-    return base64.b64encode(buffer.getvalue()).decode("ascii")
+    return buffer.getvalue()
 
 
 def law_of(kernel: Any) -> Any:
@@ -307,17 +308,19 @@ def render(root: Any, runs: Any, suites: Any, spreads: Any, target_rows: Any, ex
         lines.append(f"<tr><td>{html.escape(label)}</td><td data-key=\"{key}\"{number}{cls}>{html.escape(text)}</td>"
                      f"<td>{html.escape(note)}</td></tr>")
     lines.append("</table></section>")
+    os.makedirs(out_dir, exist_ok=True)
     for key, title, note, png in panels:
+        with open(os.path.join(out_dir, f"panel-{key}.png"), "wb") as f:
+            f.write(png)
         lines.append(f"<section class=\"panel\" id=\"panel-{key}\"><h2>{html.escape(title)}</h2>"
                      f"<p class=\"note\">{html.escape(note)}</p><img alt=\"{html.escape(title)}\" "
-                     f"src=\"data:image/png;base64,{png}\"></section>")
+                     f"src=\"panel-{key}.png\"></section>")
     # where each panel's figure lies on the page, for the browser test (no effect on reading)
     lines.append("<pre id=\"layout\" hidden></pre><script>window.addEventListener('load',function(){"
                  "var out={};document.querySelectorAll('section.panel img').forEach(function(img){"
                  "var r=img.getBoundingClientRect();out[img.parentElement.id]=[r.left,r.top+window.scrollY,r.width,r.height];});"
                  "document.getElementById('layout').textContent=JSON.stringify(out);});</script>")
     lines.append("</body></html>")
-    os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, "index.html")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")

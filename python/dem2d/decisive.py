@@ -100,8 +100,19 @@ def run_row(name: str, run: Run) -> dict[str, Any]:
         "phi_middle": optional(run, "phi_middle"), "Z_band": optional(run, "Z_band"),
         "sliding_fraction_band": optional(run, "sliding_fraction_band"), "band_layering": optional(run, "band_layering"),
         "ell_d": optional(run, "ell_d"), "wall_time_s": optional(run, "wall_time_s"),
+        "cpu_time_s": cpu_time(run),
     })
     return row
+
+
+def cpu_time(run: Run) -> float:
+    """A run's compute time (s on one core): its wall_time_s, or, where that is shorter, its last
+    session's rate times all its steps. Before the fix of wall_time_s (issue 22), a periodic checkpoint
+    saved the time of the earlier sessions only, so a run killed after one and resumed reported the
+    resumed session's time; the rate estimate understates a run whose earlier sessions were slower."""
+    wall = optional(run, "wall_time_s")
+    by_rate = optional(run, "ns_per_particle_step") * optional(run, "grains") * optional(run, "steps") * 1e-9
+    return max(wall, by_rate) if math.isfinite(by_rate) else wall
 
 
 def eq5_values(y_b: float, y_m: float, h_b: float, h_m: float, mu_c_run: float,
@@ -201,7 +212,8 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_c: float
         out += [f"- `{r['run']}`: {r['rejected_because']}" for r in rejected]
     out += ["", "Property 7 by PROTOCOL.md section 5 (on ln r; errors: the realization s.e. and Eq. 5's nu band "
             "in quadrature):", ""] + property7(rows)
-    out += ["", "CPU time (each point runs on one core; `wall_time_s` of its summary):", "",
+    out += ["", "CPU time (each point runs on one core; its summary's `wall_time_s`, or its last session's "
+            "rate times its steps where a resumed run under-reports: `cpu_time` in decisive.py):", "",
             "| group | points | core-hours | per point (s) |", "| --- | ---: | ---: | ---: |"]
     for group, seconds in cpu_time_by_group(runs):
         out.append(f"| {group} | {len(seconds)} | {sum(seconds) / 3600:.2f} | {sum(seconds) / len(seconds):.0f} |")
@@ -209,11 +221,11 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_c: float
 
 
 def cpu_time_by_group(runs: list[dict[str, Any]]) -> list[tuple[str, list[float]]]:
-    """Each campaign group's points' wall times (one core each), and the whole campaign's as 'all'."""
+    """Each campaign group's points' compute times (one core each), and the whole campaign's as 'all'."""
     groups: dict[str, list[float]] = {}
     for r in runs:
-        if math.isfinite(r["wall_time_s"]):
-            groups.setdefault(r["run"].split("/")[0], []).append(r["wall_time_s"])
+        if math.isfinite(r["cpu_time_s"]):
+            groups.setdefault(r["run"].split("/")[0], []).append(r["cpu_time_s"])
     out = sorted(groups.items())
     if out:
         out.append(("all", [t for _, times in out for t in times]))

@@ -89,8 +89,8 @@ def test_the_aging_figure_reads_each_runs_blocks(tmp_path: "os.PathLike[str]") -
 
 
 def test_cpu_time_is_summed_per_group_and_in_all() -> None:
-    runs = [{"run": "Yb_Ym_s12/a", "wall_time_s": 1800.0}, {"run": "Yb_Ym_s34/b", "wall_time_s": 3600.0},
-            {"run": "Yb_Ym_s12/c", "wall_time_s": 1800.0}, {"run": "aging/d", "wall_time_s": math.nan}]
+    runs = [{"run": "Yb_Ym_s12/a", "cpu_time_s": 1800.0}, {"run": "Yb_Ym_s34/b", "cpu_time_s": 3600.0},
+            {"run": "Yb_Ym_s12/c", "cpu_time_s": 1800.0}, {"run": "aging/d", "cpu_time_s": math.nan}]
     table = dict(decisive.cpu_time_by_group(runs))
     assert table["Yb_Ym_s12"] == [1800.0, 1800.0]
     assert table["Yb_Ym_s34"] == [3600.0]
@@ -131,3 +131,13 @@ def test_property7_a_flat_ratio_does_not_reproduce_the_dependence() -> None:
 def test_property7_waits_for_both_ends() -> None:
     rows = [series_row(0.9, 150.0, 26.0)]
     assert any("Y_m = -0.5: **undecided**" in line for line in decisive.property7(rows))
+
+
+def test_cpu_time_of_a_resumed_run_counts_all_its_steps() -> None:
+    # 1000 grains x 1e6 steps at 50 ns: 50 s. A run whose wall_time_s covers only its resumed session
+    # (10 s) is counted at its rate times all its steps; a complete record is kept as it is
+    resumed = cell(1, wall_time_s=10.0, ns_per_particle_step=50.0, grains=1000, steps=1_000_000)
+    assert decisive.cpu_time(resumed) == pytest.approx(50.0)
+    whole = cell(2, wall_time_s=55.0, ns_per_particle_step=50.0, grains=1000, steps=1_000_000)
+    assert decisive.cpu_time(whole) == 55.0
+    assert decisive.cpu_time(cell(3, wall_time_s=12.0)) == 12.0  # no rate recorded: the wall time
