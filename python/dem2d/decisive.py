@@ -5,7 +5,7 @@ gammadot_m the band core's direct slope, R in both conventions, and Eq. 5 with i
 (nu at the three ends of mu_c's band, Y re-expressed with the settled mu_c). Works on a campaign
 in progress: conditions with fewer than 3 accepted realizations are reported as undecided.
 
-usage: /usr/bin/python3 -m dem2d.decisive CAMPAIGN_DIR [--out DIR] [--mu-c MU --nu NU_LOW NU NU_HIGH]
+usage: /usr/bin/python3 -m dem2d.decisive CAMPAIGN_DIR [--out DIR] [--mu-c LOW MU HIGH --nu LOW NU HIGH]
 Writes runs.csv (one row per run, acceptance and the failed criterion), conditions.csv,
 report.md, ratio.png and (section 2.3) aging.png under --out (default CAMPAIGN_DIR/report).
 """
@@ -21,6 +21,8 @@ import sys
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from . import models
 from .plotting import plt, save
 from .runs import Run, RunError, read_campaign, write_rows
@@ -31,6 +33,10 @@ from .stats import mean_se
 # re-expressed with mu_c at its three band ends (dem2d analyze --mu-c, this commit's notes)
 SETTLED_MU_C = 0.2627
 NU_BAND = (4.55, 4.83, 5.11)
+# mu_c's band (+- 0.0011 stat and 0.0006 forms in quadrature) paired with nu: a larger mu_c lowers
+# every Y, raises chi = 1 - Y at the same ell, and so raises nu. Eq. 5's band moves both together
+# (PROTOCOL.md section 1: "its systematic carried into every model band")
+MU_C_BAND = (0.26145, 0.2627, 0.26395)
 YIELD_TOLERANCE = 0.01  # |Y - target| of an accepted run (section 4)
 MIN_REALIZATIONS = 3    # a condition is decided with at least this many accepted runs
 SETTINGS = {"Y_b": "shear_cell.yield_bulk", "Y_m": "shear_cell.yield_band", "Delta": "shear_cell.layer_thickness",
@@ -59,7 +65,8 @@ def acceptance(run: Run) -> tuple[bool, str]:
         if not abs(off) <= YIELD_TOLERANCE:
             return False, f"{name} {off:+.4f} off its target"
     if s.get("steady_state") is not True:
-        return False, "not steady (the band's rate drifts across blocks or its halves disagree)"
+        # the run's own verdict names the failed test (the trend across blocks, or the halves)
+        return False, f"not steady: {s.get('steady_state_failed') or 'the band rate drifts or its halves disagree'}"
     pressure = float(run.setting("scene.pressure"))
     wall, error = optional(run, "wall_normal_stress_Pw"), optional(run, "wall_normal_stress_Pw_err")
     if not abs(wall - pressure) <= 2 * error:
@@ -116,11 +123,14 @@ def cpu_time(run: Run) -> float:
 
 
 def eq5_values(y_b: float, y_m: float, h_b: float, h_m: float, mu_c_run: float,
-               mu_c: float = SETTLED_MU_C, nus: tuple[float, ...] = NU_BAND) -> list[float]:
-    """Eq. 5's r at the measured set points re-expressed with the settled mu_c (Y ~ 1/mu_c), at each
-    nu of the band, in the band's order."""
-    scale = mu_c_run / mu_c
-    return [models.eq5(h_b, h_m, models.ell_of(nu, y_b * scale), models.ell_of(nu, y_m * scale)) for nu in nus]
+               mu_c: float = SETTLED_MU_C, nus: tuple[float, ...] = NU_BAND,
+               mu_cs: tuple[float, ...] | None = None) -> list[float]:
+    """Eq. 5's r at the measured set points re-expressed with mu_c (Y ~ 1/mu_c), at each nu of the
+    band, in the band's order; with mu_cs (one per nu) each end of the band re-expresses Y with its own
+    mu_c, else every end with mu_c."""
+    ends = mu_cs if mu_cs is not None else (mu_c,) * len(nus)
+    return [models.eq5(h_b, h_m, models.ell_of(nu, y_b * mu_c_run / m), models.ell_of(nu, y_m * mu_c_run / m))
+            for nu, m in zip(nus, ends)]
 
 
 def eq5_band(y_b: float, y_m: float, h_b: float, h_m: float, mu_c_run: float,
@@ -130,8 +140,10 @@ def eq5_band(y_b: float, y_m: float, h_b: float, h_m: float, mu_c_run: float,
     return min(values), values[len(values) // 2], max(values)
 
 
-def condition_row(c: Condition, h_b: float, h_m: float, mu_c: float = SETTLED_MU_C,
+def condition_row(c: Condition, h_b: float, h_m: float, mu_cs: tuple[float, ...] = MU_C_BAND,
                   nus: tuple[float, ...] = NU_BAND) -> dict[str, Any]:
+    """A condition's realization means and errors, its r, and Eq. 5 over the model band: mu_c and nu
+    at the band's ends together (mu_cs[1] is the settled mu_c)."""
     acc = c.accepted()
     row: dict[str, Any] = {"group": c.key[0]}
     row.update({label: value for label, value in zip(SETTINGS, c.key[1:])})
@@ -151,8 +163,9 @@ def condition_row(c: Condition, h_b: float, h_m: float, mu_c: float = SETTLED_MU
     # unresolved: |gammadot_m| < |mean| + 2 s.e., so r > gammadot_b / that
     row["ratio_lower_limit"] = gb / (abs(gm) + 2 * gm_se) if math.isfinite(gm_se) and not row["resolved"] else math.nan
     mu_c_run = mean_se([r["mu_c_run"] for r in acc])[0] if acc else math.nan
+    row["mu_c_run"] = mu_c_run
     if acc and math.isfinite(row["Y_b_measured"]) and math.isfinite(row["Y_m_measured"]):
-        by_nu = eq5_values(row["Y_b_measured"], row["Y_m_measured"], h_b, h_m, mu_c_run, mu_c, nus)
+        by_nu = eq5_values(row["Y_b_measured"], row["Y_m_measured"], h_b, h_m, mu_c_run, mu_cs[1], nus, mu_cs)
         low, mid, high = min(by_nu), by_nu[len(by_nu) // 2], max(by_nu)
         first_nu, last_nu = by_nu[0], by_nu[-1]
     else:
@@ -164,8 +177,8 @@ def condition_row(c: Condition, h_b: float, h_m: float, mu_c: float = SETTLED_MU
     return row
 
 
-def collect(directory: str, mu_c: float = SETTLED_MU_C,
-            nus: tuple[float, ...] = NU_BAND) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+def collect(directory: str, mu_cs: tuple[float, ...] = MU_C_BAND,
+            nus: tuple[float, ...] = NU_BAND, unsteady_back: bool = False) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     campaign = read_campaign(directory)
     conditions: dict[tuple[Any, ...], Condition] = {}
     runs = []
@@ -174,25 +187,28 @@ def collect(directory: str, mu_c: float = SETTLED_MU_C,
         if run.profile.get("scene", {}).get("type") != "microrheometer":
             continue
         row = run_row(name, run)
+        if unsteady_back and row["rejected_because"].startswith("not steady"):
+            row = dict(row, accepted=True)  # the sensitivity reading: what the steady rule kept out, back in
         runs.append(row)
         key = condition_of(name.split("/")[0], run)
         conditions.setdefault(key, Condition(key)).runs.append(row)
         geometry[key] = (float(run.setting("shear_cell.h_b")), float(run.setting("shear_cell.h_m")))
-    rows = [condition_row(c, *geometry[k], mu_c, nus) for k, c in conditions.items()]
+    rows = [condition_row(c, *geometry[k], mu_cs, nus) for k, c in conditions.items()]
     return runs, rows
 
 
-def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_c: float = SETTLED_MU_C,
-             nus: tuple[float, ...] = NU_BAND) -> str:
+def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tuple[float, ...] = MU_C_BAND,
+             nus: tuple[float, ...] = NU_BAND, rows_unsteady_back: list[dict[str, Any]] | None = None) -> str:
     def g(v: float, spec: str = ".3g") -> str:
         return "—" if not math.isfinite(v) else format(v, spec)
     out = ["# The decisive campaign by its protocol (PROTOCOL.md sections 3-5)", "",
            f"{len(runs)} runs read, {sum(r['accepted'] for r in runs)} accepted. Errors are standard errors across "
            f"accepted realizations (sd/sqrt(n)); a condition needs >= {MIN_REALIZATIONS} of them to be decided. "
-           f"Eq. 5 with the settled mu_c = {mu_c} (Y re-expressed from the runs' mu_c) and nu = "
-           f"{nus[1]} (band {nus[0]}-{nus[2]}: mu_c's band).", "",
-           "| group | Y_b | Y_m | Delta | line | n_c | accepted/runs | gammadot_m (1/t0) | own err | gammadot_b(Y=1) | r | Eq. 5 [band] | R out/in | phi_band | state |",
-           "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: | --- |"]
+           f"Eq. 5 with the settled mu_c = {mu_cs[1]} and nu = {nus[1]}; its band moves both over mu_c's band, "
+           f"(mu_c, nu) from ({mu_cs[0]}, {nus[0]}) to ({mu_cs[2]}, {nus[2]}), the runs' Y re-expressed with "
+           "each mu_c (Y ~ 1/mu_c). Y measured: the realization mean with the runs' mu_c / with the settled one.", "",
+           "| group | Y_b | Y_m | Delta | line | n_c | Y_b, Y_m measured | accepted/runs | gammadot_m (1/t0) | own err | gammadot_b(Y=1) | r | Eq. 5 [band] | R out/in | phi_band | state |",
+           "| --- | ---: | ---: | ---: | ---: | ---: | --- | ---: | --- | ---: | --- | --- | --- | --- | ---: | --- |"]
     for r in sorted(rows, key=lambda r: (r["group"], r["Y_b"], r["Y_m"], r["Delta"], r["line_width"], r["n_c"])):
         if r["resolved"]:
             ratio = f"{r['ratio']:.3g} ± {r['ratio'] * r['ratio_rel_err']:.2g}"
@@ -201,8 +217,11 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_c: float
         else:
             ratio = "—"
         state = "decided" if r["decided"] else f"undecided ({r['accepted']} accepted)"
+        settled = r["mu_c_run"] / mu_cs[1]
+        measured = (f"{g(r['Y_b_measured'], '.3f')}, {g(r['Y_m_measured'], '.3f')} / "
+                    f"{g(r['Y_b_measured'] * settled, '.3f')}, {g(r['Y_m_measured'] * settled, '.3f')}")
         out.append(f"| {r['group']} | {r['Y_b']:g} | {r['Y_m']:g} | {r['Delta']:g} | {r['line_width']:g} | {r['n_c']:g} | "
-                   f"{r['accepted']}/{r['runs']} | {g(r['gammadot_m'])} ± {g(r['gammadot_m_se'], '.2g')} | "
+                   f"{measured} | {r['accepted']}/{r['runs']} | {g(r['gammadot_m'])} ± {g(r['gammadot_m_se'], '.2g')} | "
                    f"{g(r['gammadot_m_own_err'], '.2g')} | {g(r['gammadot_b_Y1'])} ± {g(r['gammadot_b_Y1_se'], '.2g')} | "
                    f"{ratio} | {g(r['eq5'])} [{g(r['eq5_low'])}, {g(r['eq5_high'])}] | "
                    f"{g(r['R_outer_over_inner'])} ± {g(r['R_outer_over_inner_se'], '.2g')} | {g(r['phi_band'], '.4f')} | {state} |")
@@ -211,7 +230,11 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_c: float
         out += ["", "Runs not accepted (kept out of every verdict):", ""]
         out += [f"- `{r['run']}`: {r['rejected_because']}" for r in rejected]
     out += ["", "Property 7 by PROTOCOL.md section 5 (on ln r; errors: the realization s.e. and Eq. 5's nu band "
-            "in quadrature):", ""] + property7(rows)
+            "in quadrature; the offset common to every Y_b by generalised least squares, the band's part of "
+            "the errors shared):", ""] + property7(rows)
+    if rows_unsteady_back is not None and any(not r["accepted"] for r in runs):
+        out += ["", "Sensitivity, a diagnostic and not a verdict: the same rule with the runs kept out as not "
+                "steady put back:", ""] + property7(rows_unsteady_back)
     out += ["", "CPU time (each point runs on one core; its summary's `wall_time_s`, or its last session's "
             "rate times its steps where a resumed run under-reports: `cpu_time` in decisive.py):", "",
             "| group | points | core-hours | per point (s) |", "| --- | ---: | ---: | ---: |"]
@@ -249,7 +272,7 @@ def property7(rows: list[dict[str, Any]]) -> list[str]:
             offset = math.log(r["ratio"]) - math.log(r["eq5"])
             band = 0.5 * (math.log(r["eq5_high"]) - math.log(r["eq5_low"]))
             err = math.hypot(r["ratio_rel_err"], band)
-            checks.append((y_b, offset, err))
+            checks.append((y_b, offset, err, r["ratio_rel_err"], band))
             out.append(f"- Y_m = {label}, Y_b = {y_b:g}: ln r - ln Eq. 5 = {offset:+.2f} ± {err:.2f} "
                        f"({'within' if abs(offset) <= 2 * err else 'beyond'} 2 combined errors)")
         if 0.8 not in usable or 0.95 not in usable:
@@ -262,13 +285,11 @@ def property7(rows: list[dict[str, Any]]) -> list[str]:
         model = [math.log(lo[k]) - math.log(hi[k]) for k in ("eq5_first_nu", "eq5", "eq5_last_nu")]
         model_err = 0.5 * abs(model[2] - model[0])
         slope_ok = abs(fall - model[1]) <= 2 * math.hypot(fall_err, model_err)
-        every = all(abs(o) <= 2 * e for _, o, e in checks)
-        one_sign = len(checks) >= 2 and (all(o > 0 for _, o, _ in checks) or all(o < 0 for _, o, _ in checks))
-        # an offset common to every Y_b: each within 2 errors of the weighted mean, the mean beyond 2 of 0
-        weights = [1 / (e * e) for _, _, e in checks]
-        mean = sum(w * o for w, (_, o, _) in zip(weights, checks)) / sum(weights)
-        mean_err = 1 / math.sqrt(sum(weights))
-        common = all(abs(o - mean) <= 2 * e for _, o, e in checks) and abs(mean) > 2 * mean_err
+        every = all(abs(c[1]) <= 2 * c[2] for c in checks)
+        one_sign = len(checks) >= 2 and (all(c[1] > 0 for c in checks) or all(c[1] < 0 for c in checks))
+        # an offset common to every Y_b: each within 2 errors of the mean, the mean beyond 2 of 0
+        mean, mean_err = common_offset([c[1] for c in checks], [c[3] for c in checks], [c[4] for c in checks])
+        common = all(abs(c[1] - mean) <= 2 * c[2] for c in checks) and abs(mean) > 2 * mean_err
         if slope_ok and every:
             verdict = "Eq. 5 reproduced with no adjustable parameter"
         elif slope_ok and common:
@@ -280,9 +301,21 @@ def property7(rows: list[dict[str, Any]]) -> list[str]:
             verdict = "Eq. 5's dependence on Y_b not reproduced"
         if one_sign and not every:
             verdict += "; a systematic gap (every deviation of one sign)"
+        z = (fall - model[1]) / math.hypot(fall_err, model_err)
         out.append(f"- Y_m = {label}: ln r(0.80) - ln r(0.95) = {fall:.2f} ± {fall_err:.2f} against Eq. 5's "
-                   f"{model[1]:.2f} ± {model_err:.2f}: **{verdict}**")
+                   f"{model[1]:.2f} ± {model_err:.2f} ({z:+.1f} combined errors): **{verdict}**")
     return out
+
+
+def common_offset(offsets: list[float], realization: list[float], band: list[float]) -> tuple[float, float]:
+    """The offset in ln r common to several conditions, with its error: the generalised least-squares
+    mean. Each condition's error is its realization s.e. (independent between conditions) and Eq. 5's
+    band (one mu_c and nu for all, so fully correlated between them): C = diag(s^2) + b b^T. Treating
+    the band as independent would shrink the error by about sqrt(n) where the band dominates."""
+    o, s, b = np.asarray(offsets), np.asarray(realization), np.asarray(band)
+    covariance = np.diag(s * s) + np.outer(b, b)
+    w = np.linalg.solve(covariance, np.ones(len(o)))
+    return float(w @ o / w.sum()), float(1 / math.sqrt(w.sum()))
 
 
 def plot(rows: list[dict[str, Any]], path: str, runs: list[dict[str, Any]] | None = None) -> str:
@@ -365,20 +398,22 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("campaign", help="the decisive campaign's directory (dem2d sweep --out)")
     parser.add_argument("--out", default=None, help="where to write (default CAMPAIGN/report)")
-    parser.add_argument("--mu-c", type=float, default=SETTLED_MU_C, help="the settled mu_c (reduced)")
+    parser.add_argument("--mu-c", type=float, nargs=3, default=list(MU_C_BAND), metavar=("LOW", "MU", "HIGH"),
+                        help="the settled mu_c and its band's ends (reduced)")
     parser.add_argument("--nu", type=float, nargs=3, default=list(NU_BAND), metavar=("LOW", "NU", "HIGH"),
                         help="nu at mu_c's band ends and centre")
     args = parser.parse_args(argv)
-    nus = tuple(args.nu)
+    nus, mu_cs = tuple(args.nu), tuple(args.mu_c)
     out = args.out or os.path.join(args.campaign, "report")
     os.makedirs(out, exist_ok=True)
-    runs, rows = collect(args.campaign, args.mu_c, nus)
+    runs, rows = collect(args.campaign, mu_cs, nus)
+    rows_unsteady_back = collect(args.campaign, mu_cs, nus, unsteady_back=True)[1]
     if not runs:
         print(f"{args.campaign}: no finished micro-rheometer run yet", file=sys.stderr)
         return 1
     write_rows(os.path.join(out, "runs.csv"), runs)
     write_rows(os.path.join(out, "conditions.csv"), rows)
-    text = markdown(runs, rows, args.mu_c, nus)
+    text = markdown(runs, rows, mu_cs, nus, rows_unsteady_back)
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(text)
     plot(rows, os.path.join(out, "ratio.png"), runs)

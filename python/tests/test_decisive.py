@@ -141,3 +141,31 @@ def test_cpu_time_of_a_resumed_run_counts_all_its_steps() -> None:
     whole = cell(2, wall_time_s=55.0, ns_per_particle_step=50.0, grains=1000, steps=1_000_000)
     assert decisive.cpu_time(whole) == 55.0
     assert decisive.cpu_time(cell(3, wall_time_s=12.0)) == 12.0  # no rate recorded: the wall time
+
+
+def test_common_offset_keeps_the_shared_model_error() -> None:
+    # no model band: the inverse-variance mean of independent errors
+    mean, err = decisive.common_offset([1.0, 2.0], [0.1, 0.2], [0.0, 0.0])
+    assert mean == pytest.approx((1 / 0.01 + 2 / 0.04) / (1 / 0.01 + 1 / 0.04))
+    assert err == pytest.approx(1 / math.sqrt(1 / 0.01 + 1 / 0.04))
+    # a band shared by both (one nu for all): averaging cannot shrink it. C = [[1.01, 1], [1, 1.01]],
+    # so the error is sqrt(1.005), where treating the errors as independent would give 0.71
+    mean, err = decisive.common_offset([1.0, 2.0], [0.1, 0.1], [1.0, 1.0])
+    assert mean == pytest.approx(1.5)
+    assert err == pytest.approx(math.sqrt(1.005))
+
+
+def test_eq5_band_moves_mu_c_with_nu() -> None:
+    one = decisive.eq5_values(0.9, -0.5, 19.0, 2.5, 0.2624, 0.2627, (4.6, 4.8, 5.0))
+    same = decisive.eq5_values(0.9, -0.5, 19.0, 2.5, 0.2624, 0.2627, (4.6, 4.8, 5.0), (0.2627,) * 3)
+    assert one == same
+    # a larger mu_c lowers every Y (Y ~ 1/mu_c) and Eq. 5's r rises at the same nu; the centre stays
+    moved = decisive.eq5_values(0.9, -0.5, 19.0, 2.5, 0.2624, 0.2627, (4.6, 4.8, 5.0), (0.2614, 0.2627, 0.2640))
+    assert moved[1] == one[1]
+    assert moved[0] < one[0] and moved[2] > one[2]
+
+
+def test_a_run_kept_out_as_not_steady_says_which_test_failed() -> None:
+    why = "gammadot_band_per_t0: it drifts by -0.644 of its mean over the measurement (-2.1 sigma)"
+    ok, reason = acceptance(cell(1, steady_state=False, steady_state_failed=why))
+    assert not ok and why in reason
