@@ -15,7 +15,7 @@ valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" "$dem2d" run "$poi
   --set scene.initial_configuration="$point/final.config" --set measure.transient=0.5 --set measure.duration=2 \
   --set measure.max_duration=2 --set output.lammps_data=false --out "$work/run" -q > "$work/log" 2>&1
 interval=$(sed -n 's/^sample_interval = \([0-9]*\).*/\1/p' "$point/point.toml")
-steps=$(sed -n 's/.*transient to step \([0-9]*\), measurement to step \([0-9]*\).*/\1 \2/p' "$work/log")
+read -r transient_end measure_end <<< "$(sed -n 's/.*transient to step \([0-9]*\), measurement to step \([0-9]*\).*/\1 \2/p' "$work/log")"
 callgrind_annotate --inclusive=yes --threshold=100 "$work/cg.out" 2>/dev/null | /usr/bin/python3 -c '
 import re, sys
 interval, transient_end, steps = int(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
@@ -32,4 +32,4 @@ print(f"a step: {step / 1e3:.0f} k instructions; a sample: {sample / 1e6:.2f} M 
 for name in ("SlabProfiles::addSample", "sampleContacts", "MicrorheometerScene::sample", "contactOverlaps"):
     print(f"  {name}: {counts[name] / samples / 1e6:.2f} M")
 print(f"sampling costs {100 * sample / (interval * step):.1f} % of the step (in instructions)")
-' "$interval" $steps
+' "$interval" "$transient_end" "$measure_end"
