@@ -1,4 +1,4 @@
-// Atomic file writes through a temporary file in the same directory.
+// Atomic file writes through a temporary file in the same directory, on the disk before they are renamed.
 #include "atomic_file.hpp"
 
 #include <cstdio>
@@ -6,9 +6,23 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace dem2d {
+
+namespace {
+
+// Waits until the kernel has the file (or directory) on the disk: without it a rename can reach the
+// disk before the data it names, and a machine stopped in between keeps an older or an empty file.
+void syncToDisk(const std::string& path, int flags) {
+    const int fd = ::open(path.c_str(), flags);
+    if (fd < 0) return;  // not fatal: the write itself succeeded
+    ::fsync(fd);
+    ::close(fd);
+}
+
+}  // namespace
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
     const std::filesystem::path target(path);
@@ -24,7 +38,9 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
             throw std::runtime_error(path + ": write failed");
         }
     }
+    syncToDisk(temporary, O_RDONLY);
     std::filesystem::rename(temporary, target);
+    syncToDisk(target.has_parent_path() ? target.parent_path().string() : ".", O_RDONLY | O_DIRECTORY);
 }
 
 }  // namespace dem2d

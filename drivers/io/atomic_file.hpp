@@ -1,4 +1,6 @@
-// Writes files atomically (temporary name, then rename) so that a crash never leaves half a file.
+// Writes files atomically (temporary name, synced to the disk, then rename, the directory synced):
+// a crashed process or a stopped machine leaves the old file or the new one, whole, and once this
+// returns the new one is on the disk.
 #pragma once
 
 #include <string>
