@@ -27,12 +27,13 @@ py=/usr/bin/python3
 # The README's order (its deviations section), as `dem2d sweep --task` numbers: the Y_m = -0.5 column
 # over seeds 1-4 first; then Y_m = Y_b condition by condition, all four seeds of one before the
 # next (0.80, 0.95, 0.90: a run the steady rule rejects leaves a condition short of three otherwise),
-# and task 0's aging and line points; the Y_m = +0.6 column the same way; the layers; the tier check. Tasks 0-17 are seeds 1-2 and 18-35 seeds 3-4, each seed in the order
+# the tier check (README: its deviation of 13:40 UTC), task 0's aging and line points; the Y_m = +0.6
+# column the same way; the layers. Tasks 0-17 are seeds 1-2 and 18-35 seeds 3-4, each seed in the order
 # Y_b = 0.9, 0.8, 0.95 with Y_m = Y_b, -0.5, +0.6 (task 0 also holds the aging and line points).
 queue_order="4 10 16 22 28 34 7 13 19 25 31 1
-3 12 21 30 6 15 24 33 9 18 27 0
+3 12 21 30 6 15 24 33 9 18 27 48 49 0
 5 14 23 32 8 17 26 35 2 11 20 29
-36 37 38 39 40 41 42 43 44 45 46 47 48 49"
+36 37 38 39 40 41 42 43 44 45 46 47"
 
 install_binary() {
     [ -x "$dem2d" ] && return
