@@ -27,7 +27,7 @@ py=/usr/bin/python3
 # The README's order (its deviations section), as `dem2d sweep --task` numbers: the Y_m = -0.5 column
 # over seeds 1-4 first; then Y_m = Y_b condition by condition, all four seeds of one before the
 # next (0.80, 0.95, 0.90: a run the steady rule rejects leaves a condition short of three otherwise),
-# the tier check (README: its deviation of 13:40 UTC), task 0's aging and line points; the Y_m = +0.6
+# the tier check (README: its deviation of 13:33 UTC), task 0's aging and line points; the Y_m = +0.6
 # column the same way; the layers. Tasks 0-17 are seeds 1-2 and 18-35 seeds 3-4, each seed in the order
 # Y_b = 0.9, 0.8, 0.95 with Y_m = Y_b, -0.5, +0.6 (task 0 also holds the aging and line points).
 queue_order="4 10 16 22 28 34 7 13 19 25 31 1

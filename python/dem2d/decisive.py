@@ -7,7 +7,7 @@ in progress: conditions with fewer than 3 accepted realizations are reported as 
 
 usage: /usr/bin/python3 -m dem2d.decisive CAMPAIGN_DIR [--out DIR] [--mu-c LOW MU HIGH --nu LOW NU HIGH]
 Writes runs.csv (one row per run, acceptance and the failed criterion), conditions.csv,
-report.md, ratio.png and (section 2.3) aging.png under --out (default CAMPAIGN_DIR/report).
+report.md, ratio.png, ell_and_R.png (properties 1 and 8) and (section 2.3) aging.png under --out (default CAMPAIGN_DIR/report).
 """
 from __future__ import annotations
 
@@ -24,6 +24,8 @@ from typing import Any
 import numpy as np
 
 from . import models
+from .decisive_ell_and_R import plot as plot_ell_and_R, property1, property8
+from .mu_c_forms import EllPoint, load_cells
 from .plotting import plt, save
 from .runs import Run, RunError, read_campaign, write_rows
 from .stats import mean_se
@@ -105,6 +107,7 @@ def run_row(name: str, run: Run) -> dict[str, Any]:
         "R_inner_over_outer": optional(run, "R_edge_inner_over_outer"),
         "phi_band": optional(run, "phi_band"), "phi_beside_band": optional(run, "phi_beside_band"),
         "phi_middle": optional(run, "phi_middle"), "Z_band": optional(run, "Z_band"),
+        "phi_jump": optional(run, "phi_band") - optional(run, "phi_beside_band"),
         "sliding_fraction_band": optional(run, "sliding_fraction_band"), "band_layering": optional(run, "band_layering"),
         "ell_d": optional(run, "ell_d"), "wall_time_s": optional(run, "wall_time_s"),
         "cpu_time_s": cpu_time(run),
@@ -149,7 +152,7 @@ def condition_row(c: Condition, h_b: float, h_m: float, mu_cs: tuple[float, ...]
     row.update({label: value for label, value in zip(SETTINGS, c.key[1:])})
     row.update({"runs": len(c.runs), "accepted": len(acc)})
     for name in ("gammadot_m", "gammadot_b_Y1", "R_outer_over_inner", "R_inner_over_outer", "phi_band",
-                 "phi_beside_band", "phi_middle", "Z_band", "sliding_fraction_band", "band_layering", "ell_d",
+                 "phi_beside_band", "phi_middle", "phi_jump", "Z_band", "sliding_fraction_band", "band_layering", "ell_d",
                  "Y_b_measured", "Y_m_measured"):
         mean, se = mean_se([r[name] for r in acc])
         row[name], row[name + "_se"] = mean, se
@@ -198,7 +201,8 @@ def collect(directory: str, mu_cs: tuple[float, ...] = MU_C_BAND,
 
 
 def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tuple[float, ...] = MU_C_BAND,
-             nus: tuple[float, ...] = NU_BAND, rows_unsteady_back: list[dict[str, Any]] | None = None) -> str:
+             nus: tuple[float, ...] = NU_BAND, rows_unsteady_back: list[dict[str, Any]] | None = None,
+             ell_of_y_cells: list[EllPoint] | None = None) -> str:
     def g(v: float, spec: str = ".3g") -> str:
         return "—" if not math.isfinite(v) else format(v, spec)
     out = ["# The decisive campaign by its protocol (PROTOCOL.md sections 3-5)", "",
@@ -235,6 +239,11 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tupl
     if rows_unsteady_back is not None and any(not r["accepted"] for r in runs):
         out += ["", "Sensitivity, a diagnostic and not a verdict: the same rule with the runs kept out as not "
                 "steady put back:", ""] + property7(rows_unsteady_back)
+    out += ["", "Property 8 by PROTOCOL.md section 5 (R from the per-block edge slopes; errors: realization s.e.):", ""]
+    out += property8(rows)
+    out += ["", "Property 1 by PROTOCOL.md section 5 (ell of the sinh fit at Y_m = Y_b; errors: realization s.e., "
+            "the model's band over mu_c's band in quadrature):", ""]
+    out += property1(rows, mu_cs, nus, ell_of_y_cells)
     out += ["", "CPU time (each point runs on one core; its summary's `wall_time_s`, or its last session's "
             "rate times its steps where a resumed run under-reports: `cpu_time` in decisive.py):", "",
             "| group | points | core-hours | per point (s) |", "| --- | ---: | ---: | ---: |"]
@@ -400,6 +409,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default=None, help="where to write (default CAMPAIGN/report)")
     parser.add_argument("--mu-c", type=float, nargs=3, default=list(MU_C_BAND), metavar=("LOW", "MU", "HIGH"),
                         help="the settled mu_c and its band's ends (reduced)")
+    parser.add_argument("--ell-of-y", default=None,
+                        help="the ell_of_Y campaign whose cells join property 1's mu_ell fit (default: CAMPAIGN/../ell_of_Y)")
     parser.add_argument("--nu", type=float, nargs=3, default=list(NU_BAND), metavar=("LOW", "NU", "HIGH"),
                         help="nu at mu_c's band ends and centre")
     args = parser.parse_args(argv)
@@ -413,11 +424,14 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     write_rows(os.path.join(out, "runs.csv"), runs)
     write_rows(os.path.join(out, "conditions.csv"), rows)
-    text = markdown(runs, rows, mu_cs, nus, rows_unsteady_back)
+    ell_of_y = args.ell_of_y or os.path.join(args.campaign, "..", "ell_of_Y")
+    cells = load_cells([ell_of_y]) if os.path.isdir(ell_of_y) else []
+    text = markdown(runs, rows, mu_cs, nus, rows_unsteady_back, cells)
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(text)
     plot(rows, os.path.join(out, "ratio.png"), runs)
     plot_aging(args.campaign, os.path.join(out, "aging.png"))
+    plot_ell_and_R(rows, os.path.join(out, "ell_and_R.png"), mu_cs, nus)
     print(text, end="")
     return 0
 

@@ -1,0 +1,71 @@
+"""Properties 1 and 8 of the decisive campaign: the exponent of ell(Y_b), the model comparison and
+section 5's tests on R, on synthetic conditions whose answer is known."""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from dem2d import models
+from dem2d.decisive_ell_and_R import exponent, property1, property8
+
+MU_CS = (0.26145, 0.2627, 0.26395)
+NUS = (4.55, 4.83, 5.11)
+
+
+def condition(y_b: float, y_m: float, **values: float) -> dict[str, object]:
+    row: dict[str, object] = {"group": "Yb_Ym", "Y_b": y_b, "Y_m": y_m, "Delta": 5.0, "line_width": 1.0, "n_c": 20.0,
+                              "decided": True, "accepted": 4, "Y_b_measured": y_b, "Y_m_measured": y_m,
+                              "mu_c_run": MU_CS[1], "ell_d": math.nan, "ell_d_se": math.nan,
+                              "R_outer_over_inner": math.nan, "R_outer_over_inner_se": math.nan,
+                              "R_inner_over_outer": math.nan, "R_inner_over_outer_se": math.nan,
+                              "phi_jump": 0.0, "phi_jump_se": 0.001}
+    row.update(values)
+    return row
+
+
+def test_exponent_recovers_a_power_law_and_its_error() -> None:
+    ys = [0.8, 0.9, 0.95]
+    ell = [2.0 * (1 - y) ** -0.5 for y in ys]
+    n, err, chi2 = exponent(ys, ell, [0.01 * e for e in ell])
+    assert n == pytest.approx(0.5, abs=1e-12)  # exact data: the power itself
+    assert chi2 == pytest.approx(0.0, abs=1e-20)
+    # two points at 1 % each: the error of a slope between ln(0.2) and ln(0.05), 0.01 sqrt(2) / ln 4
+    n2, err2, _ = exponent([0.8, 0.95], ell[::2], [0.01 * e for e in ell[::2]])
+    assert err2 == pytest.approx(0.01 * math.sqrt(2) / math.log(4), rel=1e-9)
+
+
+def test_property1_the_calibrated_law_is_reproduced_and_a_slower_divergence_is_not() -> None:
+    law = [condition(y, y, ell_d=models.ell_of(NUS[1], y), ell_d_se=0.05) for y in (0.8, 0.9, 0.95)]
+    lines = property1(law, MU_CS, NUS)
+    assert any("divergence reproduced" in line and "n = 0.500" in line for line in lines)
+    slow = [condition(y, y, ell_d=3.0 * (1 - y) ** -0.34, ell_d_se=0.05) for y in (0.8, 0.95)]
+    lines = property1(slow, MU_CS, NUS)
+    assert any("divergence not reproduced" in line and "n = 0.340" in line for line in lines)
+
+
+def test_property1_waits_for_two_conditions() -> None:
+    lines = property1([condition(0.9, 0.9, ell_d=7.0, ell_d_se=0.1)], MU_CS, NUS)
+    assert any("exponent: **undecided**" in line for line in lines)
+    assert property1([condition(0.9, -0.5)], MU_CS, NUS) == ["- **undecided**: no Y_m = Y_b condition decided yet"]
+
+
+def test_property8_tests_both_theories_and_treats_y_m_equal_y_b_as_a_control() -> None:
+    rows = [condition(0.9, -0.5, R_outer_over_inner=1.05, R_outer_over_inner_se=0.1),
+            condition(0.8, -0.5, R_outer_over_inner=1.6, R_outer_over_inner_se=0.1),
+            condition(0.9, 0.6, R_outer_over_inner=1.5, R_outer_over_inner_se=0.1),
+            condition(0.95, 0.95, R_outer_over_inner=1.06, R_outer_over_inner_se=0.01)]
+    text = "\n".join(property8(rows))
+    assert "Y_b = 0.9, Y_m = -0.5: R (outer/inner) = 1.05" in text and "**R = 1 reproduced" in text
+    # at (0.8, -0.5) the fluidity theory's 1.6 holds and R = 1 does not
+    line = next(line for line in property8(rows) if "Y_b = 0.8, Y_m = -0.5" in line)
+    assert "R = 1 not reproduced" in line and "1.60 reproduced" in line
+    line = next(line for line in property8(rows) if "Y_m = 0.6" in line)
+    assert "R > 1 established" in line
+    line = next(line for line in property8(rows) if "Y_m = 0.95" in line)
+    assert "control" in line and "+6.0 s.e." in line and "reproduced" not in line
+
+
+def test_property8_skips_undecided_conditions() -> None:
+    rows = [condition(0.9, -0.5, R_outer_over_inner=3.0, R_outer_over_inner_se=0.1, decided=False)]
+    assert property8(rows) == ["- **undecided**: no condition of section 2.1 decided yet"]
