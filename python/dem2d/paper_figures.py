@@ -11,8 +11,8 @@ Reads, under DIR (default docs/results/campaigns):
   microrheometer_seed2/ (when present)  a second seed in Figs. 3d and 5;
   microrheometer_Hm/<group>/<point>/ (when present)  Fig. 3c with the H_m = 2.5 d ladder.
 Writes into --out (default docs/results/paper) fig1c_ell.{png,csv}, fig3d_rate_vs_Ym.{png,csv},
-fig3b_collapse.{png,csv}, fig3a_linearity.{png,csv}, fig3c_band_width.{png,csv}, fig4_profiles.{png,csv}, fig5_R.{png,csv} and
-decay_fits.csv (property 3). Every CSV is long format
+fig3b_collapse.{png,csv}, fig3a_linearity.{png,csv}, fig3c_band_width.{png,csv}, fig4_profiles.{png,csv}, fig5_R.{png,csv},
+decay_fits.csv (property 3) and cpu_time.csv (each figure's campaigns and their core-hours). Every CSV is long format
 (one row per plotted value: series, x, y, y_err) with a comment line naming the axes.
 
 Model curves have no adjustable parameter: ell(Y) = sqrt(nu / (1 - |Y|)) d with the calibrated nu
@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import csv
 import argparse
 import math
 import tomllib
@@ -582,6 +583,47 @@ def save(plt: Any, fig: Any, out: Any, handle: Any = None) -> Any:
     plt.close("all")
 
 
+# The campaigns (and groups; None: all of it) each figure is drawn from, as the figures above select
+# them: the CPU time behind a figure is theirs (campaign.csv's wall_time_s, one core per point).
+FIGURE_SOURCES: dict[str, list[tuple[str, str | None]]] = {
+    "fig1c_ell": [("ell_of_Y", None), ("calibration", None)],
+    "fig3a_linearity": [("microrheometer_linearity_controlled", None)],
+    "fig3b_collapse": [("microrheometer_Ym", "f0.4"), ("microrheometer_Hb", None)],
+    "fig3c_band_width": [("microrheometer_Ym", "f0.4"), ("microrheometer_Hm", None)],
+    "fig3d_rate_vs_Ym": [("microrheometer_Ym", None), ("microrheometer_seed2", None)],
+    "fig4_profiles": [("microrheometer_Ym", None)],
+    "fig5_R": [("microrheometer_Ym", None), ("microrheometer_seed2", None)],
+    "decay_fits": [("microrheometer_Ym", "f0.4"), ("microrheometer_Ym", "f0.0")],
+}
+
+
+def campaign_seconds(campaigns: str, campaign: str, group: str | None) -> tuple[int, float]:
+    """Points and core-seconds of a campaign (or one group of it) from its campaign.csv."""
+    path = os.path.join(campaigns, campaign, "campaign.csv")
+    if not os.path.exists(path):
+        return 0, 0.0
+    with open(path) as f:
+        rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#"))
+                if group is None or r["group"] == group]
+    times = [float(r["wall_time_s"]) for r in rows if r.get("wall_time_s")]
+    return len(times), sum(times)
+
+
+def figure_costs(campaigns: str, out: str) -> list[tuple[str, str, int, float]]:
+    """Each figure's campaigns, points and core-hours, into cpu_time.csv."""
+    table = []
+    for figure, sources in FIGURE_SOURCES.items():
+        counts = [campaign_seconds(campaigns, c, g) for c, g in sources]
+        names = " + ".join(c if g is None else f"{c}/{g}" for c, g in sources)
+        table.append((figure, names, sum(n for n, _ in counts), sum(t for _, t in counts) / 3600))
+    with open(os.path.join(out, "cpu_time.csv"), "w", newline="") as f:
+        f.write("# the CPU time behind each figure: its campaigns' points, one core each (campaign.csv wall_time_s)\n")
+        writer = csv.writer(f)
+        writer.writerow(["figure", "campaigns", "points", "core_hours"])
+        writer.writerows((fig, names, n, f"{h:.2f}") for fig, names, n, h in table)
+    return table
+
+
 def main(argv: list[str] | None = None) -> None:
     root = os.getcwd()  # the defaults are the repository's directories, seen from its root
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -622,6 +664,8 @@ def main(argv: list[str] | None = None) -> None:
         print(f"decay f = {r[0]} {r[1]}: k = {r[3]:.3g} +- {r[4]:.2g} over {r[2]} points (Eq. 5 there: {r[5]:.3g})")
     fig4(points, args.out, plt)
     fig5(points, args.out, plt)
+    for figure, names, n, hours in figure_costs(args.campaigns, args.out):
+        print(f"{figure}: {n} points, {hours:.2f} core-hours ({names})")
     print(f"figures of {len(points)} points written into {args.out}")
 
 
