@@ -148,6 +148,17 @@ def steady(row: Any) -> Any:
     return row["adaptive_met"] is True
 
 
+def resolved(row: Any) -> bool:
+    """The band rate beyond 2 of its errors (PROTOCOL.md section 3's rule for a condition, per run)."""
+    return bool(abs(row["gammadot_m_per_t0"]) > 2 * row["gammadot_m_per_t0_err"])
+
+
+def upper_limit(row: Any, ratio: str) -> float:
+    """|gammadot_m| / gammadot_b of an unresolved point at its limit |gammadot_m| + 2 errors."""
+    g, e = abs(row["gammadot_m_per_t0"]), row["gammadot_m_per_t0_err"]
+    return float((g + 2 * e) / g / row[ratio])
+
+
 def friction_nu(points: Any, friction: Any) -> Any:
     for p in points:
         if p["row"]["friction"] == friction:
@@ -235,7 +246,8 @@ def fig3d(points: Any, out: Any, plt: Any) -> Any:
                 continue
             ratio = "ratio_measured" if which == "boundary" else "ratio_uniform_edge"
             for is_steady in (True, False):
-                sel = [p["row"] for p in pts if steady(p["row"]) == is_steady and finite(p["row"][ratio])]
+                sel = [p["row"] for p in pts if steady(p["row"]) == is_steady and finite(p["row"][ratio])
+                       and resolved(p["row"])]
                 x = [r["yield_band_measured"] for r in sel]
                 y = [1.0 / r[ratio] for r in sel]
                 e = [r[ratio + "_err"] / r[ratio] ** 2 for r in sel]
@@ -243,6 +255,14 @@ def fig3d(points: Any, out: Any, plt: Any) -> Any:
                 ax.errorbar(x, y, yerr=e, fmt=marker, color=colour, mfc=colour if is_steady else "none", capsize=3,
                             label=label)
                 fig.add(f"{which}_f{friction}_{'steady' if is_steady else 'not_steady'}", x, y, e)
+            # unresolved band rates (|gammadot_m| < 2 errors): upper limits at |gammadot_m| + 2 errors
+            sel = [p["row"] for p in pts if finite(p["row"][ratio]) and not resolved(p["row"])]
+            if sel:
+                x = [r["yield_band_measured"] for r in sel]
+                y = [upper_limit(r, ratio) for r in sel]
+                ax.errorbar(x, y, yerr=[0.35 * v for v in y], uplims=True, fmt="v", color=colour, mfc="none",
+                            label=f"f = {friction}, unresolved: upper limit")
+                fig.add(f"{which}_f{friction}_upper_limit", x, y)
             # Eq. 5 at each point's own measured Y_b, Y_m and H_b (the curves below are at the targets)
             own = "ratio_eq5" if which == "boundary" else "ratio_eq5_uniform_edge"
             sel = [p["row"] for p in pts if finite(p["row"][own])]
