@@ -239,6 +239,8 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tupl
     if rows_unsteady_back is not None and any(not r["accepted"] for r in runs):
         out += ["", "Sensitivity, a diagnostic and not a verdict: the same rule with the runs kept out as not "
                 "steady put back:", ""] + property7(rows_unsteady_back)
+    out += ["", "The tier check (section 0's amendment, group 2.6: (0.9, -0.5) at n_c = 50 against n_c = 20):", ""]
+    out += tier_check(rows)
     out += ["", "Property 8 by PROTOCOL.md section 5 (R from the per-block edge slopes; errors: realization s.e.):", ""]
     out += property8(rows)
     out += ["", "Property 1 by PROTOCOL.md section 5 (ell of the sinh fit at Y_m = Y_b; errors: realization s.e., "
@@ -313,6 +315,36 @@ def property7(rows: list[dict[str, Any]]) -> list[str]:
         z = (fall - model[1]) / math.hypot(fall_err, model_err)
         out.append(f"- Y_m = {label}: ln r(0.80) - ln r(0.95) = {fall:.2f} ± {fall_err:.2f} against Eq. 5's "
                    f"{model[1]:.2f} ± {model_err:.2f} ({z:+.1f} combined errors): **{verdict}**")
+    return out
+
+
+def tier_check(rows: list[dict[str, Any]]) -> list[str]:
+    """PROTOCOL.md section 0's amendment (group 2.6): (0.9, -0.5) at n_c = 50 against the same
+    condition of 2.1 at n_c = 20; beyond 2 combined realization errors, every gammadot_m of section 2
+    is read with that systematic. Uses the accepted runs of each (2.6 has two seeds by design)."""
+    def pick(group: str, n_c: float) -> dict[str, Any] | None:
+        return next((r for r in rows if r["group"] == group and r["Y_b"] == 0.9 and r["Y_m"] == -0.5
+                     and r["Delta"] == 5.0 and r["line_width"] == 1.0 and r["n_c"] == n_c), None)
+    check, base = pick("tier_check", 50.0), pick("Yb_Ym", 20.0)
+    if check is None or base is None or check["accepted"] < 2 or base["accepted"] < 2:
+        have = check["accepted"] if check else 0
+        return [f"- **undecided**: {have} of 2 accepted n_c = 50 runs so far"]
+    out = []
+    for name, label in (("gammadot_m", "gammadot_m"), ("gammadot_b_Y1", "gammadot_b(Y = 1)")):
+        a, sa, b, sb = check[name], check[name + "_se"], base[name], base[name + "_se"]
+        z = (a - b) / math.hypot(sa, sb)
+        out.append(f"- {label}: n_c = 50 {a:.3g} ± {sa:.2g} ({check['accepted']} runs), n_c = 20 {b:.3g} ± {sb:.2g} "
+                   f"({base['accepted']} runs); n_c = 50 / n_c = 20 = {a / b:.3g}; difference {z:+.1f} combined "
+                   "realization errors")
+    a, sa, b, sb = check["gammadot_m"], check["gammadot_m_se"], base["gammadot_m"], base["gammadot_m_se"]
+    z = (a - b) / math.hypot(sa, sb)
+    if abs(z) > 2:
+        shift = math.log(abs(a) / abs(b))
+        out.append(f"- **the tiers differ (beyond 2 combined realization errors)**: every gammadot_m of section 2 is read "
+                   f"with a systematic of {shift:+.2f} in ln |gammadot_m| (property 7's ln r offsets move by {-shift:+.2f})")
+    else:
+        out.append("- **the tiers agree within 2 combined realization errors**: the check sees no systematic from "
+                   "n_c = 20 (with two n_c = 50 seeds its power is low: their s.e. rests on two values)")
     return out
 
 

@@ -169,3 +169,18 @@ def test_a_run_kept_out_as_not_steady_says_which_test_failed() -> None:
     why = "gammadot_band_per_t0: it drifts by -0.644 of its mean over the measurement (-2.1 sigma)"
     ok, reason = acceptance(cell(1, steady_state=False, steady_state_failed=why))
     assert not ok and why in reason
+
+
+def tier_row(group: str, n_c: float, rate: float, se: float, accepted: int = 3) -> dict[str, object]:
+    return {"group": group, "Y_b": 0.9, "Y_m": -0.5, "Delta": 5.0, "line_width": 1.0, "n_c": n_c, "accepted": accepted,
+            "gammadot_m": rate, "gammadot_m_se": se, "gammadot_b_Y1": 0.031, "gammadot_b_Y1_se": 0.0005}
+
+
+def test_tier_check_reads_a_systematic_only_beyond_two_combined_errors() -> None:
+    same = decisive.tier_check([tier_row("tier_check", 50.0, -2.4e-4, 2e-5, 2), tier_row("Yb_Ym", 20.0, -2.2e-4, 2e-5)])
+    assert "tiers agree" in same[-1]
+    # 1.7x faster at n_c = 50, 5 combined errors: ln 1.7 = 0.53 moves every gammadot_m
+    apart = decisive.tier_check([tier_row("tier_check", 50.0, -3.74e-4, 2e-5, 2), tier_row("Yb_Ym", 20.0, -2.2e-4, 2e-5)])
+    assert "tiers differ" in apart[-1] and "+0.53 in ln" in apart[-1] and "move by -0.53" in apart[-1]
+    waiting = decisive.tier_check([tier_row("tier_check", 50.0, -3e-4, math.nan, 1), tier_row("Yb_Ym", 20.0, -2.2e-4, 2e-5)])
+    assert waiting == ["- **undecided**: 1 of 2 accepted n_c = 50 runs so far"]
