@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import models
-from .decisive_ell_and_R import plot as plot_ell_and_R, property1, property8
+from .decisive_ell_and_R import DIAGNOSTIC_WINDOW, plot as plot_ell_and_R, property1, property8, sinh_fit_ell
 from .mu_c_forms import EllPoint, load_cells
 from .plotting import plt, save
 from .runs import Run, RunError, read_campaign, write_rows
@@ -109,10 +109,20 @@ def run_row(name: str, run: Run) -> dict[str, Any]:
         "phi_middle": optional(run, "phi_middle"), "Z_band": optional(run, "Z_band"),
         "phi_jump": optional(run, "phi_band") - optional(run, "phi_beside_band"),
         "sliding_fraction_band": optional(run, "sliding_fraction_band"), "band_layering": optional(run, "band_layering"),
-        "ell_d": optional(run, "ell_d"), "wall_time_s": optional(run, "wall_time_s"),
+        "ell_d": optional(run, "ell_d"), "ell_d_window": ell_in_diagnostic_window(run),
+        "wall_time_s": optional(run, "wall_time_s"),
         "cpu_time_s": cpu_time(run),
     })
     return row
+
+
+def ell_in_diagnostic_window(run: Run) -> float:
+    """Section 3's diagnostic ell (the sinh fit over |z| <= 13 d) of a run at Y_m = Y_b, from its
+    profiles.csv; nan for other runs or without profiles."""
+    if not math.isfinite(optional(run, "ell_d")) or not os.path.exists(os.path.join(run.directory, "profiles.csv")):
+        return math.nan
+    p = run.profiles
+    return sinh_fit_ell(p.z, p["ux_d_per_t0"], p["ux_d_per_t0_err"], DIAGNOSTIC_WINDOW)
 
 
 def cpu_time(run: Run) -> float:
@@ -153,7 +163,7 @@ def condition_row(c: Condition, h_b: float, h_m: float, mu_cs: tuple[float, ...]
     row.update({"runs": len(c.runs), "accepted": len(acc)})
     for name in ("gammadot_m", "gammadot_b_Y1", "R_outer_over_inner", "R_inner_over_outer", "phi_band",
                  "phi_beside_band", "phi_middle", "phi_jump", "Z_band", "sliding_fraction_band", "band_layering", "ell_d",
-                 "Y_b_measured", "Y_m_measured"):
+                 "ell_d_window", "Y_b_measured", "Y_m_measured"):
         mean, se = mean_se([r[name] for r in acc])
         row[name], row[name + "_se"] = mean, se
     # the runs' own errors beside the realization spread

@@ -53,6 +53,38 @@ def exponent(y: list[float], ell: list[float], ell_se: list[float]) -> tuple[flo
     return float(-b), float(math.sqrt(cov[1, 1]) * scale), chi2 / dof if dof > 0 else math.nan
 
 
+# Section 3's diagnostic window for ell: the sinh fit over |z| <= 13 d besides the estimator's
+# |z| <= H_b + H_m - 1 (the earlier campaigns saw ell(0.90) rise from 6.5 to 8.0 d as it narrowed)
+DIAGNOSTIC_WINDOW = 13.0
+
+
+def sinh_fit_ell(z: Any, u: Any, u_err: Any, window: float) -> float:
+    """ell of u = u0 + A sinh((z - z0) / ell) over |z| <= window, weighted by the slabs' errors: the
+    fit the C++ makes (analysis/profile_fits.cpp), best of the same five starting lengths; nan if
+    none converges."""
+    from scipy.optimize import curve_fit
+
+    keep = (np.abs(z) <= window) & np.isfinite(u) & np.isfinite(u_err) & (u_err > 0)
+    zs, us, es = z[keep], u[keep], u_err[keep]
+    if len(zs) < 6:
+        return math.nan
+    half = 0.5 * (zs.max() - zs.min())
+    slope = (us[-1] - us[0]) / (zs[-1] - zs[0])
+    def model(x: Any, u0: float, a: float, z0: float, ell: float) -> Any:
+        return u0 + a * np.sinh((x - z0) / ell)
+    best, best_chi2 = math.nan, math.inf
+    for start in (0.25 * half, 0.5 * half, half, 2 * half, 8 * half):
+        try:
+            p, _ = curve_fit(model, zs, us, p0=[0.5 * (us[0] + us[-1]), slope * start, 0.0, start], sigma=es,
+                             absolute_sigma=True, maxfev=20000)
+        except (RuntimeError, ValueError):
+            continue
+        chi2 = float(np.sum(((us - model(zs, *p)) / es) ** 2))
+        if chi2 < best_chi2:
+            best, best_chi2 = abs(float(p[3])), chi2
+    return best
+
+
 def property1(rows: list[dict[str, Any]], mu_cs: tuple[float, ...], nus: tuple[float, ...],
               ell_of_y_cells: list[EllPoint] | None = None) -> list[str]:
     """Lines of text: ell per decided Y_m = Y_b condition against the calibrated law, the exponent,
@@ -86,6 +118,12 @@ def property1(rows: list[dict[str, Any]], mu_cs: tuple[float, ...], nus: tuple[f
         out.append(f"- exponent over Y_b = {over}: n = {n:.3f} ± {n_err:.3f} "
                    f"(realizations) ± {systematic:.3f} (mu_c's band), {quality}; 1/2 is {(n - 0.5) / total:+.1f} "
                    f"combined errors away: **{verdict}**")
+    if all(math.isfinite(r.get("ell_d_window_se", math.nan)) for r in cells):
+        n13, n13_err, _ = exponent([settled_y(r, mu_cs[1]) for r in cells], [r["ell_d_window"] for r in cells],
+                                   [r["ell_d_window_se"] for r in cells])
+        values = ", ".join(f"{r['ell_d_window']:.2f} ± {r['ell_d_window_se']:.2f}" for r in cells)
+        out.append(f"- diagnostic, the sinh fit over |z| <= {DIAGNOSTIC_WINDOW:g} d: ell = {values} d, "
+                   f"n = {n13:.3f} ± {n13_err:.3f} (not a verdict: section 3's estimator is the wide window)")
     points = [EllPoint(f"decisive {r['Y_b']:g}", 0.4, r["Y_b_measured"] * r["mu_c_run"], r["ell_d"], r["ell_d_se"])
               for r in cells] + [c for c in ell_of_y_cells or [] if c.friction == 0.4]
     fit = fit_ell_divergence(points)

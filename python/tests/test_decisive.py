@@ -56,7 +56,7 @@ def rows_of(rates: list[float]) -> dict[str, object]:
         c.runs.append({"accepted": True, "gammadot_m": g, "gammadot_m_err": 1e-5, "gammadot_b_Y1": 0.03,
                        "R_outer_over_inner": 1.0, "R_inner_over_outer": 1.0, "phi_band": 0.83,
                        "phi_beside_band": 0.82, "phi_jump": 0.01, "phi_middle": 0.82, "Z_band": 3.5, "sliding_fraction_band": 0.1,
-                       "band_layering": 0.1, "ell_d": math.nan, "Y_b_measured": 0.9, "Y_m_measured": -0.5,
+                       "band_layering": 0.1, "ell_d": math.nan, "ell_d_window": math.nan, "Y_b_measured": 0.9, "Y_m_measured": -0.5,
                        "mu_c_run": 0.2627})
     return condition_row(c, 19.0, 2.5)
 

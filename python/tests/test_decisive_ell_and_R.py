@@ -69,3 +69,35 @@ def test_property8_tests_both_theories_and_treats_y_m_equal_y_b_as_a_control() -
 def test_property8_skips_undecided_conditions() -> None:
     rows = [condition(0.9, -0.5, R_outer_over_inner=3.0, R_outer_over_inner_se=0.1, decided=False)]
     assert property8(rows) == ["- **undecided**: no condition of section 2.1 decided yet"]
+
+
+def test_sinh_fit_recovers_ell_of_a_synthetic_profile() -> None:
+    import numpy as np
+
+    from dem2d.decisive_ell_and_R import sinh_fit_ell
+
+    z = np.arange(-21.25, 21.5, 0.5)
+    u = 0.01 + 0.02 * np.sinh((z - 0.3) / 7.5)
+    assert sinh_fit_ell(z, u, np.full_like(z, 1e-4), 20.5) == pytest.approx(7.5, rel=1e-6)
+    assert sinh_fit_ell(z, u, np.full_like(z, 1e-4), 13.0) == pytest.approx(7.5, rel=1e-6)  # a sinh: any window
+    assert math.isnan(sinh_fit_ell(z, u, np.full_like(z, 1e-4), 1.0))  # fewer than 6 slabs
+
+
+def test_the_python_sinh_fit_equals_the_runs_ell_at_the_estimators_window() -> None:
+    # an independent implementation (scipy) of analysis/profile_fits.cpp's fit on every committed
+    # Y_m = Y_b run; 1e-4: ell_d is written to 6 digits and the two minimizers stop at different points
+    import glob
+    import os
+
+    from dem2d.decisive_ell_and_R import sinh_fit_ell
+    from dem2d.runs import read_run
+
+    root = os.path.join(os.path.dirname(__file__), "..", "..", "docs", "results", "campaigns", "decisive")
+    runs = [read_run(d) for d in sorted(glob.glob(os.path.join(root, "Yb_Ym_s*", "*_seed*")))]
+    runs = [r for r in runs if "ell_d" in r.summary]
+    if not runs:
+        pytest.skip("no committed Y_m = Y_b run")
+    for r in runs:
+        p = r.profiles
+        ell = sinh_fit_ell(p.z, p["ux_d_per_t0"], p["ux_d_per_t0_err"], r.summary["ell_fit_window_d"])
+        assert ell == pytest.approx(r.summary["ell_d"], rel=1e-4), r.directory
