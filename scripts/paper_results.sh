@@ -38,3 +38,6 @@ for name in microrheometer_Ym microrheometer_Hb microrheometer_Hm microrheometer
     cd "$root"
 done
 PYTHONPATH="$root/python" $py -m dem2d.paper_figures --campaigns "$results" --out "$root/docs/results/paper"
+# properties 2-5 re-read with the decisive campaign's realization spread (PROTOCOL.md section 5)
+PYTHONPATH="$root/python" $py -m dem2d.reread --paper "$root/docs/results/paper" --campaigns "$results" \
+    --decisive "$results/decisive/report" --out "$root/docs/results/paper/reread.md" > /dev/null

@@ -444,30 +444,43 @@ def fig3c(points: Any, out: Any, plt: Any) -> Any:
     save(plt, fig, out)
 
 
+def decay_selection(points: Any, friction: float, sign: int) -> list[Any]:
+    """Property 3's points of one branch: the Y_m campaign's ladders at H_b = 19 d, Y_m of the
+    branch's sign or Y_m = Y_b (shared by both branches), |gammadot_m| > 2 errors."""
+    return [p for p in of_ym(points) if (r := p["row"])["friction"] == friction and r["h_b_target_d"] == 19.0
+            and r["group"] not in ("rest", "from_bulk")
+            and (sign * r["yield_band_target"] > 0 or r["yield_band_target"] == Y_B)
+            and abs(r["gammadot_m_per_t0"]) > 2 * r["gammadot_m_per_t0_err"]]
+
+
+def weighted_line(x: Any, y: Any, sigma: Any) -> tuple[float, float, float]:
+    """Property 3's fit: y = a - k x by weighted least squares, the covariance scaled by chi2/dof
+    where that exceeds 1. Returns (k, its error, chi2/dof; nan without dof)."""
+    xa, w = np.asarray(x, float), 1 / np.asarray(sigma, float)
+    a = np.vstack([np.ones_like(xa), -xa]).T * w[:, None]
+    coef, *_ = np.linalg.lstsq(a, np.asarray(y) * w, rcond=None)
+    resid = a @ coef - np.asarray(y) * w
+    dof = len(xa) - 2
+    chi2 = float(resid @ resid) / dof if dof else math.nan
+    cov = np.linalg.inv(a.T @ a) * max(1.0, chi2 if dof else 1.0)
+    return float(coef[1]), math.sqrt(cov[1, 1]), chi2
+
+
 def decay_fits(points: Any, out: Any) -> Any:
     """Property 3: |gammadot_m| / gammadot_b ~ exp(-k (1 - |Y_m|)) per friction and sign of Y_m
     (Y_m = Y_b shared by both branches), from the points whose gammadot_m is resolved (> 2 errors),
     weighted by their relative errors; Eq. 5 at the same points fitted the same way."""
-    rows, points = [], of_ym(points)
+    rows = []
     for friction in (0.4, 0.0):
         for branch, sign in (("Y_m>0", 1), ("Y_m<0", -1)):
-            sel = [p["row"] for p in points if p["row"]["friction"] == friction and p["row"]["h_b_target_d"] == 19.0
-                   and p["row"]["group"] not in ("rest", "from_bulk")
-                   and (sign * p["row"]["yield_band_target"] > 0 or p["row"]["yield_band_target"] == Y_B)
-                   and abs(p["row"]["gammadot_m_per_t0"]) > 2 * p["row"]["gammadot_m_per_t0_err"]]
+            sel = [p["row"] for p in decay_selection(points, friction, sign)]
             if len(sel) < 3:
                 continue
             x = np.array([1 - abs(r["yield_band_measured"]) for r in sel])
             y = np.log([1 / r["ratio_measured"] for r in sel])
-            w = np.array([(abs(r["gammadot_m_per_t0"]) / r["gammadot_m_per_t0_err"]) ** 2 for r in sel])
-            a = np.vstack([np.ones_like(x), -x]).T * np.sqrt(w)[:, None]
-            coef, *_ = np.linalg.lstsq(a, y * np.sqrt(w), rcond=None)
-            resid = a @ coef - y * np.sqrt(w)
-            dof = len(sel) - 2
-            cov = np.linalg.inv(a.T @ a) * max(1.0, float(resid @ resid) / dof if dof else 1.0)
+            k, k_err, chi2 = weighted_line(x, y, [r["gammadot_m_per_t0_err"] / abs(r["gammadot_m_per_t0"]) for r in sel])
             model = np.polyfit(x, np.log([1 / r["ratio_eq5"] for r in sel]), 1)
-            rows.append((friction, branch, len(sel), coef[1], math.sqrt(cov[1, 1]), -model[0],
-                         float(resid @ resid) / dof if dof else math.nan, min(x), max(x)))
+            rows.append((friction, branch, len(sel), k, k_err, -model[0], chi2, min(x), max(x)))
     with open(os.path.join(out, "decay_fits.csv"), "w") as f:
         f.write("# property 3: |gammadot_m|/gammadot_b ~ exp(-k (1 - |Y_m|)), H_b = 19 d, points with "
                 "|gammadot_m| > 2 errors (python -m dem2d.paper_figures); k_eq5: the same fit of Eq. 5 at those points\n")

@@ -31,8 +31,8 @@ from scipy import stats
 
 from . import models
 from . import paper_figures as pf
+from .decisive_ell_and_R import MAIN  # the section 2.1 conditions
 
-MAIN = {"group": "Yb_Ym", "Delta": 5.0, "line_width": 1.0, "n_c": 20.0}
 MIN_RUNS = 3
 P_TWO_SIGMA = math.erfc(2 / math.sqrt(2))  # 0.0455
 EARLIER = ("microrheometer_Ym", "microrheometer_Hb", "microrheometer_linearity", "microrheometer_Hm",
@@ -42,6 +42,9 @@ EARLIER = ("microrheometer_Ym", "microrheometer_Hb", "microrheometer_linearity",
 NO_BAND_CELLS = (("microrheometer_Ym", "f0.4"), ("microrheometer_Hm", "Hm7.5"), ("microrheometer_Hm", "Hm14.5"),
                  ("microrheometer_seed2", "f0.4_seed2"))
 # property 4's two points README row 4 sets aside, (H_b target, Y_m target): the reason it gives
+EARLIER_VERDICT = {2: "undecided", 3: "reproduced (faster than Eq. 5)", 4: "reproduced",
+                   5: "reproduced (more steeply than Eq. 5)"}
+COLLAPSES = {True: "collapses", False: "does not collapse"}
 OUTLIERS = {(7.0, -0.5): "missed set point, Y_b 0.927", (15.0, 0.9): "unrelaxed start, middle 0.006 looser"}
 
 
@@ -96,6 +99,16 @@ def conditions(runs: list[dict[str, str]]) -> dict[tuple[float, float], list[dic
     for r in filter(in_main_series, runs):
         out.setdefault((float(r["Y_b"]), float(r["Y_m"])), []).append(r)
     return {k: v for k, v in sorted(out.items()) if len(v) >= MIN_RUNS}
+
+
+def left_out(runs: list[dict[str, str]]) -> list[str]:
+    """The main series' conditions with fewer than MIN_RUNS accepted runs: '(Y_b, Y_m): n'."""
+    counts: dict[tuple[float, float], int] = {}
+    for r in runs:
+        if in_main_series(dict(r, accepted="True")):
+            key = (float(r["Y_b"]), float(r["Y_m"]))
+            counts[key] = counts.get(key, 0) + (r["accepted"] == "True")
+    return [f"({yb:g}, {ym:g}): {n}" for (yb, ym), n in sorted(counts.items()) if n < MIN_RUNS]
 
 
 def measure_spread(runs: list[dict[str, str]]) -> tuple[list[ConditionSpread], dict[str, Pooled]]:
@@ -231,28 +244,6 @@ def property2_fit(pts: list[dict[str, float]], spread: float, with_gb: bool) -> 
 
 # --- property 3 ---------------------------------------------------------------------------------
 
-def decay_selection(points: list[dict[str, Any]], friction: float, sign: int) -> list[dict[str, Any]]:
-    """paper_figures.decay_fits's points of one branch: H_b = 19 d, the ladders, Y_m of the branch's
-    sign or Y_m = Y_b, |gammadot_m| > 2 errors."""
-    return [p for p in pf.of_ym(points) if (r := p["row"])["friction"] == friction and r["h_b_target_d"] == 19.0
-            and r["group"] not in ("rest", "from_bulk")
-            and (sign * r["yield_band_target"] > 0 or r["yield_band_target"] == pf.Y_B)
-            and abs(r["gammadot_m_per_t0"]) > 2 * r["gammadot_m_per_t0_err"]]
-
-
-def weighted_line(x: Sequence[float], y: Sequence[float], sigma: Sequence[float]) -> tuple[float, float, float]:
-    """decay_fits's form: y = a - k x by weighted least squares, the covariance scaled by chi2/dof
-    where that exceeds 1. Returns (k, its error, chi2/dof)."""
-    xa, w = np.asarray(x, float), 1 / np.asarray(sigma, float)
-    a = np.vstack([np.ones_like(xa), -xa]).T * w[:, None]
-    coef, *_ = np.linalg.lstsq(a, np.asarray(y) * w, rcond=None)
-    resid = a @ coef - np.asarray(y) * w
-    dof = len(xa) - 2
-    chi2 = float(resid @ resid) / dof if dof else math.nan
-    cov = np.linalg.inv(a.T @ a) * max(1.0, chi2 if dof else 1.0)
-    return float(coef[1]), math.sqrt(cov[1, 1]), chi2
-
-
 @dataclass
 class Decay:
     friction: float
@@ -269,7 +260,7 @@ def decay(pts: list[dict[str, Any]], friction: float, branch: str, spread: float
     rows = [p["row"] for p in pts]
     x = [1 - abs(r["yield_band_measured"]) for r in rows]
     y = [math.log(1 / r["ratio_measured"]) for r in rows]
-    k, k_err, chi2 = weighted_line(x, y, [inflate(r["gammadot_m_per_t0_err"] / abs(r["gammadot_m_per_t0"]), spread)
+    k, k_err, chi2 = pf.weighted_line(x, y, [inflate(r["gammadot_m_per_t0_err"] / abs(r["gammadot_m_per_t0"]), spread)
                                           for r in rows])
     k_eq5 = -float(np.polyfit(x, np.log([1 / r["ratio_eq5"] for r in rows]), 1)[0])
     nu, dnu, h_m = pts[0]["nu"], pts[0]["nu_err"], pts[0]["cell"]["h_m"]
@@ -277,11 +268,16 @@ def decay(pts: list[dict[str, Any]], friction: float, branch: str, spread: float
     return Decay(friction, branch, len(rows), k, k_err, chi2, k_eq5, abs(ends[1] - ends[0]) / 2)
 
 
+def line_p(d: Decay) -> float:
+    """The chi2 p-value of a decay line (n - 2 dof)."""
+    return float(stats.chi2.sf(d.chi2 * (d.n - 2), d.n - 2))
+
+
 def decays(points: list[dict[str, Any]], spread: float) -> list[Decay]:
     out = []
     for friction in (0.4, 0.0):
         for branch, sign in (("Y_m>0", 1), ("Y_m<0", -1)):
-            sel = decay_selection(points, friction, sign)
+            sel = pf.decay_selection(points, friction, sign)
             if len(sel) >= 3:
                 out.append(decay(sel, friction, branch, spread))
     return out
@@ -354,7 +350,8 @@ def fall(hi: dict[str, Any], lo: dict[str, Any], spread: float) -> Fall:
 
 # --- the report ---------------------------------------------------------------------------------
 
-def spread_section(per: list[ConditionSpread], pooled: dict[str, Pooled], no_band: Pooled) -> list[str]:
+def spread_section(per: list[ConditionSpread], pooled: dict[str, Pooled], no_band: Pooled,
+                   runs: list[dict[str, str]]) -> list[str]:
     s = pooled["ln_r"]
     lo, hi = s.interval()
     lines = ["## 1. The realization spread (section 2.1: Delta = 5, line width 1, n_c = 20, f = 0.4, H_b = 19, 2H_m = 5)", "",
@@ -364,8 +361,9 @@ def spread_section(per: list[ConditionSpread], pooled: dict[str, Pooled], no_ban
               for c in per]
     lines += ["", f"**Pooled (variances weighted by dof): s.d. of ln r = {s.sd:.3f} ({s.dof} dof; 95 % interval "
               f"[{lo:.3f}, {hi:.3f}])**; of ln |gammadot_m| {pooled['ln_gm'].sd:.3f}, of ln gammadot_b "
-              f"{pooled['ln_gb'].sd:.3f} ({pooled['ln_gm'].dof} dof). (0.9, 0.9) has 2 accepted runs and (0.9, 0.6) one: "
-              "left out by the >= 3 rule.",
+              f"{pooled['ln_gb'].sd:.3f} ({pooled['ln_gm'].dof} dof): the spread is the band's. From `runs.csv` as it stands "
+              f"({len(runs)} runs, {sum(map(in_main_series, runs))} accepted in the main series); left out by the >= 3 rule "
+              f"(accepted runs): {', '.join(left_out(runs)) or 'none'}.",
               "", "Read with it:",
               "- This s.d. includes the decisive runs' own noise (last column), so adding it to an earlier point's own "
               "error counts that part twice: conservative, by the protocol's prescription.",
@@ -414,18 +412,19 @@ def section3(points: list[dict[str, Any]], paper: str, variants: list[tuple[str,
         lines.append(f"- f = {d.friction:g}, {d.branch}: own errors k = {d.k:.4g} +- {d.k_err:.4g}, Eq. 5 {d.k_eq5:.4g}: "
                      f"committed decay_fits.csv {'reproduced' if ok else 'NOT reproduced'}")
     lines += ["- f = 0.4, Y_m>0: two resolved points only, no fit (as before)", "",
-              "| branch | points | errors | k | chi2/dof | Eq. 5's k [band] | k - Eq. 5 |", "| --- | ---: | --- | --- | ---: | --- | --- |"]
+              "| branch | points | errors | k | line's chi2/dof (p) | Eq. 5's k [band] | k - Eq. 5 |", "| --- | ---: | --- | --- | --- | --- | --- |"]
     verdicts = []
     for name, s in variants:
         for d in decays(points, s):
             err = math.hypot(d.k_err, d.k_eq5_band)
             v = difference_verdict(d.k - d.k_eq5, err)
-            lines.append(f"| f = {d.friction:g}, {d.branch} | {d.n} | {name} | {d.k:.2f} +- {d.k_err:.2f} | {d.chi2:.2f} | "
+            lines.append(f"| f = {d.friction:g}, {d.branch} | {d.n} | {name} | {d.k:.2f} +- {d.k_err:.2f} | {d.chi2:.2f} ({line_p(d):.2g}) | "
                          f"{d.k_eq5:.2f} +- {d.k_eq5_band:.2f} | {d.k - d.k_eq5:+.2f} +- {err:.2f}: {v} |")
             if s == variants[1][1]:
-                verdicts.append(f"f = {d.friction:g} {d.branch} k = {d.k:.2f} +- {d.k_err:.2f} vs {d.k_eq5:.2f} ({v.split(':')[0]})")
+                verdicts.append(f"f = {d.friction:g} {d.branch}: k = {d.k:.2f} +- {d.k_err:.2f} vs Eq. 5 {d.k_eq5:.2f} "
+                                f"({v.split(':')[0]}; line p = {line_p(d):.2g})")
     verdict = "; ".join(verdicts)
-    return lines + ["", f"**Verdict (protocol's spread): {verdict}.** Decay exponential within the errors where chi2/dof <~ 1.", ""], verdict
+    return lines + ["", f"**Verdict (protocol's spread): {verdict}.** (The line's p tests the exponential form.)", ""], verdict
 
 
 def section4(points: list[dict[str, Any]], paper: str, variants: list[tuple[str, float]]) -> tuple[list[str], str]:
@@ -454,8 +453,9 @@ def section4(points: list[dict[str, Any]], paper: str, variants: list[tuple[str,
             fa, fk, fr = collapse_fit(g, s), collapse_fit(without_outliers(g), s), collapse_fit(g, s, False)
             lines.append(f"| {t:g} | {name} | {constant_verdict(fa)} | {constant_verdict(fk)} | {constant_verdict(fr)} |")
             if s == variants[1][1]:
-                verdicts.append(f"Y_m {t:g}: chi2/dof {fa.chi2 / fa.dof:.2f} (p {fa.p:.2g}) all, {fk.chi2 / fk.dof:.2f} "
-                                f"(p {fk.p:.2g}) without the set-aside, raw {fr.chi2 / fr.dof:.1f} (p {fr.p:.1g})")
+                verdicts.append(f"Y_m {t:g} {COLLAPSES[fa.p >= P_TWO_SIGMA]} with all points (chi2/dof {fa.chi2 / fa.dof:.2f}, "
+                                f"p {fa.p:.2g}), {COLLAPSES[fk.p >= P_TWO_SIGMA]} without the set-aside ({fk.chi2 / fk.dof:.2f}, "
+                                f"p {fk.p:.2g}); raw {fr.chi2 / fr.dof:.1f} (p {fr.p:.1g})")
     verdict = "; ".join(verdicts)
     return lines + ["", f"**Verdict (protocol's spread): {verdict}.** The two points set aside were set aside after the data.", ""], verdict
 
@@ -505,13 +505,14 @@ def report(runs: list[dict[str, str]], points: list[dict[str, Any]], paper: str)
              "is significant beyond 2 combined errors; a constant fails when its chi2 p-value < 0.0455 (the 2 s.d. "
              "tail). Pull: a point against the mean of the others, in their combined error.",
              "Generated by `PYTHONPATH=python /usr/bin/python3 -m dem2d.reread`.", ""]
-    lines += spread_section(per, pooled, no_band)
+    lines += spread_section(per, pooled, no_band, runs)
     summary = []
     for n, section in ((2, section2), (3, section3), (4, section4), (5, section5)):
         text, verdict = section(points, paper, variants)
         lines += text
-        summary.append(f"| {n} | {verdict} |")
-    return "\n".join(lines + ["## Summary (protocol's spread)", "", "| property | re-read |", "| --- | --- |"] + summary) + "\n"
+        summary.append(f"| {n} | {EARLIER_VERDICT[n]} | {verdict} |")
+    return "\n".join(lines + ["## Summary (protocol's spread)", "", "| property | earlier (README, own errors) | re-read |",
+                              "| --- | --- | --- |"] + summary) + "\n"
 
 
 def main(argv: list[str] | None = None) -> None:
