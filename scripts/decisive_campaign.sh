@@ -13,7 +13,7 @@
 #        scripts/decisive_campaign.sh seed [RUNS_DIR]     the same without starting the lanes
 #        scripts/decisive_campaign.sh status [RUNS_DIR]   the points and what runs now
 #        scripts/decisive_campaign.sh compact [RUNS_DIR]  the finished points into the repository and
-#                                                          the protocol's report refreshed
+#                                                          the protocol's report and reread.md refreshed
 #        scripts/decisive_campaign.sh pause|resume [RUNS_DIR]   kill -STOP / -CONT the lanes (timing)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -111,6 +111,9 @@ case "$command" in
     compact)
         PYTHONPATH=$root/python $py -m dem2d.compact "$runs/decisive" "$committed"
         PYTHONPATH=$root/python $py -m dem2d.decisive "$committed" --out "$committed/report" > /dev/null
+        # properties 2-5 re-read with the realization spread measured so far (PROTOCOL.md section 5)
+        PYTHONPATH=$root/python $py -m dem2d.reread --paper "$root/docs/results/paper" --campaigns "$(dirname "$committed")" \
+            --decisive "$committed/report" --out "$root/docs/results/paper/reread.md" > /dev/null
         echo "compact copy and report refreshed under $committed (update its README's status)"
         ;;
     pause|resume)
