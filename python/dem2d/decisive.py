@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import models
-from .decisive_ell_and_R import DIAGNOSTIC_WINDOW, plot as plot_ell_and_R, property1, property8, sinh_fit_ell
+from .decisive_ell_and_R import WINDOW_SCAN, plot as plot_ell_and_R, property1, property8, sinh_fit_ell, window_key
 from .mu_c_forms import EllPoint, load_cells
 from .plotting import plt, save
 from .runs import Run, RunError, read_campaign, write_rows
@@ -104,25 +104,27 @@ def run_row(name: str, run: Run) -> dict[str, Any]:
         "gammadot_m_core_blocks": optional(run, "gammadot_m_core_per_t0"),
         "gammadot_b_Y1": 0.5 * (top + bottom), "gammadot_b_top": top, "gammadot_b_bottom": bottom,
         "R_outer_over_inner": optional(run, "R_edge_outer_over_inner"),
+        "R_outer_over_inner_err": optional(run, "R_edge_outer_over_inner_err"),
         "R_inner_over_outer": optional(run, "R_edge_inner_over_outer"),
         "phi_band": optional(run, "phi_band"), "phi_beside_band": optional(run, "phi_beside_band"),
         "phi_middle": optional(run, "phi_middle"), "Z_band": optional(run, "Z_band"),
         "phi_jump": optional(run, "phi_band") - optional(run, "phi_beside_band"),
         "sliding_fraction_band": optional(run, "sliding_fraction_band"), "band_layering": optional(run, "band_layering"),
-        "ell_d": optional(run, "ell_d"), "ell_d_window": ell_in_diagnostic_window(run),
+        "ell_d": optional(run, "ell_d"), "ell_d_err": optional(run, "ell_d_err"), **ell_in_windows(run),
         "wall_time_s": optional(run, "wall_time_s"),
         "cpu_time_s": cpu_time(run),
     })
     return row
 
 
-def ell_in_diagnostic_window(run: Run) -> float:
-    """Section 3's diagnostic ell (the sinh fit over |z| <= 13 d) of a run at Y_m = Y_b, from its
-    profiles.csv; nan for other runs or without profiles."""
+def ell_in_windows(run: Run) -> dict[str, float]:
+    """The sinh fit's ell over each diagnostic window (section 3's 13 d and the scan of WINDOW_SCAN)
+    of a run at Y_m = Y_b, from its profiles.csv, as ell_d_w<window>; nan for other runs."""
+    keys = [window_key(w) for w in WINDOW_SCAN]
     if not math.isfinite(optional(run, "ell_d")) or not os.path.exists(os.path.join(run.directory, "profiles.csv")):
-        return math.nan
+        return dict.fromkeys(keys, math.nan)
     p = run.profiles
-    return sinh_fit_ell(p.z, p["ux_d_per_t0"], p["ux_d_per_t0_err"], DIAGNOSTIC_WINDOW)
+    return {k: sinh_fit_ell(p.z, p["ux_d_per_t0"], p["ux_d_per_t0_err"], w) for k, w in zip(keys, WINDOW_SCAN)}
 
 
 def cpu_time(run: Run) -> float:
@@ -163,9 +165,13 @@ def condition_row(c: Condition, h_b: float, h_m: float, mu_cs: tuple[float, ...]
     row.update({"runs": len(c.runs), "accepted": len(acc)})
     for name in ("gammadot_m", "gammadot_b_Y1", "R_outer_over_inner", "R_inner_over_outer", "phi_band",
                  "phi_beside_band", "phi_middle", "phi_jump", "Z_band", "sliding_fraction_band", "band_layering", "ell_d",
-                 "ell_d_window", "Y_b_measured", "Y_m_measured"):
+                 *(window_key(w) for w in WINDOW_SCAN), "Y_b_measured", "Y_m_measured"):
         mean, se = mean_se([r[name] for r in acc])
         row[name], row[name + "_se"] = mean, se
+    # the runs' own errors of the mean: a floor for a realization s.e. resting on 2-3 dof
+    for name in ("R_outer_over_inner", "ell_d"):
+        own_errors = [r[name + "_err"] for r in acc if math.isfinite(r[name + "_err"])]
+        row[name + "_own"] = math.sqrt(sum(e * e for e in own_errors)) / len(own_errors) if own_errors else math.nan
     # the runs' own errors beside the realization spread
     own = [r["gammadot_m_err"] for r in acc if math.isfinite(r["gammadot_m_err"])]
     row["gammadot_m_own_err"] = math.sqrt(sum(e * e for e in own)) / len(own) if own else math.nan
@@ -246,16 +252,18 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tupl
     out += ["", "Property 7 by PROTOCOL.md section 5 (on ln r; errors: the realization s.e. and Eq. 5's nu band "
             "in quadrature; the offset common to every Y_b by generalised least squares, the band's part of "
             "the errors shared):", ""] + property7(rows)
-    if rows_unsteady_back is not None and any(not r["accepted"] for r in runs):
-        out += ["", "Sensitivity, a diagnostic and not a verdict: the same rule with the runs kept out as not "
-                "steady put back:", ""] + property7(rows_unsteady_back)
     out += ["", "The tier check (section 0's amendment, group 2.6: (0.9, -0.5) at n_c = 50 against n_c = 20):", ""]
-    out += tier_check(rows)
-    out += ["", "Property 8 by PROTOCOL.md section 5 (R from the per-block edge slopes; errors: realization s.e.):", ""]
+    out += tier_check(rows, runs)
+    out += ["", "Property 8 by PROTOCOL.md section 5 (R from the per-block edge slopes; errors: realization s.e.; "
+            "in brackets, with the runs' own errors as a floor):", ""]
     out += property8(rows)
     out += ["", "Property 1 by PROTOCOL.md section 5 (ell of the sinh fit at Y_m = Y_b; errors: realization s.e., "
             "the model's band over mu_c's band in quadrature):", ""]
     out += property1(rows, mu_cs, nus, ell_of_y_cells)
+    if rows_unsteady_back is not None and any(not r["accepted"] for r in runs):
+        out += ["", "Sensitivity, a diagnostic and not a verdict: the same rules with the runs kept out as not "
+                "steady put back:", ""] + property7(rows_unsteady_back) + property8(rows_unsteady_back)
+        out += property1(rows_unsteady_back, mu_cs, nus, ell_of_y_cells)
     out += ["", "CPU time (each point runs on one core; its summary's `wall_time_s`, or its last session's "
             "rate times its steps where a resumed run under-reports: `cpu_time` in decisive.py):", "",
             "| group | points | core-hours | per point (s) |", "| --- | ---: | ---: | ---: |"]
@@ -328,33 +336,55 @@ def property7(rows: list[dict[str, Any]]) -> list[str]:
     return out
 
 
-def tier_check(rows: list[dict[str, Any]]) -> list[str]:
-    """PROTOCOL.md section 0's amendment (group 2.6): (0.9, -0.5) at n_c = 50 against the same
-    condition of 2.1 at n_c = 20; beyond 2 combined realization errors, every gammadot_m of section 2
-    is read with that systematic. Uses the accepted runs of each (2.6 has two seeds by design)."""
+def tier_check(rows: list[dict[str, Any]], runs: list[dict[str, Any]] | None = None) -> list[str]:
+    """PROTOCOL.md section 0's amendment (group 2.6): (0.9, -0.5) at n_c = 50 against "the same points
+    of 2.1" at n_c = 20; beyond 2 combined realization errors, every gammadot_m of section 2 is read
+    with that systematic. "The same points" is read two ways, both shown: 2.1's accepted seeds 1-2
+    (the tier check's seeds) and all its accepted seeds; and seed by seed."""
     def pick(group: str, n_c: float) -> dict[str, Any] | None:
         return next((r for r in rows if r["group"] == group and r["Y_b"] == 0.9 and r["Y_m"] == -0.5
                      and r["Delta"] == 5.0 and r["line_width"] == 1.0 and r["n_c"] == n_c), None)
     check, base = pick("tier_check", 50.0), pick("Yb_Ym", 20.0)
-    if check is None or base is None or check["accepted"] < 2 or base["accepted"] < 2:
-        have = check["accepted"] if check else 0
-        return [f"- **undecided**: {have} of 2 accepted n_c = 50 runs so far"]
-    out = []
-    for name, label in (("gammadot_m", "gammadot_m"), ("gammadot_b_Y1", "gammadot_b(Y = 1)")):
-        a, sa, b, sb = check[name], check[name + "_se"], base[name], base[name + "_se"]
+    if check is None:
+        return ["- **undecided**: no n_c = 50 run read yet"]
+    if base is None or check["accepted"] < 2 or base["accepted"] < 2:
+        return [f"- **undecided**: {check['accepted']} of 2 n_c = 50 runs accepted so far ({check['runs']} read)"]
+
+    def of_main(seeds: set[int] | None) -> list[dict[str, Any]]:
+        return [r for r in runs or [] if r["accepted"] and r["run"].startswith("Yb_Ym") and r["Y_b"] == 0.9
+                and r["Y_m"] == -0.5 and r["Delta"] == 5.0 and r["n_c"] == 20.0
+                and (seeds is None or int(r["seed"]) in seeds)]
+    out, z_all = [], math.nan
+    a, sa = check["gammadot_m"], check["gammadot_m_se"]
+    for label, members in (("seeds 1-2 (the tier check's)", of_main({1, 2})), ("all accepted seeds", of_main(None))):
+        b, sb = mean_se([r["gammadot_m"] for r in members])
+        if not (len(members) >= 2 and math.isfinite(sb)):
+            out.append(f"- gammadot_m against 2.1's {label}: fewer than 2 accepted runs")
+            continue
         z = (a - b) / math.hypot(sa, sb)
-        out.append(f"- {label}: n_c = 50 {a:.3g} ± {sa:.2g} ({check['accepted']} runs), n_c = 20 {b:.3g} ± {sb:.2g} "
-                   f"({base['accepted']} runs); n_c = 50 / n_c = 20 = {a / b:.3g}; difference {z:+.1f} combined "
-                   "realization errors")
-    a, sa, b, sb = check["gammadot_m"], check["gammadot_m_se"], base["gammadot_m"], base["gammadot_m_se"]
-    z = (a - b) / math.hypot(sa, sb)
-    if abs(z) > 2:
-        shift = math.log(abs(a) / abs(b))
-        out.append(f"- **the tiers differ (beyond 2 combined realization errors)**: every gammadot_m of section 2 is read "
-                   f"with a systematic of {shift:+.2f} in ln |gammadot_m| (property 7's ln r offsets move by {-shift:+.2f})")
-    else:
-        out.append("- **the tiers agree within 2 combined realization errors**: the check sees no systematic from "
-                   "n_c = 20 (with two n_c = 50 seeds its power is low: their s.e. rests on two values)")
+        z_all = z
+        out.append(f"- gammadot_m: n_c = 50 {a:.3g} ± {sa:.2g} ({check['accepted']} runs) against n_c = 20, {label}, "
+                   f"{b:.3g} ± {sb:.2g} ({len(members)} runs): ratio {a / b:.3g}, {z:+.1f} combined realization errors")
+    pairs = {int(r["seed"]): r["gammadot_m"] for r in of_main({1, 2})}
+    for r in (r for r in runs or [] if r["accepted"] and r["run"].startswith("tier_check")):
+        if int(r["seed"]) in pairs:
+            out.append(f"- seed {r['seed']}: n_c = 50 / n_c = 20 = {r['gammadot_m'] / pairs[int(r['seed'])]:.3g} "
+                       "(the same seed)")
+    gb, gb_se, bb, bb_se = check["gammadot_b_Y1"], check["gammadot_b_Y1_se"], base["gammadot_b_Y1"], base["gammadot_b_Y1_se"]
+    out.append(f"- gammadot_b(Y = 1): n_c = 50 {gb:.3g} ± {gb_se:.2g}, n_c = 20 {bb:.3g} ± {bb_se:.2g} "
+               f"({(gb - bb) / math.hypot(gb_se, bb_se):+.1f} combined errors)")
+    # the verdict on all of 2.1's accepted seeds (the larger sample; both readings are shown above)
+    z = z_all
+    caveat = ("an s.e. from two runs: under no difference |z| > 2 happens in roughly a quarter of draws, "
+              "not 5 %, and a real 1.7x can hide in it")
+    if math.isfinite(z) and abs(z) > 2:
+        shift = math.log(abs(a) / abs(base["gammadot_m"]))
+        out.append(f"- **the tiers differ (beyond 2 combined realization errors, all accepted seeds)**: every gammadot_m of "
+                   f"section 2 is read with a systematic of {shift:+.2f} in ln |gammadot_m| (property 7's ln r offsets "
+                   f"move by {-shift:+.2f}); {caveat}")
+    elif math.isfinite(z):
+        out.append(f"- **the tiers agree within 2 combined realization errors (all accepted seeds)**: no systematic "
+                   f"from n_c = 20 that this check can see; {caveat}")
     return out
 
 

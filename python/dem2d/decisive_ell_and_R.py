@@ -54,8 +54,27 @@ def exponent(y: list[float], ell: list[float], ell_se: list[float]) -> tuple[flo
 
 
 # Section 3's diagnostic window for ell: the sinh fit over |z| <= 13 d besides the estimator's
-# |z| <= H_b + H_m - 1 (the earlier campaigns saw ell(0.90) rise from 6.5 to 8.0 d as it narrowed)
+# |z| <= H_b + H_m - 1 (the earlier campaigns saw ell(0.90) rise from 6.5 to 8.0 d as it narrowed).
+# The scan around it was added after the data (a referee's reading), as a diagnostic: every window
+# lies where Y is uniform (the wall layers start at |z| = 21.5 d)
 DIAGNOSTIC_WINDOW = 13.0
+WINDOW_SCAN = (10.0, DIAGNOSTIC_WINDOW, 16.5, 18.5)
+
+
+def window_key(window: float) -> str:
+    """The run and condition key of ell over |z| <= window."""
+    return f"ell_d_w{window:g}"
+
+
+def sinh_slope_ratio(ell: float, h_m: float = 2.5, line_width: float = 1.0) -> float:
+    """R_edge's value for u ~ sinh(z / ell) (no band): the least-squares slope over section 3's
+    outer window [H_m + w/2, H_m + w/2 + 2 d] over that of the core |z| < H_m - w/2. A sinh's
+    slope grows away from its centre, so R > 1 without any band."""
+    def slope(a: float, b: float) -> float:
+        z = np.linspace(a, b, 801)
+        return float(np.polyfit(z, np.sinh(z / ell), 1)[0])
+    inner = h_m - line_width / 2
+    return slope(h_m + line_width / 2, h_m + line_width / 2 + 2.0) / slope(-inner, inner)
 
 
 def sinh_fit_ell(z: Any, u: Any, u_err: Any, window: float) -> float:
@@ -118,12 +137,25 @@ def property1(rows: list[dict[str, Any]], mu_cs: tuple[float, ...], nus: tuple[f
         out.append(f"- exponent over Y_b = {over}: n = {n:.3f} ± {n_err:.3f} "
                    f"(realizations) ± {systematic:.3f} (mu_c's band), {quality}; 1/2 is {(n - 0.5) / total:+.1f} "
                    f"combined errors away: **{verdict}**")
-    if all(math.isfinite(r.get("ell_d_window_se", math.nan)) for r in cells):
-        n13, n13_err, _ = exponent([settled_y(r, mu_cs[1]) for r in cells], [r["ell_d_window"] for r in cells],
-                                   [r["ell_d_window_se"] for r in cells])
-        values = ", ".join(f"{r['ell_d_window']:.2f} ± {r['ell_d_window_se']:.2f}" for r in cells)
-        out.append(f"- diagnostic, the sinh fit over |z| <= {DIAGNOSTIC_WINDOW:g} d: ell = {values} d, "
-                   f"n = {n13:.3f} ± {n13_err:.3f} (not a verdict: section 3's estimator is the wide window)")
+    if len(cells) >= 2:
+        floors = [max(r["ell_d_se"], r.get("ell_d_own", 0.0)) for r in cells]
+        n_f, n_f_err, _ = exponent([settled_y(r, mu_cs[1]) for r in cells], [r["ell_d"] for r in cells], floors)
+        out.append(f"- with the runs' own errors as a floor under each realization s.e. (a diagnostic: the s.e. "
+                   f"rests on 2-3 dof): n = {n_f:.3f} ± {n_f_err:.3f}, {(n_f - 0.5) / n_f_err:+.1f} errors from 1/2")
+        out.append(f"- the model comparison above carries mu_c's band alone (section 1); nu's own fit error "
+                   f"(± 0.76, about 8 % in ell) is not in it. The exponent does not depend on nu.")
+        scan = []
+        for w in WINDOW_SCAN:
+            key = window_key(w)
+            if all(math.isfinite(r.get(key + "_se", math.nan)) for r in cells):
+                n_w, n_w_err, _ = exponent([settled_y(r, mu_cs[1]) for r in cells], [r[key] for r in cells],
+                                           [r[key + "_se"] for r in cells])
+                ells = ", ".join(f"{r[key]:.2f}" for r in cells)
+                scan.append(f"|z| <= {w:g} d: ell = {ells} d, n = {n_w:.3f} ± {n_w_err:.3f}")
+        if scan:
+            out.append("- diagnostic, the same sinh fit over narrower windows (13 d is section 3's; the others were added "
+                       "after the data; all lie where Y is uniform): " + "; ".join(scan) + ". ell and n depend on the "
+                       "window: the profile is not one sinh across the uniform bulk")
     points = [EllPoint(f"decisive {r['Y_b']:g}", 0.4, r["Y_b_measured"] * r["mu_c_run"], r["ell_d"], r["ell_d_se"])
               for r in cells] + [c for c in ell_of_y_cells or [] if c.friction == 0.4]
     fit = fit_ell_divergence(points)
@@ -134,34 +166,45 @@ def property1(rows: list[dict[str, Any]], mu_cs: tuple[float, ...], nus: tuple[f
         out.append(f"- mu_ell (ell = A (mu_ell - x)^(-n) free, x = tau/P_b; {fit['cells']} cells: these conditions and "
                    f"`ell_of_Y`'s f = 0.4 cells) = {fit['mu_ell']:.4f} ± {fit['mu_ell_err']:.4f}{where}, "
                    f"n = {fit['n']:.2f} ± {fit['n_err']:.2f}, chi2/dof {fit['chi2_per_dof']:.2g}; "
-                   f"mu_c(a) = {mu_cs[1]} (a comparison, not the convention)")
+                   f"mu_c(a) = {mu_cs[1]} (a comparison, not the convention). It mixes realization errors with "
+                   f"single-run ones and fit windows of 20.5 and 21.5 d; its n differs from the exponent above, and "
+                   f"chi2/dof > 1: the two datasets are not on one law")
     return out
 
 
 def property8(rows: list[dict[str, Any]]) -> list[str]:
-    """Lines of text: R in both conventions per decided condition of section 2.1, section 5's tests,
-    and the phi jump at the band's edge (phi_band - phi_beside_band, a diagnostic)."""
+    """Lines of text: R in both conventions per decided condition of section 2.1, section 5's tests
+    on the realization s.e. and (in brackets, a diagnostic) with the runs' own errors of the mean as a
+    floor, the controls against a sinh profile's own R, and the phi jump at the band's edge."""
     out = []
     for r in sorted(main_series(rows), key=lambda r: (r["Y_m"] == r["Y_b"], r["Y_m"], r["Y_b"])):
         R, se = r["R_outer_over_inner"], r["R_outer_over_inner_se"]
         if not (math.isfinite(R) and math.isfinite(se) and se > 0):
             continue
+        floor = max(se, r.get("R_outer_over_inner_own", math.nan)) if math.isfinite(r.get("R_outer_over_inner_own", math.nan)) else se
         fluidity = r["Y_b_measured"] / abs(r["Y_m_measured"])
         jump = f"phi_band - phi_beside = {r['phi_jump']:+.4f} ± {r['phi_jump_se']:.4f}"
-        head = (f"- Y_b = {r['Y_b']:g}, Y_m = {r['Y_m']:g}: R (outer/inner) = {R:.3g} ± {se:.2g}, "
+        head = (f"- Y_b = {r['Y_b']:g}, Y_m = {r['Y_m']:g}: R (outer/inner) = {R:.3g} ± {se:.2g} [own {floor:.2g}], "
                 f"paper's inner/outer {r['R_inner_over_outer']:.3g} ± {r['R_inner_over_outer_se']:.2g}; {jump}")
         if r["Y_m"] == r["Y_b"]:
-            out.append(f"{head}. A control (R = 1 by construction): the estimator's offset here is "
-                       f"{R - 1:+.3f} ({(R - 1) / se:+.1f} s.e.)")
+            sinh = [sinh_slope_ratio(r[k]) for k in ("ell_d", window_key(DIAGNOSTIC_WINDOW)) if math.isfinite(r.get(k, math.nan))]
+            expect = (f"; a sinh profile with this condition's ell (wide window, then 13 d) gives "
+                      f"{' and '.join(f'{v:.3g}' for v in sinh)} over these windows ({(R - sinh[0]) / se:+.1f} s.e. "
+                      "from the first)") if sinh else ""
+            out.append(f"{head}. A control (no band contrast): R = 1 {'holds' if abs(R - 1) <= 2 * se else 'fails'} "
+                       f"({(R - 1) / se:+.1f} s.e.){expect}")
             continue
-        tests = [f"R = 1 {'reproduced' if abs(R - 1) <= 2 * se else 'not reproduced'} ({(R - 1) / se:+.1f} s.e.)",
-                 f"the fluidity theory's Y_b/|Y_m| = {fluidity:.2f} "
-                 f"{'reproduced' if abs(R - fluidity) <= 2 * se else 'not reproduced'} ({(R - fluidity) / se:+.1f} s.e.)"]
+
+        def test(target: float, name: str) -> str:
+            ok, ok_floor = abs(R - target) <= 2 * se, abs(R - target) <= 2 * floor
+            fragile = "" if ok == ok_floor else ", fragile: not so with the own-error floor"
+            return (f"{name} {'reproduced' if ok else 'not reproduced'} ({(R - target) / se:+.1f} s.e. "
+                    f"[{(R - target) / floor:+.1f}]{fragile})")
+        tests = [test(1.0, "R = 1"), test(fluidity, f"the fluidity theory's Y_b/|Y_m| = {fluidity:.2f}")]
         if r["Y_m"] > 0:
             tests.append(f"R > 1 {'established' if R - 1 > 2 * se else 'not established'}")
         out.append(f"{head}: **{'; '.join(tests)}**")
     return out or ["- **undecided**: no condition of section 2.1 decided yet"]
-
 
 def plot(rows: list[dict[str, Any]], path: str, mu_cs: tuple[float, ...], nus: tuple[float, ...]) -> str:
     """Two panels: ell against 1 - Y_b (log-log) with the calibrated law's band; R (outer/inner)
@@ -173,13 +216,26 @@ def plot(rows: list[dict[str, Any]], path: str, mu_cs: tuple[float, ...], nus: t
     cells = sorted((r for r in main if r["Y_m"] == r["Y_b"] and math.isfinite(r["ell_d"])), key=lambda r: r["Y_b"])
     if cells:
         grid = np.linspace(0.03, 0.25, 50)
-        laws = [[models.ell_of(nu, 1 - g * mu_cs[1] / m) for g in grid] for nu, m in zip(nus, mu_cs)]
+        # each end of the band: Y (settled, 1 - g) re-expressed with its own mu_c
+        laws = [[models.ell_of(nu, (1 - g) * mu_cs[1] / m) for g in grid] for nu, m in zip(nus, mu_cs)]
         left.fill_between(grid, np.min(laws, axis=0), np.max(laws, axis=0), color="C0", alpha=0.2)
         left.plot(grid, laws[1], "-", color="C0", label="sqrt(nu / (1 - Y)), calibrated (mu_c's band)")
         for r in cells:
             one_minus_y = 1 - settled_y(r, mu_cs[1])
             se = r["ell_d_se"] if math.isfinite(r["ell_d_se"]) else 0.0
-            left.errorbar(one_minus_y, r["ell_d"], se, fmt="o", color="C1", mfc="C1" if r["decided"] else "none")
+            left.errorbar(one_minus_y, r["ell_d"], se, fmt="o", color="C1", mfc="C1" if r["decided"] else "none",
+                          label="sinh fit, |z| <= 20.5 d (the estimator)" if r is cells[0] else None)
+            narrow = r.get(window_key(DIAGNOSTIC_WINDOW), math.nan)
+            if math.isfinite(narrow):
+                left.plot(one_minus_y, narrow, "s", color="C2", mfc="none",
+                          label=f"|z| <= {DIAGNOSTIC_WINDOW:g} d (diagnostic)" if r is cells[0] else None)
+        decided = [r for r in cells if r["decided"]]
+        if len(decided) >= 2:
+            n, _, _ = exponent([settled_y(r, mu_cs[1]) for r in decided], [r["ell_d"] for r in decided],
+                               [r["ell_d_se"] for r in decided])
+            u = np.array([1 - settled_y(r, mu_cs[1]) for r in decided])
+            amplitude = float(np.exp(np.mean(np.log([r["ell_d"] for r in decided]) + n * np.log(u))))
+            left.plot(grid, amplitude * grid ** -n, "--", color="C1", lw=1, label=f"power law fitted, n = {n:.2f}")
     left.set(xscale="log", yscale="log", xlabel="1 - Y_b (Y re-expressed with the settled mu_c)", ylabel="ell (d)",
              title="Property 1: ell at Y_m = Y_b (open: undecided)")
     left.legend(fontsize=8)
@@ -194,6 +250,9 @@ def plot(rows: list[dict[str, Any]], path: str, mu_cs: tuple[float, ...], nus: t
             if r["Y_m"] != r["Y_b"]:
                 right.plot(r["Y_b"] + 0.003 * (k - 1), r["Y_b_measured"] / abs(r["Y_m_measured"]), "_", ms=14,
                            color=f"C{k}")
+            elif math.isfinite(r["ell_d"]):  # a control: what a sinh profile gives over the two windows
+                right.plot(r["Y_b"] + 0.003 * (k - 1), sinh_slope_ratio(r["ell_d"]), "*", ms=9, color=f"C{k}",
+                           label="control: a sinh profile's R (its ell)" if n == 0 else None)
     right.axhline(1.0, color="0.4", lw=1, label="R = 1 (gradient expansion)")
     right.plot([], [], "_", ms=14, color="0.2", label="Y_b / |Y_m| (fluidity theory), per condition")
     right.set(xlabel="Y_b (set point)", ylabel="R = |gammadot| outside / inside the band edge",

@@ -56,7 +56,9 @@ def rows_of(rates: list[float]) -> dict[str, object]:
         c.runs.append({"accepted": True, "gammadot_m": g, "gammadot_m_err": 1e-5, "gammadot_b_Y1": 0.03,
                        "R_outer_over_inner": 1.0, "R_inner_over_outer": 1.0, "phi_band": 0.83,
                        "phi_beside_band": 0.82, "phi_jump": 0.01, "phi_middle": 0.82, "Z_band": 3.5, "sliding_fraction_band": 0.1,
-                       "band_layering": 0.1, "ell_d": math.nan, "ell_d_window": math.nan, "Y_b_measured": 0.9, "Y_m_measured": -0.5,
+                       "band_layering": 0.1, "ell_d": math.nan, "ell_d_err": math.nan,
+                       "R_outer_over_inner_err": 0.1, **{decisive.window_key(w): math.nan for w in decisive.WINDOW_SCAN},
+                       "Y_b_measured": 0.9, "Y_m_measured": -0.5,
                        "mu_c_run": 0.2627})
     return condition_row(c, 19.0, 2.5)
 
@@ -172,15 +174,26 @@ def test_a_run_kept_out_as_not_steady_says_which_test_failed() -> None:
 
 
 def tier_row(group: str, n_c: float, rate: float, se: float, accepted: int = 3) -> dict[str, object]:
-    return {"group": group, "Y_b": 0.9, "Y_m": -0.5, "Delta": 5.0, "line_width": 1.0, "n_c": n_c, "accepted": accepted,
+    return {"group": group, "Y_b": 0.9, "Y_m": -0.5, "Delta": 5.0, "line_width": 1.0, "n_c": n_c, "accepted": accepted, "runs": accepted,
             "gammadot_m": rate, "gammadot_m_se": se, "gammadot_b_Y1": 0.031, "gammadot_b_Y1_se": 0.0005}
 
 
+def tier_runs(rates: dict[int, float], group: str, n_c: float) -> list[dict[str, object]]:
+    return [{"run": f"{group}/seed{seed}", "seed": seed, "accepted": True, "Y_b": 0.9, "Y_m": -0.5, "Delta": 5.0,
+             "n_c": n_c, "gammadot_m": rate} for seed, rate in rates.items()]
+
+
 def test_tier_check_reads_a_systematic_only_beyond_two_combined_errors() -> None:
-    same = decisive.tier_check([tier_row("tier_check", 50.0, -2.4e-4, 2e-5, 2), tier_row("Yb_Ym", 20.0, -2.2e-4, 2e-5)])
-    assert "tiers agree" in same[-1]
-    # 1.7x faster at n_c = 50, 5 combined errors: ln 1.7 = 0.53 moves every gammadot_m
-    apart = decisive.tier_check([tier_row("tier_check", 50.0, -3.74e-4, 2e-5, 2), tier_row("Yb_Ym", 20.0, -2.2e-4, 2e-5)])
+    base = tier_runs({1: -2.0e-4, 2: -2.4e-4, 4: -2.2e-4}, "Yb_Ym_s12", 20.0)
+    rows = [tier_row("tier_check", 50.0, -2.4e-4, 2e-5, 2), tier_row("Yb_Ym", 20.0, -2.2e-4, 1.15e-5)]
+    same = decisive.tier_check(rows, base + tier_runs({1: -2.2e-4, 2: -2.6e-4}, "tier_check", 50.0))
+    assert "tiers agree" in same[-1] and "a quarter of draws" in same[-1]
+    assert any("seeds 1-2 (the tier check's)" in line for line in same)
+    assert any(line.startswith("- seed 1: n_c = 50 / n_c = 20 = 1.1") for line in same)
+    # 1.7x faster at n_c = 50, far beyond the errors: ln 1.7 = 0.53 moves every gammadot_m
+    rows = [tier_row("tier_check", 50.0, -3.74e-4, 2e-5, 2), tier_row("Yb_Ym", 20.0, -2.2e-4, 1.15e-5)]
+    apart = decisive.tier_check(rows, base)
     assert "tiers differ" in apart[-1] and "+0.53 in ln" in apart[-1] and "move by -0.53" in apart[-1]
-    waiting = decisive.tier_check([tier_row("tier_check", 50.0, -3e-4, math.nan, 1), tier_row("Yb_Ym", 20.0, -2.2e-4, 2e-5)])
-    assert waiting == ["- **undecided**: 1 of 2 accepted n_c = 50 runs so far"]
+    waiting = decisive.tier_check([tier_row("tier_check", 50.0, -3e-4, math.nan, 1), rows[1]], base)
+    assert waiting[0].startswith("- **undecided**: 1 of 2 n_c = 50 runs accepted so far")
+    assert decisive.tier_check([rows[1]], base) == ["- **undecided**: no n_c = 50 run read yet"]

@@ -63,7 +63,20 @@ def test_property8_tests_both_theories_and_treats_y_m_equal_y_b_as_a_control() -
     line = next(line for line in property8(rows) if "Y_m = 0.6" in line)
     assert "R > 1 established" in line
     line = next(line for line in property8(rows) if "Y_m = 0.95" in line)
-    assert "control" in line and "+6.0 s.e." in line and "reproduced" not in line
+    assert "control" in line and "R = 1 fails (+6.0 s.e.)" in line and "reproduced" not in line
+    # with its ell, a control is compared with a sinh profile's own R over the two windows
+    rows[3]["ell_d"] = 8.07
+    line = next(line for line in property8(rows) if "Y_m = 0.95" in line)
+    assert "a sinh profile with this condition's ell" in line and "gives 1.12" in line
+
+
+def test_a_sinh_profiles_edge_slopes_differ_by_the_referees_numbers() -> None:
+    from dem2d.decisive_ell_and_R import sinh_slope_ratio
+
+    # least-squares slopes of sinh(z / ell) over [3, 5] d and |z| < 2 d (section 3's windows at H_m = 2.5)
+    assert sinh_slope_ratio(5.07) == pytest.approx(1.312, abs=2e-3)
+    assert sinh_slope_ratio(8.07) == pytest.approx(1.120, abs=2e-3)
+    assert sinh_slope_ratio(1e6) == pytest.approx(1.0, abs=1e-6)  # a straight line: no offset
 
 
 def test_property8_skips_undecided_conditions() -> None:
