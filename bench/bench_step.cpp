@@ -7,6 +7,8 @@
 //                                     walls, body forces and the yield controller; no profile samples
 //   BM_pairs/<kernel>/<N>             the contact kernel alone over the whole pair list
 //   BM_rebuild/<N>                    neighbour-list rebuild (Morton sort, cell search, colouring, history)
+//   BM_rebuild/<N>/threads:<t>        the same with its pieces as taskloops over a team of t (t > 1), as
+//                                     the engine's rebuild stage runs them
 //   BM_stages/<scene>                 one thread, the fastest kernel: each stage of the step per scene
 //                                     (what a scene pays for the physics it uses)
 // Counters: ns_per_particle_step, contacts_per_s, bytes_per_grain.
@@ -256,14 +258,27 @@ void pairsBenchmark(benchmark::State& state, const ContactKernel* kernel, std::s
         static_cast<double>(diag.contacts) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void rebuildBenchmark(benchmark::State& state, std::size_t n) {
+void rebuildBenchmark(benchmark::State& state, std::size_t n, int threads) {
     const bench::Packing& packing = bench::packings().get(n, Friction::Coulomb);
     ParticleStore store = packing.store;
     NeighborList list(0.3);
     list.rebuild(store, packing.box);
-    for (auto _ : state) list.rebuild(store, packing.box);
+    if (threads == 1) {
+        for (auto _ : state) list.rebuild(store, packing.box);
+    } else {
+        // one team for all iterations; each piece a task of the taskloop, as in Simulation::stageRebuild
+        const ForEachPiece taskloop = [](std::size_t count, const std::function<void(std::size_t)>& body) {
+#pragma omp taskloop default(shared) grainsize(1)
+            for (long k = 0; k < static_cast<long>(count); ++k) body(static_cast<std::size_t>(k));
+        };
+        omp_set_num_threads(threads);
+#pragma omp parallel
+#pragma omp single
+        for (auto _ : state) list.rebuild(store, packing.box, taskloop);
+    }
     state.counters["ns_per_grain"] = benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()) * 1e-9,
                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["threads"] = threads;
 }
 
 std::vector<std::size_t> parseList(int& argc, char** argv, const char* flag, std::vector<std::size_t> fallback) {
@@ -362,8 +377,13 @@ int main(int argc, char** argv) {
         withSpread(benchmark::RegisterBenchmark(fmt::format("BM_step_overhead/threads:{}", t).c_str(),
                                                 [t](benchmark::State& s) { overheadBenchmark(s, static_cast<int>(t)); }));
     for (const std::size_t n : sizes)
-        withSpread(benchmark::RegisterBenchmark(fmt::format("BM_rebuild/{}", n).c_str(),
-                                                [n](benchmark::State& s) { rebuildBenchmark(s, n); }));
+        for (const std::size_t t : threads) {
+            // the one-thread name stays BM_rebuild/<N>: the dashboard's history is under it
+            const std::string name = t == 1 ? fmt::format("BM_rebuild/{}", n) : fmt::format("BM_rebuild/{}/threads:{}", n, t);
+            withSpread(benchmark::RegisterBenchmark(name.c_str(), [n, t](benchmark::State& s) {
+                rebuildBenchmark(s, n, static_cast<int>(t));
+            }));
+        }
 
     for (const auto& [name, scene] : {std::pair{"packing_at_rest", StageScene::PackingAtRest},
                                       std::pair{"lees_edwards_frictionless", StageScene::LeesEdwardsFrictionless},

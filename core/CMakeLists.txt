@@ -1,5 +1,6 @@
 # core: grain store, cells, neighbour and contact lists, integrator, parameters. No scene, SIMD or threads.
 add_library(dem2d_core STATIC
+  for_each_piece.cpp
   particle_store.cpp
   cell_grid.cpp
   neighbor_list.cpp

@@ -61,25 +61,30 @@ std::uint32_t CellGrid::cellRankOf(double x, double z) const {
 }
 
 void CellGrid::sortByCell(const ParticleStore& store, std::vector<std::uint32_t>& order,
-                          std::vector<std::uint32_t>& cellStart) const {
-    // key (cell rank, stable id): the order depends only on positions and ids,
-    // never on the order the grains were in before
+                          std::vector<std::uint32_t>& cellStart, const ForEachPiece& forEach) const {
+    // key (cell rank, stable id): the order depends only on positions and ids, never on the order
+    // the grains were in before. A counting sort by rank (O(n), where a comparison sort of the keys
+    // cost n log n indirect loads), then each cell's few grains by id
+    constexpr std::size_t c_grainsPerPiece = 8192, c_cellsPerPiece = 4096;
     const std::size_t n = store.size();
-    std::vector<std::uint64_t> keys(n);
-    cellStart.assign(cellCount() + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t rank = cellRankOf(store.x[i], store.z[i]);
-        keys[i] = (static_cast<std::uint64_t>(rank) << 32) | static_cast<std::uint64_t>(i);
-        ++cellStart[rank + 1];
-    }
-    std::sort(keys.begin(), keys.end(), [&](std::uint64_t a, std::uint64_t b) {
-        const std::uint32_t rankA = static_cast<std::uint32_t>(a >> 32), rankB = static_cast<std::uint32_t>(b >> 32);
-        if (rankA != rankB) return rankA < rankB;
-        return store.id[a & 0xffffffffu] < store.id[b & 0xffffffffu];
+    std::vector<std::uint32_t> rank(n);
+    forEach((n + c_grainsPerPiece - 1) / c_grainsPerPiece, [&](std::size_t piece) {
+        const std::size_t end = std::min(n, (piece + 1) * c_grainsPerPiece);
+        for (std::size_t i = piece * c_grainsPerPiece; i < end; ++i) rank[i] = cellRankOf(store.x[i], store.z[i]);
     });
+    cellStart.assign(cellCount() + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++cellStart[rank[i] + 1];
     std::partial_sum(cellStart.begin(), cellStart.end(), cellStart.begin());
     order.resize(n);
-    for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(keys[k] & 0xffffffffu);
+    std::vector<std::uint32_t> next(cellStart.begin(), cellStart.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order[next[rank[i]]++] = static_cast<std::uint32_t>(i);
+    const std::size_t cells = cellCount();
+    forEach((cells + c_cellsPerPiece - 1) / c_cellsPerPiece, [&](std::size_t piece) {
+        const std::size_t end = std::min(cells, (piece + 1) * c_cellsPerPiece);
+        for (std::size_t c = piece * c_cellsPerPiece; c < end; ++c)
+            std::sort(order.begin() + cellStart[c], order.begin() + cellStart[c + 1],
+                      [&](std::uint32_t a, std::uint32_t b) { return store.id[a] < store.id[b]; });
+    });
 }
 
 void CellGrid::neighbourCells(std::uint32_t rank, std::vector<std::uint32_t>& out) const {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "for_each_piece.hpp"
 #include "particle_store.hpp"
 #include "periodic_box.hpp"
 
@@ -23,9 +24,10 @@ public:
     std::uint32_t cellRankOf(double x, double z) const;
 
     // Order of grains sorted by cell rank, then by stable id within a cell, and
-    // the start of each cell's range in that order (cellCount + 1 entries).
+    // the start of each cell's range in that order (cellCount + 1 entries). The binning and the
+    // sorts within cells run as pieces; the order is the same however they run.
     void sortByCell(const ParticleStore& store, std::vector<std::uint32_t>& order,
-                    std::vector<std::uint32_t>& cellStart) const;
+                    std::vector<std::uint32_t>& cellStart, const ForEachPiece& forEach = inOrder) const;
 
     // The distinct cells (by rank) adjacent to the cell of rank r, itself included,
     // with periodic wrap; fewer than 9 on small or non-periodic grids. Across a

@@ -29,10 +29,6 @@ std::size_t piecesOf(std::size_t items, std::size_t perPiece) { return (items + 
 
 }  // namespace
 
-void inOrder(std::size_t count, const std::function<void(std::size_t)>& body) {
-    for (std::size_t k = 0; k < count; ++k) body(k);
-}
-
 namespace {
 
 // starts[0] = 0, non-decreasing, starts.back() = end; empty only where end is 0 and empty is allowed
@@ -188,8 +184,8 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box, const F
 
     const CellGrid grid(box, cutoff, zMin, zMax);
     std::vector<std::uint32_t> order, cellStart;
-    grid.sortByCell(store, order, cellStart);
-    store.permute(order);
+    grid.sortByCell(store, order, cellStart, forEach);
+    store.permute(order, forEach);
 
     // the cell search, a piece per run of cell ranks, each into its own part; the parts joined in
     // rank order are the list a single pass over the ranks would make

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "aligned_allocator.hpp"
+#include "for_each_piece.hpp"
 #include "particle_store.hpp"
 #include "periodic_box.hpp"
 
@@ -43,12 +44,6 @@ struct ContactRecord {
     std::uint32_t idLow, idHigh;
     double xi;
 };
-
-// Runs body(0), ..., body(count - 1): pieces of work that touch disjoint data, so that they may run
-// in any order or at once. How is the caller's business (the engine passes a taskloop); core knows
-// no thread. The default runs them in order.
-using ForEachPiece = std::function<void(std::size_t count, const std::function<void(std::size_t)>& body)>;
-void inOrder(std::size_t count, const std::function<void(std::size_t)>& body);
 
 class NeighborList {
 public:

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 namespace dem2d {
 
@@ -62,13 +63,16 @@ std::size_t ParticleStore::add(const GrainState& grain) {
     return i;
 }
 
-void ParticleStore::permute(std::span<const std::uint32_t> order) {
+void ParticleStore::permute(std::span<const std::uint32_t> order, const ForEachPiece& forEach) {
     if (order.size() != size_) throw std::invalid_argument("permutation size differs from grain count");
-    for (auto* a : {&x, &z, &vx, &vz, &fx, &fz, &radius, &invMass}) permuteArray(*a, order, size_);
-    if (rotation_)
-        for (auto* a : {&omega, &torque, &invInertia}) permuteArray(*a, order, size_);
-    permuteArray(id, order, size_);
-    permuteArray(kind, order, size_);
+    std::vector<AlignedVector<double>*> reals{&x, &z, &vx, &vz, &fx, &fz, &radius, &invMass};
+    if (rotation_) reals.insert(reals.end(), {&omega, &torque, &invInertia});
+    // one piece per array, the ids and kinds the last two
+    forEach(reals.size() + 2, [&](std::size_t piece) {
+        if (piece < reals.size()) permuteArray(*reals[piece], order, size_);
+        else if (piece == reals.size()) permuteArray(id, order, size_);
+        else permuteArray(kind, order, size_);
+    });
     for (std::size_t k = 0; k < size_; ++k) indexOfId_[id[k]] = static_cast<std::uint32_t>(k);
 }
 

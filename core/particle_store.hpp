@@ -6,6 +6,7 @@
 #include <span>
 
 #include "aligned_allocator.hpp"
+#include "for_each_piece.hpp"
 
 namespace dem2d {
 
@@ -57,8 +58,8 @@ struct ParticleStore {
     // omega is dropped without rotation.
     std::size_t add(const GrainState& grain);
 
-    // Reorders so that new index k holds the grain that was at order[k].
-    void permute(std::span<const std::uint32_t> order);
+    // Reorders so that new index k holds the grain that was at order[k]; each array is a piece.
+    void permute(std::span<const std::uint32_t> order, const ForEachPiece& forEach = inOrder);
 
     // State of the grain at index i (omega = 0 without rotation).
     GrainState grain(std::size_t i) const;

@@ -2,6 +2,8 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <numeric>
+#include <random>
 #include <set>
 
 #include "core/cell_grid.hpp"
@@ -198,6 +200,62 @@ TEST_SUITE("unit") {
             previous = rank;
         }
         CHECK(reordered);
+    }
+
+    TEST_CASE("the counting sort by cell equals sorting by cell rank then id however its pieces run") {
+        // 20000 grains at random places (a sort needs no overlap check) over 96 x 96 cells: three
+        // pieces of the binning (8192 grains each) and three of the sorts within cells (4096 cells),
+        // about two grains per cell; ids scrambled against indices
+        const PeriodicBox box{240, 240, true};
+        ParticleStore store;
+        Random random(11);
+        for (int k = 0; k < 20000; ++k) {
+            GrainState g;
+            g.radius = 0.5;
+            g.x = random.uniform(0, box.lx);
+            g.z = random.uniform(0, box.lz);
+            g.omega = random.uniform(-1, 1);
+            store.add(g);
+        }
+        std::vector<std::uint32_t> shuffle(store.size());
+        std::iota(shuffle.begin(), shuffle.end(), 0u);
+        std::mt19937 rng(5);
+        std::shuffle(shuffle.begin(), shuffle.end(), rng);
+        store.permute(shuffle);
+        const CellGrid grid(box, 2.5, 0, 240);
+        REQUIRE(grid.cellCount() > 2 * 4096);
+        std::vector<std::uint32_t> expected(store.size());
+        std::iota(expected.begin(), expected.end(), 0u);
+        std::sort(expected.begin(), expected.end(), [&](std::uint32_t a, std::uint32_t b) {
+            const auto ra = grid.cellRankOf(store.x[a], store.z[a]), rb = grid.cellRankOf(store.x[b], store.z[b]);
+            return ra != rb ? ra < rb : store.id[a] < store.id[b];
+        });
+        auto backwards = [](std::size_t count, const std::function<void(std::size_t)>& body) {
+            for (std::size_t k = count; k-- > 0;) body(k);
+        };
+        for (const ForEachPiece& forEach : {ForEachPiece(inOrder), ForEachPiece(backwards)}) {
+            std::vector<std::uint32_t> order, cellStart;
+            grid.sortByCell(store, order, cellStart, forEach);
+            CHECK(order == expected);
+            REQUIRE(cellStart.size() == grid.cellCount() + 1);
+            CHECK(cellStart.back() == store.size());
+            std::size_t outsideTheirCell = 0;
+            for (std::size_t k = 0; k < order.size(); ++k) {
+                const auto rank = grid.cellRankOf(store.x[order[k]], store.z[order[k]]);
+                outsideTheirCell += !(cellStart[rank] <= k && k < cellStart[rank + 1]);
+            }
+            CHECK(outsideTheirCell == 0);
+        }
+        // the arrays permuted piece by piece, in any order, equal the permutation done in order
+        ParticleStore a = store, b = store;
+        a.permute(expected);
+        b.permute(expected, backwards);
+        CHECK(std::equal(a.x.begin(), a.x.end(), b.x.begin()));
+        CHECK(std::equal(a.omega.begin(), a.omega.end(), b.omega.begin()));
+        CHECK(std::equal(a.id.begin(), a.id.end(), b.id.begin()));
+        std::size_t misindexed = 0;
+        for (std::size_t k = 0; k < a.size(); ++k) misindexed += b.indexOfId(b.id[k]) != k;
+        CHECK(misindexed == 0);
     }
 
     TEST_CASE("store arrays are 64-byte aligned and padded to the widest SIMD width") {

@@ -1,0 +1,15 @@
+// How independent pieces of core's work run: the caller decides, core knows no thread.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+
+namespace dem2d {
+
+// Runs body(0), ..., body(count - 1): pieces of work that touch disjoint data, so that they may run
+// in any order or at once. How is the caller's business (the engine passes a taskloop); core knows
+// no thread. The default runs them in order.
+using ForEachPiece = std::function<void(std::size_t count, const std::function<void(std::size_t)>& body)>;
+void inOrder(std::size_t count, const std::function<void(std::size_t)>& body);
+
+}  // namespace dem2d
