@@ -33,14 +33,15 @@
 
 namespace dem2d {
 
-void RunSession::writeCheckpoint() const {
+void RunSession::writeCheckpoint() {
+    accountWallTime();
     FieldWriter w;
     w.putString("writer.dem2d", writerName());
     w.putString("profile.resolved", profile_.resolvedToml);
     writeSimulationFields(w, *sim_);
     scene_->save(w);
     SaveFields save{w, "run."};
-    const_cast<RunSession*>(this)->visitProgress(save);  // the writer only reads
+    visitProgress(save);  // the writer only reads
     const Measurements& m = measured_;
     for (const auto& [name, values] : m.series) w.putArray("samples." + name, values);
     w.put("profiles.present", m.profiles.has_value());

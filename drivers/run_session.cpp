@@ -126,10 +126,8 @@ void RunSession::afterStep() {
         writeFileAtomically((snapshots / fmt::format("snapshot_{:010d}.xyz", step)).string(),
                             formatExtendedXyz(sim.store(), sim.box(), sim.time()));
     }
-    if (profile_.output.checkpointInterval > 0 && step % static_cast<std::uint64_t>(profile_.output.checkpointInterval) == 0) {
-        accountWallTime();
+    if (profile_.output.checkpointInterval > 0 && step % static_cast<std::uint64_t>(profile_.output.checkpointInterval) == 0)
         writeCheckpoint();
-    }
 }
 
 void RunSession::accountWallTime() {

@@ -49,7 +49,8 @@ private:
     std::string adaptiveVerdict(bool& met) const;
     // blocks the trend tests cut a series into
     std::size_t trendBlocks() const;
-    void writeCheckpoint() const;
+    // brings the wall time up to now first, so that every checkpoint carries the time spent so far
+    void writeCheckpoint();
     void loadCheckpoint();
     void restoreFields(FieldReader& r, const std::string& source);  // refusals name the checkpoint's writer
     void restoreWrittenFields(FieldReader& r, const std::string& source);
