@@ -222,7 +222,7 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box, const F
         pairs_.j.insert(pairs_.j.end(), partJ[piece].begin(), partJ[piece].end());
     }
 
-    colourPairs(pairs_, n);
+    colourPairs(pairs_, n, forEach);
     touchingFirstInEachColour(store, box, forEach);
     pairs_.xi.assign(pairs_.size(), 0.0);
     if (!history.empty()) {

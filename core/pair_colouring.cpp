@@ -1,9 +1,11 @@
 // Two-level deterministic colouring: pair colours inside spatial blocks, phases across blocks.
 #include "pair_colouring.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace dem2d {
@@ -18,39 +20,94 @@ int firstFree(std::uint64_t mask, const char* what) {
 
 }  // namespace
 
-void colourPairs(PairList& pairs, std::size_t grainCount) {
+namespace {
+
+constexpr std::size_t c_maxColours = 64;
+// at most this many runs of blocks colour at once, each with a mask per grain it names
+constexpr std::size_t c_colouringPieces = 8;
+
+struct BlockColours {
+    std::vector<std::uint8_t> colour;        // per pair
+    std::vector<std::uint32_t> countOf;      // per block and colour: pairs of that colour
+    std::vector<std::uint8_t> coloursUsed;   // per block: highest colour + 1
+};
+
+// The lowest and highest grain index that pairs [begin, end) name (begin < end).
+std::pair<std::size_t, std::size_t> grainRange(const PairList& pairs, std::size_t begin, std::size_t end) {
+    std::int64_t lowest = pairs.i[begin], highest = pairs.i[begin];
+    for (std::size_t p = begin; p < end; ++p) {
+        lowest = std::min({lowest, pairs.i[p], pairs.j[p]});
+        highest = std::max({highest, pairs.i[p], pairs.j[p]});
+    }
+    return {static_cast<std::size_t>(lowest), static_cast<std::size_t>(highest)};
+}
+
+// Each pair, in list order, the smallest colour free at both its grains within its block. A
+// block's colours depend on its own pairs only, so runs of blocks colour as independent pieces.
+BlockColours colourWithinBlocks(const PairList& pairs, std::size_t blocks, const ForEachPiece& forEach) {
     const std::size_t n = pairs.size();
-    const std::size_t blocks = (n + c_blockPairs - 1) / c_blockPairs;
-    std::vector<std::uint8_t> colour(n);
+    BlockColours out{std::vector<std::uint8_t>(n), std::vector<std::uint32_t>(blocks * c_maxColours, 0),
+                     std::vector<std::uint8_t>(blocks, 0)};
+    const std::size_t pieces = std::min(blocks, c_colouringPieces);
+    forEach(pieces, [&](std::size_t piece) {
+        const std::size_t firstBlock = piece * blocks / pieces, lastBlock = (piece + 1) * blocks / pieces;
+        // the masks of the grains this piece's pairs name only (they are near in the cell order):
+        // zeroing a mask per grain of the whole store for each piece would cost more than it colours
+        const auto [lowest, highest] = grainRange(pairs, firstBlock * c_blockPairs, std::min(n, lastBlock * c_blockPairs));
+        std::vector<std::uint64_t> used(highest + 1 - lowest, 0);
+        std::vector<std::size_t> touched;
+        for (std::size_t b = firstBlock; b < lastBlock; ++b) {
+            const std::size_t begin = b * c_blockPairs, end = std::min(n, begin + c_blockPairs);
+            touched.clear();
+            for (std::size_t p = begin; p < end; ++p) {
+                const auto i = static_cast<std::size_t>(pairs.i[p]) - lowest, j = static_cast<std::size_t>(pairs.j[p]) - lowest;
+                const int c = firstFree(used[i] | used[j], "colours (a grain with > 64 neighbours)");
+                out.colour[p] = static_cast<std::uint8_t>(c);
+                ++out.countOf[b * c_maxColours + static_cast<std::size_t>(c)];
+                for (const std::size_t g : {i, j}) {
+                    if (used[g] == 0) touched.push_back(g);
+                    used[g] |= std::uint64_t{1} << c;
+                }
+                out.coloursUsed[b] = std::max(out.coloursUsed[b], static_cast<std::uint8_t>(c + 1));
+            }
+            for (const std::size_t g : touched) used[g] = 0;
+        }
+    });
+    return out;
+}
+
+// Each block, in list order, the smallest phase used by no earlier block sharing a grain: one pass.
+std::vector<std::uint8_t> phasesOfBlocks(const PairList& pairs, std::size_t blocks, std::size_t grainCount) {
+    const std::size_t n = pairs.size();
     std::vector<std::uint8_t> phase(blocks);
-    std::vector<std::uint64_t> used(grainCount, 0), blockPhases(grainCount, 0);
-    std::vector<std::size_t> touched;
-    int phases = 0, coloursPerBlock = 0;
+    std::vector<std::uint64_t> blockPhases(grainCount, 0);
     for (std::size_t b = 0; b < blocks; ++b) {
         const std::size_t begin = b * c_blockPairs, end = std::min(n, begin + c_blockPairs);
-        touched.clear();
         std::uint64_t conflicting = 0;
-        for (std::size_t p = begin; p < end; ++p) {
-            const auto i = static_cast<std::size_t>(pairs.i[p]), j = static_cast<std::size_t>(pairs.j[p]);
-            const int c = firstFree(used[i] | used[j], "colours (a grain with > 64 neighbours)");
-            colour[p] = static_cast<std::uint8_t>(c);
-            for (const std::size_t g : {i, j}) {
-                if (used[g] == 0) touched.push_back(g);
-                used[g] |= std::uint64_t{1} << c;
-            }
-            coloursPerBlock = std::max(coloursPerBlock, c + 1);
-            conflicting |= blockPhases[i] | blockPhases[j];
-        }
+        for (std::size_t p = begin; p < end; ++p)
+            conflicting |= blockPhases[static_cast<std::size_t>(pairs.i[p])] | blockPhases[static_cast<std::size_t>(pairs.j[p])];
         const int k = firstFree(conflicting, "phases");
         phase[b] = static_cast<std::uint8_t>(k);
-        phases = std::max(phases, k + 1);
-        for (const std::size_t g : touched) {
-            used[g] = 0;
-            blockPhases[g] |= std::uint64_t{1} << k;
+        for (std::size_t p = begin; p < end; ++p) {
+            blockPhases[static_cast<std::size_t>(pairs.i[p])] |= std::uint64_t{1} << k;
+            blockPhases[static_cast<std::size_t>(pairs.j[p])] |= std::uint64_t{1} << k;
         }
     }
+    return phase;
+}
 
-    // stable order by (phase, block, colour): blocks by phase, then pairs inside each block by colour
+}  // namespace
+
+void colourPairs(PairList& pairs, std::size_t grainCount, const ForEachPiece& forEach) {
+    const std::size_t n = pairs.size();
+    const std::size_t blocks = (n + c_blockPairs - 1) / c_blockPairs;
+    const BlockColours coloured = colourWithinBlocks(pairs, blocks, forEach);
+    const std::vector<std::uint8_t> phase = phasesOfBlocks(pairs, blocks, grainCount);
+    const int phases = blocks == 0 ? 0 : *std::max_element(phase.begin(), phase.end()) + 1;
+
+    // stable order by (phase, block, colour): blocks by phase, then pairs inside each block by
+    // colour. Where each block's pairs and segments go is known before any moves, so blocks move
+    // as independent pieces.
     std::vector<std::size_t> blockOrder;
     pairs.phaseBlockStart.assign(1, 0);
     for (int k = 0; k < phases; ++k) {
@@ -58,29 +115,38 @@ void colourPairs(PairList& pairs, std::size_t grainCount) {
             if (phase[b] == k) blockOrder.push_back(b);
         pairs.phaseBlockStart.push_back(blockOrder.size());
     }
+    std::vector<std::size_t> firstPair(blocks + 1, 0), firstSegment(blocks + 1, 0);  // by position in blockOrder
+    for (std::size_t o = 0; o < blocks; ++o) {
+        const std::size_t b = blockOrder[o];
+        const std::size_t begin = b * c_blockPairs, end = std::min(n, begin + c_blockPairs);
+        std::size_t segments = 0;
+        for (std::size_t c = 0; c < c_maxColours; ++c) segments += coloured.countOf[b * c_maxColours + c] > 0;
+        firstPair[o + 1] = firstPair[o] + (end - begin);
+        firstSegment[o + 1] = firstSegment[o] + segments;
+    }
     const bool withHistory = pairs.xi.size() == n;
     PairList sorted;
     sorted.i.resize(n);
     sorted.j.resize(n);
     if (withHistory) sorted.xi.resize(n);
-    sorted.colourStart.assign(1, 0);
-    sorted.blockSegmentStart.assign(1, 0);
-    std::size_t q = 0;
-    for (const std::size_t b : blockOrder) {
+    sorted.colourStart.assign(firstSegment[blocks] + 1, 0);
+    sorted.blockSegmentStart.assign(firstSegment.begin(), firstSegment.end());
+    forEach(blocks, [&](std::size_t o) {
+        const std::size_t b = blockOrder[o];
         const std::size_t begin = b * c_blockPairs, end = std::min(n, begin + c_blockPairs);
-        for (int c = 0; c < coloursPerBlock; ++c) {
+        std::size_t q = firstPair[o], segment = firstSegment[o];
+        for (int c = 0; c < coloured.coloursUsed[b]; ++c) {
             const std::size_t segmentBegin = q;
             for (std::size_t p = begin; p < end; ++p) {
-                if (colour[p] != c) continue;
+                if (coloured.colour[p] != c) continue;
                 sorted.i[q] = pairs.i[p];
                 sorted.j[q] = pairs.j[p];
                 if (withHistory) sorted.xi[q] = pairs.xi[p];
                 ++q;
             }
-            if (q > segmentBegin) sorted.colourStart.push_back(q);
+            if (q > segmentBegin) sorted.colourStart[++segment] = q;
         }
-        sorted.blockSegmentStart.push_back(sorted.colourStart.size() - 1);
-    }
+    });
     pairs.i.swap(sorted.i);
     pairs.j.swap(sorted.j);
     if (withHistory) pairs.xi.swap(sorted.xi);

@@ -14,7 +14,9 @@ namespace dem2d {
 // segment, block and phase tables. Depends only on the list order.
 // grainCount: number of grains the indices refer to. xi is reordered along when
 // it has one entry per pair, and left alone otherwise (the caller fills it).
+// The colours within blocks and the reordering run as pieces (forEach); only the phases, which
+// depend on every earlier block, are one pass. The result is the same however the pieces run.
 inline constexpr std::size_t c_blockPairs = 4096;
-void colourPairs(PairList& pairs, std::size_t grainCount);
+void colourPairs(PairList& pairs, std::size_t grainCount, const ForEachPiece& forEach = inOrder);
 
 }  // namespace dem2d

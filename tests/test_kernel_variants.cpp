@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <numeric>
 #include <string>
 
+#include "core/pair_colouring.hpp"
 #include "kernels/contact_law.hpp"
 #include "kernels/kernel_table.hpp"
 #include "scenes/packing_preparation.hpp"
@@ -353,6 +356,79 @@ TEST_SUITE("variant") {
         CHECK(first.pairs().i == second.pairs().i);
         CHECK(first.pairs().j == second.pairs().j);
         CHECK(first.pairs().colourStart == second.pairs().colourStart);
+    }
+
+    TEST_CASE("the pair colouring in pieces equals a plain greedy colouring however the pieces run") {
+        // the list of a wide-skin gas (many blocks, several phases) as input; xi marks each pair
+        const PeriodicBox box{110, 110, true};
+        ParticleStore gas = test::randomGas(5000, box, 5);
+        NeighborList wide(3.0);
+        wide.rebuild(gas, box);
+        PairList input;
+        input.i = wide.pairs().i;
+        input.j = wide.pairs().j;
+        for (std::size_t p = 0; p < input.size(); ++p) input.xi.push_back(static_cast<double>(p));
+        const std::size_t n = input.size(), blocks = (n + c_blockPairs - 1) / c_blockPairs;
+        REQUIRE(blocks > 8);  // more blocks than the colouring's pieces
+
+        // expected: each pair the lowest colour free at its grains within its block, each block the
+        // lowest phase free at its grains among earlier blocks, order (phase, block, colour, list)
+        std::vector<int> colour(n), phase(blocks);
+        std::vector<std::uint64_t> phasesOf(gas.size(), 0);
+        for (std::size_t b = 0; b < blocks; ++b) {
+            std::vector<std::uint64_t> coloursOf(gas.size(), 0);
+            std::uint64_t conflicting = 0;
+            for (std::size_t p = b * c_blockPairs; p < std::min(n, (b + 1) * c_blockPairs); ++p) {
+                const auto i = static_cast<std::size_t>(input.i[p]), j = static_cast<std::size_t>(input.j[p]);
+                int c = 0;
+                while ((coloursOf[i] | coloursOf[j]) >> c & 1) ++c;
+                colour[p] = c;
+                coloursOf[i] |= std::uint64_t{1} << c;
+                coloursOf[j] |= std::uint64_t{1} << c;
+                conflicting |= phasesOf[i] | phasesOf[j];
+            }
+            int k = 0;
+            while (conflicting >> k & 1) ++k;
+            phase[b] = k;
+            for (std::size_t p = b * c_blockPairs; p < std::min(n, (b + 1) * c_blockPairs); ++p)
+                for (const auto g : {input.i[p], input.j[p]}) phasesOf[static_cast<std::size_t>(g)] |= std::uint64_t{1} << k;
+        }
+        std::vector<std::size_t> expected(n);
+        std::iota(expected.begin(), expected.end(), std::size_t{0});
+        std::stable_sort(expected.begin(), expected.end(), [&](std::size_t a, std::size_t b) {
+            const std::size_t blockA = a / c_blockPairs, blockB = b / c_blockPairs;
+            if (phase[blockA] != phase[blockB]) return phase[blockA] < phase[blockB];
+            if (blockA != blockB) return blockA < blockB;
+            return colour[a] < colour[b];
+        });
+        CHECK(*std::max_element(phase.begin(), phase.end()) >= 1);
+
+        auto backwards = [](std::size_t count, const std::function<void(std::size_t)>& body) {
+            for (std::size_t k = count; k-- > 0;) body(k);
+        };
+        PairList inOrderList = input, backwardsList = input;
+        colourPairs(inOrderList, gas.size());
+        colourPairs(backwardsList, gas.size(), backwards);
+        std::size_t misplaced = 0, segmentsBroken = 0;
+        for (std::size_t q = 0; q < n; ++q) misplaced += inOrderList.xi[q] != static_cast<double>(expected[q]);
+        for (std::size_t s = 0; s < inOrderList.colours(); ++s)  // a segment is one block's one colour
+            for (std::size_t q = inOrderList.colourStart[s]; q < inOrderList.colourStart[s + 1]; ++q) {
+                const auto first = static_cast<std::size_t>(inOrderList.xi[inOrderList.colourStart[s]]);
+                const auto here = static_cast<std::size_t>(inOrderList.xi[q]);
+                segmentsBroken += colour[here] != colour[first] || here / c_blockPairs != first / c_blockPairs;
+            }
+        CHECK(misplaced == 0);
+        CHECK(segmentsBroken == 0);
+        CHECK(inOrderList.blocks() == blocks);
+        CHECK(inOrderList.phases() == static_cast<std::size_t>(*std::max_element(phase.begin(), phase.end()) + 1));
+        for (const PairList* list : {&backwardsList}) {
+            CHECK(list->i == inOrderList.i);
+            CHECK(list->j == inOrderList.j);
+            CHECK(list->xi == inOrderList.xi);
+            CHECK(list->colourStart == inOrderList.colourStart);
+            CHECK(list->blockSegmentStart == inOrderList.blockSegmentStart);
+            CHECK(list->phaseBlockStart == inOrderList.phaseBlockStart);
+        }
     }
 }
 
