@@ -18,10 +18,6 @@ int firstFree(std::uint64_t mask, const char* what) {
     return std::countr_zero(~mask);
 }
 
-}  // namespace
-
-namespace {
-
 constexpr std::size_t c_maxColours = 64;
 // at most this many runs of blocks colour at once, each with a mask per grain it names
 constexpr std::size_t c_colouringPieces = 8;
