@@ -68,7 +68,7 @@ void CellGrid::sortByCell(const ParticleStore& store, std::vector<std::uint32_t>
     constexpr std::size_t c_grainsPerPiece = 8192, c_cellsPerPiece = 4096;
     const std::size_t n = store.size();
     std::vector<std::uint32_t> rank(n);
-    forEach((n + c_grainsPerPiece - 1) / c_grainsPerPiece, [&](std::size_t piece) {
+    forEach(piecesOf(n, c_grainsPerPiece), [&](std::size_t piece) {
         const std::size_t end = std::min(n, (piece + 1) * c_grainsPerPiece);
         for (std::size_t i = piece * c_grainsPerPiece; i < end; ++i) rank[i] = cellRankOf(store.x[i], store.z[i]);
     });
@@ -79,7 +79,7 @@ void CellGrid::sortByCell(const ParticleStore& store, std::vector<std::uint32_t>
     std::vector<std::uint32_t> next(cellStart.begin(), cellStart.end() - 1);
     for (std::size_t i = 0; i < n; ++i) order[next[rank[i]]++] = static_cast<std::uint32_t>(i);
     const std::size_t cells = cellCount();
-    forEach((cells + c_cellsPerPiece - 1) / c_cellsPerPiece, [&](std::size_t piece) {
+    forEach(piecesOf(cells, c_cellsPerPiece), [&](std::size_t piece) {
         const std::size_t end = std::min(cells, (piece + 1) * c_cellsPerPiece);
         for (std::size_t c = piece * c_cellsPerPiece; c < end; ++c)
             std::sort(order.begin() + cellStart[c], order.begin() + cellStart[c + 1],

@@ -12,4 +12,7 @@ namespace dem2d {
 using ForEachPiece = std::function<void(std::size_t count, const std::function<void(std::size_t)>& body)>;
 void inOrder(std::size_t count, const std::function<void(std::size_t)>& body);
 
+// How many pieces of perPiece items cover items (the last one may be short).
+inline std::size_t piecesOf(std::size_t items, std::size_t perPiece) { return (items + perPiece - 1) / perPiece; }
+
 }  // namespace dem2d

@@ -25,8 +25,6 @@ std::uint64_t pairKey(std::uint32_t idLow, std::uint32_t idHigh) {
 constexpr std::size_t c_searchCellsPerPiece = 256;
 constexpr std::size_t c_pairsPerPiece = 8192;
 
-std::size_t piecesOf(std::size_t items, std::size_t perPiece) { return (items + perPiece - 1) / perPiece; }
-
 }  // namespace
 
 namespace {
