@@ -11,6 +11,12 @@ target_compile_definitions(bench_step PRIVATE
 add_test(NAME bench.step-smoke COMMAND bench_step --sizes=200 --threads=1,2 --benchmark_min_time=0.01
          "--benchmark_filter=-BM_step_(cell|campaign)")
 set_tests_properties(bench.step-smoke PROPERTIES LABELS bench-smoke ENVIRONMENT OMP_WAIT_POLICY=passive)
+# the A/B script on one binary against itself: a row per benchmark, with both medians and their ratio
+add_test(NAME bench.ab-compare-smoke
+         COMMAND ${CMAKE_SOURCE_DIR}/bench/ab_compare.sh $<TARGET_FILE:bench_step> $<TARGET_FILE:bench_step> 2
+                 --sizes=200 --threads=1 --benchmark_filter=BM_rebuild_live/ --benchmark_min_time=0.01)
+set_tests_properties(bench.ab-compare-smoke PROPERTIES LABELS bench-smoke
+                     PASS_REGULAR_EXPRESSION "BM_rebuild_live/200/real_time +[0-9.]+ +[0-9.]+ +[0-9]\\.[0-9]+")
 
 # the time step's accuracy where the answer is exact (binary restitution, elastic-gas energy)
 add_executable(numerics_accuracy numerics_accuracy.cpp)

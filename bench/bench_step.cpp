@@ -9,6 +9,8 @@
 //   BM_rebuild/<N>                    neighbour-list rebuild (Morton sort, cell search, colouring, history)
 //   BM_rebuild/<N>/threads:<t>        the same with its pieces as taskloops over a team of t (t > 1), as
 //                                     the engine's rebuild stage runs them
+//   BM_rebuild_live/<N>[/threads:<t>] the same with every touching pair carrying a spring, as in a run
+//                                     with friction (BM_rebuild's packing has none: no history to carry)
 //   BM_stages/<scene>                 one thread, the fastest kernel: each stage of the step per scene
 //                                     (what a scene pays for the physics it uses)
 // Counters: ns_per_particle_step, contacts_per_s, bytes_per_grain.
@@ -258,11 +260,21 @@ void pairsBenchmark(benchmark::State& state, const ContactKernel* kernel, std::s
         static_cast<double>(diag.contacts) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void rebuildBenchmark(benchmark::State& state, std::size_t n, int threads) {
+void rebuildBenchmark(benchmark::State& state, std::size_t n, int threads, bool springs) {
     const bench::Packing& packing = bench::packings().get(n, Friction::Coulomb);
     ParticleStore store = packing.store;
     NeighborList list(0.3);
     list.rebuild(store, packing.box);
+    if (springs) {
+        // a spring on every touching pair: the grains do not move, so each rebuild carries them all over
+        PairList& pairs = list.pairs();
+        for (std::size_t p = 0; p < pairs.size(); ++p) {
+            const auto a = static_cast<std::size_t>(pairs.i[p]), b = static_cast<std::size_t>(pairs.j[p]);
+            double dx = store.x[a] - store.x[b], dz = store.z[a] - store.z[b];
+            packing.box.minimumImage(dx, dz);
+            if (dx * dx + dz * dz < pairs.sumRadii[p] * pairs.sumRadii[p]) pairs.xi[p] = 1e-4;
+        }
+    }
     if (threads == 1) {
         for (auto _ : state) list.rebuild(store, packing.box);
     } else {
@@ -379,10 +391,13 @@ int main(int argc, char** argv) {
     for (const std::size_t n : sizes)
         for (const std::size_t t : threads) {
             // the one-thread name stays BM_rebuild/<N>: the dashboard's history is under it
-            const std::string name = t == 1 ? fmt::format("BM_rebuild/{}", n) : fmt::format("BM_rebuild/{}/threads:{}", n, t);
-            withSpread(benchmark::RegisterBenchmark(name.c_str(), [n, t](benchmark::State& s) {
-                rebuildBenchmark(s, n, static_cast<int>(t));
-            }));
+            for (const bool springs : {false, true}) {
+                const std::string base = springs ? fmt::format("BM_rebuild_live/{}", n) : fmt::format("BM_rebuild/{}", n);
+                const std::string name = t == 1 ? base : fmt::format("{}/threads:{}", base, t);
+                withSpread(benchmark::RegisterBenchmark(name.c_str(), [n, t, springs](benchmark::State& s) {
+                    rebuildBenchmark(s, n, static_cast<int>(t), springs);
+                }));
+            }
         }
 
     for (const auto& [name, scene] : {std::pair{"packing_at_rest", StageScene::PackingAtRest},

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -16,9 +17,44 @@ namespace dem2d {
 
 namespace {
 
-std::uint64_t pairKey(std::uint32_t idLow, std::uint32_t idHigh) {
-    return (static_cast<std::uint64_t>(idLow) << 32) | idHigh;
-}
+// The springs of the live contacts, found by the lower id of their grains: a bucket per id (ids are
+// 0 .. n - 1), each holding the higher ids and the springs. Built by counting in O(contacts), where a
+// sort of the contacts by key was the rebuild's largest sequential part once every contact carried
+// a spring; a lookup scans one bucket (a grain has a few contacts). The springs found are the sort's:
+// where a saved state names a pair twice, the smaller spring, as its lower_bound found.
+class SpringsById {
+public:
+    SpringsById(std::span<const ContactRecord> live, std::size_t ids) : start_(ids + 2, 0) {
+        for (const ContactRecord& c : live)
+            if (c.idLow < ids) ++start_[c.idLow + 2];
+        for (std::size_t k = 2; k < start_.size(); ++k) start_[k] += start_[k - 1];
+        entries_.resize(start_.back());
+        for (const ContactRecord& c : live)
+            if (c.idLow < ids) entries_[start_[c.idLow + 1]++] = {c.idHigh, c.xi};  // start_[k + 1] ends at k's end
+    }
+
+    bool empty() const { return entries_.empty(); }
+
+    // The spring of the pair (idLow, idHigh), 0 where it had none.
+    double find(std::uint32_t idLow, std::uint32_t idHigh) const {
+        bool found = false;
+        double xi = 0;
+        for (std::size_t e = start_[idLow]; e < start_[idLow + 1]; ++e)
+            if (entries_[e].idHigh == idHigh && (!found || entries_[e].xi < xi)) {
+                xi = entries_[e].xi;
+                found = true;
+            }
+        return xi;
+    }
+
+private:
+    struct Entry {
+        std::uint32_t idHigh;
+        double xi;
+    };
+    std::vector<std::size_t> start_;  // bucket k is [start_[k], start_[k + 1])
+    std::vector<Entry> entries_;
+};
 
 // Pieces of the cell search and of the history transfer: enough to share among threads, few
 // enough that joining them costs nothing measurable.
@@ -155,17 +191,10 @@ bool NeighborList::movedTooFar(const ParticleStore& store, const PeriodicBox& bo
 void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box, const ForEachPiece& forEach) {
     const std::size_t n = store.size();
 
-    // live contacts before the re-sort, keyed by stable ids; a seeded history (a saved state's
-    // springs) replaces them
-    std::vector<std::pair<std::uint64_t, double>> history;
-    if (seeded_.empty()) {
-        for (std::size_t p = 0; p < pairs_.size(); ++p)
-            if (pairs_.xi[p] != 0.0)
-                history.emplace_back(pairKey(store.id[pairs_.i[p]], store.id[pairs_.j[p]]), pairs_.xi[p]);
-    }
-    for (const auto& c : seeded_) history.emplace_back(pairKey(c.idLow, c.idHigh), c.xi);
+    // live contacts before the re-sort, by stable ids; a seeded history (a saved state's springs)
+    // replaces them
+    const SpringsById springs(seeded_.empty() ? this->history(store) : seeded_, store.size());
     seeded_.clear();
-    std::sort(history.begin(), history.end());
 
     double maxRadius = 0, zMin = 0, zMax = 0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -213,38 +242,41 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box, const F
             }
         }
     });
-    pairs_.i.clear();
-    pairs_.j.clear();
-    for (std::size_t piece = 0; piece < searchPieces; ++piece) {
-        pairs_.i.insert(pairs_.i.end(), partI[piece].begin(), partI[piece].end());
-        pairs_.j.insert(pairs_.j.end(), partJ[piece].begin(), partJ[piece].end());
-    }
+    // joined at offsets known from the parts' sizes, a piece per part
+    std::vector<std::size_t> partStart(searchPieces + 1, 0);
+    for (std::size_t piece = 0; piece < searchPieces; ++piece) partStart[piece + 1] = partStart[piece] + partI[piece].size();
+    pairs_.i.resize(partStart.back());
+    pairs_.j.resize(partStart.back());
+    forEach(searchPieces, [&](std::size_t piece) {
+        std::copy(partI[piece].begin(), partI[piece].end(), pairs_.i.begin() + static_cast<std::ptrdiff_t>(partStart[piece]));
+        std::copy(partJ[piece].begin(), partJ[piece].end(), pairs_.j.begin() + static_cast<std::ptrdiff_t>(partStart[piece]));
+    });
 
     colourPairs(pairs_, n, forEach);
     touchingFirstInEachColour(store, box, forEach);
     pairs_.xi.assign(pairs_.size(), 0.0);
-    if (!history.empty()) {
+    if (!springs.empty()) {
         forEach(piecesOf(pairs_.size(), c_pairsPerPiece), [&](std::size_t piece) {
             const std::size_t end = std::min(pairs_.size(), (piece + 1) * c_pairsPerPiece);
-            for (std::size_t p = piece * c_pairsPerPiece; p < end; ++p) {
-                const std::uint64_t key = pairKey(store.id[pairs_.i[p]], store.id[pairs_.j[p]]);
-                auto it = std::lower_bound(history.begin(), history.end(), std::make_pair(key, -1e300));
-                if (it != history.end() && it->first == key) pairs_.xi[p] = it->second;
-            }
+            for (std::size_t p = piece * c_pairsPerPiece; p < end; ++p)
+                pairs_.xi[p] = springs.find(store.id[pairs_.i[p]], store.id[pairs_.j[p]]);
         });
     }
 
-    deriveSumRadii(store);
+    deriveSumRadii(store, forEach);
     x0_.assign(store.x.begin(), store.x.begin() + static_cast<std::ptrdiff_t>(n));
     z0_.assign(store.z.begin(), store.z.begin() + static_cast<std::ptrdiff_t>(n));
     ++rebuildCount_;
 }
 
-void NeighborList::deriveSumRadii(const ParticleStore& store) {
+void NeighborList::deriveSumRadii(const ParticleStore& store, const ForEachPiece& forEach) {
     pairs_.sumRadii.resize(pairs_.size());
-    for (std::size_t p = 0; p < pairs_.size(); ++p)
-        pairs_.sumRadii[p] = store.radius[static_cast<std::size_t>(pairs_.i[p])] +
-                             store.radius[static_cast<std::size_t>(pairs_.j[p])];
+    forEach(piecesOf(pairs_.size(), c_pairsPerPiece), [&](std::size_t piece) {
+        const std::size_t end = std::min(pairs_.size(), (piece + 1) * c_pairsPerPiece);
+        for (std::size_t p = piece * c_pairsPerPiece; p < end; ++p)
+            pairs_.sumRadii[p] = store.radius[static_cast<std::size_t>(pairs_.i[p])] +
+                                 store.radius[static_cast<std::size_t>(pairs_.j[p])];
+    });
 }
 
 void NeighborList::touchingFirstInEachColour(const ParticleStore& store, const PeriodicBox& box,

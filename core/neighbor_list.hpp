@@ -82,9 +82,10 @@ public:
     bool movedTooFar(const ParticleStore& store, const PeriodicBox& box, std::size_t begin, std::size_t end) const;
 
     // Sorts the grains by Morton cell, lists every pair closer than the sum of
-    // radii plus the skin, and carries each live contact's xi over by stable ids. The cell
-    // search, the touching-first order and the history transfer run as pieces through forEach,
-    // each into its own part, joined in a fixed order: the list is the same however they ran.
+    // radii plus the skin, and carries each live contact's xi over by stable ids. The Morton sort,
+    // the cell search and its join, the colouring, the touching-first order, the history transfer
+    // and the sums of radii run as pieces through forEach, each into its own part or range, joined
+    // in a fixed order: the list is the same however they ran.
     void rebuild(ParticleStore& store, const PeriodicBox& box, const ForEachPiece& forEach = inOrder);
 
     // Springs to restore at the next rebuild (stable ids, idLow < idHigh), e.g. from a file;
@@ -103,7 +104,7 @@ private:
     void touchingFirstInEachColour(const ParticleStore& store, const PeriodicBox& box, const ForEachPiece& forEach);
 
     double skin_;
-    void deriveSumRadii(const ParticleStore& store);
+    void deriveSumRadii(const ParticleStore& store, const ForEachPiece& forEach = inOrder);
     PairList pairs_;
     std::vector<ContactRecord> seeded_;
     AlignedVector<double> x0_, z0_;  // positions at the last build

@@ -91,6 +91,32 @@ TEST_SUITE("unit") {
         for (const auto& c : live) CHECK(after[{c.idLow, c.idHigh}] == c.xi);
     }
 
+    TEST_CASE("a seeded history keeps the smaller spring of a pair named twice and drops ids that name no listed pair") {
+        // the rule the earlier sort-and-search transfer had (its lower_bound found the smaller of
+        // two springs of one key), kept by the bucket lookup that replaced it
+        Simulation sim = loadedGas();
+        NeighborList& list = sim.neighborList();
+        list.rebuild(sim.store(), sim.box());
+        const auto live = list.history(sim.store());
+        REQUIRE(live.size() > 2);
+        std::vector<ContactRecord> seeded = live;
+        seeded.push_back({live[0].idLow, live[0].idHigh, live[0].xi - 1.0});  // smaller: it wins
+        seeded.push_back({live[1].idLow, live[1].idHigh, live[1].xi + 1.0});  // larger: the original stays
+        const auto n = static_cast<std::uint32_t>(sim.store().size());
+        seeded.push_back({n + 5, n + 6, 0.5});  // ids beyond the store
+        seeded.push_back({live[2].idHigh, live[2].idLow, 0.25});  // the ids the wrong way round: no listed pair
+        NeighborList fresh(list.skin());
+        fresh.seedHistory(seeded);
+        ParticleStore store = sim.store();
+        fresh.rebuild(store, sim.box());
+        std::map<std::pair<std::uint32_t, std::uint32_t>, double> after;
+        for (const auto& c : fresh.history(store)) after[{c.idLow, c.idHigh}] = c.xi;
+        CHECK(after.size() == live.size());
+        CHECK(after[{live[0].idLow, live[0].idHigh}] == live[0].xi - 1.0);
+        CHECK(after[{live[1].idLow, live[1].idHigh}] == live[1].xi);
+        CHECK(after[{live[2].idLow, live[2].idHigh}] == live[2].xi);
+    }
+
     TEST_CASE("a contact that opens drops its history") {
         // two grains pressed together then pulled apart: xi must return to 0
         const ContactParams params = deriveContactParams(test::paperContact(0.9, 0.4), 1.0);
