@@ -1,11 +1,12 @@
 #!/bin/bash
-# The decisive campaign (issue 22; docs/results/paper/PROTOCOL.md section 2) across sessions: each
-# session's machine is fresh, so the campaign is rebuilt from what the repository holds -- the
-# binary of its commit (b88faf9: a later build computes another plan and the sweep refuses it) and
-# the compact copy of its finished points (their final.config is what start_from reads) -- and goes
-# on in two lanes in the order of docs/results/campaigns/decisive/README.md (the Y_m = -0.5 column
-# first). Points running when the session ends resume from their checkpoints if the machine kept
-# RUNS_DIR, and are lost if it is fresh; finished ones are kept by `compact`.
+# The decisive campaign (issue 22; docs/results/paper/PROTOCOL.md section 2, its frictionless group 2.5
+# from its own file) across sessions. Each session's machine may be fresh, so the campaign is rebuilt
+# from what the repository holds -- the binary of its commit (b88faf9: a later build computes another
+# plan and the sweep refuses it) and the compact copy of its finished points (their final.config is
+# what start_from reads) -- and goes on in two lanes in the order of
+# docs/results/campaigns/decisive/README.md (the Y_m = -0.5 column first). Points running when the
+# session ends resume from their checkpoints if the machine kept RUNS_DIR, and are lost if it is
+# fresh; finished ones are kept by `compact`.
 #
 # Usage: scripts/decisive_campaign.sh start [RUNS_DIR]    build and install b88faf9 if missing, seed
 #                                                          RUNS_DIR (default /work/runs), start the lanes
@@ -23,6 +24,7 @@ commit=b88faf9
 prefix=${DECISIVE_PREFIX:-/work/prefix/dec}
 dem2d=$prefix/bin/dem2d
 committed=$root/docs/results/campaigns/decisive
+committed_f0=$root/docs/results/campaigns/decisive_f0
 py=/usr/bin/python3
 # The README's order (its deviations section), as `dem2d sweep --task` numbers: the Y_m = -0.5 column
 # over seeds 1-4 first; then Y_m = Y_b condition by condition, all four seeds of one before the
@@ -30,10 +32,14 @@ py=/usr/bin/python3
 # the tier check (README: its deviation of 13:33 UTC), task 0's aging and line points; the Y_m = +0.6
 # column the same way; the layers. Tasks 0-17 are seeds 1-2 and 18-35 seeds 3-4, each seed in the order
 # Y_b = 0.9, 0.8, 0.95 with Y_m = Y_b, -0.5, +0.6 (task 0 also holds the aging and line points).
+# Then the frictionless group 2.5, its own campaign file (profiles/campaigns/decisive_f0.toml, written
+# after b88faf9 with f = 0's settled mu_c; run by the same binary on b88faf9's other profiles): its
+# tasks as f0:<task>, seed 1's three Y_m first.
 queue_order="4 10 16 22 28 34 7 13 19 25 31 1
 3 12 21 30 6 15 24 33 9 18 27 48 49 0
 5 14 23 32 8 17 26 35 2 11 20 29
-36 37 38 39 40 41 42 43 44 45 46 47"
+36 37 38 39 40 41 42 43 44 45 46 47
+f0:0 f0:1 f0:2 f0:3 f0:4 f0:5 f0:6 f0:7 f0:8"
 
 install_binary() {
     [ -x "$dem2d" ] && return
@@ -50,13 +56,21 @@ seed_runs() {
     # the campaign's profiles as they were at its commit (the plan names them)
     [ -d "$runs/profiles_dec" ] || { mkdir -p "$runs/profiles_dec" && git -C "$root" archive "$commit" profiles |
         tar -x -C "$runs/profiles_dec" --strip-components=1; }
-    mkdir -p "$runs/decisive"
-    [ -f "$runs/decisive/plan.toml" ] || cp "$committed/plan.toml" "$runs/decisive/"
+    # the frictionless group's file, written after the campaign's commit (see queue_order)
+    [ -f "$runs/profiles_dec/campaigns/decisive_f0.toml" ] ||
+        cp "$root/profiles/campaigns/decisive_f0.toml" "$runs/profiles_dec/campaigns/"
+    seed_campaign "$committed" "$runs/decisive"
+    [ ! -d "$committed_f0" ] || seed_campaign "$committed_f0" "$runs/decisive_f0"
+}
+
+seed_campaign() { # COMMITTED RUN_DIR: the finished points of a compact copy back into a campaign directory
+    mkdir -p "$2"
+    [ ! -f "$1/plan.toml" ] || [ -f "$2/plan.toml" ] || cp "$1/plan.toml" "$2/"
     local summary point
-    for summary in "$committed"/*/*/summary.toml; do
-        point=$(dirname "${summary#"$committed"/}")
-        [ -f "$runs/decisive/$point/summary.toml" ] || { mkdir -p "$runs/decisive/$point" &&
-            cp "$committed/$point"/* "$runs/decisive/$point/"; }
+    for summary in "$1"/*/*/summary.toml; do
+        [ -f "$summary" ] || continue
+        point=$(dirname "${summary#"$1"/}")
+        [ -f "$2/$point/summary.toml" ] || { mkdir -p "$2/$point" && cp "$1/$point"/* "$2/$point/"; }
     done
 }
 
@@ -71,7 +85,11 @@ cd "$runs"
 [ -z "\${1:-}" ] || while kill -0 "\$1" 2>/dev/null; do sleep 20; done
 while t=\$(flock queue.lock sh -c 'head -n 1 queue; sed -i 1d queue') && [ -n "\$t" ]; do
   echo "\$(date -u +%FT%TZ) task \$t start"
-  "$dem2d" sweep profiles_dec/campaigns/decisive.toml --out decisive --jobs 1 --task "\$t" || echo "task \$t failed rc=\$?"
+  case "\$t" in
+    f0:*) campaign=decisive_f0 task=\${t#f0:} ;;
+    *) campaign=decisive task=\$t ;;
+  esac
+  "$dem2d" sweep profiles_dec/campaigns/\$campaign.toml --out \$campaign --jobs 1 --task "\$task" || echo "task \$t failed rc=\$?"
 done
 echo "\$(date -u +%FT%TZ) queue empty"
 EOF
@@ -105,11 +123,13 @@ case "$command" in
         ;;
     status)
         "$dem2d" sweep --status "$runs/decisive" | grep -v pending || true
+        [ ! -f "$runs/decisive_f0/plan.toml" ] || "$dem2d" sweep --status "$runs/decisive_f0" | grep -v pending || true
         pgrep -af "dem2d (run|resume)" || echo "no point running"
         [ ! -s "$runs/queue" ] || echo "queued next: $(head -n 6 "$runs/queue" | tr '\n' ' ')..."
         ;;
     compact)
         PYTHONPATH=$root/python $py -m dem2d.compact "$runs/decisive" "$committed"
+        [ ! -f "$runs/decisive_f0/plan.toml" ] || PYTHONPATH=$root/python $py -m dem2d.compact "$runs/decisive_f0" "$committed_f0"
         PYTHONPATH=$root/python $py -m dem2d.decisive "$committed" --out "$committed/report" > /dev/null
         # properties 2-5 re-read with the realization spread measured so far (PROTOCOL.md section 5)
         PYTHONPATH=$root/python $py -m dem2d.reread --paper "$root/docs/results/paper" --campaigns "$(dirname "$committed")" \

@@ -102,6 +102,7 @@ def run_row(name: str, run: Run) -> dict[str, Any]:
         "mu_c_run": optional(run, "mu_c"),
         "gammadot_m": optional(run, "gammadot_band_per_t0"), "gammadot_m_err": optional(run, "gammadot_band_per_t0_err"),
         "gammadot_m_core_blocks": optional(run, "gammadot_m_core_per_t0"),
+        "gammadot_m_core_blocks_err": optional(run, "gammadot_m_core_per_t0_err"),
         "gammadot_b_Y1": 0.5 * (top + bottom), "gammadot_b_top": top, "gammadot_b_bottom": bottom,
         "R_outer_over_inner": optional(run, "R_edge_outer_over_inner"),
         "R_outer_over_inner_err": optional(run, "R_edge_outer_over_inner_err"),
@@ -254,6 +255,8 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tupl
             "the errors shared):", ""] + property7(rows)
     out += ["", "The tier check (section 0's amendment, group 2.6: (0.9, -0.5) at n_c = 50 against n_c = 20):", ""]
     out += tier_check(rows, runs)
+    out += ["", "The two band-rate estimators of section 3 side by side (a diagnostic: the verdicts use gammadot_m):", ""]
+    out += estimator_check(runs)
     out += ["", "Property 8 by PROTOCOL.md section 5 (R from the per-block edge slopes; errors: realization s.e.; "
             "in brackets, with the runs' own errors as a floor):", ""]
     out += property8(rows)
@@ -365,6 +368,17 @@ def tier_check(rows: list[dict[str, Any]], runs: list[dict[str, Any]] | None = N
         z_all = z
         out.append(f"- gammadot_m: n_c = 50 {a:.3g} ± {sa:.2g} ({check['accepted']} runs) against n_c = 20, {label}, "
                    f"{b:.3g} ± {sb:.2g} ({len(members)} runs): ratio {a / b:.3g}, {z:+.1f} combined realization errors")
+    # the same comparison with section 3's cross-check estimator (a diagnostic): does the reading
+    # depend on which of the two band rates is used?
+    def cores(members: list[dict[str, Any]]) -> list[float]:
+        return [v for v in (r.get("gammadot_m_core_blocks", math.nan) for r in members) if math.isfinite(v)]
+    core_check = cores([r for r in runs or [] if r["accepted"] and r["run"].startswith("tier_check")])
+    core_base = cores(of_main(None))
+    if len(core_check) >= 2 and len(core_base) >= 2:
+        (c, sc), (d, sd) = mean_se(core_check), mean_se(core_base)
+        out.append(f"- the cross-check gammadot_m_core (each block's slab profile; a diagnostic): n_c = 50 {c:.3g} ± {sc:.2g} "
+                   f"against n_c = 20, all accepted seeds, {d:.3g} ± {sd:.2g}: ratio {c / d:.3g}, "
+                   f"{(c - d) / math.hypot(sc, sd):+.1f} combined realization errors")
     pairs = {int(r["seed"]): r["gammadot_m"] for r in of_main({1, 2})}
     for r in (r for r in runs or [] if r["accepted"] and r["run"].startswith("tier_check")):
         if int(r["seed"]) in pairs:
@@ -385,6 +399,29 @@ def tier_check(rows: list[dict[str, Any]], runs: list[dict[str, Any]] | None = N
     elif math.isfinite(z):
         out.append(f"- **the tiers agree within 2 combined realization errors (all accepted seeds)**: no systematic "
                    f"from n_c = 20 that this check can see; {caveat}")
+    return out
+
+
+def estimator_check(runs: list[dict[str, Any]]) -> list[str]:
+    """Section 3's gammadot_m (each sample's slope over the band core's grains, averaged) against its
+    cross-check gammadot_m_core (the slope of each block's slab profile, averaged over the blocks), run by
+    run, every run read: a diagnostic of the estimator, not a verdict. The two read the same samples, so
+    their errors combined in quadrature bound the error of their difference from above."""
+    pairs = [(r["run"], r["gammadot_m_core_blocks"] / r["gammadot_m"],
+              (r["gammadot_m_core_blocks"] - r["gammadot_m"]) / math.hypot(r["gammadot_m_err"], r["gammadot_m_core_blocks_err"]))
+             for r in runs if all(math.isfinite(r[k]) and r[k] != 0 for k in ("gammadot_m", "gammadot_m_core_blocks"))
+             and math.isfinite(r["gammadot_m_core_blocks_err"])]
+    if len(pairs) < 3:
+        return ["- fewer than 3 runs with both estimators"]
+    ratios = np.array([q[1] for q in pairs])
+    low, mid, high = np.percentile(ratios, [16, 50, 84])
+    apart = [f"`{name}` ({ratio:.2f}, {z:+.1f})" for name, ratio, z in pairs if abs(z) > 2]
+    out = [f"- {len(pairs)} runs: gammadot_m_core / gammadot_m has median {mid:.3g} and central 68 % {low:.3g}-{high:.3g}; "
+           f"the two differ by more than 2 combined own errors in {len(apart)} run(s)" + (f": {', '.join(apart)}" if apart else "")]
+    by_group: dict[str, list[float]] = {}
+    for name, ratio, _ in pairs:
+        by_group.setdefault(re.sub(r"_s\d+$", "", name.split("/")[0]), []).append(ratio)
+    out.append("- median by group: " + ", ".join(f"{g} {np.median(v):.3g} ({len(v)})" for g, v in sorted(by_group.items())))
     return out
 
 

@@ -197,3 +197,30 @@ def test_tier_check_reads_a_systematic_only_beyond_two_combined_errors() -> None
     waiting = decisive.tier_check([tier_row("tier_check", 50.0, -3e-4, math.nan, 1), rows[1]], base)
     assert waiting[0].startswith("- **undecided**: 1 of 2 n_c = 50 runs accepted so far")
     assert decisive.tier_check([rows[1]], base) == ["- **undecided**: no n_c = 50 run read yet"]
+
+
+def test_tier_check_shows_the_cross_check_estimator_where_the_runs_have_it() -> None:
+    base = tier_runs({1: -2.0e-4, 2: -2.4e-4, 4: -2.2e-4}, "Yb_Ym_s12", 20.0)
+    check = tier_runs({1: -2.2e-4, 2: -2.6e-4}, "tier_check", 50.0)
+    for r, core in zip(base + check, (-2.0e-4, -2.4e-4, -2.2e-4, -3.0e-4, -3.4e-4)):
+        r["gammadot_m_core_blocks"] = core
+    rows = [tier_row("tier_check", 50.0, -2.4e-4, 2e-5, 2), tier_row("Yb_Ym", 20.0, -2.2e-4, 1.15e-5)]
+    line = next(line for line in decisive.tier_check(rows, base + check) if "cross-check" in line)
+    # means -3.2e-4 +- 2e-5 against -2.2e-4 +- 1.15e-5: ratio 1.45, (-1e-4) / 2.31e-5 = -4.3 errors
+    assert "ratio 1.45" in line and "-4.3 combined" in line
+
+
+def estimator_run(name: str, rate: float, core: float, err: float = 1e-5) -> dict[str, object]:
+    return {"run": name, "gammadot_m": rate, "gammadot_m_err": err, "gammadot_m_core_blocks": core,
+            "gammadot_m_core_blocks_err": err}
+
+
+def test_estimator_check_gives_the_ratio_spread_and_names_runs_apart() -> None:
+    runs = [estimator_run("Yb_Ym_s12/a", -2e-4, -2e-4), estimator_run("Yb_Ym_s34/b", -2e-4, -2.2e-4),
+            estimator_run("aging/c", 3e-4, 2.8e-4), estimator_run("lines/d", -1e-4, -1.5e-4)]
+    lines = decisive.estimator_check(runs)
+    # ratios 1.0, 1.1, 0.933, 1.5: median 1.05; only d is apart (5e-5 against 1.41e-5: -3.5 errors; c 1.4)
+    assert "4 runs" in lines[0] and "median 1.05" in lines[0]
+    assert "in 1 run(s): `lines/d` (1.50, -3.5)" in lines[0]
+    assert lines[1] == "- median by group: Yb_Ym 1.05 (2), aging 0.933 (1), lines 1.5 (1)"
+    assert decisive.estimator_check(runs[:2]) == ["- fewer than 3 runs with both estimators"]
