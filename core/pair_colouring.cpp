@@ -96,7 +96,7 @@ std::vector<std::uint8_t> phasesOfBlocks(const PairList& pairs, std::size_t bloc
 
 void colourPairs(PairList& pairs, std::size_t grainCount, const ForEachPiece& forEach) {
     const std::size_t n = pairs.size();
-    const std::size_t blocks = (n + c_blockPairs - 1) / c_blockPairs;
+    const std::size_t blocks = piecesOf(n, c_blockPairs);
     const BlockColours coloured = colourWithinBlocks(pairs, blocks, forEach);
     const std::vector<std::uint8_t> phase = phasesOfBlocks(pairs, blocks, grainCount);
     const int phases = blocks == 0 ? 0 : *std::max_element(phase.begin(), phase.end()) + 1;

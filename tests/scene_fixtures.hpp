@@ -2,14 +2,22 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 
 #include "core/contact_params.hpp"
+#include "core/for_each_piece.hpp"
 #include "core/particle_store.hpp"
 #include "core/periodic_box.hpp"
 #include "core/random.hpp"
 #include "engine/simulation.hpp"
 
 namespace dem2d::test {
+
+// Runs the pieces last to first: a ForEachPiece whose order differs from inOrder's, so that a
+// result that depends on the pieces' order shows.
+inline void backwards(std::size_t count, const std::function<void(std::size_t)>& body) {
+    for (std::size_t k = count; k-- > 0;) body(k);
+}
 
 // The paper's contact law with the given restitution and friction.
 inline ContactSettings paperContact(double restitution = 0.9, double friction = 0.4, double kn = 1e4) {

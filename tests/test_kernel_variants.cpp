@@ -403,12 +403,9 @@ TEST_SUITE("variant") {
         });
         CHECK(*std::max_element(phase.begin(), phase.end()) >= 1);
 
-        auto backwards = [](std::size_t count, const std::function<void(std::size_t)>& body) {
-            for (std::size_t k = count; k-- > 0;) body(k);
-        };
         PairList inOrderList = input, backwardsList = input;
         colourPairs(inOrderList, gas.size());
-        colourPairs(backwardsList, gas.size(), backwards);
+        colourPairs(backwardsList, gas.size(), test::backwards);
         std::size_t misplaced = 0, segmentsBroken = 0;
         for (std::size_t q = 0; q < n; ++q) misplaced += inOrderList.xi[q] != static_cast<double>(expected[q]);
         for (std::size_t s = 0; s < inOrderList.colours(); ++s)  // a segment is one block's one colour

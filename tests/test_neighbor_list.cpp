@@ -230,10 +230,7 @@ TEST_SUITE("unit") {
             const auto ra = grid.cellRankOf(store.x[a], store.z[a]), rb = grid.cellRankOf(store.x[b], store.z[b]);
             return ra != rb ? ra < rb : store.id[a] < store.id[b];
         });
-        auto backwards = [](std::size_t count, const std::function<void(std::size_t)>& body) {
-            for (std::size_t k = count; k-- > 0;) body(k);
-        };
-        for (const ForEachPiece& forEach : {ForEachPiece(inOrder), ForEachPiece(backwards)}) {
+        for (const ForEachPiece& forEach : {ForEachPiece(inOrder), ForEachPiece(test::backwards)}) {
             std::vector<std::uint32_t> order, cellStart;
             grid.sortByCell(store, order, cellStart, forEach);
             CHECK(order == expected);
@@ -249,7 +246,7 @@ TEST_SUITE("unit") {
         // the arrays permuted piece by piece, in any order, equal the permutation done in order
         ParticleStore a = store, b = store;
         a.permute(expected);
-        b.permute(expected, backwards);
+        b.permute(expected, test::backwards);
         CHECK(std::equal(a.x.begin(), a.x.end(), b.x.begin()));
         CHECK(std::equal(a.omega.begin(), a.omega.end(), b.omega.begin()));
         CHECK(std::equal(a.id.begin(), a.id.end(), b.id.begin()));

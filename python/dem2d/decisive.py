@@ -39,6 +39,10 @@ NU_BAND = (4.55, 4.83, 5.11)
 # every Y, raises chi = 1 - Y at the same ell, and so raises nu. Eq. 5's band moves both together
 # (PROTOCOL.md section 1: "its systematic carried into every model band")
 MU_C_BAND = (0.26145, 0.2627, 0.26395)
+# f = 0 (section 2.5's own campaign file): mu_c = 0.0893 (form (b), calibration_v2) with its band of
+# +- 0.0013 (stat) and 0.0062 (forms) in quadrature; nu at that mu_c is not calibrated, so no Eq. 5
+F0_MU_C_BAND = (0.0830, 0.0893, 0.0956)
+F0_NU_BAND = (math.nan, math.nan, math.nan)
 YIELD_TOLERANCE = 0.01  # |Y - target| of an accepted run (section 4)
 MIN_REALIZATIONS = 3    # a condition is decided with at least this many accepted runs
 SETTINGS = {"Y_b": "shear_cell.yield_bulk", "Y_m": "shear_cell.yield_band", "Delta": "shear_cell.layer_thickness",
@@ -219,7 +223,7 @@ def collect(directory: str, mu_cs: tuple[float, ...] = MU_C_BAND,
 
 def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tuple[float, ...] = MU_C_BAND,
              nus: tuple[float, ...] = NU_BAND, rows_unsteady_back: list[dict[str, Any]] | None = None,
-             ell_of_y_cells: list[EllPoint] | None = None) -> str:
+             ell_of_y_cells: list[EllPoint] | None = None, rows_f0: list[dict[str, Any]] | None = None) -> str:
     def g(v: float, spec: str = ".3g") -> str:
         return "—" if not math.isfinite(v) else format(v, spec)
     out = ["# The decisive campaign by its protocol (PROTOCOL.md sections 3-5)", "",
@@ -230,7 +234,7 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tupl
            "each mu_c (Y ~ 1/mu_c). Y measured: the realization mean with the runs' mu_c / with the settled one.", "",
            "| group | Y_b | Y_m | Delta | line | n_c | Y_b, Y_m measured | accepted/runs | gammadot_m (1/t0) | own err | gammadot_b(Y=1) | r | Eq. 5 [band] | R out/in | phi_band | state |",
            "| --- | ---: | ---: | ---: | ---: | ---: | --- | ---: | --- | ---: | --- | --- | --- | --- | ---: | --- |"]
-    for r in sorted(rows, key=lambda r: (r["group"], r["Y_b"], r["Y_m"], r["Delta"], r["line_width"], r["n_c"])):
+    for r in sorted(rows, key=lambda r: (r["group"], r["Y_b"], r["Y_m"], r["Delta"], r["line_width"], r["n_c"])) + (rows_f0 or []):
         if r["resolved"]:
             ratio = f"{r['ratio']:.3g} ± {r['ratio'] * r['ratio_rel_err']:.2g}"
         elif math.isfinite(r["ratio_lower_limit"]):
@@ -260,6 +264,9 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tupl
     out += ["", "Property 8 by PROTOCOL.md section 5 (R from the per-block edge slopes; errors: realization s.e.; "
             "in brackets, with the runs' own errors as a floor):", ""]
     out += property8(rows)
+    out += ["", "Property 6 by PROTOCOL.md section 5 (the frictionless group 2.5; on ln r, realization s.e.; "
+            "its rows in the table are the group `frictionless`, Eq. 5 not drawn at f = 0):", ""]
+    out += property6(rows_f0 or [])
     out += ["", "Property 1 by PROTOCOL.md section 5 (ell of the sinh fit at Y_m = Y_b; errors: realization s.e., "
             "the model's band over mu_c's band in quadrature):", ""]
     out += property1(rows, mu_cs, nus, ell_of_y_cells)
@@ -425,6 +432,38 @@ def estimator_check(runs: list[dict[str, Any]]) -> list[str]:
     return out
 
 
+def property6(rows: list[dict[str, Any]]) -> list[str]:
+    """PROTOCOL.md section 5 for the frictionless group 2.5 (its own campaign, decisive_f0): f = 0 is
+    symmetric if r(+0.6) and r(-0.6) at Y_b = 0.9 agree within 2 combined errors (on ln r, the
+    realization s.e.); and property 8's f = 0 part, R = 1 at each band condition within 2 s.e. Eq. 5
+    is not drawn at f = 0: nu at f = 0's settled mu_c is not calibrated yet."""
+    f0 = {r["Y_m"]: r for r in rows if r["group"] == "frictionless" and r["f"] == 0.0 and r["Y_b"] == 0.9}
+    if not f0:
+        return ["- **undecided**: no f = 0 run read yet (the frictionless group runs after the layers)"]
+    out = []
+    for y_m, r in sorted(f0.items()):
+        ratio = (f"r = {r['ratio']:.3g} ± {r['ratio'] * r['ratio_rel_err']:.2g}" if r["resolved"] else
+                 f"r > {r['ratio_lower_limit']:.3g} (unresolved)" if math.isfinite(r["ratio_lower_limit"]) else "r —")
+        state = "decided" if r["decided"] else f"undecided ({r['accepted']} of {r['runs']} accepted)"
+        line = f"- f = 0, Y_b = 0.9, Y_m = {y_m:g}: {ratio}, {state}"
+        R, se = r["R_outer_over_inner"], r["R_outer_over_inner_se"]
+        if y_m != 0.9 and r["decided"] and math.isfinite(R) and math.isfinite(se) and se > 0:
+            line += (f"; R (outer/inner) = {R:.3g} ± {se:.2g}: **R = 1 {'reproduced' if abs(R - 1) <= 2 * se else 'not reproduced'}** "
+                     f"({(R - 1) / se:+.1f} s.e.)")
+        out.append(line)
+    plus, minus = f0.get(0.6), f0.get(-0.6)
+    if plus is None or minus is None or not (plus["decided"] and minus["decided"]):
+        out.append("- symmetry: **undecided** (Y_m = +0.6 and -0.6 both need >= 3 accepted realizations)")
+    elif not (plus["resolved"] and minus["resolved"]):
+        out.append("- symmetry: **undecided** (a band rate not resolved from 0 at 2 s.e.)")
+    else:
+        d = math.log(plus["ratio"]) - math.log(minus["ratio"])
+        err = math.hypot(plus["ratio_rel_err"], minus["ratio_rel_err"])
+        verdict = "symmetric: property 6 reproduced" if abs(d) <= 2 * err else "not symmetric: property 6 not reproduced"
+        out.append(f"- symmetry: ln r(+0.6) - ln r(-0.6) = {d:+.2f} ± {err:.2f} ({d / err:+.1f} combined errors): **{verdict}**")
+    return out
+
+
 def common_offset(offsets: list[float], realization: list[float], band: list[float]) -> tuple[float, float]:
     """The offset in ln r common to several conditions, with its error: the generalised least-squares
     mean. Each condition's error is its realization s.e. (independent between conditions) and Eq. 5's
@@ -522,6 +561,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="the ell_of_Y campaign whose cells join property 1's mu_ell fit (default: CAMPAIGN/../ell_of_Y)")
     parser.add_argument("--nu", type=float, nargs=3, default=list(NU_BAND), metavar=("LOW", "NU", "HIGH"),
                         help="nu at mu_c's band ends and centre")
+    parser.add_argument("--frictionless", default=None,
+                        help="the frictionless group's campaign (section 2.5; default: CAMPAIGN/../decisive_f0)")
     args = parser.parse_args(argv)
     nus, mu_cs = tuple(args.nu), tuple(args.mu_c)
     out = args.out or os.path.join(args.campaign, "report")
@@ -535,7 +576,11 @@ def main(argv: list[str] | None = None) -> int:
     write_rows(os.path.join(out, "conditions.csv"), rows)
     ell_of_y = args.ell_of_y or os.path.join(args.campaign, "..", "ell_of_Y")
     cells = load_cells([ell_of_y]) if os.path.isdir(ell_of_y) else []
-    text = markdown(runs, rows, mu_cs, nus, rows_unsteady_back, cells)
+    frictionless = args.frictionless or os.path.join(args.campaign, "..", "decisive_f0")
+    runs_f0, rows_f0 = collect(frictionless, F0_MU_C_BAND, F0_NU_BAND) if os.path.isdir(frictionless) else ([], [])
+    if runs_f0:
+        write_rows(os.path.join(out, "runs_f0.csv"), runs_f0)
+    text = markdown(runs, rows, mu_cs, nus, rows_unsteady_back, cells, rows_f0)
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(text)
     plot(rows, os.path.join(out, "ratio.png"), runs)

@@ -224,3 +224,26 @@ def test_estimator_check_gives_the_ratio_spread_and_names_runs_apart() -> None:
     assert "in 1 run(s): `lines/d` (1.50, -3.5)" in lines[0]
     assert lines[1] == "- median by group: Yb_Ym 1.05 (2), aging 0.933 (1), lines 1.5 (1)"
     assert decisive.estimator_check(runs[:2]) == ["- fewer than 3 runs with both estimators"]
+
+
+def f0_row(y_m: float, ratio: float, rel_err: float, accepted: int = 3, R: float = 1.05, R_se: float = 0.1) -> dict[str, object]:
+    return {"group": "frictionless", "f": 0.0, "Y_b": 0.9, "Y_m": y_m, "runs": accepted, "accepted": accepted,
+            "decided": accepted >= 3, "resolved": True, "ratio": ratio, "ratio_rel_err": rel_err,
+            "ratio_lower_limit": math.nan, "R_outer_over_inner": R, "R_outer_over_inner_se": R_se}
+
+
+def test_property6_reads_the_symmetry_on_ln_r_within_two_combined_errors() -> None:
+    # ln(30/25) = 0.18 against 0.141 combined: symmetric
+    same = decisive.property6([f0_row(0.9, 4.0, 0.05), f0_row(0.6, 30.0, 0.1), f0_row(-0.6, 25.0, 0.1)])
+    assert same[-1] == ("- symmetry: ln r(+0.6) - ln r(-0.6) = +0.18 ± 0.14 (+1.3 combined errors): "
+                        "**symmetric: property 6 reproduced**")
+    # ln(60/25) = 0.88: not symmetric; R = 1.5 +- 0.1 fails R = 1 at +0.6
+    apart = decisive.property6([f0_row(0.6, 60.0, 0.1, R=1.5), f0_row(-0.6, 25.0, 0.1)])
+    assert "not symmetric: property 6 not reproduced" in apart[-1]
+    assert "**R = 1 not reproduced** (+5.0 s.e.)" in apart[1] and "**R = 1 reproduced** (+0.5 s.e.)" in apart[0]
+    # the control at Y_m = Y_b gets no R test; a side with 2 runs leaves the symmetry undecided
+    waiting = decisive.property6([f0_row(0.9, 4.0, 0.05), f0_row(0.6, 30.0, 0.1), f0_row(-0.6, 25.0, 0.1, accepted=2)])
+    # lines in the order of Y_m: -0.6, +0.6, the control 0.9, then the symmetry
+    assert "R =" not in waiting[2] and waiting[-1].startswith("- symmetry: **undecided**")
+    assert "undecided (2 of 2 accepted)" in waiting[0] and "R =" not in waiting[0]
+    assert decisive.property6([])[0].startswith("- **undecided**: no f = 0 run read yet")
