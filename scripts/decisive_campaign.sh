@@ -21,6 +21,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 command=${1:?usage: $0 start|seed|status|compact|pause|resume [RUNS_DIR]}
 runs=${2:-/work/runs}
 commit=b88faf9
+commit_f0=ec3eb3f  # where profiles/campaigns/decisive_f0.toml was written, before the group's first run
 prefix=${DECISIVE_PREFIX:-/work/prefix/dec}
 dem2d=$prefix/bin/dem2d
 committed=$root/docs/results/campaigns/decisive
@@ -56,9 +57,10 @@ seed_runs() {
     # the campaign's profiles as they were at its commit (the plan names them)
     [ -d "$runs/profiles_dec" ] || { mkdir -p "$runs/profiles_dec" && git -C "$root" archive "$commit" profiles |
         tar -x -C "$runs/profiles_dec" --strip-components=1; }
-    # the frictionless group's file, written after the campaign's commit (see queue_order)
+    # the frictionless group's file as it was written after the campaign's commit (see queue_order),
+    # at its own commit: a later edit would change its plan and the sweep would refuse the directory
     [ -f "$runs/profiles_dec/campaigns/decisive_f0.toml" ] ||
-        cp "$root/profiles/campaigns/decisive_f0.toml" "$runs/profiles_dec/campaigns/"
+        git -C "$root" show "$commit_f0:profiles/campaigns/decisive_f0.toml" > "$runs/profiles_dec/campaigns/decisive_f0.toml"
     seed_campaign "$committed" "$runs/decisive"
     [ ! -d "$committed_f0" ] || seed_campaign "$committed_f0" "$runs/decisive_f0"
 }
@@ -129,7 +131,8 @@ case "$command" in
         ;;
     compact)
         PYTHONPATH=$root/python $py -m dem2d.compact "$runs/decisive" "$committed"
-        [ ! -f "$runs/decisive_f0/plan.toml" ] || PYTHONPATH=$root/python $py -m dem2d.compact "$runs/decisive_f0" "$committed_f0"
+        # the sweep writes campaign.csv once a point of it ends: until then there is nothing to compact
+        [ ! -f "$runs/decisive_f0/campaign.csv" ] || PYTHONPATH=$root/python $py -m dem2d.compact "$runs/decisive_f0" "$committed_f0"
         PYTHONPATH=$root/python $py -m dem2d.decisive "$committed" --out "$committed/report" > /dev/null
         # properties 2-5 re-read with the realization spread measured so far (PROTOCOL.md section 5)
         PYTHONPATH=$root/python $py -m dem2d.reread --paper "$root/docs/results/paper" --campaigns "$(dirname "$committed")" \

@@ -223,7 +223,8 @@ def collect(directory: str, mu_cs: tuple[float, ...] = MU_C_BAND,
 
 def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tuple[float, ...] = MU_C_BAND,
              nus: tuple[float, ...] = NU_BAND, rows_unsteady_back: list[dict[str, Any]] | None = None,
-             ell_of_y_cells: list[EllPoint] | None = None, rows_f0: list[dict[str, Any]] | None = None) -> str:
+             ell_of_y_cells: list[EllPoint] | None = None, rows_f0: list[dict[str, Any]] | None = None,
+             runs_f0: list[dict[str, Any]] | None = None) -> str:
     def g(v: float, spec: str = ".3g") -> str:
         return "—" if not math.isfinite(v) else format(v, spec)
     out = ["# The decisive campaign by its protocol (PROTOCOL.md sections 3-5)", "",
@@ -234,7 +235,9 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tupl
            "each mu_c (Y ~ 1/mu_c). Y measured: the realization mean with the runs' mu_c / with the settled one.", "",
            "| group | Y_b | Y_m | Delta | line | n_c | Y_b, Y_m measured | accepted/runs | gammadot_m (1/t0) | own err | gammadot_b(Y=1) | r | Eq. 5 [band] | R out/in | phi_band | state |",
            "| --- | ---: | ---: | ---: | ---: | ---: | --- | ---: | --- | ---: | --- | --- | --- | --- | ---: | --- |"]
-    for r in sorted(rows, key=lambda r: (r["group"], r["Y_b"], r["Y_m"], r["Delta"], r["line_width"], r["n_c"])) + (rows_f0 or []):
+    def order(r: dict[str, Any]) -> tuple[Any, ...]:
+        return (r["group"], r["Y_b"], r["Y_m"], r["Delta"], r["line_width"], r["n_c"])
+    for r in sorted(rows, key=order) + sorted(rows_f0 or [], key=order):
         if r["resolved"]:
             ratio = f"{r['ratio']:.3g} ± {r['ratio'] * r['ratio_rel_err']:.2g}"
         elif math.isfinite(r["ratio_lower_limit"]):
@@ -242,7 +245,8 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tupl
         else:
             ratio = "—"
         state = "decided" if r["decided"] else f"undecided ({r['accepted']} accepted)"
-        settled = r["mu_c_run"] / mu_cs[1]
+        # each friction's Y re-expressed with its own settled mu_c
+        settled = r["mu_c_run"] / (F0_MU_C_BAND[1] if r["f"] == 0.0 else mu_cs[1])
         measured = (f"{g(r['Y_b_measured'], '.3f')}, {g(r['Y_m_measured'], '.3f')} / "
                     f"{g(r['Y_b_measured'] * settled, '.3f')}, {g(r['Y_m_measured'] * settled, '.3f')}")
         out.append(f"| {r['group']} | {r['Y_b']:g} | {r['Y_m']:g} | {r['Delta']:g} | {r['line_width']:g} | {r['n_c']:g} | "
@@ -250,7 +254,7 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tupl
                    f"{g(r['gammadot_m_own_err'], '.2g')} | {g(r['gammadot_b_Y1'])} ± {g(r['gammadot_b_Y1_se'], '.2g')} | "
                    f"{ratio} | {g(r['eq5'])} [{g(r['eq5_low'])}, {g(r['eq5_high'])}] | "
                    f"{g(r['R_outer_over_inner'])} ± {g(r['R_outer_over_inner_se'], '.2g')} | {g(r['phi_band'], '.4f')} | {state} |")
-    rejected = [r for r in runs if not r["accepted"]]
+    rejected = [r for r in runs + (runs_f0 or []) if not r["accepted"]]
     if rejected:
         out += ["", "Runs not accepted (kept out of every verdict):", ""]
         out += [f"- `{r['run']}`: {r['rejected_because']}" for r in rejected]
@@ -384,7 +388,8 @@ def tier_check(rows: list[dict[str, Any]], runs: list[dict[str, Any]] | None = N
     if len(core_check) >= 2 and len(core_base) >= 2:
         (c, sc), (d, sd) = mean_se(core_check), mean_se(core_base)
         out.append(f"- the cross-check gammadot_m_core (each block's slab profile; a diagnostic): n_c = 50 {c:.3g} ± {sc:.2g} "
-                   f"against n_c = 20, all accepted seeds, {d:.3g} ± {sd:.2g}: ratio {c / d:.3g}, "
+                   f"({len(core_check)} runs) against n_c = 20, all accepted seeds, {d:.3g} ± {sd:.2g} ({len(core_base)} runs): "
+                   f"ratio {c / d:.3g}, "
                    f"{(c - d) / math.hypot(sc, sd):+.1f} combined realization errors")
     pairs = {int(r["seed"]): r["gammadot_m"] for r in of_main({1, 2})}
     for r in (r for r in runs or [] if r["accepted"] and r["run"].startswith("tier_check")):
@@ -412,12 +417,14 @@ def tier_check(rows: list[dict[str, Any]], runs: list[dict[str, Any]] | None = N
 def estimator_check(runs: list[dict[str, Any]]) -> list[str]:
     """Section 3's gammadot_m (each sample's slope over the band core's grains, averaged) against its
     cross-check gammadot_m_core (the slope of each block's slab profile, averaged over the blocks), run by
-    run, every run read: a diagnostic of the estimator, not a verdict. The two read the same samples, so
+    run, every run read: a diagnostic of the estimator, not a verdict. The two read the same samples;
+    where their errors are positively correlated (as two slopes of one velocity field should be),
     their errors combined in quadrature bound the error of their difference from above."""
     pairs = [(r["run"], r["gammadot_m_core_blocks"] / r["gammadot_m"],
               (r["gammadot_m_core_blocks"] - r["gammadot_m"]) / math.hypot(r["gammadot_m_err"], r["gammadot_m_core_blocks_err"]))
              for r in runs if all(math.isfinite(r[k]) and r[k] != 0 for k in ("gammadot_m", "gammadot_m_core_blocks"))
-             and math.isfinite(r["gammadot_m_core_blocks_err"])]
+             and math.isfinite(r["gammadot_m_err"]) and math.isfinite(r["gammadot_m_core_blocks_err"])
+             and math.hypot(r["gammadot_m_err"], r["gammadot_m_core_blocks_err"]) > 0]
     if len(pairs) < 3:
         return ["- fewer than 3 runs with both estimators"]
     ratios = np.array([q[1] for q in pairs])
@@ -434,9 +441,10 @@ def estimator_check(runs: list[dict[str, Any]]) -> list[str]:
 
 def property6(rows: list[dict[str, Any]]) -> list[str]:
     """PROTOCOL.md section 5 for the frictionless group 2.5 (its own campaign, decisive_f0): f = 0 is
-    symmetric if r(+0.6) and r(-0.6) at Y_b = 0.9 agree within 2 combined errors (on ln r, the
-    realization s.e.); and property 8's f = 0 part, R = 1 at each band condition within 2 s.e. Eq. 5
-    is not drawn at f = 0: nu at f = 0's settled mu_c is not calibrated yet."""
+    symmetric if r(+0.6) and r(-0.6) at Y_b = 0.9 agree within 2 combined errors (on r, as section 5
+    words it, with the realization s.e.; the same test on ln r is shown beside, a diagnostic); and
+    property 8's f = 0 part: R = 1, and likewise the fluidity theory's Y_b/|Y_m|, within 2 s.e. at
+    each band condition. Eq. 5 is not drawn at f = 0: nu at f = 0's settled mu_c is not calibrated."""
     f0 = {r["Y_m"]: r for r in rows if r["group"] == "frictionless" and r["f"] == 0.0 and r["Y_b"] == 0.9}
     if not f0:
         return ["- **undecided**: no f = 0 run read yet (the frictionless group runs after the layers)"]
@@ -448,8 +456,11 @@ def property6(rows: list[dict[str, Any]]) -> list[str]:
         line = f"- f = 0, Y_b = 0.9, Y_m = {y_m:g}: {ratio}, {state}"
         R, se = r["R_outer_over_inner"], r["R_outer_over_inner_se"]
         if y_m != 0.9 and r["decided"] and math.isfinite(R) and math.isfinite(se) and se > 0:
-            line += (f"; R (outer/inner) = {R:.3g} ± {se:.2g}: **R = 1 {'reproduced' if abs(R - 1) <= 2 * se else 'not reproduced'}** "
-                     f"({(R - 1) / se:+.1f} s.e.)")
+            def test(target: float, name: str) -> str:
+                return f"**{name} {'reproduced' if abs(R - target) <= 2 * se else 'not reproduced'}** ({(R - target) / se:+.1f} s.e.)"
+            fluidity = r["Y_b_measured"] / abs(r["Y_m_measured"])
+            line += (f"; R (outer/inner) = {R:.3g} ± {se:.2g}: {test(1.0, 'R = 1')}; "
+                     f"{test(fluidity, f'the fluidity theory Y_b/|Y_m| = {fluidity:.2f}')}")
         out.append(line)
     plus, minus = f0.get(0.6), f0.get(-0.6)
     if plus is None or minus is None or not (plus["decided"] and minus["decided"]):
@@ -457,10 +468,14 @@ def property6(rows: list[dict[str, Any]]) -> list[str]:
     elif not (plus["resolved"] and minus["resolved"]):
         out.append("- symmetry: **undecided** (a band rate not resolved from 0 at 2 s.e.)")
     else:
-        d = math.log(plus["ratio"]) - math.log(minus["ratio"])
-        err = math.hypot(plus["ratio_rel_err"], minus["ratio_rel_err"])
-        verdict = "symmetric: property 6 reproduced" if abs(d) <= 2 * err else "not symmetric: property 6 not reproduced"
-        out.append(f"- symmetry: ln r(+0.6) - ln r(-0.6) = {d:+.2f} ± {err:.2f} ({d / err:+.1f} combined errors): **{verdict}**")
+        a, b = plus["ratio"], minus["ratio"]
+        sa, sb = a * plus["ratio_rel_err"], b * minus["ratio_rel_err"]
+        z = (a - b) / math.hypot(sa, sb)
+        d, err = math.log(a) - math.log(b), math.hypot(plus["ratio_rel_err"], minus["ratio_rel_err"])
+        verdict = "symmetric: property 6 reproduced" if abs(z) <= 2 else "not symmetric: property 6 not reproduced"
+        agree = "the same" if (abs(z) <= 2) == (abs(d) <= 2 * err) else "the other"
+        out.append(f"- symmetry: r(+0.6) - r(-0.6) = {a - b:+.3g} ± {math.hypot(sa, sb):.2g} ({z:+.1f} combined errors): "
+                   f"**{verdict}**; on ln r (a diagnostic) {d:+.2f} ± {err:.2f} ({d / err:+.1f}): {agree} reading")
     return out
 
 
@@ -580,7 +595,7 @@ def main(argv: list[str] | None = None) -> int:
     runs_f0, rows_f0 = collect(frictionless, F0_MU_C_BAND, F0_NU_BAND) if os.path.isdir(frictionless) else ([], [])
     if runs_f0:
         write_rows(os.path.join(out, "runs_f0.csv"), runs_f0)
-    text = markdown(runs, rows, mu_cs, nus, rows_unsteady_back, cells, rows_f0)
+    text = markdown(runs, rows, mu_cs, nus, rows_unsteady_back, cells, rows_f0, runs_f0)
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(text)
     plot(rows, os.path.join(out, "ratio.png"), runs)

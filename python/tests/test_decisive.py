@@ -229,21 +229,42 @@ def test_estimator_check_gives_the_ratio_spread_and_names_runs_apart() -> None:
 def f0_row(y_m: float, ratio: float, rel_err: float, accepted: int = 3, R: float = 1.05, R_se: float = 0.1) -> dict[str, object]:
     return {"group": "frictionless", "f": 0.0, "Y_b": 0.9, "Y_m": y_m, "runs": accepted, "accepted": accepted,
             "decided": accepted >= 3, "resolved": True, "ratio": ratio, "ratio_rel_err": rel_err,
-            "ratio_lower_limit": math.nan, "R_outer_over_inner": R, "R_outer_over_inner_se": R_se}
+            "ratio_lower_limit": math.nan, "R_outer_over_inner": R, "R_outer_over_inner_se": R_se,
+            "Y_b_measured": 0.9, "Y_m_measured": y_m}
 
 
 def test_property6_reads_the_symmetry_on_ln_r_within_two_combined_errors() -> None:
-    # ln(30/25) = 0.18 against 0.141 combined: symmetric
+    # on r, as section 5 words it: 30 +- 3 against 25 +- 2.5, +5 / 3.9 = +1.3 combined errors: symmetric
     same = decisive.property6([f0_row(0.9, 4.0, 0.05), f0_row(0.6, 30.0, 0.1), f0_row(-0.6, 25.0, 0.1)])
-    assert same[-1] == ("- symmetry: ln r(+0.6) - ln r(-0.6) = +0.18 ± 0.14 (+1.3 combined errors): "
-                        "**symmetric: property 6 reproduced**")
-    # ln(60/25) = 0.88: not symmetric; R = 1.5 +- 0.1 fails R = 1 at +0.6
+    assert same[-1] == ("- symmetry: r(+0.6) - r(-0.6) = +5 ± 3.9 (+1.3 combined errors): "
+                        "**symmetric: property 6 reproduced**; on ln r (a diagnostic) +0.18 ± 0.14 (+1.3): the same reading")
+    # 60 +- 6 against 25 +- 2.5: +5.4, not symmetric; R = 1.5 +- 0.1 fails R = 1 and meets Y_b/|Y_m| = 1.5 at +0.6
     apart = decisive.property6([f0_row(0.6, 60.0, 0.1, R=1.5), f0_row(-0.6, 25.0, 0.1)])
     assert "not symmetric: property 6 not reproduced" in apart[-1]
     assert "**R = 1 not reproduced** (+5.0 s.e.)" in apart[1] and "**R = 1 reproduced** (+0.5 s.e.)" in apart[0]
+    assert "**the fluidity theory Y_b/|Y_m| = 1.50 reproduced** (+0.0 s.e.)" in apart[1]
+    # where the two readings differ (30 +- 9 against 15 +- 1.5: +1.6 on r, +2.2 on ln r), r decides and says so
+    split = decisive.property6([f0_row(0.6, 30.0, 0.3), f0_row(-0.6, 15.0, 0.1)])
+    assert "**symmetric: property 6 reproduced**" in split[-1] and "the other reading" in split[-1]
     # the control at Y_m = Y_b gets no R test; a side with 2 runs leaves the symmetry undecided
     waiting = decisive.property6([f0_row(0.9, 4.0, 0.05), f0_row(0.6, 30.0, 0.1), f0_row(-0.6, 25.0, 0.1, accepted=2)])
     # lines in the order of Y_m: -0.6, +0.6, the control 0.9, then the symmetry
     assert "R =" not in waiting[2] and waiting[-1].startswith("- symmetry: **undecided**")
     assert "undecided (2 of 2 accepted)" in waiting[0] and "R =" not in waiting[0]
     assert decisive.property6([])[0].startswith("- **undecided**: no f = 0 run read yet")
+
+
+def test_the_report_reexpresses_each_frictions_y_with_its_own_mu_c_and_lists_rejected_f0_runs() -> None:
+    def f0_cell(seed: int, **summary: object) -> Run:
+        run = cell(seed, mu_c=0.0893, yield_band_measured=0.6, yield_band_target=0.6, **summary)
+        run.profile["contact"]["friction"] = 0.0
+        run.profile["shear_cell"]["yield_band"] = 0.6
+        return run
+    runs = [decisive.run_row(f"frictionless/s{k}", f0_cell(k)) for k in (1, 2, 3)]
+    runs.append(decisive.run_row("frictionless/s4", f0_cell(4, steady_state=False)))
+    condition = Condition(condition_of("frictionless", f0_cell(1)), runs)
+    row = condition_row(condition, 19.0, 2.5, decisive.F0_MU_C_BAND, decisive.F0_NU_BAND)
+    text = decisive.markdown([], [], rows_f0=[row], runs_f0=runs)
+    # measured 0.902, 0.6 with the run's mu_c, and the same with f = 0's settled 0.0893 (not f = 0.4's 0.2627)
+    assert "| frictionless | 0.9 | 0.6 | 5 | 1 | 20 | 0.902, 0.600 / 0.902, 0.600 | 3/4 |" in text
+    assert "- `frictionless/s4`: not steady" in text
