@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <string_view>
 #include <tuple>
 
 #include "core/neighbor_list.hpp"
@@ -91,6 +93,16 @@ const ContactKernel& fastestSimdKernel(ContactLaw law, Friction friction, Precis
     const std::lock_guard<std::mutex> lock(mutex);
     const ContactKernel*& choice = chosen[{law, friction, precision}];
     if (!choice) {
+        const char* timing = std::getenv("DEM2D_KERNEL_TIMING");
+        if (timing && std::string_view(timing) == "off") {
+            for (const ContactKernel& k : contactKernels())
+                if (!choice && k.backend == Backend::Simd && k.law == law && k.friction == friction &&
+                    k.precision == precision && runsHere(k))
+                    choice = &k;
+            if (!choice)
+                throw std::invalid_argument("no SIMD kernel runs on this CPU (needs AVX2 or AVX-512): use kernel = \"reference\"");
+            return *choice;
+        }
         const std::vector<KernelTiming> timings = timeSimdKernels(law, friction, precision);
         if (timings.empty())
             throw std::invalid_argument("no SIMD kernel runs on this CPU (needs AVX2 or AVX-512): use kernel = \"reference\"");

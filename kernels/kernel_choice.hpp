@@ -19,7 +19,9 @@ struct KernelTiming {
 // interleaved, best of 15 rounds (a sweep's time varies by 10-20 % on a shared host). ~30 ms.
 std::vector<KernelTiming> timeSimdKernels(ContactLaw law, Friction friction, Precision precision);
 
-// The fastest of them, measured once per process and then remembered.
+// The fastest of them, measured once per process and then remembered. With the environment variable
+// DEM2D_KERNEL_TIMING=off, nothing is timed: the first of them in the kernel table that runs here.
+// That is for the fuzz targets, whose sanitizers make the timing outlast a unit's time limit.
 const ContactKernel& fastestSimdKernel(ContactLaw law, Friction friction, Precision precision);
 
 }  // namespace dem2d

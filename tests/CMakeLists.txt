@@ -42,6 +42,12 @@ set_tests_properties(ctest.labels PROPERTIES LABELS unit)
 # driver smoke tests: the dem2d program end to end
 add_test(NAME driver.run COMMAND dem2d run ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --quiet
          --out ${CMAKE_CURRENT_BINARY_DIR}/smoke-run)
+# DEM2D_KERNEL_TIMING=off (the fuzz targets' setting): no start-up timing, the table's first SIMD
+# variant that runs here, which is AVX2 on every host that runs SIMD at all (AVX-512 hosts run it too)
+add_test(NAME driver.kernel-timing-off COMMAND dem2d run ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --set numerics.kernel=simd
+         --out ${CMAKE_CURRENT_BINARY_DIR}/smoke-untimed)
+set_tests_properties(driver.kernel-timing-off PROPERTIES ENVIRONMENT DEM2D_KERNEL_TIMING=off
+                     PASS_REGULAR_EXPRESSION "kernel hooke\\.coulomb\\.simd-avx2")
 add_test(NAME driver.profile COMMAND dem2d profile ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --set contact.friction=0)
 set_tests_properties(driver.profile PROPERTIES PASS_REGULAR_EXPRESSION "friction = 0")
 add_test(NAME driver.bad-profile COMMAND dem2d profile ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --set contact.kn=-1)
@@ -50,7 +56,7 @@ add_test(NAME driver.restart-from-configuration COMMAND dem2d run ${CMAKE_CURREN
          --set scene.initial_configuration=${CMAKE_CURRENT_BINARY_DIR}/smoke-run/final.config
          --out ${CMAKE_CURRENT_BINARY_DIR}/smoke-restart)
 set_tests_properties(driver.restart-from-configuration PROPERTIES DEPENDS driver.run)
-set_tests_properties(driver.run driver.profile driver.bad-profile driver.restart-from-configuration
+set_tests_properties(driver.run driver.kernel-timing-off driver.profile driver.bad-profile driver.restart-from-configuration
                      PROPERTIES LABELS driver-smoke)
 add_test(NAME driver.sigterm-checkpoint
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signal_checkpoint.sh $<TARGET_FILE:dem2d>

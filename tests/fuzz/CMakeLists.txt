@@ -22,5 +22,7 @@ foreach(target ${fuzz_targets})
                    ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}
                    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
   set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz
-                       ENVIRONMENT "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1;ASAN_OPTIONS=detect_leaks=1;OMP_WAIT_POLICY=passive")
+                       # no start-up timing of the SIMD kernels: under the sanitizers, and beside other work,
+                       # it took longer than a unit's 10 s (fuzz.campaign, 2026-12-21)
+                       ENVIRONMENT "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1;ASAN_OPTIONS=detect_leaks=1;OMP_WAIT_POLICY=passive;DEM2D_KERNEL_TIMING=off")
 endforeach()
