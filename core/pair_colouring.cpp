@@ -2,6 +2,7 @@
 #include "pair_colouring.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <stdexcept>
@@ -130,17 +131,20 @@ void colourPairs(PairList& pairs, std::size_t grainCount, const ForEachPiece& fo
     forEach(blocks, [&](std::size_t o) {
         const std::size_t b = blockOrder[o];
         const std::size_t begin = b * c_blockPairs, end = std::min(n, begin + c_blockPairs);
+        // each colour's first position from the block's counts, then one pass places every pair
+        // (in list order within its colour)
+        std::array<std::size_t, c_maxColours> next{};
         std::size_t q = firstPair[o], segment = firstSegment[o];
-        for (int c = 0; c < coloured.coloursUsed[b]; ++c) {
-            const std::size_t segmentBegin = q;
-            for (std::size_t p = begin; p < end; ++p) {
-                if (coloured.colour[p] != c) continue;
-                sorted.i[q] = pairs.i[p];
-                sorted.j[q] = pairs.j[p];
-                if (withHistory) sorted.xi[q] = pairs.xi[p];
-                ++q;
-            }
-            if (q > segmentBegin) sorted.colourStart[++segment] = q;
+        for (std::size_t c = 0; c < coloured.coloursUsed[b]; ++c) {
+            next[c] = q;
+            const std::uint32_t count = coloured.countOf[b * c_maxColours + c];
+            if (count > 0) sorted.colourStart[++segment] = q += count;
+        }
+        for (std::size_t p = begin; p < end; ++p) {
+            const std::size_t to = next[coloured.colour[p]]++;
+            sorted.i[to] = pairs.i[p];
+            sorted.j[to] = pairs.j[p];
+            if (withHistory) sorted.xi[to] = pairs.xi[p];
         }
     });
     pairs.i.swap(sorted.i);
