@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import models
+from .decisive_layers import boundary_layers, uniform_edge_rate
 from .decisive_ell_and_R import WINDOW_SCAN, plot as plot_ell_and_R, property1, property8, sinh_fit_ell, window_key
 from .mu_c_forms import EllPoint, load_cells
 from .plotting import plt, save
@@ -98,6 +99,7 @@ class Condition:
 def run_row(name: str, run: Run) -> dict[str, Any]:
     ok, why = acceptance(run)
     top, bottom = optional(run, "gammadot_b_top_per_t0"), optional(run, "gammadot_b_bottom_per_t0")
+    edge_rate, h_b_uniform = uniform_edge_rate(run, optional(run, "yield_bulk_measured"))
     row: dict[str, Any] = {"run": name, "seed": run.setting("numerics.seed") if "numerics" in run.profile else ""}
     row.update({label: float(run.setting(key)) for label, key in SETTINGS.items()})
     row.update({
@@ -108,6 +110,7 @@ def run_row(name: str, run: Run) -> dict[str, Any]:
         "gammadot_m_core_blocks": optional(run, "gammadot_m_core_per_t0"),
         "gammadot_m_core_blocks_err": optional(run, "gammadot_m_core_per_t0_err"),
         "gammadot_b_Y1": 0.5 * (top + bottom), "gammadot_b_top": top, "gammadot_b_bottom": bottom,
+        "gammadot_b_edge": edge_rate, "h_b_uniform": h_b_uniform,  # section 3's diagnostic, 2.2's verdict
         "R_outer_over_inner": optional(run, "R_edge_outer_over_inner"),
         "R_outer_over_inner_err": optional(run, "R_edge_outer_over_inner_err"),
         "R_inner_over_outer": optional(run, "R_edge_inner_over_outer"),
@@ -168,8 +171,9 @@ def condition_row(c: Condition, h_b: float, h_m: float, mu_cs: tuple[float, ...]
     row: dict[str, Any] = {"group": c.key[0]}
     row.update({label: value for label, value in zip(SETTINGS, c.key[1:])})
     row.update({"runs": len(c.runs), "accepted": len(acc)})
-    for name in ("gammadot_m", "gammadot_b_Y1", "R_outer_over_inner", "R_inner_over_outer", "phi_band",
-                 "phi_beside_band", "phi_middle", "phi_jump", "Z_band", "sliding_fraction_band", "band_layering", "ell_d",
+    for name in ("gammadot_m", "gammadot_b_Y1", "gammadot_b_edge", "h_b_uniform", "R_outer_over_inner",
+                 "R_inner_over_outer", "phi_band", "phi_beside_band", "phi_middle", "phi_jump", "Z_band",
+                 "sliding_fraction_band", "band_layering", "ell_d",
                  *(window_key(w) for w in WINDOW_SCAN), "Y_b_measured", "Y_m_measured"):
         mean, se = mean_se([r[name] for r in acc])
         row[name], row[name + "_se"] = mean, se
@@ -261,6 +265,9 @@ def markdown(runs: list[dict[str, Any]], rows: list[dict[str, Any]], mu_cs: tupl
     out += ["", "Property 7 by PROTOCOL.md section 5 (on ln r; errors: the realization s.e. and Eq. 5's nu band "
             "in quadrature; the offset common to every Y_b by generalised least squares, the band's part of "
             "the errors shared):", ""] + property7(rows)
+    out += ["", "The boundary layers by PROTOCOL.md section 5 (group 2.2 beside 2.1's Delta = 5; on ln r, realization "
+            "s.e.; the uniform-edge rate is section 3's diagnostic, which this rule reads):", ""]
+    out += boundary_layers(rows)
     out += ["", "The tier check (section 0's amendment, group 2.6: (0.9, -0.5) at n_c = 50 against n_c = 20):", ""]
     out += tier_check(rows, runs)
     out += ["", "The two band-rate estimators of section 3 side by side (a diagnostic: the verdicts use gammadot_m):", ""]

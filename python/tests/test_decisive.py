@@ -54,6 +54,7 @@ def rows_of(rates: list[float]) -> dict[str, object]:
     c = Condition(("Yb_Ym", 0.9, -0.5, 5.0, 1.0, 20.0, 0.4))
     for k, g in enumerate(rates):
         c.runs.append({"accepted": True, "gammadot_m": g, "gammadot_m_err": 1e-5, "gammadot_b_Y1": 0.03,
+                       "gammadot_b_edge": 0.01, "h_b_uniform": 17.0,
                        "R_outer_over_inner": 1.0, "R_inner_over_outer": 1.0, "phi_band": 0.83,
                        "phi_beside_band": 0.82, "phi_jump": 0.01, "phi_middle": 0.82, "Z_band": 3.5, "sliding_fraction_band": 0.1,
                        "band_layering": 0.1, "ell_d": math.nan, "ell_d_err": math.nan,
