@@ -11,6 +11,10 @@ target_compile_definitions(bench_step PRIVATE
 add_test(NAME bench.step-smoke COMMAND bench_step --sizes=200 --threads=1,2 --benchmark_min_time=0.01
          "--benchmark_filter=-BM_step_(cell|campaign)")
 set_tests_properties(bench.step-smoke PROPERTIES LABELS bench-smoke ENVIRONMENT OMP_WAIT_POLICY=passive)
+# the campaign step reads a committed state: an error (a state moved away) must fail, not skip
+add_test(NAME bench.campaign-step-smoke COMMAND bench_step --benchmark_min_time=0.01 "--benchmark_filter=BM_step_campaign/")
+set_tests_properties(bench.campaign-step-smoke PROPERTIES LABELS bench-smoke ENVIRONMENT OMP_WAIT_POLICY=passive
+                     FAIL_REGULAR_EXPRESSION "ERROR OCCURRED|cannot open" PASS_REGULAR_EXPRESSION "BM_step_campaign/")
 # the A/B script on one binary against itself: a row per benchmark, with both medians and their ratio
 add_test(NAME bench.ab-compare-smoke
          COMMAND ${CMAKE_SOURCE_DIR}/bench/ab_compare.sh $<TARGET_FILE:bench_step> $<TARGET_FILE:bench_step> 2

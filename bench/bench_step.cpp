@@ -128,13 +128,15 @@ void cellBenchmark(benchmark::State& state, const ContactKernel* kernel, int thr
 }
 
 // A campaign point's step: the decisive campaign's (Y_b, Y_m) = (0.9, 0.9) seed-1 point after its
-// 20 300 t0 (committed: its resolved profile and final state), continued as `dem2d run` continues it --
+// 20 300 t0 (its point.toml in docs/results, its final state in bench/states: the campaign's compact
+// copy drops a final.config once no point starts from it), continued as `dem2d run` continues it --
 // the scene's hooks around each step (the yield controller acting), without the profile samples.
 // The cell benchmark above starts before any shear; this is the state the campaigns pay for.
 void campaignBenchmark(benchmark::State& state, const ContactKernel* kernel, int threads) {
     omp_set_num_threads(threads);
-    const std::string point = std::string(DEM2D_SOURCE_DIR) +
-                              "/docs/results/campaigns/decisive/Yb_Ym_s12/yield_bulk0.9_yield_band0.9_seed1/";
+    const std::string source = DEM2D_SOURCE_DIR;
+    const std::string point = source + "/docs/results/campaigns/decisive/Yb_Ym_s12/yield_bulk0.9_yield_band0.9_seed1/";
+    const std::string savedState = source + "/bench/states/decisive_0.9_0.9_seed1.config";
     std::unique_ptr<Scene> scene;
     std::unique_ptr<Simulation> sim;
     try {
@@ -144,7 +146,7 @@ void campaignBenchmark(benchmark::State& state, const ContactKernel* kernel, int
         if (threads > 1) overrides.push_back("numerics.parallel_min_grains=0");
         const RunProfile profile = loadProfile(point + "point.toml", overrides);
         scene = makeScene(profile);
-        sim = scene->fromState(readStartingState(point + "final.config"));
+        sim = scene->fromState(readStartingState(savedState));
     } catch (const std::exception& e) {
         state.SkipWithError(e.what());
         return;

@@ -9,10 +9,11 @@ cd "$(dirname "$0")/.."
 dem2d=${1:-build/release/drivers/dem2d}
 command -v valgrind >/dev/null || { echo "sample_cost: valgrind is not installed (apt-get install valgrind)"; exit 77; }
 point=docs/results/campaigns/decisive/Yb_Ym_s12/yield_bulk0.9_yield_band0.9_seed1
+state=bench/states/decisive_0.9_0.9_seed1.config  # its final state (the compact copy no longer holds it)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" "$dem2d" run "$point/point.toml" \
-  --set scene.initial_configuration="$point/final.config" --set measure.transient=0.5 --set measure.duration=2 \
+  --set scene.initial_configuration="$state" --set measure.transient=0.5 --set measure.duration=2 \
   --set measure.max_duration=2 --set output.lammps_data=false --out "$work/run" -q > "$work/log" 2>&1
 interval=$(sed -n 's/^sample_interval = \([0-9]*\).*/\1/p' "$point/point.toml")
 read -r transient_end measure_end <<< "$(sed -n 's/.*transient to step \([0-9]*\), measurement to step \([0-9]*\).*/\1 \2/p' "$work/log")"
