@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -22,6 +23,16 @@ double unitDiskBelowAt(double t) {
     return unitDiskBelow(v);
 }
 const double c_belowNone = unitDiskBelowAt(-1.0), c_belowAll = unitDiskBelowAt(1.0);
+
+// std::floor's value as an integer, in a few instructions (the portable build has no floor
+// instruction): below 2^52 in magnitude the truncation is exact and one step down corrects a negative
+// fraction; beyond, a double is an integer already; NaN goes to std::floor. (-0.0 gives +0.0: the same
+// integer, which is all its callers use.)
+double floorOf(double x) {
+    if (!(std::abs(x) < 0x1p52)) return std::floor(x);
+    const double t = static_cast<double>(static_cast<std::int64_t>(x));
+    return t > x ? t - 1 : t;
+}
 
 }  // namespace
 
@@ -47,9 +58,12 @@ void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPer
         if (zPeriod > 0) z -= zPeriod * std::floor((z - zMin_) / zPeriod);
         return z;
     };
+    // floor(q) >= 0 exactly when q >= 0, floor(q) < count exactly when q < count (an integer), and on
+    // [0, count) floor is the truncation: the slab of floor's formula without the floor (the portable
+    // SSE2 build has no instruction for it, and a sample takes ~10 000 slab indices)
     auto slabOf = [&](double z) -> long {
-        const double f = std::floor((z - zMin_) / width_);
-        return f >= 0 && f < static_cast<double>(count_) ? static_cast<long>(f) : -1;  // NaN: no slab
+        const double q = (z - zMin_) / width_;
+        return q >= 0 && q < static_cast<double>(count_) ? static_cast<long>(q) : -1;  // NaN: no slab
     };
 
     for (std::size_t k = 0; k < s.size(); ++k) {
@@ -111,7 +125,7 @@ void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPer
         // a blown-up state (its guard reports it): a branch not finite, longer than the grid, or far outside it
         const double span = hi - lo, slabs = static_cast<double>(count_);
         if (!std::isfinite(lo) || !std::isfinite(hi) || span > width_ * slabs) continue;
-        const double firstSlab = std::floor((lo - zMin_) / width_), lastSlab = std::floor((hi - zMin_) / width_);
+        const double firstSlab = floorOf((lo - zMin_) / width_), lastSlab = floorOf((hi - zMin_) / width_);
         if (firstSlab < -2 * slabs || lastSlab > 3 * slabs) continue;
         const long first = static_cast<long>(firstSlab);
         const long last = static_cast<long>(lastSlab);

@@ -38,21 +38,14 @@ double elasticEnergy(const ParticleStore& s, const PairList& pairs, const Period
 }
 
 OverlapStatistics contactOverlaps(const ParticleStore& s, const PairList& pairs, const PeriodicBox& box) {
-    OverlapStatistics o;
-    double sum = 0;
+    OverlapAccumulator o;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
         const auto i = pairs.i[p], j = pairs.j[p];
         double dx = s.x[i] - s.x[j], dz = s.z[i] - s.z[j];
         box.minimumImage(dx, dz);
-        const double reach = s.radius[i] + s.radius[j];
-        const double delta = reach - std::sqrt(dx * dx + dz * dz);
-        if (delta <= 0) continue;
-        sum += delta / reach;
-        o.max = std::max(o.max, delta / reach);
-        ++o.contacts;
+        o.add(s.radius[i] + s.radius[j], dx * dx + dz * dz);
     }
-    o.mean = o.contacts > 0 ? sum / static_cast<double>(o.contacts) : 0.0;
-    return o;
+    return o.result();
 }
 
 Momentum momentum(const ParticleStore& s) {

@@ -1,6 +1,9 @@
 // Whole-system observables: energies, momenta, packing fraction (reduced units).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include "contact_params.hpp"
 #include "neighbor_list.hpp"
 #include "particle_store.hpp"
@@ -31,6 +34,29 @@ struct OverlapStatistics {
     std::size_t contacts = 0;
 };
 OverlapStatistics contactOverlaps(const ParticleStore& store, const PairList& pairs, const PeriodicBox& box);
+
+// contactOverlaps' accumulation, pair by pair, for a pass over the pairs that does other work too
+// (the profile sampler): the same pairs in the same order give the same statistics bit for bit.
+class OverlapAccumulator {
+public:
+    // reach = R_i + R_j, dist2 = the minimum-image squared distance
+    void add(double reach, double dist2) {
+        const double delta = reach - std::sqrt(dist2);
+        if (delta <= 0) return;
+        sum_ += delta / reach;
+        o_.max = std::max(o_.max, delta / reach);
+        ++o_.contacts;
+    }
+    OverlapStatistics result() const {
+        OverlapStatistics o = o_;
+        o.mean = o.contacts > 0 ? sum_ / static_cast<double>(o.contacts) : 0.0;
+        return o;
+    }
+
+private:
+    OverlapStatistics o_;
+    double sum_ = 0;
+};
 
 // Total disk area over the box area.
 double packingFraction(const ParticleStore& store, const PeriodicBox& box);

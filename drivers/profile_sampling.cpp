@@ -10,10 +10,11 @@ namespace dem2d {
 namespace {
 
 template <ContactLaw law, Friction friction>
-void sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) {
+OverlapStatistics sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) {
     const ParticleStore& s = sim.store();
     const PairList& pairs = sim.neighborList().pairs();
     const PeriodicBox& box = sim.box();
+    OverlapAccumulator overlaps;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
         const auto i = pairs.i[p], j = pairs.j[p];
         // most pairs of the list are apart: skip them before the law (a sample's largest cost). The
@@ -23,6 +24,9 @@ void sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) 
         minimumImage(box, dx, dz);
         const double reach = s.radius[i] + s.radius[j];
         if (dx * dx + dz * dz > reach * reach * (1 + 1e-9)) continue;
+        // every pair contactOverlaps counts passes the bound (sqrt(d2) < reach: d2 < reach^2), and
+        // the pairs come in its order: its statistics, without its own pass over the list
+        overlaps.add(reach, dx * dx + dz * dz);
         const PairState<double> pair = gatherPair(s, box, i, j);
         // dt = 0: the spring already holds this step's update (and its Coulomb cap)
         double xi = pairs.xi[p];
@@ -40,19 +44,19 @@ void sampleContactsWith(const Simulation& sim, std::vector<ContactSample>& out) 
         }
         out.push_back(c);
     }
+    return overlaps.result();
 }
 
 }  // namespace
 
-void sampleContacts(const Simulation& sim, std::vector<ContactSample>& out) {
+OverlapStatistics sampleContacts(const Simulation& sim, std::vector<ContactSample>& out) {
     out.clear();
     const bool coulomb = sim.kernel().friction == Friction::Coulomb;
     if (sim.kernel().law == ContactLaw::Hertz)
-        coulomb ? sampleContactsWith<ContactLaw::Hertz, Friction::Coulomb>(sim, out)
-                : sampleContactsWith<ContactLaw::Hertz, Friction::Off>(sim, out);
-    else
-        coulomb ? sampleContactsWith<ContactLaw::Hooke, Friction::Coulomb>(sim, out)
-                : sampleContactsWith<ContactLaw::Hooke, Friction::Off>(sim, out);
+        return coulomb ? sampleContactsWith<ContactLaw::Hertz, Friction::Coulomb>(sim, out)
+                       : sampleContactsWith<ContactLaw::Hertz, Friction::Off>(sim, out);
+    return coulomb ? sampleContactsWith<ContactLaw::Hooke, Friction::Coulomb>(sim, out)
+                   : sampleContactsWith<ContactLaw::Hooke, Friction::Off>(sim, out);
 }
 
 void sampleBodyForces(const Simulation& sim, std::vector<BodyForceSample>& out) {

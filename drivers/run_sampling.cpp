@@ -110,12 +110,12 @@ void RunSession::sample() {
         const std::size_t perBlock = std::max<std::size_t>(1, totalSamples / m.blocks);
         m.profiles.emplace(-0.5 * width * static_cast<double>(count), width, count, sim.box().lx, m.blocks, perBlock);
     }
-    sampleContacts(sim, contactSamples_);
+    const OverlapStatistics overlaps = sampleContacts(sim, contactSamples_);
     sampleBodyForces(sim, bodySamples_);
     m.profiles->addSample(sim.store(), zOrigin(), sim.box().periodicZ ? sim.box().lz : 0.0, contactSamples_, bodySamples_);
     scene_->sample(sim, m);
     // every scene: the overlaps now (mean over contacts) and the largest at any step since the last sample
-    m.add("overlap_mean", contactOverlaps(sim.store(), sim.neighborList().pairs(), sim.box()).mean);
+    m.add("overlap_mean", overlaps.mean);
     m.add("overlap_max", sim.overlapPeak().fraction);
     sim_->resetOverlapPeak();
 }

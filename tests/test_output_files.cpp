@@ -231,6 +231,35 @@ TEST_SUITE("unit") {
         CHECK(diskAreaBetween(0.0, 0.5, 0, 1) == doctest::Approx(std::numbers::pi / 8).epsilon(1e-15));
     }
 
+    TEST_CASE("a grain or a branch on a slab boundary falls in the slab above it, and off the grid in none") {
+        // the slab index is floor((z - zMin) / width) on [0, count) and none elsewhere (NaN included),
+        // taken without a floor: grains exactly on boundaries, just below the grid and at its top
+        const double width = 0.5, zMin = -1.0;
+        const std::size_t count = 4;
+        ParticleStore s;
+        for (const double z : {-1.0, -0.5, 0.0, 0.5, 0.999999999, -1.0 - 1e-12, 1.0, std::nan("")})
+            s.add(GrainState{.x = 1, .z = z, .radius = 0.01});
+        SlabProfiles profiles(zMin, width, count, 10.0, 2, 2);
+        // a branch from z = -0.75 down to -1.25 (half off the grid), and one from 0.25 to exactly 0.5
+        const ContactSample across{0, 0.5, 0, 1, -0.75, -1.25, true, false};
+        const ContactSample toBoundary{0, -0.25, 0, 1, 0.25, 0.5, true, true};
+        const std::vector<ContactSample> contacts = {across, toBoundary};
+        profiles.addSample(s, 0.0, 0.0, contacts, {});
+        auto sum = [&](std::size_t slab, SlabProfiles::Field f) { return profiles.rawSums()[slab * SlabProfiles::c_fieldCount + f]; };
+        CHECK(sum(0, SlabProfiles::c_count) == 1);  // -1.0; -1 - 1e-12 is below the grid
+        CHECK(sum(1, SlabProfiles::c_count) == 1);  // -0.5
+        CHECK(sum(2, SlabProfiles::c_count) == 1);  // 0.0
+        CHECK(sum(3, SlabProfiles::c_count) == 2);  // 0.5 and 0.999999999; 1.0 is the top, off the grid
+        // the first branch deposits half of F_z r_z = 0.5 in slab 0 (the rest is off the grid), the second
+        // all of its -0.25 in slab 2: the length inside slab 3 ([0.5, 1)) is 0
+        CHECK(sum(0, SlabProfiles::c_contactZZ) == doctest::Approx(0.25).epsilon(1e-15));
+        CHECK(sum(2, SlabProfiles::c_contactZZ) == doctest::Approx(-0.25).epsilon(1e-15));
+        CHECK(sum(3, SlabProfiles::c_contactZZ) == 0.0);
+        CHECK(sum(0, SlabProfiles::c_contactEnds) == 1);  // the free end at -0.75; -1.25 is not free
+        CHECK(sum(2, SlabProfiles::c_contactEnds) == 1);
+        CHECK(sum(3, SlabProfiles::c_contactEnds) == 1);
+    }
+
     TEST_CASE("a sample's slab areas are bitwise the plain formula's slab by slab") {
         // the sampler skips asin at boundaries that miss a disk and reuses a boundary shared by two
         // slabs; neither may change a bit of the plain r^2 (t sqrt(1 - t^2) + asin t + pi/2) per slab
@@ -275,7 +304,13 @@ TEST_SUITE("unit") {
         sim.refreshForces();
         sim.run(200);
         std::vector<ContactSample> sampled;
-        sampleContacts(sim, sampled);
+        const OverlapStatistics overlaps = sampleContacts(sim, sampled);
+        // the overlaps come from the sampler's pass: contactOverlaps' own pass, bit for bit
+        const OverlapStatistics own = contactOverlaps(sim.store(), sim.neighborList().pairs(), sim.box());
+        CHECK(own.contacts > 20);
+        CHECK(overlaps.contacts == own.contacts);
+        CHECK(std::bit_cast<std::uint64_t>(overlaps.mean) == std::bit_cast<std::uint64_t>(own.mean));
+        CHECK(std::bit_cast<std::uint64_t>(overlaps.max) == std::bit_cast<std::uint64_t>(own.max));
         std::vector<ContactSample> every;
         const PairList& pairs = sim.neighborList().pairs();
         for (std::size_t p = 0; p < pairs.size(); ++p) {
