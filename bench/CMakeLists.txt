@@ -25,3 +25,9 @@ set_tests_properties(bench.ab-compare-smoke PROPERTIES LABELS bench-smoke
 # the time step's accuracy where the answer is exact (binary restitution, elastic-gas energy)
 add_executable(numerics_accuracy numerics_accuracy.cpp)
 target_link_libraries(numerics_accuracy PRIVATE dem2d_drivers fmt::fmt)
+
+# the sample-interval check on a few t0: one trajectory at both intervals (the final states byte-identical)
+# and a row per profile column; its verdict on 4 t0 means nothing, so only the report is checked
+add_test(NAME bench.sample-interval-smoke COMMAND ${CMAKE_SOURCE_DIR}/bench/sample_interval_check.sh $<TARGET_FILE:dem2d> 4 200)
+set_tests_properties(bench.sample-interval-smoke PROPERTIES LABELS bench-smoke
+                     PASS_REGULAR_EXPRESSION "byte-identical \\(the sampling did not feed back\\): \\*\\*True\\*\\*.*\\| phi \\| [0-9]+ \\|")
