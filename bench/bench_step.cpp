@@ -14,6 +14,7 @@
 //   BM_stages/<scene>                 one thread, the fastest kernel: each stage of the step per scene
 //                                     (what a scene pays for the physics it uses)
 // Counters: ns_per_particle_step, contacts_per_s, bytes_per_grain.
+#include <cmath>
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -67,6 +68,16 @@ void setCounters(benchmark::State& state, const Simulation& sim, double particle
     // listed pairs per grain: with contacts_per_grain, the kernel's loads per grain (docs/performance.md, the floor)
     state.counters["pairs_per_grain"] =
         static_cast<double>(sim.neighborList().pairs().i.size()) / static_cast<double>(sim.store().size());
+    // the contact stage's units of parallel work: the pair blocks, in colour phases whose blocks share
+    // no grain; two_thread_balance = the blocks over twice the rounds two threads need, phase by phase
+    // (1: every phase splits evenly; blocks of one size assumed), the ceiling on that stage's speed-up
+    const PairList& pairs = sim.neighborList().pairs();
+    double rounds = 0;
+    for (std::size_t k = 0; k < pairs.phases(); ++k)
+        rounds += std::ceil(0.5 * static_cast<double>(pairs.phaseBlockStart[k + 1] - pairs.phaseBlockStart[k]));
+    state.counters["pair_blocks"] = static_cast<double>(pairs.blocks());
+    state.counters["colour_phases"] = static_cast<double>(pairs.phases());
+    state.counters["two_thread_balance"] = rounds > 0 ? static_cast<double>(pairs.blocks()) / (2 * rounds) : 0.0;
 }
 
 StepSettings stepFor(const ContactKernel& kernel, const ContactParams& contact) {
