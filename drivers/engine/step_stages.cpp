@@ -59,13 +59,14 @@ constexpr std::array<std::array<TokenList, 2>, c_stageCount> c_dependences = [] 
     return out;
 }();
 
-// A stage's loop over the fixed grain chunks: a taskloop inside the task graph, a plain loop
-// otherwise. The chunks are the same either way, so the results do not depend on the path.
-// Pieces 0 .. count - 1 of a stage: a taskloop on the parallel path, a plain loop otherwise.
+// Pieces 0 .. count - 1 of a stage: a taskloop on the parallel path, a plain loop otherwise. The
+// pieces are the same either way, so the results do not depend on the path. One piece runs in place
+// on either path: a taskloop of one task shares nothing and cost the paper's 2000-grain cell (one
+// grain chunk, one pair block per colour phase) ~25 us a step on two threads, 0.58x of one thread.
 template <class Body>
 void forEachPiece(bool parallel, std::size_t pieces, Body&& body) {
     const auto count = static_cast<long>(pieces);
-    if (!parallel) {
+    if (!parallel || pieces < 2) {
         for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
         return;
     }
@@ -208,13 +209,18 @@ void Simulation::contactForcesByColour(double springDt) {
     for (std::size_t k = 0; k < pairs.phases(); ++k) {
         const auto first = static_cast<long>(pairs.phaseBlockStart[k]);
         const auto last = static_cast<long>(pairs.phaseBlockStart[k + 1]);
-#pragma omp taskloop default(shared) grainsize(1) if (threads() > 1)
-        for (long b = first; b < last; ++b) {
+        auto computeBlock = [&](long b) {
             const auto block = static_cast<std::size_t>(b);
             for (std::size_t seg = pairs.blockSegmentStart[block]; seg < pairs.blockSegmentStart[block + 1]; ++seg)
                 kernel_->compute(contact_, store_, pairs, box_, springDt,
                                  {pairs.colourStart[seg], pairs.colourStart[seg + 1]}, chunkDiagnostics_[block]);
+        };
+        if (threads() < 2 || last - first < 2) {  // one block: in place (forEachPiece says why)
+            for (long b = first; b < last; ++b) computeBlock(b);
+            continue;
         }
+#pragma omp taskloop default(shared) grainsize(1)
+        for (long b = first; b < last; ++b) computeBlock(b);
     }
     for (const auto& part : chunkDiagnostics_) mergeDiagnostics(diagnostics_, part);
 }
