@@ -65,13 +65,21 @@ def describe(delta: float, r: dict[str, Any]) -> tuple[str, tuple[float, float],
     edge = ln_ratio(r.get("gammadot_b_edge", math.nan), r.get("gammadot_b_edge_se", math.nan),
                     r["gammadot_m"], r["gammadot_m_se"])
     offset = y1[0] - math.log(r["eq5"]) if math.isfinite(y1[0]) and r["eq5"] > 0 else math.nan
+    plain_y1 = r["gammadot_b_Y1"] / abs(r["gammadot_m"]) if r["gammadot_m"] else math.nan
+    shown_offset = (offset if math.isfinite(offset) else
+                    math.log(plain_y1 / r["eq5"]) if plain_y1 > 0 and r["eq5"] > 0 and r["accepted"] < 2 else math.nan)
     state = "decided" if r["decided"] else f"undecided ({r['accepted']} of {r['runs']} accepted)"
     h_edge = r.get("h_b_uniform", math.nan)
 
-    def e(v: tuple[float, float]) -> str:
-        return f"{math.exp(v[0]):.3g} (ln {v[0]:.2f} ± {v[1]:.2f})" if math.isfinite(v[0]) else "— (a rate unresolved)"
-    line = (f"  - Delta = {delta:g} d ({state}): r(Y = 1) = {e(y1)}, Eq. 5 {r['eq5']:.3g}, ln offset {offset:+.2f}; "
-            f"r(uniform edge) = {e(edge)} at H_b,uniform = {h_edge:.3g} d")
+    def e(v: tuple[float, float], gb: float) -> str:
+        if math.isfinite(v[0]):
+            return f"{math.exp(v[0]):.3g} (ln {v[0]:.2f} ± {v[1]:.2f})"
+        plain = gb / abs(r["gammadot_m"]) if r["gammadot_m"] else math.nan
+        # one realization has no s.e.: its value, shown, is not resolved by section 3's rule
+        return f"{plain:.3g} (no realization s.e.)" if math.isfinite(plain) and r["accepted"] < 2 else "— (a rate unresolved)"
+    line = (f"  - Delta = {delta:g} d ({state}): r(Y = 1) = {e(y1, r['gammadot_b_Y1'])}, Eq. 5 {r['eq5']:.3g}, "
+            f"ln offset {shown_offset:+.2f}; r(uniform edge) = {e(edge, r.get('gammadot_b_edge', math.nan))} "
+            f"at H_b,uniform = {h_edge:.3g} d")
     return line, y1, edge, offset
 
 

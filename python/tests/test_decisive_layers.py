@@ -85,3 +85,12 @@ def test_the_rule_waits_for_three_accepted_realizations_at_both_layers() -> None
     rows = [condition(2.5, 40.0, 20.0, accepted=2), condition(10.0, 120.0, 20.0)]
     assert "**undecided**" in verdict(rows)
     assert "**undecided**" in verdict(rows, "Y_b")  # the other series has no condition at all
+
+
+def test_one_realization_is_shown_without_an_error_and_decides_nothing() -> None:
+    one = dict(condition(2.5, 40.0, 20.0, accepted=1), gammadot_m_se=math.nan, gammadot_b_Y1_se=math.nan,
+               gammadot_b_edge_se=math.nan)
+    lines = decisive_layers.boundary_layers([one, condition(10.0, 120.0, 20.0)])
+    assert any("r(Y = 1) = 40 (no realization s.e.)" in line and "r(uniform edge) = 20 (no realization s.e.)" in line
+               for line in lines)
+    assert "**undecided**" in verdict([one, condition(10.0, 120.0, 20.0)])
