@@ -231,7 +231,7 @@ TEST_SUITE("unit") {
         CHECK(diskAreaBetween(0.0, 0.5, 0, 1) == doctest::Approx(std::numbers::pi / 8).epsilon(1e-15));
     }
 
-    TEST_CASE("a grain or a branch on a slab boundary falls in the slab above it, and off the grid in none") {
+    TEST_CASE("a grain or a branch on a slab boundary falls in the slab above it and off the grid in none") {
         // the slab index is floor((z - zMin) / width) on [0, count) and none elsewhere (NaN included),
         // taken without a floor: grains exactly on boundaries, just below the grid and at its top
         const double width = 0.5, zMin = -1.0;
