@@ -152,7 +152,7 @@ void campaignBenchmark(benchmark::State& state, const ContactKernel* kernel, int
     std::unique_ptr<Simulation> sim;
     try {
         // more than one thread: the parallel path at this size too (the profile's parallel_min_grains
-        // keeps a 2000-grain run on one thread, where one thread is faster)
+        // keeps a 2000-grain run on one thread; one piece per stage there, so two threads gain nothing)
         std::vector<std::string> overrides = {"numerics.kernel=" + std::string(kernel->name)};
         if (threads > 1) overrides.push_back("numerics.parallel_min_grains=0");
         const RunProfile profile = loadProfile(point + "point.toml", overrides);
