@@ -7,7 +7,7 @@ in progress: conditions with fewer than 3 accepted realizations are reported as 
 
 usage: /usr/bin/python3 -m dem2d.decisive CAMPAIGN_DIR [--out DIR] [--mu-c LOW MU HIGH --nu LOW NU HIGH]
 Writes runs.csv (one row per run, acceptance and the failed criterion), conditions.csv,
-report.md, ratio.png, ell_and_R.png (properties 1 and 8) and (section 2.3) aging.png under --out (default CAMPAIGN_DIR/report).
+report.md, ratio.png, ell_and_R.png (properties 1 and 8), (section 2.3) aging.png and (2.2) layers.png under --out (default CAMPAIGN_DIR/report).
 """
 from __future__ import annotations
 
@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import models
-from .decisive_layers import boundary_layers, uniform_edge_rate
+from .decisive_layers import boundary_layers, plot as plot_layers, uniform_edge_rate
 from .decisive_ell_and_R import WINDOW_SCAN, plot as plot_ell_and_R, property1, property8, sinh_fit_ell, window_key
 from .mu_c_forms import EllPoint, load_cells
 from .plotting import plt, save
@@ -607,6 +607,7 @@ def main(argv: list[str] | None = None) -> int:
         f.write(text)
     plot(rows, os.path.join(out, "ratio.png"), runs)
     plot_aging(args.campaign, os.path.join(out, "aging.png"))
+    plot_layers(rows, runs, os.path.join(out, "layers.png"))
     plot_ell_and_R(rows, os.path.join(out, "ell_and_R.png"), mu_cs, nus)
     print(text, end="")
     return 0

@@ -119,3 +119,41 @@ def boundary_layers(rows: list[dict[str, Any]]) -> list[str]:
                    f"{closer / y1_err:+.1f} combined errors); ln r(uniform edge) {edge_thin[0] - edge_thick[0]:+.2f} "
                    f"± {edge_err:.2f}: **{verdict}**")
     return out
+
+
+def plot(rows: list[dict[str, Any]], runs: list[dict[str, Any]], path: str) -> str | None:
+    """The two ratios of the rule against Delta, one panel per Y_m series: conditions with >= 2
+    accepted realizations as their mean and s.e. (filled when decided), single accepted runs as
+    diamonds, runs kept out as grey crosses, and Eq. 5 as a line. None where no layer run exists."""
+    from .plotting import plt, save
+    if not any(r["group"] == "layers" for r in rows):
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8), sharex=True)
+    for ax, (label, y_m) in zip(axes, SERIES):
+        by_delta = layer_rows(rows, y_m)
+        for offset, (key, name, colour) in ((-0.08, ("gammadot_b_Y1", "r at Y = 1", "C0")),
+                                             (0.08, ("gammadot_b_edge", "r at the uniform edge", "C1"))):
+            for delta, r in sorted(by_delta.items()):
+                x = delta + 2 * offset
+                ln, err = ln_ratio(r[key], r.get(key + "_se", math.nan), r["gammadot_m"], r["gammadot_m_se"])
+                if math.isfinite(ln):
+                    ax.errorbar(x, math.exp(ln), math.exp(ln) * err, fmt="o", color=colour,
+                                mfc=colour if r["decided"] else "none", label=name if delta == 2.5 else None)
+                elif r["accepted"] == 1 and r["gammadot_m"]:
+                    ax.plot(x, r[key] / abs(r["gammadot_m"]), "D", color=colour, mfc="none", ms=5,
+                            label=name if delta == 2.5 else None)
+            kept_out = [q for q in runs if not q["accepted"] and q["run"].startswith("layers") and q["Y_m"] == y_m
+                        and q["gammadot_m"]]
+            for q in kept_out:
+                ax.plot(q["Delta"] + 2 * offset, q[key] / abs(q["gammadot_m"]), "x", color="0.5")
+        eq5 = sorted((d, r["eq5"]) for d, r in by_delta.items() if math.isfinite(r["eq5"]))
+        if eq5:
+            ax.plot([d for d, _ in eq5], [v for _, v in eq5], "k-", lw=1, label="Eq. 5 (H_b = 19 d)")
+        ax.set(yscale="log", xlim=(1.5, 11), xlabel="wall layer Delta (d)", title=f"Y_b = {Y_B:g}, Y_m = {label}")
+        ax.set_xticks(LAYERS, [f"{d:g}" for d in LAYERS])
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("gammadot_b / |gammadot_m|")
+    axes[0].legend(fontsize=8)
+    fig.suptitle("Decisive campaign 2.2, boundary layers (Delta = 5 is 2.1): filled decided, open undecided, "
+                 "diamonds one realization, grey crosses not accepted", fontsize=8)
+    return save(fig, path)

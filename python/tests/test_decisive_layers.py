@@ -94,3 +94,13 @@ def test_one_realization_is_shown_without_an_error_and_decides_nothing() -> None
     assert any("r(Y = 1) = 40 (no realization s.e.)" in line and "r(uniform edge) = 20 (no realization s.e.)" in line
                for line in lines)
     assert "**undecided**" in verdict([one, condition(10.0, 120.0, 20.0)])
+
+
+def test_the_figure_draws_the_layer_conditions_and_needs_one(tmp_path: "os.PathLike[str]") -> None:
+    rows = [condition(2.5, 40.0, 20.0), condition(5.0, 70.0, 20.5), condition(10.0, 120.0, 19.5),
+            dict(condition(2.5, 30.0, 15.0, y_m=0.9, accepted=1), gammadot_m_se=math.nan)]
+    kept_out = [{"run": "layers/x", "accepted": False, "Y_m": 0.9, "Delta": 2.5, "gammadot_m": -1e-4,
+                 "gammadot_b_Y1": 2e-3, "gammadot_b_edge": 1e-3}]
+    out = decisive_layers.plot(rows, kept_out, os.path.join(tmp_path, "layers.png"))
+    assert out is not None and os.path.getsize(out) > 0
+    assert decisive_layers.plot([condition(5.0, 70.0, 20.5)], [], os.path.join(tmp_path, "none.png")) is None
