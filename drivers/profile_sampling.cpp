@@ -23,10 +23,11 @@ OverlapStatistics sampleContactsWith(const Simulation& sim, std::vector<ContactS
         double dx = s.x[i] - s.x[j], dz = s.z[i] - s.z[j];
         minimumImage(box, dx, dz);
         const double reach = s.radius[i] + s.radius[j];
-        if (dx * dx + dz * dz > reach * reach * (1 + 1e-9)) continue;
+        const double dist2 = dx * dx + dz * dz;
+        if (dist2 > reach * reach * (1 + 1e-9)) continue;
         // every pair contactOverlaps counts passes the bound (sqrt(d2) < reach: d2 < reach^2), and
         // the pairs come in its order: its statistics, without its own pass over the list
-        overlaps.add(reach, dx * dx + dz * dz);
+        overlaps.add(reach, dist2);
         const PairState<double> pair = gatherPair(s, box, i, j);
         // dt = 0: the spring already holds this step's update (and its Coulomb cap)
         double xi = pairs.xi[p];

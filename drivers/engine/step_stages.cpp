@@ -195,7 +195,7 @@ void Simulation::stageFinalKick(StepContext& step) {
 void Simulation::stageWallsLastKick(StepContext&) { kickWalls(); }
 
 // Contact forces phase by phase: the blocks of a phase share no grain and run as a
-// taskloop (its implicit taskgroup is the barrier before the next phase); inside a
+// taskloop of forEachPiece (its implicit taskgroup is the barrier before the next phase; one block runs in place); inside a
 // block its colour segments run in order. Diagnostics are kept per block and merged
 // in block order, so nothing depends on the thread count. Creates no tasks but the
 // taskloop, which the pipeline's task owns.
@@ -209,18 +209,12 @@ void Simulation::contactForcesByColour(double springDt) {
     for (std::size_t k = 0; k < pairs.phases(); ++k) {
         const auto first = static_cast<long>(pairs.phaseBlockStart[k]);
         const auto last = static_cast<long>(pairs.phaseBlockStart[k + 1]);
-        auto computeBlock = [&](long b) {
-            const auto block = static_cast<std::size_t>(b);
+        forEachPiece(threads() > 1, static_cast<std::size_t>(last - first), [&](std::size_t b) {
+            const std::size_t block = static_cast<std::size_t>(first) + b;
             for (std::size_t seg = pairs.blockSegmentStart[block]; seg < pairs.blockSegmentStart[block + 1]; ++seg)
                 kernel_->compute(contact_, store_, pairs, box_, springDt,
                                  {pairs.colourStart[seg], pairs.colourStart[seg + 1]}, chunkDiagnostics_[block]);
-        };
-        if (threads() < 2 || last - first < 2) {  // one block: in place (forEachPiece says why)
-            for (long b = first; b < last; ++b) computeBlock(b);
-            continue;
-        }
-#pragma omp taskloop default(shared) grainsize(1)
-        for (long b = first; b < last; ++b) computeBlock(b);
+        });
     }
     for (const auto& part : chunkDiagnostics_) mergeDiagnostics(diagnostics_, part);
 }
