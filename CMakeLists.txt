@@ -33,9 +33,12 @@ endif()
 
 # Project-wide compile options: portable code (no -march=native), and no FP
 # contraction so that a SIMD lane computes exactly what the scalar code does.
+# -fno-math-errno: nothing reads errno, and without it every std::sqrt carries a test and
+# a library call for a negative argument; the values are the same (sqrt is correctly rounded
+# either way, and no other function changes), so results stay bitwise.
 add_library(dem2d_options INTERFACE)
 target_compile_options(dem2d_options INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
+  -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off -fno-math-errno
   $<$<BOOL:${DEM2D_WARNINGS_AS_ERRORS}>:-Werror>)
 
 add_subdirectory(core)

@@ -51,102 +51,121 @@ SlabProfiles::SlabProfiles(double zMin, double width, std::size_t count, double 
         throw std::invalid_argument("slab profiles need a positive width, slabs, >= 2 blocks and samples per block");
 }
 
-void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPeriod,
-                             std::span<const ContactSample> contacts, std::span<const BodyForceSample> bodyForces) {
-    const double zMax = zMin_ + width_ * static_cast<double>(count_);
-    auto wrapZ = [&](double z) {
-        if (zPeriod > 0) z -= zPeriod * std::floor((z - zMin_) / zPeriod);
+namespace {
+
+// The slab grid of a sample, by value: its bounds then stay in registers while the sums are written
+// (members read through `this` might alias the sums, and would be loaded again after every write).
+struct SlabGrid {
+    double zMin, width;
+    std::size_t count;
+    double zPeriod;  // > 0: a doubly periodic box, heights and branch vectors wrap
+    double* sums;    // count * c_fieldCount
+
+    double& sum(std::size_t slab, SlabProfiles::Field f) const { return sums[slab * SlabProfiles::c_fieldCount + f]; }
+
+    double wrapped(double z) const {
+        if (zPeriod > 0) z -= zPeriod * std::floor((z - zMin) / zPeriod);
         return z;
-    };
+    }
+
     // floor(q) >= 0 exactly when q >= 0, floor(q) < count exactly when q < count (an integer), and on
     // [0, count) floor is the truncation: the slab of floor's formula without the floor (the portable
     // SSE2 build has no instruction for it, and a sample takes ~10 000 slab indices)
-    auto slabOf = [&](double z) -> long {
-        const double q = (z - zMin_) / width_;
-        return q >= 0 && q < static_cast<double>(count_) ? static_cast<long>(q) : -1;  // NaN: no slab
+    long slabOf(double z) const {
+        const double q = (z - zMin) / width;
+        return q >= 0 && q < static_cast<double>(count) ? static_cast<long>(q) : -1;  // NaN: no slab
+    }
+};
+
+// A free grain at z (relative to the origin, wrapped): its area in each slab it touches (and in its
+// periodic images), and its mass, momentum, kinetic tensor and diameter in the slab of its centre.
+void addGrain(const SlabGrid g, const ParticleStore& s, std::size_t k, double z) {
+    using F = SlabProfiles::Field;
+    const double zMax = g.zMin + g.width * static_cast<double>(g.count), r = s.radius[k];
+    const double images[3] = {0.0, g.zPeriod, -g.zPeriod};
+    for (int im = 0; im < (g.zPeriod > 0 ? 3 : 1); ++im) {
+        const double zc = z + images[im];
+        if (zc + r < g.zMin || zc - r > zMax) continue;
+        const long first = std::max(0L, g.slabOf(std::max(zc - r, g.zMin)));
+        const long last = g.slabOf(std::min(zc + r, zMax - 1e-12 * g.width));
+        // diskAreaBetween(zc, r, a, a + width) slab by slab, the area below a slab's lower boundary
+        // taken from the slab beneath where the two boundaries are the same number (bitwise the
+        // same sums: the same function of the same arguments)
+        double shared = std::numeric_limits<double>::quiet_NaN(), belowShared = 0;
+        for (long j = first; j >= 0 && j <= last; ++j) {
+            const double a = g.zMin + static_cast<double>(j) * g.width, b = a + g.width;
+            const double belowA = a == shared ? belowShared : diskAreaBelow(zc, r, a);
+            belowShared = diskAreaBelow(zc, r, b);
+            shared = b;
+            g.sum(static_cast<std::size_t>(j), F::c_area) += belowShared - belowA;
+        }
+    }
+    const long slab = g.slabOf(z);
+    if (slab < 0) return;
+    const auto j = static_cast<std::size_t>(slab);
+    const double m = s.invMass[k] > 0 ? 1 / s.invMass[k] : 0, vx = s.vx[k], vz = s.vz[k];
+    g.sum(j, F::c_count) += 1;
+    g.sum(j, F::c_mass) += m;
+    g.sum(j, F::c_momentumX) += m * vx;
+    g.sum(j, F::c_momentumZ) += m * vz;
+    g.sum(j, F::c_kinXX) += m * vx * vx;
+    g.sum(j, F::c_kinZZ) += m * vz * vz;
+    g.sum(j, F::c_kinXZ) += m * vx * vz;
+    g.sum(j, F::c_diameter) += 2 * r;
+}
+
+// A contact: each end on a free grain counts one contact (and one sliding) in the slab of that
+// grain's centre; the stress F r is distributed along the branch vector by its length inside each slab.
+void addContact(const SlabGrid g, const ContactSample& c, double zOrigin) {
+    using F = SlabProfiles::Field;
+    const double zi = g.wrapped(c.zi - zOrigin);
+    for (const auto& [isFree, zEnd] : {std::pair{c.freeI, zi}, std::pair{c.freeJ, g.wrapped(c.zj - zOrigin)}}) {
+        const long slab = isFree ? g.slabOf(zEnd) : -1;
+        if (slab < 0) continue;
+        g.sum(static_cast<std::size_t>(slab), F::c_contactEnds) += 1;
+        if (c.sliding) g.sum(static_cast<std::size_t>(slab), F::c_slidingEnds) += 1;
+    }
+    const auto count = static_cast<long>(g.count);
+    const double fx = c.fx, fz = c.fz, dx = c.dx, dz = c.dz;
+    auto deposit = [&](long j, double fraction) {
+        if (g.zPeriod > 0) j = ((j % count) + count) % count;
+        if (j < 0 || j >= count) return;
+        const auto slab = static_cast<std::size_t>(j);
+        g.sum(slab, F::c_contactXX) += fraction * fx * dx;
+        g.sum(slab, F::c_contactZZ) += fraction * fz * dz;
+        g.sum(slab, F::c_contactXZ) += fraction * fx * dz;  // F_x r_z
+        g.sum(slab, F::c_contactZX) += fraction * fz * dx;
     };
-
-    for (std::size_t k = 0; k < s.size(); ++k) {
-        if (s.kind[k] != GrainKind::Free) continue;
-        const double z = wrapZ(s.z[k] - zOrigin), r = s.radius[k];
-        // area: the disk parts inside each slab it touches (and its periodic image)
-        const double images[3] = {0.0, zPeriod, -zPeriod};
-        for (int im = 0; im < (zPeriod > 0 ? 3 : 1); ++im) {
-            const double zc = z + images[im];
-            if (zc + r < zMin_ || zc - r > zMax) continue;
-            const long first = std::max(0L, slabOf(std::max(zc - r, zMin_)));
-            const long last = slabOf(std::min(zc + r, zMax - 1e-12 * width_));
-            // diskAreaBetween(zc, r, a, a + width) slab by slab, the area below a slab's lower boundary
-            // taken from the slab beneath where the two boundaries are the same number (bitwise the
-            // same sums: the same function of the same arguments)
-            double shared = std::numeric_limits<double>::quiet_NaN(), belowShared = 0;
-            for (long j = first; j >= 0 && j <= last; ++j) {
-                const double a = zMin_ + static_cast<double>(j) * width_, b = a + width_;
-                const double belowA = a == shared ? belowShared : diskAreaBelow(zc, r, a);
-                belowShared = diskAreaBelow(zc, r, b);
-                shared = b;
-                sum(static_cast<std::size_t>(j), c_area) += belowShared - belowA;
-            }
-        }
-        const long slab = slabOf(z);
-        if (slab < 0) continue;
-        const auto j = static_cast<std::size_t>(slab);
-        const double m = s.invMass[k] > 0 ? 1 / s.invMass[k] : 0;
-        sum(j, c_count) += 1;
-        sum(j, c_mass) += m;
-        sum(j, c_momentumX) += m * s.vx[k];
-        sum(j, c_momentumZ) += m * s.vz[k];
-        sum(j, c_kinXX) += m * s.vx[k] * s.vx[k];
-        sum(j, c_kinZZ) += m * s.vz[k] * s.vz[k];
-        sum(j, c_kinXZ) += m * s.vx[k] * s.vz[k];
-        sum(j, c_diameter) += 2 * r;
+    // a blown-up state (its guard reports it): a branch not finite, longer than the grid, or far outside it
+    const double lo = std::min(zi, zi - dz), hi = std::max(zi, zi - dz);
+    const double span = hi - lo, slabs = static_cast<double>(g.count);
+    if (!std::isfinite(lo) || !std::isfinite(hi) || span > g.width * slabs) return;
+    const double firstSlab = floorOf((lo - g.zMin) / g.width), lastSlab = floorOf((hi - g.zMin) / g.width);
+    if (firstSlab < -2 * slabs || lastSlab > 3 * slabs) return;
+    const long first = static_cast<long>(firstSlab);
+    const long last = static_cast<long>(lastSlab);
+    if (span < 1e-12 || first == last) return deposit(first, 1.0);
+    for (long j = first; j <= last; ++j) {
+        const double a = g.zMin + static_cast<double>(j) * g.width;
+        const double inside = std::min(hi, a + g.width) - std::max(lo, a);
+        if (inside > 0) deposit(j, inside / span);
     }
+}
 
-    // contact stress distributed along each branch vector, by the length inside each slab; each end
-    // on a free grain counts one contact in the slab of that grain's centre
-    for (const ContactSample& c : contacts) {
-        const double zi = wrapZ(c.zi - zOrigin);
-        for (const auto& [isFree, zEnd] : {std::pair{c.freeI, zi}, std::pair{c.freeJ, wrapZ(c.zj - zOrigin)}}) {
-            const long slab = isFree ? slabOf(zEnd) : -1;
-            if (slab < 0) continue;
-            sum(static_cast<std::size_t>(slab), c_contactEnds) += 1;
-            if (c.sliding) sum(static_cast<std::size_t>(slab), c_slidingEnds) += 1;
-        }
-        const double lo = std::min(zi, zi - c.dz), hi = std::max(zi, zi - c.dz);
-        auto deposit = [&](long j, double fraction) {
-            if (zPeriod > 0) j = ((j % static_cast<long>(count_)) + static_cast<long>(count_)) % static_cast<long>(count_);
-            if (j < 0 || j >= static_cast<long>(count_)) return;
-            const auto slab = static_cast<std::size_t>(j);
-            sum(slab, c_contactXX) += fraction * c.fx * c.dx;
-            sum(slab, c_contactZZ) += fraction * c.fz * c.dz;
-            sum(slab, c_contactXZ) += fraction * c.fx * c.dz;  // F_x r_z
-            sum(slab, c_contactZX) += fraction * c.fz * c.dx;
-        };
-        // a blown-up state (its guard reports it): a branch not finite, longer than the grid, or far outside it
-        const double span = hi - lo, slabs = static_cast<double>(count_);
-        if (!std::isfinite(lo) || !std::isfinite(hi) || span > width_ * slabs) continue;
-        const double firstSlab = floorOf((lo - zMin_) / width_), lastSlab = floorOf((hi - zMin_) / width_);
-        if (firstSlab < -2 * slabs || lastSlab > 3 * slabs) continue;
-        const long first = static_cast<long>(firstSlab);
-        const long last = static_cast<long>(lastSlab);
-        if (span < 1e-12 || first == last) {
-            deposit(first, 1.0);
-            continue;
-        }
-        for (long j = first; j <= last; ++j) {
-            const double a = zMin_ + static_cast<double>(j) * width_;
-            const double inside = std::min(hi, a + width_) - std::max(lo, a);
-            if (inside > 0) deposit(j, inside / span);
-        }
-    }
+}  // namespace
 
+void SlabProfiles::addSample(const ParticleStore& s, double zOrigin, double zPeriod,
+                             std::span<const ContactSample> contacts, std::span<const BodyForceSample> bodyForces) {
+    const SlabGrid grid{zMin_, width_, count_, zPeriod, sums_.data()};
+    for (std::size_t k = 0; k < s.size(); ++k)
+        if (s.kind[k] == GrainKind::Free) addGrain(grid, s, k, grid.wrapped(s.z[k] - zOrigin));
+    for (const ContactSample& c : contacts) addContact(grid, c, zOrigin);
     for (const BodyForceSample& b : bodyForces) {
-        const long slab = slabOf(wrapZ(b.z - zOrigin));
+        const long slab = grid.slabOf(grid.wrapped(b.z - zOrigin));
         if (slab < 0) continue;
-        sum(static_cast<std::size_t>(slab), c_bodyX) += b.fx;
-        sum(static_cast<std::size_t>(slab), c_bodyZ) += b.fz;
+        grid.sum(static_cast<std::size_t>(slab), c_bodyX) += b.fx;
+        grid.sum(static_cast<std::size_t>(slab), c_bodyZ) += b.fz;
     }
-
     if (++samplesInBlock_ == samplesPerBlock_) closeBlock();
 }
 

@@ -26,6 +26,11 @@ set_tests_properties(bench.ab-compare-smoke PROPERTIES LABELS bench-smoke
 add_executable(numerics_accuracy numerics_accuracy.cpp)
 target_link_libraries(numerics_accuracy PRIVATE dem2d_drivers fmt::fmt)
 
+# every output of a campaign point (3 t0 of the committed state) the same on one and two threads
+add_test(NAME bench.same-outputs-smoke COMMAND ${CMAKE_SOURCE_DIR}/bench/same_outputs.sh $<TARGET_FILE:dem2d> $<TARGET_FILE:dem2d> 3 1 2)
+set_tests_properties(bench.same-outputs-smoke PROPERTIES LABELS bench-smoke
+                     PASS_REGULAR_EXPRESSION "same outputs: 1[0-9] files over 3 t0 \\(threads 1 and 2\\)")
+
 # the sample-interval check on a few t0: one trajectory at both intervals (the final states byte-identical)
 # and a row per profile column; its verdict on 4 t0 means nothing, so only the report is checked
 add_test(NAME bench.sample-interval-smoke COMMAND ${CMAKE_SOURCE_DIR}/bench/sample_interval_check.sh $<TARGET_FILE:dem2d> 4 200)

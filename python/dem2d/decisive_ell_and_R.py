@@ -257,5 +257,8 @@ def plot(rows: list[dict[str, Any]], path: str, mu_cs: tuple[float, ...], nus: t
     right.plot([], [], "_", ms=14, color="0.2", label="Y_b / |Y_m| (fluidity theory), per condition")
     right.set(xlabel="Y_b (set point)", ylabel="R = |gammadot| outside / inside the band edge",
               title="Property 8: R (open: undecided)")
-    right.legend(fontsize=8)
+    # the legend takes the top of the panel: the points are kept below it (it covered one of them)
+    bottom, top = right.get_ylim()
+    right.set_ylim(bottom, bottom + (top - bottom) / 0.58)
+    right.legend(fontsize=8, loc="upper left")
     return save(fig, path)
