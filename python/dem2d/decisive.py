@@ -344,7 +344,7 @@ def property7(rows: list[dict[str, Any]]) -> list[str]:
             verdict = "Eq. 5 reproduced with no adjustable parameter"
         elif slope_ok and common:
             verdict = (f"Eq. 5's dependence on Y_b reproduced, with an amplitude gap: r = {math.exp(mean):.2g} x Eq. 5 "
-                       f"(ln offset {mean:+.2f} ± {mean_err:.2f} common to every Y_b)")
+                       f"(ln offset {mean:+.2f} ± {mean_err:.2f} common to the {len(checks)} Y_b decided)")
         elif slope_ok:
             verdict = "Eq. 5's dependence on Y_b reproduced; the amplitudes disagree, not by a common factor"
         else:

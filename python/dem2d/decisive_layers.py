@@ -112,7 +112,8 @@ def boundary_layers(rows: list[dict[str, Any]]) -> list[str]:
         else:
             # outcomes section 5 did not foresee: named, not forced into one of its two readings
             verdict = ("neither of section 5's readings: " +
-                       ("the uniform-edge ratio depends on Delta too (the layers change the bulk itself)" if edge_moves
+                       ("the uniform-edge ratio depends on Delta too: the ramp is neither established nor excluded (an "
+                        "interpretation, from the uniform edge, a diagnostic: the layers change the bulk itself)" if edge_moves
                         else "the Y = 1 ratio depends on Delta, but moves away from Eq. 5 as Delta shrinks"))
         out.append(f"  - Delta 2.5 against 10: ln r(Y = 1) {y1_thin[0] - y1_thick[0]:+.2f} ± {y1_err:.2f}, "
                    f"|offset| {abs(off_thin):.2f} against {abs(off_thick):.2f} (closer by {closer:+.2f}, "

@@ -73,7 +73,7 @@ def test_no_dependence_on_delta_excludes_the_ramp() -> None:
 def test_an_edge_ratio_that_moves_with_delta_is_neither_reading() -> None:
     rows = [condition(2.5, 40.0, 12.0), condition(10.0, 120.0, 20.0)]
     line = verdict(rows)
-    assert "neither of section 5's readings" in line and "the layers change the bulk itself" in line
+    assert "neither of section 5's readings" in line and "neither established nor excluded" in line
 
 
 def test_a_thin_layer_further_from_eq5_is_not_the_ramp() -> None:
