@@ -19,8 +19,9 @@ set_tests_properties(bench.campaign-step-smoke PROPERTIES LABELS bench-smoke ENV
 add_test(NAME bench.ab-compare-smoke
          COMMAND ${CMAKE_SOURCE_DIR}/bench/ab_compare.sh $<TARGET_FILE:bench_step> $<TARGET_FILE:bench_step> 2
                  --sizes=200 --threads=1 --benchmark_filter=BM_rebuild_live/ --benchmark_min_time=0.01)
+# (the ratio's format, not its value: on a loaded machine one round descheduled gave 129.831)
 set_tests_properties(bench.ab-compare-smoke PROPERTIES LABELS bench-smoke
-                     PASS_REGULAR_EXPRESSION "BM_rebuild_live/200/real_time +[0-9.]+ +[0-9.]+ +[0-9]\\.[0-9]+")
+                     PASS_REGULAR_EXPRESSION "BM_rebuild_live/200/real_time +[0-9.]+ +[0-9.]+ +[0-9]+\\.[0-9]+")
 
 # the time step's accuracy where the answer is exact (binary restitution, elastic-gas energy)
 add_executable(numerics_accuracy numerics_accuracy.cpp)
