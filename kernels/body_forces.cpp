@@ -1,6 +1,7 @@
 // Band body forces: count every band's grains in one pass, then share the totals in a second.
 #include "body_forces.hpp"
 
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -22,14 +23,17 @@ DEM2D_AVX2_CLONE void bandLoops(
     for (std::size_t k = 0; k < n; ++k) freeWeight[k] = kind[k] == GrainKind::Free ? 1.0 : 0.0;
     double zLow[m], zHigh[m];
     for (std::size_t b = 0; b < m; ++b) zLow[b] = bands[b].zLow, zHigh[b] = bands[b].zHigh;
-    double count[m] = {};  // whole numbers, exact in double far beyond any grain count
+    // counted in integers: a sum of doubles is not reassociated, so it would not vectorise (it did
+    // not: 13 instructions a grain, half the bands' cost); whole numbers give the same count either way
+    std::int64_t count[m] = {};
     for (std::size_t k = 0; k < n; ++k)
-        for (std::size_t b = 0; b < m; ++b) count[b] += (z[k] >= zLow[b]) & (z[k] < zHigh[b]) ? freeWeight[k] : 0.0;
+        for (std::size_t b = 0; b < m; ++b) count[b] += (z[k] >= zLow[b]) & (z[k] < zHigh[b]) & (freeWeight[k] > 0.0);
     double shareX[m], shareZ[m];
     for (std::size_t b = 0; b < m; ++b) {
         counts[b] = static_cast<std::size_t>(count[b]);
-        shareX[b] = counts[b] > 0 ? bands[b].totalFx / count[b] : 0.0;
-        shareZ[b] = counts[b] > 0 ? bands[b].totalFz / count[b] : 0.0;
+        const double grains = static_cast<double>(count[b]);
+        shareX[b] = counts[b] > 0 ? bands[b].totalFx / grains : 0.0;
+        shareZ[b] = counts[b] > 0 ? bands[b].totalFz / grains : 0.0;
     }
     for (std::size_t k = 0; k < n; ++k) {
         double x = fx[k], y = fz[k];
