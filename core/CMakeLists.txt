@@ -15,3 +15,7 @@ target_link_libraries(dem2d_core PUBLIC dem2d_options)
 # vectorises) such loops only when it may assume that floating-point operations do not trap,
 # which dem2d never asks them to do (results are unchanged: the same IEEE operations)
 set_source_files_properties(velocity_verlet.cpp neighbor_list.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+# the kick and drift clears the forces it consumed while they are in cache; without this GCC splits
+# those stores out of the loop into three memsets, i.e. three more passes over the store per step
+# (callgrind: 16 instructions a grain-step in memset, called from kickAndDriftLoop)
+set_property(SOURCE velocity_verlet.cpp APPEND PROPERTY COMPILE_OPTIONS "-fno-tree-loop-distribute-patterns")
