@@ -125,6 +125,14 @@ def targets(rows: Any, extra: Any) -> Any:
         if small and large:
             out.append((f"2M / 32k ns per particle-step, {arch.upper()} kernel", "<= 1.3x", large / small,
                         f"simd-{arch}", large / small <= 1.3))
+    # issue 23's two-thread targets, from this run's own rows (one binary, one run; the suite's waiting
+    # policy is the environment's: bench/run_benchmarks.sh is run with OMP_WAIT_POLICY=passive)
+    for label, one_name, goal in (("32k sheared grains", "BM_step/hooke.coulomb.simd-avx2/32000/threads:{}", 1.8),
+                                  ("paper's cell sheared (a campaign point)", "BM_step_campaign/hooke.coulomb.simd-avx2/threads:{}", 1.4)):
+        one, two = ns(rows, one_name.format(1)), ns(rows, one_name.format(2))
+        if one and two:
+            out.append((f"one run on 2 threads / 1 thread, {label}, this run", f">= {goal}x", one / two,
+                        one_name.format("1|2"), one / two >= goal))
     sizes = [b["bytes_per_grain"] for b in rows.values() if "bytes_per_grain" in b]
     if sizes:
         out.append(("bytes per grain (largest)", "<= 250", max(sizes), "", max(sizes) <= 250))
@@ -135,7 +143,7 @@ def targets(rows: Any, extra: Any) -> Any:
             if r:
                 out.append((f"two concurrent single-thread runs / one, {case} ({throughput['date']})", ">= 1.8x",
                             r["concurrent_over_one"], "bench/throughput.sh", r["concurrent_over_one"] >= 1.8))
-                out.append((f"one run on 2 threads / 1 thread, {case}", ">= 1.7x (32k)", r["two_threads_over_one"],
+                out.append((f"one run on 2 threads / 1 thread, {case} ({throughput['date']}, issue 10)", ">= 1.7x (32k)", r["two_threads_over_one"],
                             "bench/throughput.sh", r["two_threads_over_one"] >= 1.7))
     return out
 

@@ -54,3 +54,18 @@ def test_the_campaign_step_is_a_headline_benchmark(tmp_path: Any) -> None:
     write_run(str(tmp_path), "aaa", "2026-12-01T10:00:00", 20.0, 21.0, 22.0, name)
     write_run(str(tmp_path), "bbb", "2026-12-02T10:00:00", 30.0, 31.5, 33.0, name)
     assert check(str(tmp_path)) == 1
+
+
+def test_the_two_thread_targets_come_from_the_run_itself() -> None:
+    # issue 23: 2 threads against 1 in one run; 32k at 20 -> 12.5 ns is 1.6x (missed), the cell 1.5x (met)
+    def row(value: float) -> dict[str, float]:
+        return {"ns_per_particle_step": value}
+    rows = {"BM_step/hooke.coulomb.simd-avx2/32000/threads:1": row(20.0),
+            "BM_step/hooke.coulomb.simd-avx2/32000/threads:2": row(12.5),
+            "BM_step_campaign/hooke.coulomb.simd-avx2/threads:1": row(30.0),
+            "BM_step_campaign/hooke.coulomb.simd-avx2/threads:2": row(20.0)}
+    found = {q: (reached, met) for q, _, reached, _, met in dashboard.targets(rows, {}) if "2 threads" in q}
+    reached, met = found["one run on 2 threads / 1 thread, 32k sheared grains, this run"]
+    assert reached == pytest.approx(1.6) and not met
+    reached, met = found["one run on 2 threads / 1 thread, paper's cell sheared (a campaign point), this run"]
+    assert reached == pytest.approx(1.5) and met
