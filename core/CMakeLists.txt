@@ -18,4 +18,5 @@ set_source_files_properties(velocity_verlet.cpp neighbor_list.cpp PROPERTIES COM
 # the kick and drift clears the forces it consumed while they are in cache; without this GCC splits
 # those stores out of the loop into three memsets, i.e. three more passes over the store per step
 # (callgrind: 16 instructions a grain-step in memset, called from kickAndDriftLoop)
-set_property(SOURCE velocity_verlet.cpp APPEND PROPERTY COMPILE_OPTIONS "-fno-tree-loop-distribute-patterns")
+# (GCC's flag: clang, the fuzz build's compiler, does not know it and does not split such loops)
+set_property(SOURCE velocity_verlet.cpp APPEND PROPERTY COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-fno-tree-loop-distribute-patterns>")
