@@ -16,14 +16,12 @@ new=${2:?$usage}
 duration=${3:-20}
 old_threads=${4:-1}
 new_threads=${5:-1}
-point=docs/results/campaigns/decisive/Yb_Ym_s12/yield_bulk0.9_yield_band0.9_seed1
-state=bench/states/decisive_0.9_0.9_seed1.config
+source bench/campaign_state.sh
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 run() {  # binary, directory, threads
-    OMP_NUM_THREADS=$3 "$1" run "$point/point.toml" --set scene.initial_configuration="$state" \
-        --set measure.transient=1 --set measure.duration="$duration" --set measure.max_duration="$duration" \
-        --set output.lammps_data=false --out "$2" -q > "$2.log" 2>&1
+    OMP_NUM_THREADS=$3 continue_campaign_state "$1" "$2" --set measure.transient=1 \
+        --set measure.duration="$duration" --set measure.max_duration="$duration" > "$2.log" 2>&1
 }
 run "$old" "$work/old" "$old_threads" & old_pid=$!
 run "$new" "$work/new" "$new_threads" & new_pid=$!

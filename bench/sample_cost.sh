@@ -8,8 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 dem2d=${1:-build/release/drivers/dem2d}
 command -v valgrind >/dev/null || { echo "sample_cost: valgrind is not installed (apt-get install valgrind)"; exit 77; }
-point=docs/results/campaigns/decisive/Yb_Ym_s12/yield_bulk0.9_yield_band0.9_seed1
-state=bench/states/decisive_0.9_0.9_seed1.config  # its final state (the compact copy no longer holds it)
+source bench/campaign_state.sh
+point=$campaign_point state=$campaign_state
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" "$dem2d" run "$point/point.toml" \

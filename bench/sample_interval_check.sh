@@ -10,13 +10,11 @@ cd "$(dirname "$0")/.."
 dem2d=${1:-build/release/drivers/dem2d}
 duration=${2:-1000}
 sparse=${3:-200}
-point=docs/results/campaigns/decisive/Yb_Ym_s12/yield_bulk0.9_yield_band0.9_seed1
-state=bench/states/decisive_0.9_0.9_seed1.config
+source bench/campaign_state.sh
 if [ -n "${4:-}" ]; then work=$4; mkdir -p "$work"; else work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; fi
 run() {  # interval, directory
-    "$dem2d" run "$point/point.toml" --set scene.initial_configuration="$state" --set measure.transient=1 \
-        --set measure.duration="$duration" --set measure.max_duration="$duration" --set measure.blocks=20 \
-        --set measure.sample_interval="$1" --set output.lammps_data=false --out "$2" -q
+    continue_campaign_state "$dem2d" "$2" --set measure.transient=1 --set measure.duration="$duration" \
+        --set measure.max_duration="$duration" --set measure.blocks=20 --set measure.sample_interval="$1"
 }
 run 50 "$work/dense" & dense=$!
 run "$sparse" "$work/sparse" & sparse_pid=$!
