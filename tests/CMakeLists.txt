@@ -10,6 +10,7 @@ add_executable(dem_tests
   test_configuration_file.cpp
   test_extremes.cpp
   test_reproducibility.cpp
+  test_thread_team.cpp
   test_shear_cell.cpp
   test_restart.cpp
   test_output_files.cpp

@@ -1,8 +1,9 @@
-# engine: the simulation and its step pipeline (sequential and as an OpenMP task graph).
+# engine: the simulation and its step pipeline (sequential, over a thread team, or as an OpenMP task graph).
 # Uses kernels and core; knows no scene, no profile and no file format.
 add_library(dem2d_engine STATIC
   simulation.cpp
-  step_stages.cpp)
+  step_stages.cpp
+  thread_team.cpp)
 target_include_directories(dem2d_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dem2d_engine PUBLIC dem2d_kernels OpenMP::OpenMP_CXX)
 if(DEM2D_FUZZ)

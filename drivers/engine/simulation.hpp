@@ -1,6 +1,7 @@
 // The engine: grain store, box, neighbour list and the step pipeline (kick, drift, rebuild
 // when needed, contact forces, walls, body forces, kick, guards), its stages declared once in a
-// table run in order or as an OpenMP task graph (step_stages.cpp, the one place that creates tasks). A scene attaches only
+// table run in order (on the parallel path over a ThreadTeam) or as an OpenMP task graph
+// (step_stages.cpp and thread_team.cpp: the one place that creates tasks or regions). A scene attaches only
 // the stages it uses; an absent stage costs nothing. Knows no scene, no file and no profile.
 #pragma once
 
@@ -65,6 +66,7 @@ struct StageTimes {
 
 struct StepContext;  // one step's shared state (step_stages.hpp)
 struct StepStage;    // a row of the stage table (step_stages.hpp)
+class ThreadTeam;    // the in-order parallel path's threads (thread_team.hpp)
 
 class Simulation {
 public:
@@ -89,9 +91,10 @@ public:
     void step();
     // steps steps; on the parallel path inside one OpenMP region (no fork and join per step)
     void run(std::uint64_t steps);
-    // Calls body once, on one thread; on the parallel path inside one OpenMP region whose team the
-    // steps taken in body use, so that a driver's step loop pays no fork and join per step.
-    // Exceptions thrown by body are rethrown here, unchanged.
+    // Calls body once, on this thread; on the parallel path inside one OpenMP region whose other
+    // threads serve the steps taken in body (a ThreadTeam; on the task graph, the region's tasks),
+    // so that a driver's step loop pays no fork and join per step. Exceptions thrown by body are
+    // rethrown here, unchanged.
     void withThreadTeam(const std::function<void()>& body);
     // whether a step takes the task graph (more than one thread, a colour-parallel kernel and at
     // least parallel_min_grains grains)
@@ -171,6 +174,7 @@ private:
     void stageWallsLastKick(StepContext& step);
     // springDt advances the tangential springs: dt in a step, 0 to evaluate a given state
     void contactForcesByColour(double springDt);
+    void blockShares(std::size_t phase);  // blockShareStarts_ of a phase, for team_
     void bodyAndWallForces();
     void kickAndDriftGrains(GrainRange range);  // the step's first half kick and drift, one pass
     void kickGrains(GrainRange range);  // half kick with or without spins, as the scene needs
@@ -200,6 +204,7 @@ private:
     std::size_t bandCounts_[4] = {0, 0, 0, 0};
     ForceBand lastBands_[4] = {};
     std::vector<ForceDiagnostics> chunkDiagnostics_;
+    std::vector<std::size_t> blockShareStarts_;  // per team member: its first block of a phase
     std::vector<char> movedChunks_;  // the step's rebuild test per grain chunk (StepContext::moved)
     bool trackStressZZ_ = false;
     std::vector<double> kineticZZChunks_;
@@ -207,6 +212,7 @@ private:
     OverlapPeak guardPeak_, samplePeak_;
     bool timing_ = false;
     StageTimes stageTimes_;
+    ThreadTeam* team_ = nullptr;  // the team leading this simulation's steps, while one does
     std::uint64_t steps_ = 0;
 };
 

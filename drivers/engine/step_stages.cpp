@@ -59,15 +59,20 @@ constexpr std::array<std::array<TokenList, 2>, c_stageCount> c_dependences = [] 
     return out;
 }();
 
-// Pieces 0 .. count - 1 of a stage: a taskloop on the parallel path, a plain loop otherwise. The
-// pieces are the same either way, so the results do not depend on the path. One piece runs in place
-// on either path: a taskloop of one task shares nothing and cost the paper's 2000-grain cell (one
-// grain chunk, one pair block per colour phase) ~25 us a step on two threads, 0.58x of one thread.
+// Pieces 0 .. count - 1 of a stage: over the thread team (the in-order path), as a taskloop (the
+// task graph's path), or a plain loop. The pieces are the same either way, so the results do not
+// depend on the path. One piece runs in place on every path: handing it to another thread shares
+// nothing and cost the paper's 2000-grain cell (one grain chunk, one pair block per colour phase)
+// ~25 us a step on two threads as a taskloop, 0.58x of one thread.
 template <class Body>
-void forEachPiece(bool parallel, std::size_t pieces, Body&& body) {
+void forEachPiece(PieceRunner runner, std::size_t pieces, Body&& body, const std::size_t* shareStarts = nullptr) {
     const auto count = static_cast<long>(pieces);
-    if (!parallel || pieces < 2) {
+    if (pieces < 2 || (runner.team == nullptr && !runner.taskloop)) {
         for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
+        return;
+    }
+    if (runner.team != nullptr) {
+        runner.team->forEach(pieces, PieceBody(body), shareStarts);
         return;
     }
 #pragma omp taskloop default(shared) grainsize(1)
@@ -76,7 +81,7 @@ void forEachPiece(bool parallel, std::size_t pieces, Body&& body) {
 
 template <class Body>
 void forEachGrainChunk(const StepContext& step, std::size_t grains, Body&& body) {
-    forEachPiece(step.parallel, chunks(grains, c_grainChunk), body);
+    forEachPiece(step.pieces, chunks(grains, c_grainChunk), body);
 }
 
 GrainRange chunkRange(std::size_t k, std::size_t grains) {
@@ -87,8 +92,19 @@ GrainRange chunkRange(std::size_t k, std::size_t grains) {
 
 int Simulation::threads() { return omp_get_max_threads(); }
 
-void Simulation::withThreadTeam(const std::function<void()>& body) {
-    if (!parallelStep() || omp_in_parallel()) return body();
+namespace {
+
+// team_ for as long as a ThreadTeam leads: it leads this simulation's steps and no others
+struct LeadingTeam {
+    ThreadTeam*& slot;
+    LeadingTeam(ThreadTeam*& s, ThreadTeam& team) : slot(s) { slot = &team; }
+    ~LeadingTeam() { slot = nullptr; }
+    LeadingTeam(const LeadingTeam&) = delete;
+    LeadingTeam& operator=(const LeadingTeam&) = delete;
+};
+
+// body() on one thread of a new region, the others executing the tasks it creates
+void inRegionWithTasks(const std::function<void()>& body) {
     std::exception_ptr failure;
 #pragma omp parallel default(shared)
 #pragma omp single
@@ -98,6 +114,16 @@ void Simulation::withThreadTeam(const std::function<void()>& body) {
         failure = std::current_exception();  // an exception may not leave the region
     }
     if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+
+void Simulation::withThreadTeam(const std::function<void()>& body) {
+    if (!parallelStep() || omp_in_parallel() || team_ != nullptr) return body();
+    if (settings_.stageTaskGraph) return inRegionWithTasks(body);
+    ThreadTeam team;
+    const LeadingTeam leading(team_, team);
+    team.lead(body);
 }
 
 void Simulation::runStages(bool parallel) {
@@ -119,32 +145,37 @@ void Simulation::runStages(bool parallel) {
         }
         if (timing_) seconds[s] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
-    if (!parallel) {
+    auto inOrder = [&] {
         for (std::size_t s = 0; s < c_stageCount; ++s) run(s);
-    } else {
-        // dependence tokens: only their addresses matter (GCC 12 calls them unused)
-        [[maybe_unused]] char tokens[c_stepDataCount] = {};
-        auto stages = [&] {
-            if (!settings_.stageTaskGraph) {
-                for (std::size_t s = 0; s < c_stageCount; ++s) run(s);
-                return;
-            }
-            for (std::size_t s = 0; s < c_stageCount; ++s) {
-                [[maybe_unused]] const TokenList& in = c_dependences[s][0];
-                [[maybe_unused]] const TokenList& out = c_dependences[s][1];
+    };
+    // dependence tokens: only their addresses matter (GCC 12 calls them unused)
+    [[maybe_unused]] char tokens[c_stepDataCount] = {};
+    auto asTaskGraph = [&] {
+        for (std::size_t s = 0; s < c_stageCount; ++s) {
+            [[maybe_unused]] const TokenList& in = c_dependences[s][0];
+            [[maybe_unused]] const TokenList& out = c_dependences[s][1];
 #pragma omp task default(shared) firstprivate(s) depend(iterator(k = 0 : in.count), in : tokens[in.index[k]]) \
     depend(iterator(k = 0 : out.count), inout : tokens[out.index[k]])
-                run(s);
-            }
-#pragma omp taskwait
-        };
-        if (omp_in_parallel()) {
-            stages();  // inside a region that lives across steps (withThreadTeam)
-        } else {
-#pragma omp parallel default(shared)
-#pragma omp single
-            stages();
+            run(s);
         }
+#pragma omp taskwait
+    };
+    if (!parallel) {
+        inOrder();
+    } else if (team_ != nullptr) {
+        step.pieces.team = team_;  // the team of withThreadTeam, across steps
+        inOrder();
+    } else if (settings_.stageTaskGraph || omp_in_parallel()) {
+        // the task graph, or inside a region this simulation does not lead: the pieces as taskloops
+        step.pieces.taskloop = true;
+        auto stages = [&] { settings_.stageTaskGraph ? asTaskGraph() : inOrder(); };
+        if (omp_in_parallel()) stages();
+        else inRegionWithTasks(stages);
+    } else {
+        ThreadTeam team;  // a step outside withThreadTeam: a team for this step
+        const LeadingTeam leading(team_, team);
+        step.pieces.team = &team;
+        team.lead(inOrder);
     }
     if (step.failure) std::rethrow_exception(step.failure);
     if (timing_)
@@ -176,7 +207,7 @@ void Simulation::stageRebuild(StepContext& step) {
     if (std::find(step.moved.begin(), step.moved.end(), 1) == step.moved.end()) return;
     // the list's pieces (cell search, colour segments, history) as the stages' other pieces run
     neighbors_.rebuild(store_, box_, [&](std::size_t count, const std::function<void(std::size_t)>& body) {
-        forEachPiece(step.parallel, count, body);
+        forEachPiece(step.pieces, count, body);
     });
 }
 
@@ -206,17 +237,39 @@ void Simulation::contactForcesByColour(double springDt) {
         return;
     }
     chunkDiagnostics_.assign(pairs.blocks(), ForceDiagnostics{});
+    // the team leading the steps, if any; else (a force evaluation outside a step) taskloops
+    const PieceRunner runner{team_, team_ == nullptr && threads() > 1};
     for (std::size_t k = 0; k < pairs.phases(); ++k) {
         const auto first = static_cast<long>(pairs.phaseBlockStart[k]);
         const auto last = static_cast<long>(pairs.phaseBlockStart[k + 1]);
-        forEachPiece(threads() > 1, static_cast<std::size_t>(last - first), [&](std::size_t b) {
+        if (team_ != nullptr) blockShares(k);
+        forEachPiece(runner, static_cast<std::size_t>(last - first), [&](std::size_t b) {
             const std::size_t block = static_cast<std::size_t>(first) + b;
             for (std::size_t seg = pairs.blockSegmentStart[block]; seg < pairs.blockSegmentStart[block + 1]; ++seg)
                 kernel_->compute(contact_, store_, pairs, box_, springDt,
                                  {pairs.colourStart[seg], pairs.colourStart[seg + 1]}, chunkDiagnostics_[block]);
-        });
+        }, team_ != nullptr ? blockShareStarts_.data() : nullptr);
     }
     for (const auto& part : chunkDiagnostics_) mergeDiagnostics(diagnostics_, part);
+}
+
+// Which member takes which blocks of phase k first: those whose first grain lies in the grain chunks
+// the member kicks and drifts (a contiguous share of the chunks, as the team splits a loop), so
+// that a grain's forces are written on the core that reads them next. Only the order of claims
+// depends on it, never a result.
+void Simulation::blockShares(std::size_t phase) {
+    const PairList& pairs = neighbors_.pairs();
+    const auto members = static_cast<std::size_t>(team_->members());
+    const std::size_t grainChunks = chunks(store_.size(), c_grainChunk);
+    const std::size_t first = pairs.phaseBlockStart[phase], last = pairs.phaseBlockStart[phase + 1];
+    blockShareStarts_.assign(members + 1, last - first);
+    blockShareStarts_[0] = 0;
+    std::size_t block = first;
+    for (std::size_t m = 1; m < members; ++m) {
+        const std::size_t boundary = grainChunks * m / members * c_grainChunk;  // member m's first grain
+        while (block < last && static_cast<std::size_t>(pairs.i[pairs.colourStart[pairs.blockSegmentStart[block]]]) < boundary) ++block;
+        blockShareStarts_[m] = block - first;
+    }
 }
 
 }  // namespace dem2d

@@ -1,7 +1,8 @@
 // The step's stages, declared once: what each reads and writes, its body and its timer slot. One
 // runner (Simulation::runStages, step_stages.cpp) executes the table in order (on the parallel path
-// each stage's loops spread over the thread team), or as an OpenMP task graph whose dependences are
-// built from the same reads and writes (StepSettings::stageTaskGraph).
+// each stage's loops of pieces spread over a ThreadTeam), or as an OpenMP task graph whose
+// dependences are built from the same reads and writes, its loops as taskloops
+// (StepSettings::stageTaskGraph).
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,7 @@
 
 #include "core/periodic_box.hpp"
 #include "simulation.hpp"
+#include "thread_team.hpp"
 
 namespace dem2d {
 
@@ -24,11 +26,18 @@ enum StepData : std::uint8_t {
 };
 inline constexpr int c_stepDataCount = 5;
 
+// How a stage's pieces run: over the thread team, as a taskloop, or (neither) in place.
+struct PieceRunner {
+    ThreadTeam* team = nullptr;
+    bool taskloop = false;
+};
+
 // One step's shared state, handed to every stage.
 struct StepContext {
     PeriodicBox after;        // the box at the end of the step (the rebuild test measures against it)
     std::span<char> moved;    // per grain chunk: a grain of it moved far enough to need a rebuild
-    bool parallel = false;    // inside the task graph: a stage's chunk loop is a taskloop
+    bool parallel = false;    // the parallel path: a stage's pieces may run on other threads
+    PieceRunner pieces;       // how, on the parallel path
     std::exception_ptr failure;  // an exception may not leave an OpenMP task: kept, rethrown after
 };
 

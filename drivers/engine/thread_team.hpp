@@ -1,0 +1,94 @@
+// A thread team for the step's in-order path: one OpenMP region whose first thread (the leader) runs
+// the stage table and hands out loops of pieces; the others wait for the next loop, spinning for a
+// bounded time, then sleeping. Why not the region's taskloops: a step of the paper's cell or of 32k
+// grains is ~20 loops of a few microseconds each, and a task per piece, handed to a thread that
+// sleeps under passive waiting, cost about what the second core gained (docs/performance.md).
+// Each member owns a contiguous share of every loop's pieces and claims its own first, so the same
+// grains stay on the same core from stage to stage and step to step; a member that has finished its
+// share takes pieces from the others', so one that is descheduled delays no one. Which member runs
+// a piece never changes a result: the caller fixes the pieces and the order their results merge.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+
+namespace dem2d {
+
+// A non-owning reference to a callable of a piece index: a loop hands it out without allocating.
+class PieceBody {
+public:
+    template <class F>
+    explicit PieceBody(F& f)
+        : object_(const_cast<void*>(static_cast<const void*>(&f))),
+          call_([](void* o, std::size_t k) { (*static_cast<F*>(o))(k); }) {}
+    void operator()(std::size_t k) const { call_(object_, k); }
+
+private:
+    friend class ThreadTeam;
+    void* object_;
+    void (*call_)(void*, std::size_t);
+};
+
+class ThreadTeam {
+public:
+    // How long a member waiting for the next loop spins before it sleeps: longer than the gaps
+    // inside a step (a few microseconds of the leader's sequential work), shorter than a profile
+    // sample or a checkpoint, during which the member should leave its core alone.
+    static constexpr std::chrono::microseconds c_defaultSpin{50};
+
+    explicit ThreadTeam(std::chrono::nanoseconds spin = c_defaultSpin) : spin_(spin) {}
+    ThreadTeam(const ThreadTeam&) = delete;
+    ThreadTeam& operator=(const ThreadTeam&) = delete;
+
+    // Runs leader() on the calling thread, with the other threads of a new OpenMP region serving
+    // the loops it hands out (forEach) until it returns. Rethrows what leader() threw.
+    void lead(const std::function<void()>& leader);
+    // On the leader (not from inside a piece): body(k) for k in [0, count), each exactly once, on
+    // whichever members are free; returns when every piece has finished. Rethrows the first
+    // exception a piece threw.
+    // shareStarts (members() + 1 entries, from 0 to count), if given, says which pieces each member
+    // takes first: the pieces whose data the member's earlier loops touched.
+    void forEach(std::size_t count, PieceBody body, const std::size_t* shareStarts = nullptr);
+    // the members of the current region (1 outside one)
+    int members() const { return members_; }
+    // members that served at least one piece since the team was made (the leader counts as one)
+    int membersSeen() const { return membersSeen_.load(std::memory_order_relaxed); }
+
+private:
+    static constexpr std::uint32_t c_closed = 0xffffffffu;
+    void serve(int member);
+    void close();
+    // Claims and runs pieces of loop `loop`, its own share first, until none is left or a later
+    // loop is posted; how many it ran.
+    std::size_t runPieces(std::uint32_t loop, int member);
+    void keepFailure();
+
+    // (loop << 32) | next unclaimed piece of one member's share, a cache line each: a claim names
+    // its loop, so a member that wakes late can never take a piece of the next loop for one of the last
+    struct alignas(64) ShareClaim {
+        std::atomic<std::uint64_t> word{0};
+        std::atomic<std::size_t> end{0};  // the share's last piece + 1 (stored before word, loaded after it)
+    };
+
+    std::chrono::nanoseconds spin_;
+    int members_ = 1;
+    std::unique_ptr<ShareClaim[]> claims_;
+    std::atomic<std::uint32_t> posted_{0};  // the newest loop's number (members wait on it), or c_closed
+    std::atomic<std::size_t> finished_{0};  // pieces of the current loop that have finished
+    std::atomic<int> sleepers_{0};
+    std::atomic<int> membersSeen_{1};
+    // the current loop, read by members before they claim (atomic: a late member may read them
+    // while the leader writes the next loop's; its claim then fails and it reads again)
+    std::atomic<void*> object_{nullptr};
+    std::atomic<void (*)(void*, std::size_t)> call_{nullptr};
+    std::mutex failureLock_;
+    std::exception_ptr failure_;
+};
+
+}  // namespace dem2d

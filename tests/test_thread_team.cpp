@@ -1,0 +1,156 @@
+// The in-order parallel path's thread team (drivers/engine/thread_team.hpp): every piece of every
+// loop runs exactly once, whichever member takes it; a piece's exception reaches the leader; members
+// that slept past the spin budget wake for the next loop.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <omp.h>
+
+#include "engine/thread_team.hpp"
+
+namespace {
+
+// Runs `loops` loops of `pieces` pieces each on a team of `threads`; counts how often each ran.
+// Each piece busy-waits `work`; after each loop the leader pauses `pause`.
+std::vector<int> piecesRun(int threads, int loops, std::size_t pieces, std::chrono::nanoseconds spin,
+                           std::chrono::microseconds work, std::chrono::microseconds pause, int& members) {
+    omp_set_num_threads(threads);
+    std::vector<std::atomic<int>> runs(static_cast<std::size_t>(loops) * pieces);
+    dem2d::ThreadTeam team(spin);
+    team.lead([&] {
+        for (int loop = 0; loop < loops; ++loop) {
+            auto body = [&](std::size_t k) {
+                runs[static_cast<std::size_t>(loop) * pieces + k].fetch_add(1);
+                // some work, so that a second member gets to claim some of it
+                const auto until = std::chrono::steady_clock::now() + work;
+                while (std::chrono::steady_clock::now() < until) {
+                }
+            };
+            team.forEach(pieces, dem2d::PieceBody(body));
+            if (pause.count() > 0) std::this_thread::sleep_for(pause);  // past the spin: members sleep
+        }
+    });
+    members = team.membersSeen();
+    std::vector<int> out;
+    for (const auto& r : runs) out.push_back(r.load());
+    return out;
+}
+
+}  // namespace
+
+TEST_SUITE("unit") {
+    TEST_CASE("the thread team runs every piece of every loop exactly once") {
+        const int threads = std::max(2, omp_get_max_threads());
+        for (const auto& [loops, pieces] : {std::pair{1000, std::size_t{3}}, std::pair{100, std::size_t{64}}}) {
+            int members = 0;
+            const std::vector<int> runs =
+                piecesRun(threads, loops, pieces, dem2d::ThreadTeam::c_defaultSpin, std::chrono::microseconds(10), {}, members);
+            CAPTURE(pieces);
+            CHECK(std::count(runs.begin(), runs.end(), 1) == static_cast<long>(runs.size()));
+            // 10 us pieces, thousands of them: a second member takes some (a wrong claim word, or a
+            // member that never wakes, would leave the leader alone: still correct, but no team;
+            // the member has ~60 ms to be scheduled, many time slices of a loaded machine)
+            CHECK(members >= 2);
+            CHECK(members <= threads);
+        }
+        omp_set_num_threads(threads);
+    }
+
+    TEST_CASE("members that sleep between loops wake for the next one") {
+        // no spin: every wait of a member is a sleep on the loop number, and every loop a wake-up.
+        // Each loop has two pieces, one per share; the leader's piece waits up to 2 s for the other
+        // to start on another thread (a member that never woke would leave it to the leader).
+        // 2 s, not microseconds: a loaded machine may take time slices to run a woken thread.
+        const int threads = std::max(2, omp_get_max_threads());
+        omp_set_num_threads(threads);
+        dem2d::ThreadTeam team(std::chrono::nanoseconds(0));
+        int served = 0;
+        team.lead([&] {
+            const std::vector<std::size_t> starts = [&] {
+                std::vector<std::size_t> v(static_cast<std::size_t>(team.members()) + 1, 2);
+                v[0] = 0;
+                v[1] = 1;
+                return v;
+            }();
+            for (int loop = 0; loop < 20; ++loop) {
+                std::atomic<bool> otherStarted{false};
+                const auto leader = std::this_thread::get_id();
+                auto body = [&](std::size_t k) {
+                    if (k == 1) {
+                        if (std::this_thread::get_id() != leader) otherStarted = true;
+                        return;
+                    }
+                    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+                    while (!otherStarted && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+                };
+                team.forEach(2, dem2d::PieceBody(body), starts.data());
+                served += otherStarted ? 1 : 0;
+                std::this_thread::sleep_for(std::chrono::microseconds(200));  // the members fall asleep
+            }
+        });
+        CHECK(served == 20);
+    }
+
+    TEST_CASE("uneven shares still run every piece once: members take from the others' shares") {
+        // member 0 (the leader) owns every piece, the others none: they can only take the leader's
+        const int threads = std::max(2, omp_get_max_threads());
+        omp_set_num_threads(threads);
+        constexpr std::size_t pieces = 40;
+        std::vector<std::atomic<int>> runs(pieces);
+        std::vector<std::size_t> starts(static_cast<std::size_t>(threads) + 1, pieces);
+        starts[0] = 0;
+        dem2d::ThreadTeam team;
+        std::atomic<int> notLeader{0};
+        const auto leaderThread = std::this_thread::get_id();
+        team.lead([&] {
+            REQUIRE(team.members() == threads);
+            for (int loop = 0; loop < 100; ++loop) {
+                auto body = [&](std::size_t k) {
+                    if (loop == 99) runs[k].fetch_add(1);
+                    if (std::this_thread::get_id() != leaderThread) notLeader.fetch_add(1);
+                    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(5);
+                    while (std::chrono::steady_clock::now() < until) {
+                    }
+                };
+                team.forEach(pieces, dem2d::PieceBody(body), starts.data());
+            }
+        });
+        for (const auto& r : runs) CHECK(r.load() == 1);
+        CHECK(notLeader.load() > 0);  // the others took pieces of the leader's share
+    }
+
+    TEST_CASE("an exception thrown by a piece reaches the leader and the team still closes") {
+        const int threads = std::max(2, omp_get_max_threads());
+        omp_set_num_threads(threads);
+        dem2d::ThreadTeam team;
+        std::atomic<int> after{0};
+        bool caught = false;
+        try {
+            team.lead([&] {
+                auto failing = [&](std::size_t k) {
+                    if (k == 5) throw std::runtime_error("piece 5");
+                };
+                try {
+                    team.forEach(8, dem2d::PieceBody(failing));
+                } catch (const std::runtime_error& e) {
+                    caught = std::string(e.what()) == "piece 5";
+                }
+                auto counting = [&](std::size_t) { after.fetch_add(1); };
+                team.forEach(10, dem2d::PieceBody(counting));  // the team goes on after a failure
+                throw std::logic_error("leader");
+            });
+        } catch (const std::logic_error& e) {
+            CHECK(std::string(e.what()) == "leader");
+        }
+        CHECK(caught);
+        CHECK(after.load() == 10);
+    }
+}
