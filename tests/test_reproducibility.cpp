@@ -63,6 +63,10 @@ TEST_SUITE("determinism") {
     }
 }
 
+#include <algorithm>
+#include <set>
+
+#include "engine/block_order.hpp"
 #include "scenes/packing_preparation.hpp"
 #include "scenes/scene.hpp"
 
@@ -154,6 +158,56 @@ TEST_SUITE("determinism") {
             CHECK(other->store().omega == inOrder.store().omega);
             CHECK(other->neighborList().pairs().xi == inOrder.neighborList().pairs().xi);
         }
+    }
+
+    TEST_CASE("the block order chains every two blocks that share a grain and no others") {
+        // against a brute force over the 16000-grain box's blocks: b's predecessors share a grain
+        // with b and come earlier; every earlier block sharing a grain with b is reached from b
+        // through predecessors (so it finishes before b starts); the shares hold every block once
+        dem2d::Simulation sim = largeShearedBox();
+        const dem2d::PairList& pairs = sim.neighborList().pairs();
+        dem2d::BlockOrder order;
+        dem2d::findBlockPredecessors(order, pairs, sim.store().size());
+        const std::size_t blocks = pairs.blocks();
+        REQUIRE(blocks >= 8);
+        std::vector<std::set<std::int64_t>> grains(blocks);
+        for (std::size_t b = 0; b < blocks; ++b)
+            for (std::size_t k = pairs.colourStart[pairs.blockSegmentStart[b]]; k < pairs.colourStart[pairs.blockSegmentStart[b + 1]]; ++k)
+                grains[b].insert({pairs.i[k], pairs.j[k]});
+        auto share = [&](std::size_t a, std::size_t b) {
+            return std::any_of(grains[a].begin(), grains[a].end(), [&](std::int64_t g) { return grains[b].count(g) > 0; });
+        };
+        bool predecessorsShare = true, earlierReached = true;
+        std::size_t edges = 0;
+        for (std::size_t b = 0; b < blocks; ++b) {
+            std::vector<char> reached(blocks, 0);
+            std::vector<std::size_t> stack{b};
+            while (!stack.empty()) {
+                const std::size_t c = stack.back();
+                stack.pop_back();
+                for (std::uint32_t k = order.predecessorStart[c]; k < order.predecessorStart[c + 1]; ++k) {
+                    const std::uint32_t p = order.predecessors[k];
+                    if (c == b) {
+                        ++edges;
+                        predecessorsShare = predecessorsShare && p < b && share(p, b);
+                    }
+                    if (!reached[p]) stack.push_back(p);
+                    reached[p] = 1;
+                }
+            }
+            for (std::size_t a = 0; a < b; ++a)
+                if (share(a, b) && !reached[a]) earlierReached = false;
+        }
+        CHECK(edges > 0);
+        CHECK(predecessorsShare);
+        CHECK(earlierReached);
+        const std::vector<std::size_t> firstGrain{0, 5000, 11000, sim.store().size()};
+        dem2d::shareBlocks(order, pairs, firstGrain);
+        std::vector<std::uint32_t> all(order.sharePieces);
+        std::sort(all.begin(), all.end());
+        CHECK(all.size() == blocks);
+        CHECK(std::adjacent_find(all.begin(), all.end()) == all.end());
+        CHECK(order.shareStart.back() == blocks);
     }
 
     TEST_CASE("an exception thrown inside the thread team reaches the caller unchanged") {

@@ -127,6 +127,55 @@ TEST_SUITE("unit") {
         CHECK(notLeader.load() > 0);  // the others took pieces of the leader's share
     }
 
+    TEST_CASE("ordered loops start a piece only after its predecessors and run every piece once") {
+        // a random order (each piece after up to 3 lower pieces), the shares dealt round-robin, and a
+        // chain (each piece after the one before) whose shares alternate: every piece's start is
+        // checked against its predecessors' ends, 200 loops each
+        const int threads = std::max(2, omp_get_max_threads());
+        omp_set_num_threads(threads);
+        constexpr std::uint32_t pieces = 64;
+        for (const bool chain : {false, true}) {
+            std::vector<std::uint32_t> start{0}, preds;
+            std::uint64_t state = 12345;
+            for (std::uint32_t k = 0; k < pieces; ++k) {
+                if (chain && k > 0) preds.push_back(k - 1);
+                for (int e = 0; !chain && k > 0 && e < 3; ++e) {
+                    state = state * 6364136223846793005ull + 1442695040888963407ull;
+                    preds.push_back(static_cast<std::uint32_t>((state >> 33) % k));
+                }
+                start.push_back(static_cast<std::uint32_t>(preds.size()));
+            }
+            dem2d::ThreadTeam team;
+            bool orderKept = true;
+            std::vector<std::atomic<int>> runs(pieces);
+            team.lead([&] {
+                const auto members = static_cast<std::uint32_t>(team.members());
+                std::vector<std::uint32_t> shareStart{0}, sharePieces;
+                for (std::uint32_t m = 0; m < members; ++m) {
+                    for (std::uint32_t k = m; k < pieces; k += members) sharePieces.push_back(k);
+                    shareStart.push_back(static_cast<std::uint32_t>(sharePieces.size()));
+                }
+                const dem2d::PieceOrder order{start.data(), preds.data(), shareStart.data(), sharePieces.data()};
+                for (int loop = 0; loop < 200; ++loop) {
+                    std::vector<std::atomic<bool>> done(pieces);
+                    std::atomic<bool> kept{true};
+                    auto body = [&](std::size_t k) {
+                        for (std::uint32_t p = start[k]; p < start[k + 1]; ++p)
+                            if (!done[preds[p]].load()) kept = false;
+                        if (loop == 0) runs[k].fetch_add(1);
+                        done[k] = true;
+                    };
+                    team.forEachInOrder(pieces, dem2d::PieceBody(body), order);
+                    for (const auto& d : done) kept = kept && d.load();
+                    orderKept = orderKept && kept;
+                }
+            });
+            CAPTURE(chain);
+            CHECK(orderKept);
+            for (const auto& r : runs) CHECK(r.load() == 1);
+        }
+    }
+
     TEST_CASE("an exception thrown by a piece reaches the leader and the team still closes") {
         const int threads = std::max(2, omp_get_max_threads());
         omp_set_num_threads(threads);

@@ -21,6 +21,7 @@
 #include "kernels/body_forces.hpp"
 #include "kernels/kernel_table.hpp"
 #include "kernels/rigid_walls.hpp"
+#include "block_order.hpp"
 #include "body_force_bands.hpp"
 #include "stress_tensor.hpp"
 #include "wall_pair.hpp"
@@ -174,7 +175,7 @@ private:
     void stageWallsLastKick(StepContext& step);
     // springDt advances the tangential springs: dt in a step, 0 to evaluate a given state
     void contactForcesByColour(double springDt);
-    void blockShares(std::size_t phase);  // blockShareStarts_ of a phase, for team_
+    const BlockOrder& blockOrder();  // the contact blocks' order for team_, rebuilt with the list
     void bodyAndWallForces();
     void kickAndDriftGrains(GrainRange range);  // the step's first half kick and drift, one pass
     void kickGrains(GrainRange range);  // half kick with or without spins, as the scene needs
@@ -204,7 +205,7 @@ private:
     std::size_t bandCounts_[4] = {0, 0, 0, 0};
     ForceBand lastBands_[4] = {};
     std::vector<ForceDiagnostics> chunkDiagnostics_;
-    std::vector<std::size_t> blockShareStarts_;  // per team member: its first block of a phase
+    BlockOrder blockOrder_;
     std::vector<char> movedChunks_;  // the step's rebuild test per grain chunk (StepContext::moved)
     bool trackStressZZ_ = false;
     std::vector<double> kineticZZChunks_;

@@ -10,6 +10,7 @@
 
 #include <omp.h>
 
+#include "block_order.hpp"
 #include "work_chunks.hpp"
 
 namespace dem2d {
@@ -237,39 +238,48 @@ void Simulation::contactForcesByColour(double springDt) {
         return;
     }
     chunkDiagnostics_.assign(pairs.blocks(), ForceDiagnostics{});
-    // the team leading the steps, if any; else (a force evaluation outside a step) taskloops
-    const PieceRunner runner{team_, team_ == nullptr && threads() > 1};
-    for (std::size_t k = 0; k < pairs.phases(); ++k) {
-        const auto first = static_cast<long>(pairs.phaseBlockStart[k]);
-        const auto last = static_cast<long>(pairs.phaseBlockStart[k + 1]);
-        if (team_ != nullptr) blockShares(k);
-        forEachPiece(runner, static_cast<std::size_t>(last - first), [&](std::size_t b) {
-            const std::size_t block = static_cast<std::size_t>(first) + b;
-            for (std::size_t seg = pairs.blockSegmentStart[block]; seg < pairs.blockSegmentStart[block + 1]; ++seg)
-                kernel_->compute(contact_, store_, pairs, box_, springDt,
-                                 {pairs.colourStart[seg], pairs.colourStart[seg + 1]}, chunkDiagnostics_[block]);
-        }, team_ != nullptr ? blockShareStarts_.data() : nullptr);
+    auto block = [&](std::size_t b) {
+        for (std::size_t seg = pairs.blockSegmentStart[b]; seg < pairs.blockSegmentStart[b + 1]; ++seg)
+            kernel_->compute(contact_, store_, pairs, box_, springDt, {pairs.colourStart[seg], pairs.colourStart[seg + 1]},
+                             chunkDiagnostics_[b]);
+    };
+    const auto members = team_ != nullptr ? static_cast<std::size_t>(team_->members()) : 1;
+    if (members > 1 && pairs.blocks() > 1 && chunks(store_.size(), c_grainChunk) >= members) {
+        // the team: every block as soon as the blocks before it that share its grains are done.
+        // Not with fewer grain chunks than members: a member would own no grains, and every block
+        // it took would move its grains' forces to another core and back (2000 grains: 1.4x slower)
+        team_->forEachInOrder(pairs.blocks(), PieceBody(block), blockOrder().pieces());
+    } else {
+        // phase by phase: the blocks of a phase share no grain (a taskloop outside a step's team)
+        const PieceRunner runner{nullptr, team_ == nullptr && threads() > 1};
+        for (std::size_t k = 0; k < pairs.phases(); ++k) {
+            const std::size_t first = pairs.phaseBlockStart[k];
+            forEachPiece(runner, pairs.phaseBlockStart[k + 1] - first, [&](std::size_t b) { block(first + b); });
+        }
     }
     for (const auto& part : chunkDiagnostics_) mergeDiagnostics(diagnostics_, part);
 }
 
-// Which member takes which blocks of phase k first: those whose first grain lies in the grain chunks
-// the member kicks and drifts (a contiguous share of the chunks, as the team splits a loop), so
-// that a grain's forces are written on the core that reads them next. Only the order of claims
-// depends on it, never a result.
-void Simulation::blockShares(std::size_t phase) {
+// The contact stage's block order for the team leading the steps, rebuilt with the list. Member m
+// takes first the blocks whose first grain lies in the grain chunks it kicks and drifts (a
+// contiguous share of the chunks, as the team splits a loop), so that a grain's forces are
+// written on the core that reads them next. Only the order of claims depends on the shares.
+const BlockOrder& Simulation::blockOrder() {
     const PairList& pairs = neighbors_.pairs();
     const auto members = static_cast<std::size_t>(team_->members());
-    const std::size_t grainChunks = chunks(store_.size(), c_grainChunk);
-    const std::size_t first = pairs.phaseBlockStart[phase], last = pairs.phaseBlockStart[phase + 1];
-    blockShareStarts_.assign(members + 1, last - first);
-    blockShareStarts_[0] = 0;
-    std::size_t block = first;
-    for (std::size_t m = 1; m < members; ++m) {
-        const std::size_t boundary = grainChunks * m / members * c_grainChunk;  // member m's first grain
-        while (block < last && static_cast<std::size_t>(pairs.i[pairs.colourStart[pairs.blockSegmentStart[block]]]) < boundary) ++block;
-        blockShareStarts_[m] = block - first;
+    const bool stale = blockOrder_.builtForRebuild != neighbors_.rebuildCount() ||
+                       blockOrder_.predecessorStart.size() != pairs.blocks() + 1;
+    if (stale) {
+        findBlockPredecessors(blockOrder_, pairs, store_.size());
+        blockOrder_.builtForRebuild = neighbors_.rebuildCount();
     }
+    if (stale || blockOrder_.shareStart.size() != members + 1) {
+        const std::size_t grainChunks = chunks(store_.size(), c_grainChunk);
+        std::vector<std::size_t> firstGrain(members + 1, store_.size());
+        for (std::size_t m = 0; m < members; ++m) firstGrain[m] = std::min(store_.size(), grainChunks * m / members * c_grainChunk);
+        shareBlocks(blockOrder_, pairs, firstGrain);
+    }
+    return blockOrder_;
 }
 
 }  // namespace dem2d

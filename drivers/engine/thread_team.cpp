@@ -34,6 +34,20 @@ void waitUntil(Done&& done, std::chrono::nanoseconds spin, OnLong&& onLong) {
     }
 }
 
+enum class Claim { Piece, ShareDone, LoopEnded };
+
+// Takes the next piece of one share of loop `loop`, whose pieces end at `end`.
+Claim claimPiece(std::atomic<std::uint64_t>& claim, std::uint32_t loop, std::size_t end, std::size_t& piece) {
+    std::uint64_t word = claim.load(std::memory_order_acquire);
+    for (;;) {
+        if ((word >> 32) != loop) return Claim::LoopEnded;  // a later loop is posted
+        piece = static_cast<std::size_t>(word & 0xffffffffu);
+        if (piece >= end) return Claim::ShareDone;
+        if (claim.compare_exchange_weak(word, word + 1, std::memory_order_acq_rel, std::memory_order_acquire))
+            return Claim::Piece;
+    }
+}
+
 }  // namespace
 
 void ThreadTeam::lead(const std::function<void()>& leader) {
@@ -60,25 +74,30 @@ void ThreadTeam::lead(const std::function<void()>& leader) {
     if (failure) std::rethrow_exception(failure);
 }
 
-void ThreadTeam::forEach(std::size_t count, PieceBody body, const std::size_t* shareStarts) {
-    if (count == 0) return;
+template <class Begin, class End>
+std::uint32_t ThreadTeam::post(PieceBody body, const LoopKind& kind, Begin&& begin, End&& end) {
     std::uint32_t loop = posted_.load(std::memory_order_relaxed) + 1;  // only the leader writes it
-    if (loop == c_closed) loop = 1;
+    if (loop == c_closed) loop = 1;                                    // 0 is no loop: see below
+    kinds_[loop % 2] = kind;
     object_.store(body.object_, std::memory_order_relaxed);
     call_.store(body.call_, std::memory_order_relaxed);
     finished_.store(0, std::memory_order_relaxed);
     const auto members = static_cast<std::size_t>(members_);
-    for (std::size_t m = 0; m < members; ++m) {
-        const std::size_t begin = shareStarts ? shareStarts[m] : count * m / members;
-        const std::size_t end = shareStarts ? shareStarts[m + 1] : count * (m + 1) / members;
-        claims_[m].end.store(end, std::memory_order_relaxed);
-        claims_[m].word.store(claimWord(loop, begin), std::memory_order_release);
-    }
+    // Every share's claim word to "no loop" first, then its end, then the new loop's word. A member
+    // that read the last loop's word and then this loop's end cannot take a piece with them: its
+    // claim (a read-modify-write, after the end's acquire) sees at least "no loop" and fails.
+    for (std::size_t m = 0; m < members; ++m) claims_[m].word.store(claimWord(0, 0), std::memory_order_release);
+    for (std::size_t m = 0; m < members; ++m) claims_[m].end.store(end(m), std::memory_order_release);
+    for (std::size_t m = 0; m < members; ++m) claims_[m].word.store(claimWord(loop, begin(m)), std::memory_order_release);
     posted_.store(loop);
     if (sleepers_.load() > 0) posted_.notify_all();
-    runPieces(loop, 0);
+    return loop;
+}
+
+void ThreadTeam::finish(std::size_t count) {
     // the pieces others took: a member descheduled inside one is waited for without burning the core
     waitUntil([&] { return finished_.load(std::memory_order_acquire) == count; }, spin_, [] { std::this_thread::yield(); });
+    waitUntil([&] { return claiming_.load() == 0; }, spin_, [] { std::this_thread::yield(); });
     if (failure_) {
         std::exception_ptr failure = failure_;
         failure_ = nullptr;
@@ -86,23 +105,39 @@ void ThreadTeam::forEach(std::size_t count, PieceBody body, const std::size_t* s
     }
 }
 
-namespace {
-
-enum class Claim { Piece, ShareDone, LoopEnded };
-
-// Takes the next piece of one share of loop `loop`, whose pieces end at `end`.
-Claim claimPiece(std::atomic<std::uint64_t>& claim, std::uint32_t loop, std::size_t end, std::size_t& piece) {
-    std::uint64_t word = claim.load(std::memory_order_acquire);
-    for (;;) {
-        if ((word >> 32) != loop) return Claim::LoopEnded;  // a later loop is posted
-        piece = static_cast<std::size_t>(word & 0xffffffffu);
-        if (piece >= end) return Claim::ShareDone;
-        if (claim.compare_exchange_weak(word, word + 1, std::memory_order_acq_rel, std::memory_order_acquire))
-            return Claim::Piece;
-    }
+void ThreadTeam::forEach(std::size_t count, PieceBody body, const std::size_t* shareStarts) {
+    if (count == 0) return;
+    const auto members = static_cast<std::size_t>(members_);
+    const std::uint32_t loop = post(
+        body, LoopKind{}, [&](std::size_t m) { return shareStarts ? shareStarts[m] : count * m / members; },
+        [&](std::size_t m) { return shareStarts ? shareStarts[m + 1] : count * (m + 1) / members; });
+    runPieces(loop, 0);
+    finish(count);
 }
 
-}  // namespace
+void ThreadTeam::forEachInOrder(std::size_t count, PieceBody body, const PieceOrder& order) {
+    if (count == 0) return;
+    if (count > finishedInSize_) {
+        // a new array (0: finished in no loop yet); the old one stays for any late reader
+        finishedInArrays_.push_back(std::make_unique<std::atomic<std::uint32_t>[]>(count));
+        finishedIn_.store(finishedInArrays_.back().get(), std::memory_order_relaxed);
+        finishedInSize_ = count;
+    }
+    const std::uint32_t loop = post(
+        body, LoopKind{true, order}, [&](std::size_t m) { return std::size_t{order.shareStart[m]}; },
+        [&](std::size_t m) { return std::size_t{order.shareStart[m + 1]}; });
+    runOrderedPieces(loop, 0, order);
+    finish(count);
+}
+
+void ThreadTeam::runPiece(std::size_t piece) {
+    // the loop cannot end before this piece finishes, so its body is still the one posted
+    try {
+        call_.load(std::memory_order_relaxed)(object_.load(std::memory_order_relaxed), piece);
+    } catch (...) {
+        keepFailure();
+    }
+}
 
 std::size_t ThreadTeam::runPieces(std::uint32_t loop, int member) {
     std::size_t ran = 0;
@@ -111,16 +146,11 @@ std::size_t ThreadTeam::runPieces(std::uint32_t loop, int member) {
         ShareClaim& share = claims_[static_cast<std::size_t>(owner)];
         std::size_t piece = 0;
         for (;;) {
-            // the share's end is the loop's as long as its claim word names the loop (see forEach)
-            const Claim got = claimPiece(share.word, loop, share.end.load(std::memory_order_relaxed), piece);
+            // the share's end is the loop's as long as its claim word names the loop (see post)
+            const Claim got = claimPiece(share.word, loop, share.end.load(std::memory_order_acquire), piece);
             if (got == Claim::LoopEnded) return ran;
             if (got == Claim::ShareDone) break;
-            // the loop cannot end before this piece finishes, so its body is still the one posted
-            try {
-                call_.load(std::memory_order_relaxed)(object_.load(std::memory_order_relaxed), piece);
-            } catch (...) {
-                keepFailure();
-            }
+            runPiece(piece);
             finished_.fetch_add(1, std::memory_order_release);
             ++ran;
         }
@@ -128,21 +158,65 @@ std::size_t ThreadTeam::runPieces(std::uint32_t loop, int member) {
     return ran;
 }
 
+bool ThreadTeam::ready(std::uint32_t piece, std::uint32_t loop, const PieceOrder& order) const {
+    const std::atomic<std::uint32_t>* finishedIn = finishedIn_.load(std::memory_order_relaxed);
+    for (std::uint32_t k = order.predecessorStart[piece]; k < order.predecessorStart[piece + 1]; ++k)
+        if (finishedIn[order.predecessors[k]].load(std::memory_order_acquire) != loop) return false;
+    return true;
+}
+
+std::size_t ThreadTeam::runOrderedPieces(std::uint32_t loop, int member, const PieceOrder& order) {
+    std::size_t ran = 0;
+    for (;;) {
+        bool left = false, took = false;
+        for (int k = 0; k < members_ && !took; ++k) {
+            const int owner = (member + k) % members_;  // its own share first, then the next members'
+            ShareClaim& share = claims_[static_cast<std::size_t>(owner)];
+            std::uint64_t word = share.word.load(std::memory_order_acquire);
+            if ((word >> 32) != loop) return ran;  // a later loop is posted
+            const auto position = static_cast<std::size_t>(word & 0xffffffffu);
+            if (position >= share.end.load(std::memory_order_acquire)) continue;
+            left = true;
+            const std::uint32_t piece = order.sharePieces[position];
+            // only a ready piece is taken: a member never waits holding one
+            if (!ready(piece, loop, order) ||
+                !share.word.compare_exchange_strong(word, word + 1, std::memory_order_acq_rel, std::memory_order_acquire))
+                continue;
+            runPiece(piece);
+            finishedIn_.load(std::memory_order_relaxed)[piece].store(loop, std::memory_order_release);
+            finished_.fetch_add(1, std::memory_order_release);
+            ++ran;
+            took = true;
+        }
+        if (!left) return ran;
+        if (!took) relax();  // every share's next piece waits for one that another member runs
+    }
+}
+
 void ThreadTeam::serve(int member) {
     std::uint32_t seen = 0;
     bool served = false;
     for (;;) {
-        std::uint32_t now = posted_.load(std::memory_order_acquire);
-        waitUntil([&] { return (now = posted_.load(std::memory_order_acquire)) != seen; }, spin_, [&] {
+        waitUntil([&] { return posted_.load(std::memory_order_acquire) != seen; }, spin_, [&] {
             // the sleeper count and the loop number, both sequentially consistent: either the leader
             // sees this member asleep and wakes it, or the member sees the new loop and does not sleep
             sleepers_.fetch_add(1);
             posted_.wait(seen);
             sleepers_.fetch_sub(1);
         });
+        // counted in before the loop's number is read: the leader's finish() of the next loop then
+        // waits for this member, so the loop's kind cannot change under it (see kinds_)
+        claiming_.fetch_add(1);
+        const std::uint32_t now = posted_.load();
+        std::size_t ran = 0;
+        if (now != c_closed) {
+            const LoopKind& kind = kinds_[now % 2];
+            ran = kind.ordered ? runOrderedPieces(now, member, kind.order) : runPieces(now, member);
+        }
+        claiming_.fetch_sub(1);
         if (now == c_closed) return;
         seen = now;
-        if (runPieces(now, member) > 0 && !served) {
+        if (ran > 0 && !served) {
             served = true;
             membersSeen_.fetch_add(1, std::memory_order_relaxed);
         }

@@ -17,6 +17,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 namespace dem2d {
 
@@ -33,6 +34,16 @@ private:
     friend class ThreadTeam;
     void* object_;
     void (*call_)(void*, std::size_t);
+};
+
+// Pieces that must keep an order: piece k may start once each of its predecessors has finished
+// (predecessors[predecessorStart[k] .. predecessorStart[k + 1]), all lower than k). Member m
+// takes, in this order, pieces sharePieces[shareStart[m] .. shareStart[m + 1]) (increasing).
+struct PieceOrder {
+    const std::uint32_t* predecessorStart;
+    const std::uint32_t* predecessors;
+    const std::uint32_t* shareStart;  // members() + 1 entries
+    const std::uint32_t* sharePieces;
 };
 
 class ThreadTeam {
@@ -55,6 +66,10 @@ public:
     // shareStarts (members() + 1 entries, from 0 to count), if given, says which pieces each member
     // takes first: the pieces whose data the member's earlier loops touched.
     void forEach(std::size_t count, PieceBody body, const std::size_t* shareStarts = nullptr);
+    // As forEach, each piece started only once its predecessors (order) have finished. A member
+    // takes the next piece of a share only when it is ready, so no member waits holding a piece,
+    // and the lowest unfinished piece is always ready: the loop cannot deadlock.
+    void forEachInOrder(std::size_t count, PieceBody body, const PieceOrder& order);
     // the members of the current region (1 outside one)
     int members() const { return members_; }
     // members that served at least one piece since the team was made (the leader counts as one)
@@ -62,18 +77,29 @@ public:
 
 private:
     static constexpr std::uint32_t c_closed = 0xffffffffu;
+    struct LoopKind {
+        bool ordered = false;
+        PieceOrder order{};
+    };
     void serve(int member);
     void close();
     // Claims and runs pieces of loop `loop`, its own share first, until none is left or a later
     // loop is posted; how many it ran.
     std::size_t runPieces(std::uint32_t loop, int member);
+    std::size_t runOrderedPieces(std::uint32_t loop, int member, const PieceOrder& order);
+    // posts a loop whose member m takes positions [begin(m), end(m)) first
+    template <class Begin, class End>
+    std::uint32_t post(PieceBody body, const LoopKind& kind, Begin&& begin, End&& end);
+    void finish(std::size_t count);
+    void runPiece(std::size_t piece);
+    bool ready(std::uint32_t piece, std::uint32_t loop, const PieceOrder& order) const;
     void keepFailure();
 
     // (loop << 32) | next unclaimed piece of one member's share, a cache line each: a claim names
     // its loop, so a member that wakes late can never take a piece of the next loop for one of the last
     struct alignas(64) ShareClaim {
         std::atomic<std::uint64_t> word{0};
-        std::atomic<std::size_t> end{0};  // the share's last piece + 1 (stored before word, loaded after it)
+        std::atomic<std::size_t> end{0};  // the share's last position + 1 (see post)
     };
 
     std::chrono::nanoseconds spin_;
@@ -82,6 +108,17 @@ private:
     std::atomic<std::uint32_t> posted_{0};  // the newest loop's number (members wait on it), or c_closed
     std::atomic<std::size_t> finished_{0};  // pieces of the current loop that have finished
     std::atomic<int> sleepers_{0};
+    // members inside a loop's claims: the leader returns from a loop only once none is, so that no
+    // member still reads a loop's order when the leader goes on to change it
+    std::atomic<int> claiming_{0};
+    // per piece, the loop in which it finished (ordered loops); arrays outgrown stay allocated until
+    // the team ends, as a member that woke late may still read one
+    std::atomic<std::atomic<std::uint32_t>*> finishedIn_{nullptr};
+    std::size_t finishedInSize_ = 0;
+    std::vector<std::unique_ptr<std::atomic<std::uint32_t>[]>> finishedInArrays_;
+    // what a loop is, by the parity of its number: a member that woke late and still reads loop L's
+    // while the leader posts L + 1 reads the other one (a member inside loop L holds up L + 2: finish)
+    LoopKind kinds_[2];
     std::atomic<int> membersSeen_{1};
     // the current loop, read by members before they claim (atomic: a late member may read them
     // while the leader writes the next loop's; its claim then fails and it reads again)
