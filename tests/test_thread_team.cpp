@@ -66,37 +66,30 @@ TEST_SUITE("unit") {
 
     TEST_CASE("members that sleep between loops wake for the next one") {
         // no spin: every wait of a member is a sleep on the loop number, and every loop a wake-up.
-        // Each loop has two pieces, one per share; the leader's piece waits up to 2 s for the other
-        // to start on another thread (a member that never woke would leave it to the leader).
-        // 2 s, not microseconds: a loaded machine may take time slices to run a woken thread.
+        // Each loop has two pieces that each wait (up to 2 s) for the other to start: they end at
+        // once only on two threads, so the leader alone (no member woke) would run them one after
+        // the other, 2 s apart, on one thread. 2 s, not microseconds: a loaded machine may take
+        // time slices to run a woken thread.
         const int threads = std::max(2, omp_get_max_threads());
         omp_set_num_threads(threads);
         dem2d::ThreadTeam team(std::chrono::nanoseconds(0));
-        int served = 0;
+        int twoThreads = 0;
         team.lead([&] {
-            const std::vector<std::size_t> starts = [&] {
-                std::vector<std::size_t> v(static_cast<std::size_t>(team.members()) + 1, 2);
-                v[0] = 0;
-                v[1] = 1;
-                return v;
-            }();
             for (int loop = 0; loop < 20; ++loop) {
-                std::atomic<bool> otherStarted{false};
-                const auto leader = std::this_thread::get_id();
+                std::atomic<bool> started[2] = {false, false};
+                std::thread::id ranOn[2];
                 auto body = [&](std::size_t k) {
-                    if (k == 1) {
-                        if (std::this_thread::get_id() != leader) otherStarted = true;
-                        return;
-                    }
+                    ranOn[k] = std::this_thread::get_id();
+                    started[k] = true;
                     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-                    while (!otherStarted && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+                    while (!started[1 - k] && std::chrono::steady_clock::now() < until) std::this_thread::yield();
                 };
-                team.forEach(2, dem2d::PieceBody(body), starts.data());
-                served += otherStarted ? 1 : 0;
+                team.forEach(2, dem2d::PieceBody(body));
+                twoThreads += ranOn[0] != ranOn[1] ? 1 : 0;
                 std::this_thread::sleep_for(std::chrono::microseconds(200));  // the members fall asleep
             }
         });
-        CHECK(served == 20);
+        CHECK(twoThreads == 20);
     }
 
     TEST_CASE("uneven shares still run every piece once: members take from the others' shares") {

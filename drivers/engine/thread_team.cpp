@@ -8,6 +8,7 @@
 #include <immintrin.h>
 #endif
 
+
 namespace dem2d {
 
 namespace {
@@ -82,6 +83,7 @@ std::uint32_t ThreadTeam::post(PieceBody body, const LoopKind& kind, Begin&& beg
     object_.store(body.object_, std::memory_order_relaxed);
     call_.store(body.call_, std::memory_order_relaxed);
     finished_.store(0, std::memory_order_relaxed);
+    postedAt_.store(std::chrono::steady_clock::now().time_since_epoch().count(), std::memory_order_relaxed);
     const auto members = static_cast<std::size_t>(members_);
     // Every share's claim word to "no loop" first, then its end, then the new loop's word. A member
     // that read the last loop's word and then this loop's end cannot take a piece with them: its
@@ -130,6 +132,11 @@ void ThreadTeam::forEachInOrder(std::size_t count, PieceBody body, const PieceOr
     finish(count);
 }
 
+std::chrono::steady_clock::duration ThreadTeam::sincePost() const {
+    const std::chrono::steady_clock::duration posted(postedAt_.load(std::memory_order_relaxed));
+    return std::chrono::steady_clock::now().time_since_epoch() - posted;
+}
+
 void ThreadTeam::runPiece(std::size_t piece) {
     // the loop cannot end before this piece finishes, so its body is still the one posted
     try {
@@ -147,7 +154,18 @@ std::size_t ThreadTeam::runPieces(std::uint32_t loop, int member) {
         std::size_t piece = 0;
         for (;;) {
             // the share's end is the loop's as long as its claim word names the loop (see post)
-            const Claim got = claimPiece(share.word, loop, share.end.load(std::memory_order_acquire), piece);
+            const std::size_t end = share.end.load(std::memory_order_acquire);
+            // Another's share only once its owner had the spin budget to take it: equal pieces
+            // (grain chunks) then stay with their owner, whose cache holds them, and a member that
+            // is descheduled still delays the loop by no more than that.
+            if (k > 0 && sincePost() < spin_) {
+                const std::uint64_t word = share.word.load(std::memory_order_acquire);
+                if ((word >> 32) != loop) return ran;
+                if ((word & 0xffffffffu) >= end) break;
+                relax();
+                continue;
+            }
+            const Claim got = claimPiece(share.word, loop, end, piece);
             if (got == Claim::LoopEnded) return ran;
             if (got == Claim::ShareDone) break;
             runPiece(piece);

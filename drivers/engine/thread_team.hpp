@@ -5,7 +5,8 @@
 // sleeps under passive waiting, cost about what the second core gained (docs/performance.md).
 // Each member owns a contiguous share of every loop's pieces and claims its own first, so the same
 // grains stay on the same core from stage to stage and step to step; a member that has finished its
-// share takes pieces from the others', so one that is descheduled delays no one. Which member runs
+// share takes pieces from the others' (in a plain loop once their owners had the spin budget to
+// start), so one that is descheduled delays a loop by no more than that. Which member runs
 // a piece never changes a result: the caller fixes the pieces and the order their results merge.
 #pragma once
 
@@ -92,6 +93,7 @@ private:
     std::uint32_t post(PieceBody body, const LoopKind& kind, Begin&& begin, End&& end);
     void finish(std::size_t count);
     void runPiece(std::size_t piece);
+    std::chrono::steady_clock::duration sincePost() const;
     bool ready(std::uint32_t piece, std::uint32_t loop, const PieceOrder& order) const;
     void keepFailure();
 
@@ -106,7 +108,8 @@ private:
     int members_ = 1;
     std::unique_ptr<ShareClaim[]> claims_;
     std::atomic<std::uint32_t> posted_{0};  // the newest loop's number (members wait on it), or c_closed
-    std::atomic<std::size_t> finished_{0};  // pieces of the current loop that have finished
+    std::atomic<std::size_t> finished_{0};
+    std::atomic<std::chrono::steady_clock::rep> postedAt_{0};  // the current loop's post (steady_clock ticks)  // pieces of the current loop that have finished
     std::atomic<int> sleepers_{0};
     // members inside a loop's claims: the leader returns from a loop only once none is, so that no
     // member still reads a loop's order when the leader goes on to change it
