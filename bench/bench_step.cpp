@@ -36,6 +36,7 @@
 #include "scenes/scene.hpp"
 #include "scenes/shear_cell_scene.hpp"
 #include "scenes/starting_state.hpp"
+#include "engine/thread_team.hpp"
 #include "version.hpp"
 
 using namespace dem2d;
@@ -251,6 +252,27 @@ void overheadBenchmark(benchmark::State& state, int threads) {
         benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// The hand-off of one loop of the step's thread team (drivers/engine/thread_team.hpp): a loop of two
+// empty pieces, one per member's share, the leader's loops back to back as a step's are. With
+// spinning (the team's default) and with none (every member's wait a sleep, as under
+// OMP_WAIT_POLICY=passive for the runtime's own waits). A step on the parallel path hands off 3
+// loops (kick and drift, contacts, final kick), plus the rebuild's pieces on a rebuild.
+void teamLoopBenchmark(benchmark::State& state, int threads, bool spin) {
+    omp_set_num_threads(threads);
+    ThreadTeam team(spin ? ThreadTeam::c_defaultSpin : std::chrono::nanoseconds(0));
+    std::size_t ran = 0;
+    auto piece = [&](std::size_t k) { benchmark::DoNotOptimize(k); };
+    team.lead([&] {
+        for (auto _ : state) {
+            team.forEach(2, PieceBody(piece));
+            ++ran;
+        }
+    });
+    state.counters["threads"] = threads;
+    state.counters["members_seen"] = team.membersSeen();
+    benchmark::DoNotOptimize(ran);
+}
+
 void pairsBenchmark(benchmark::State& state, const ContactKernel* kernel, std::size_t n) {
     omp_set_num_threads(1);
     const bench::Packing& packing = bench::packings().get(n, kernel->friction);
@@ -401,6 +423,11 @@ int main(int argc, char** argv) {
     for (const std::size_t t : threads)
         withSpread(benchmark::RegisterBenchmark(fmt::format("BM_step_overhead/threads:{}", t).c_str(),
                                                 [t](benchmark::State& s) { overheadBenchmark(s, static_cast<int>(t)); }));
+    for (const std::size_t t : threads)
+        for (const bool spin : {true, false})
+            if (t > 1)
+                withSpread(benchmark::RegisterBenchmark(fmt::format("BM_team_loop/{}/threads:{}", spin ? "spin" : "sleep", t).c_str(),
+                                                        [t, spin](benchmark::State& s) { teamLoopBenchmark(s, static_cast<int>(t), spin); }));
     for (const std::size_t n : sizes)
         for (const std::size_t t : threads) {
             // the one-thread name stays BM_rebuild/<N>: the dashboard's history is under it

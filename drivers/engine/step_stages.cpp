@@ -1,5 +1,6 @@
 // The step's stage table and its one runner (in order, or as an OpenMP task graph), the stage
-// bodies, and the contact forces phase by phase: the one place in dem2d that creates OpenMP tasks.
+// bodies, and the contact forces block by block: with thread_team.cpp, the one place in dem2d that
+// creates OpenMP tasks or regions.
 #include "step_stages.hpp"
 
 #include <algorithm>
@@ -66,14 +67,14 @@ constexpr std::array<std::array<TokenList, 2>, c_stageCount> c_dependences = [] 
 // nothing and cost the paper's 2000-grain cell (one grain chunk, one pair block per colour phase)
 // ~25 us a step on two threads as a taskloop, 0.58x of one thread.
 template <class Body>
-void forEachPiece(PieceRunner runner, std::size_t pieces, Body&& body, const std::size_t* shareStarts = nullptr) {
+void forEachPiece(PieceRunner runner, std::size_t pieces, Body&& body) {
     const auto count = static_cast<long>(pieces);
     if (pieces < 2 || (runner.team == nullptr && !runner.taskloop)) {
         for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
         return;
     }
     if (runner.team != nullptr) {
-        runner.team->forEach(pieces, PieceBody(body), shareStarts);
+        runner.team->forEach(pieces, PieceBody(body));
         return;
     }
 #pragma omp taskloop default(shared) grainsize(1)
@@ -226,11 +227,10 @@ void Simulation::stageFinalKick(StepContext& step) {
 
 void Simulation::stageWallsLastKick(StepContext&) { kickWalls(); }
 
-// Contact forces phase by phase: the blocks of a phase share no grain and run as a
-// taskloop of forEachPiece (its implicit taskgroup is the barrier before the next phase; one block runs in place); inside a
-// block its colour segments run in order. Diagnostics are kept per block and merged
-// in block order, so nothing depends on the thread count. Creates no tasks but the
-// taskloop, which the pipeline's task owns.
+// Contact forces block by block; inside a block its colour segments run in order. On the team the
+// blocks are one ordered loop (block_order.hpp); otherwise phase by phase, the blocks of a phase
+// (which share no grain) as a forEachPiece. Diagnostics are kept per block and merged in block
+// order, so nothing depends on the thread count.
 void Simulation::contactForcesByColour(double springDt) {
     PairList& pairs = neighbors_.pairs();
     if (!kernel_->colourParallel()) {

@@ -107,26 +107,28 @@ private:
     std::chrono::nanoseconds spin_;
     int members_ = 1;
     std::unique_ptr<ShareClaim[]> claims_;
-    std::atomic<std::uint32_t> posted_{0};  // the newest loop's number (members wait on it), or c_closed
-    std::atomic<std::size_t> finished_{0};
-    std::atomic<std::chrono::steady_clock::rep> postedAt_{0};  // the current loop's post (steady_clock ticks)  // pieces of the current loop that have finished
-    std::atomic<int> sleepers_{0};
-    // members inside a loop's claims: the leader returns from a loop only once none is, so that no
-    // member still reads a loop's order when the leader goes on to change it
-    std::atomic<int> claiming_{0};
+    // What the leader writes at each post, on one cache line of its own, and each counter the
+    // members write on another: a loop's hand-off moves as few lines between cores as it can.
+    alignas(64) std::atomic<std::uint32_t> posted_{0};  // the newest loop's number (members wait on it), or c_closed
+    std::atomic<std::chrono::steady_clock::rep> postedAt_{0};  // the current loop's post (steady_clock ticks)
+    // the current loop, read by members before they claim (atomic: a late member may read them
+    // while the leader writes the next loop's; its claim then fails and it reads again)
+    std::atomic<void*> object_{nullptr};
+    std::atomic<void (*)(void*, std::size_t)> call_{nullptr};
     // per piece, the loop in which it finished (ordered loops); arrays outgrown stay allocated until
     // the team ends, as a member that woke late may still read one
     std::atomic<std::atomic<std::uint32_t>*> finishedIn_{nullptr};
+    alignas(64) std::atomic<std::size_t> finished_{0};  // pieces of the current loop that have finished
+    // members inside a loop's claims: the leader returns from a loop only once none is, so that no
+    // member still reads a loop's order when the leader goes on to change it
+    alignas(64) std::atomic<int> claiming_{0};
+    alignas(64) std::atomic<int> sleepers_{0};
+    std::atomic<int> membersSeen_{1};
     std::size_t finishedInSize_ = 0;
     std::vector<std::unique_ptr<std::atomic<std::uint32_t>[]>> finishedInArrays_;
     // what a loop is, by the parity of its number: a member that woke late and still reads loop L's
     // while the leader posts L + 1 reads the other one (a member inside loop L holds up L + 2: finish)
     LoopKind kinds_[2];
-    std::atomic<int> membersSeen_{1};
-    // the current loop, read by members before they claim (atomic: a late member may read them
-    // while the leader writes the next loop's; its claim then fails and it reads again)
-    std::atomic<void*> object_{nullptr};
-    std::atomic<void (*)(void*, std::size_t)> call_{nullptr};
     std::mutex failureLock_;
     std::exception_ptr failure_;
 };
