@@ -169,6 +169,53 @@ TEST_SUITE("unit") {
         }
     }
 
+    TEST_CASE("a loop outside a region or from inside a piece runs in place and a team may lead twice") {
+        const int threads = std::max(2, omp_get_max_threads());
+        omp_set_num_threads(threads);
+        dem2d::ThreadTeam team;
+        std::vector<int> order;
+        auto record = [&](std::size_t k) { order.push_back(static_cast<int>(k)); };
+        team.forEach(3, dem2d::PieceBody(record));  // no region: in order, on this thread
+        CHECK(order == std::vector<int>{0, 1, 2});
+        CHECK(team.members() == 1);
+        // a chain of 8 pieces (each after the one before), one loop in each of two regions: both
+        // loops are number 1, so the first region's finish stamps must not count in the second
+        constexpr std::uint32_t pieces = 8;
+        std::vector<std::uint32_t> start{0}, preds;
+        for (std::uint32_t k = 0; k < pieces; ++k) {
+            if (k > 0) preds.push_back(k - 1);
+            start.push_back(static_cast<std::uint32_t>(preds.size()));
+        }
+        for (int region = 0; region < 2; ++region) {
+            std::atomic<int> nestedRuns{0};
+            std::atomic<bool> chainKept{true};
+            team.lead([&] {
+                std::vector<std::uint32_t> shareStart(static_cast<std::size_t>(team.members()) + 1, pieces), sharePieces;
+                for (std::uint32_t k = 0; k < pieces; ++k) sharePieces.push_back(k);
+                // every piece in the last member's share, so the others can only take them from it
+                std::fill(shareStart.begin(), shareStart.end() - 1, 0);
+                const dem2d::PieceOrder chain{start.data(), preds.data(), shareStart.data(), sharePieces.data()};
+                for (int loop = 0; loop < 1; ++loop) {
+                    std::vector<std::atomic<bool>> done(pieces);
+                    auto body = [&](std::size_t k) {
+                        if (k > 0 && !done[k - 1].load()) chainKept = false;
+                        auto inner = [&](std::size_t) { nestedRuns.fetch_add(1); };
+                        team.forEach(2, dem2d::PieceBody(inner));  // from inside a piece: in place
+                        // long enough for another member to claim the next piece too early, if it could
+                        const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
+                        while (std::chrono::steady_clock::now() < until) {
+                        }
+                        done[k] = true;
+                    };
+                    team.forEachInOrder(pieces, dem2d::PieceBody(body), chain);
+                }
+            });
+            CAPTURE(region);
+            CHECK(chainKept.load());
+            CHECK(nestedRuns.load() == 2 * static_cast<int>(pieces));
+        }
+    }
+
     TEST_CASE("an exception thrown by a piece reaches the leader and the team still closes") {
         const int threads = std::max(2, omp_get_max_threads());
         omp_set_num_threads(threads);

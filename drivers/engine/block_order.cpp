@@ -38,7 +38,10 @@ void shareBlocks(BlockOrder& order, const PairList& pairs, std::span<const std::
     order.sharePieces.clear();
     for (std::size_t m = 0; m < members; ++m) {
         for (std::size_t b = 0; b < blocks; ++b) {
-            const auto grain = static_cast<std::size_t>(pairs.i[pairs.colourStart[pairs.blockSegmentStart[b]]]);
+            const std::size_t first = pairs.colourStart[pairs.blockSegmentStart[b]];
+            const bool empty = first == pairs.colourStart[pairs.blockSegmentStart[b + 1]];
+            // an empty block (a list read from a file may hold one) goes to the first share
+            const std::size_t grain = empty ? 0 : static_cast<std::size_t>(pairs.i[first]);
             if (grain >= firstGrain[m] && grain < firstGrain[m + 1]) order.sharePieces.push_back(static_cast<std::uint32_t>(b));
         }
         order.shareStart[m + 1] = static_cast<std::uint32_t>(order.sharePieces.size());

@@ -1,6 +1,7 @@
 // The thread team's loops: a claim word per loop, a bounded spin, then a sleep on the loop number.
 #include "thread_team.hpp"
 
+#include <stdexcept>
 #include <thread>
 
 #include <omp.h>
@@ -51,16 +52,24 @@ Claim claimPiece(std::atomic<std::uint64_t>& claim, std::uint32_t loop, std::siz
 
 }  // namespace
 
+namespace {
+thread_local bool t_insidePiece = false;  // this thread runs a piece of some team's loop
+}  // namespace
+
 void ThreadTeam::lead(const std::function<void()>& leader) {
+    if (leading_) throw std::logic_error("ThreadTeam::lead: this team already leads a region");
+    leading_ = true;
     posted_.store(0);
+    // finish stamps are loop numbers, which start again at 1: old arrays would pass ready() early
+    finishedInArrays_.clear();
+    finishedIn_.store(nullptr);
+    finishedInSize_ = 0;
+    claims_ = std::make_unique<ShareClaim[]>(static_cast<std::size_t>(omp_get_max_threads()));
     std::exception_ptr failure;
 #pragma omp parallel default(shared)
     {
 #pragma omp single
-        {
-            members_ = omp_get_num_threads();
-            claims_ = std::make_unique<ShareClaim[]>(static_cast<std::size_t>(members_));
-        }  // its barrier: every member sees the shares
+        members_ = omp_get_num_threads();  // its barrier: every member sees it
         if (omp_get_thread_num() == 0) {
             try {
                 leader();
@@ -72,8 +81,13 @@ void ThreadTeam::lead(const std::function<void()>& leader) {
             serve(omp_get_thread_num());
         }
     }
+    members_ = 1;
+    claims_.reset();
+    leading_ = false;
     if (failure) std::rethrow_exception(failure);
 }
+
+bool ThreadTeam::runsInPlace() const { return claims_ == nullptr || members_ < 2 || t_insidePiece; }
 
 template <class Begin, class End>
 std::uint32_t ThreadTeam::post(PieceBody body, const LoopKind& kind, Begin&& begin, End&& end) {
@@ -109,6 +123,10 @@ void ThreadTeam::finish(std::size_t count) {
 
 void ThreadTeam::forEach(std::size_t count, PieceBody body, const std::size_t* shareStarts) {
     if (count == 0) return;
+    if (runsInPlace()) {
+        for (std::size_t k = 0; k < count; ++k) body(k);
+        return;
+    }
     const auto members = static_cast<std::size_t>(members_);
     const std::uint32_t loop = post(
         body, LoopKind{}, [&](std::size_t m) { return shareStarts ? shareStarts[m] : count * m / members; },
@@ -119,6 +137,10 @@ void ThreadTeam::forEach(std::size_t count, PieceBody body, const std::size_t* s
 
 void ThreadTeam::forEachInOrder(std::size_t count, PieceBody body, const PieceOrder& order) {
     if (count == 0) return;
+    if (runsInPlace()) {
+        for (std::size_t k = 0; k < count; ++k) body(k);  // predecessors are lower: this order keeps them
+        return;
+    }
     if (count > finishedInSize_) {
         // a new array (0: finished in no loop yet); the old one stays for any late reader
         finishedInArrays_.push_back(std::make_unique<std::atomic<std::uint32_t>[]>(count));
@@ -126,9 +148,9 @@ void ThreadTeam::forEachInOrder(std::size_t count, PieceBody body, const PieceOr
         finishedInSize_ = count;
     }
     const std::uint32_t loop = post(
-        body, LoopKind{true, order}, [&](std::size_t m) { return std::size_t{order.shareStart[m]}; },
+        body, LoopKind{true, count, order}, [&](std::size_t m) { return std::size_t{order.shareStart[m]}; },
         [&](std::size_t m) { return std::size_t{order.shareStart[m + 1]}; });
-    runOrderedPieces(loop, 0, order);
+    runOrderedPieces(loop, 0, kinds_[loop % 2]);
     finish(count);
 }
 
@@ -139,11 +161,13 @@ std::chrono::steady_clock::duration ThreadTeam::sincePost() const {
 
 void ThreadTeam::runPiece(std::size_t piece) {
     // the loop cannot end before this piece finishes, so its body is still the one posted
+    t_insidePiece = true;  // a loop the piece starts runs in place: it would overwrite this one's claims
     try {
         call_.load(std::memory_order_relaxed)(object_.load(std::memory_order_relaxed), piece);
     } catch (...) {
         keepFailure();
     }
+    t_insidePiece = false;
 }
 
 std::size_t ThreadTeam::runPieces(std::uint32_t loop, int member) {
@@ -183,21 +207,26 @@ bool ThreadTeam::ready(std::uint32_t piece, std::uint32_t loop, const PieceOrder
     return true;
 }
 
-std::size_t ThreadTeam::runOrderedPieces(std::uint32_t loop, int member, const PieceOrder& order) {
+std::size_t ThreadTeam::runOrderedPieces(std::uint32_t loop, int member, const LoopKind& kind) {
+    const PieceOrder& order = kind.order;
     std::size_t ran = 0;
+    const auto start = std::chrono::steady_clock::now();
     for (;;) {
         bool left = false, took = false;
         for (int k = 0; k < members_ && !took; ++k) {
             const int owner = (member + k) % members_;  // its own share first, then the next members'
             ShareClaim& share = claims_[static_cast<std::size_t>(owner)];
+            // the end before the word, as in runPieces: a word that still names this loop was
+            // stored after the end read here (see post)
+            const std::size_t end = share.end.load(std::memory_order_acquire);
             std::uint64_t word = share.word.load(std::memory_order_acquire);
             if ((word >> 32) != loop) return ran;  // a later loop is posted
             const auto position = static_cast<std::size_t>(word & 0xffffffffu);
-            if (position >= share.end.load(std::memory_order_acquire)) continue;
+            if (position >= end) continue;
             left = true;
             const std::uint32_t piece = order.sharePieces[position];
             // only a ready piece is taken: a member never waits holding one
-            if (!ready(piece, loop, order) ||
+            if (piece >= kind.count || !ready(piece, loop, order) ||
                 !share.word.compare_exchange_strong(word, word + 1, std::memory_order_acq_rel, std::memory_order_acquire))
                 continue;
             runPiece(piece);
@@ -207,7 +236,11 @@ std::size_t ThreadTeam::runOrderedPieces(std::uint32_t loop, int member, const P
             took = true;
         }
         if (!left) return ran;
-        if (!took) relax();  // every share's next piece waits for one that another member runs
+        if (took) continue;
+        // every share's next piece waits for one that another member runs; past the spin budget
+        // (that member descheduled, say) leave the core to it
+        relax();
+        if (std::chrono::steady_clock::now() - start > spin_) std::this_thread::yield();
     }
 }
 
@@ -229,7 +262,7 @@ void ThreadTeam::serve(int member) {
         std::size_t ran = 0;
         if (now != c_closed) {
             const LoopKind& kind = kinds_[now % 2];
-            ran = kind.ordered ? runOrderedPieces(now, member, kind.order) : runPieces(now, member);
+            ran = kind.ordered ? runOrderedPieces(now, member, kind) : runPieces(now, member);
         }
         claiming_.fetch_sub(1);
         if (now == c_closed) return;

@@ -61,9 +61,9 @@ public:
     // Runs leader() on the calling thread, with the other threads of a new OpenMP region serving
     // the loops it hands out (forEach) until it returns. Rethrows what leader() threw.
     void lead(const std::function<void()>& leader);
-    // On the leader (not from inside a piece): body(k) for k in [0, count), each exactly once, on
-    // whichever members are free; returns when every piece has finished. Rethrows the first
-    // exception a piece threw.
+    // On the leader: body(k) for k in [0, count), each exactly once, on whichever members are free;
+    // returns when every piece has finished. Rethrows the first exception a piece threw. Outside
+    // lead() or from inside a piece, the pieces run in order on the calling thread.
     // shareStarts (members() + 1 entries, from 0 to count), if given, says which pieces each member
     // takes first: the pieces whose data the member's earlier loops touched.
     void forEach(std::size_t count, PieceBody body, const std::size_t* shareStarts = nullptr);
@@ -80,6 +80,7 @@ private:
     static constexpr std::uint32_t c_closed = 0xffffffffu;
     struct LoopKind {
         bool ordered = false;
+        std::size_t count = 0;  // pieces (ordered loops: a position that names a larger one is stale)
         PieceOrder order{};
     };
     void serve(int member);
@@ -87,7 +88,9 @@ private:
     // Claims and runs pieces of loop `loop`, its own share first, until none is left or a later
     // loop is posted; how many it ran.
     std::size_t runPieces(std::uint32_t loop, int member);
-    std::size_t runOrderedPieces(std::uint32_t loop, int member, const PieceOrder& order);
+    std::size_t runOrderedPieces(std::uint32_t loop, int member, const LoopKind& kind);
+    // outside lead(), with one member, or from inside a piece: a loop runs in order on this thread
+    bool runsInPlace() const;
     // posts a loop whose member m takes positions [begin(m), end(m)) first
     template <class Begin, class End>
     std::uint32_t post(PieceBody body, const LoopKind& kind, Begin&& begin, End&& end);
@@ -106,7 +109,8 @@ private:
 
     std::chrono::nanoseconds spin_;
     int members_ = 1;
-    std::unique_ptr<ShareClaim[]> claims_;
+    bool leading_ = false;
+    std::unique_ptr<ShareClaim[]> claims_;  // one per member, while the team leads a region
     // What the leader writes at each post, on one cache line of its own, and each counter the
     // members write on another: a loop's hand-off moves as few lines between cores as it can.
     alignas(64) std::atomic<std::uint32_t> posted_{0};  // the newest loop's number (members wait on it), or c_closed
