@@ -133,7 +133,6 @@ void Simulation::runStages(bool parallel) {
     step.after = boxAfterStep();
     movedChunks_.assign(chunks(store_.size(), c_grainChunk), 0);  // kept: no allocation per step
     step.moved = movedChunks_;
-    step.parallel = parallel;
     std::array<double, c_stageCount> seconds{};
     auto run = [&](std::size_t s) {
         if (step.failure) return;  // a stage failed: the step is abandoned, its error rethrown below
@@ -192,7 +191,7 @@ void Simulation::stageKickDrift(StepContext& step) {
         const GrainRange r = chunkRange(k, n);
         kickAndDriftGrains(r);
         // in order, once a chunk moved too far the later ones need not be tested
-        const bool known = !step.parallel && k > 0 && step.moved[k - 1];
+        const bool known = !step.parallel() && k > 0 && step.moved[k - 1];
         step.moved[k] = known || neighbors_.movedTooFar(store_, step.after, r.begin, r.end) ? 1 : 0;
     });
 }
@@ -276,7 +275,8 @@ const BlockOrder& Simulation::blockOrder() {
     if (stale || blockOrder_.shareStart.size() != members + 1) {
         const std::size_t grainChunks = chunks(store_.size(), c_grainChunk);
         std::vector<std::size_t> firstGrain(members + 1, store_.size());
-        for (std::size_t m = 0; m < members; ++m) firstGrain[m] = std::min(store_.size(), grainChunks * m / members * c_grainChunk);
+        for (std::size_t m = 0; m < members; ++m)
+            firstGrain[m] = std::min(store_.size(), ThreadTeam::shareBegin(grainChunks, m, members) * c_grainChunk);
         shareBlocks(blockOrder_, pairs, firstGrain);
     }
     return blockOrder_;

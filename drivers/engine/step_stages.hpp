@@ -36,8 +36,8 @@ struct PieceRunner {
 struct StepContext {
     PeriodicBox after;        // the box at the end of the step (the rebuild test measures against it)
     std::span<char> moved;    // per grain chunk: a grain of it moved far enough to need a rebuild
-    bool parallel = false;    // the parallel path: a stage's pieces may run on other threads
-    PieceRunner pieces;       // how, on the parallel path
+    PieceRunner pieces;       // how a stage's pieces run; neither: the sequential path
+    bool parallel() const { return pieces.team != nullptr || pieces.taskloop; }
     std::exception_ptr failure;  // an exception may not leave an OpenMP task: kept, rethrown after
 };
 

@@ -129,8 +129,8 @@ void ThreadTeam::forEach(std::size_t count, PieceBody body, const std::size_t* s
     }
     const auto members = static_cast<std::size_t>(members_);
     const std::uint32_t loop = post(
-        body, LoopKind{}, [&](std::size_t m) { return shareStarts ? shareStarts[m] : count * m / members; },
-        [&](std::size_t m) { return shareStarts ? shareStarts[m + 1] : count * (m + 1) / members; });
+        body, LoopKind{}, [&](std::size_t m) { return shareStarts ? shareStarts[m] : shareBegin(count, m, members); },
+        [&](std::size_t m) { return shareStarts ? shareStarts[m + 1] : shareBegin(count, m + 1, members); });
     runPieces(loop, 0);
     finish(count);
 }

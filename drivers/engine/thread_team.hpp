@@ -73,6 +73,8 @@ public:
     void forEachInOrder(std::size_t count, PieceBody body, const PieceOrder& order);
     // the members of the current region (1 outside one)
     int members() const { return members_; }
+    // The first piece of member m's share of a plain loop of `count` pieces (members + 1: past the last).
+    static std::size_t shareBegin(std::size_t count, std::size_t m, std::size_t members) { return count * m / members; }
     // members that served at least one piece since the team was made (the leader counts as one)
     int membersSeen() const { return membersSeen_.load(std::memory_order_relaxed); }
 
