@@ -9,7 +9,6 @@
 #include <immintrin.h>
 #endif
 
-
 namespace dem2d {
 
 namespace {
@@ -50,10 +49,8 @@ Claim claimPiece(std::atomic<std::uint64_t>& claim, std::uint32_t loop, std::siz
     }
 }
 
-}  // namespace
-
-namespace {
 thread_local bool t_insidePiece = false;  // this thread runs a piece of some team's loop
+
 }  // namespace
 
 void ThreadTeam::lead(const std::function<void()>& leader) {
