@@ -32,6 +32,9 @@ struct Calibration {
     std::optional<NearYieldFit> nearYield;
     std::string muSource = "none", nuSource = "none";
     std::vector<std::string> notes;  // what could not be fitted, and why
+    // the runs' steadiness (their summary's steady_state): runs left out as not steady, and runs that
+    // are not steady but were used on request (dem2d analyze --include-unsteady), each "DIR: why"
+    std::vector<std::string> runsLeftOut, unsteadyRunsUsed;
 };
 
 // phi(I) = phi_c - a I is fitted on I <= this (it curves down faster beyond: chi2/dof ~ 100 with 0.3)

@@ -233,7 +233,7 @@ SlabProfiles::BlockValues SlabProfiles::blockValues(double muC, double density) 
             at(b, k, 14) = gammadot;
             at(b, k, 15) = pressure > 0 ? std::abs(gammadot) / std::sqrt(pressure / density) : nan;
             at(b, k, 16) = pressure > 0 ? tau / pressure : nan;
-            at(b, k, 17) = at(b, k, 16) / muC;
+            at(b, k, 17) = muC > 0 ? at(b, k, 16) / muC : std::numeric_limits<double>::quiet_NaN();  // no mu_c, no Y
         }
     }
     return out;

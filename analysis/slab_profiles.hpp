@@ -50,6 +50,7 @@ public:
     std::size_t slabCount() const { return count_; }
     double slabCentre(std::size_t k) const { return zMin_ + (static_cast<double>(k) + 0.5) * width_; }
     double slabWidth() const { return width_; }
+    double zMin() const { return zMin_; }  // the grid's lower edge, exactly as given (a checkpoint keeps it)
 
     // Means and block errors of every quantity: phi, number density, u_x, velocity
     // fluctuations, stresses (Cauchy, tension positive), P = -sigma_zz, tau = sigma_xz,

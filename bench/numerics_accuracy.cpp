@@ -81,7 +81,8 @@ ParticleStore elasticGas(std::size_t n, const PeriodicBox& box, std::uint64_t se
     scene.diameterMax = 1.2;
     scene.grainMass = 1.0;
     Random random(seed);
-    ParticleStore store = insertRandomGrains(scene, box, random);
+    PeriodicBox inserted = box;  // a gas far below jamming: the insertion never stretches it
+    ParticleStore store = insertRandomGrains(scene, inserted, random);
     for (std::size_t k = 0; k < store.size(); ++k) {
         store.vx[k] = random.uniform(-1, 1);
         store.vz[k] = random.uniform(-1, 1);

@@ -87,6 +87,29 @@ void CellGrid::sortByCell(const ParticleStore& store, std::vector<std::uint32_t>
     });
 }
 
+std::vector<int> CellGrid::shiftedColumns(int cx, double shift) const {
+    // x of this cell's grains: [cx w, (cx + 1) w); their neighbours beyond the boundary lie within the
+    // cutoff (at most a cell width) of x + shift; a column of margin on each side for rounding
+    const double first = std::floor((cx * cellX_ + shift - cellX_) / cellX_) - 1;
+    const double last = std::floor(((cx + 1) * cellX_ + shift + cellX_) / cellX_) + 1;
+    std::vector<int> columns;
+    if (last - first + 1 >= nx_) {
+        for (int x = 0; x < nx_; ++x) columns.push_back(x);
+        return columns;
+    }
+    for (double c = first; c <= last; ++c) {
+        const long x = static_cast<long>(c) % nx_;
+        columns.push_back(static_cast<int>(x < 0 ? x + nx_ : x));
+    }
+    // and the unshifted ones (a grid two rows tall reaches the same row both ways): the columns come
+    // in increasing x, as the whole row once did, so the list's order is what a scan of the whole row
+    // gives, without the cells that hold no neighbour
+    for (int dx = -1; dx <= 1; ++dx) columns.push_back((cx + dx + nx_) % nx_);
+    std::sort(columns.begin(), columns.end());
+    columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
+    return columns;
+}
+
 void CellGrid::neighbourCells(std::uint32_t rank, std::vector<std::uint32_t>& out) const {
     const std::uint32_t cell = cellOfRank_[rank];
     const int cx = static_cast<int>(cell % static_cast<std::uint32_t>(nx_));
@@ -101,7 +124,10 @@ void CellGrid::neighbourCells(std::uint32_t rank, std::vector<std::uint32_t>& ou
         if (box_.periodicZ) z = (z + nz_) % nz_;
         else if (crossesBoundary) continue;
         if (crossesBoundary && box_.shiftedImages()) {
-            for (int x = 0; x < nx_; ++x) addOnce(rankOfCell_[static_cast<std::size_t>(z) * nx_ + x]);
+            // the row beyond is the image above (shifted by +offset) or below (-offset): its grains within
+            // a cell width of this cell's x range, shifted back, are in these few columns
+            for (const int x : shiftedColumns(cx, cz + dz >= nz_ ? -box_.shearOffset : box_.shearOffset))
+                addOnce(rankOfCell_[static_cast<std::size_t>(z) * nx_ + x]);
             continue;
         }
         for (int dx = -1; dx <= 1; ++dx) {

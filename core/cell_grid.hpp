@@ -32,10 +32,16 @@ public:
     // The distinct cells (by rank) adjacent to the cell of rank r, itself included,
     // with periodic wrap; fewer than 9 on small or non-periodic grids. Across a
     // Lees-Edwards boundary the image row is shifted (by a static offset or one that
-    // moves with the shear), so the whole row beyond it is listed.
+    // moves with the shear): the few cells of the row beyond that the shift brings next to
+    // this one are listed (with the unshifted three), in increasing x, so that the cost does
+    // not grow with the box's width.
     void neighbourCells(std::uint32_t rank, std::vector<std::uint32_t>& out) const;
 
 private:
+    // The columns (increasing) of the row beyond a sheared boundary whose cells can hold neighbours
+    // of column cx's grains, the row's images shifted by `shift` along x.
+    std::vector<int> shiftedColumns(int cx, double shift) const;
+
     PeriodicBox box_;
     double zMin_ = 0;
     double cellX_ = 1, cellZ_ = 1;

@@ -12,6 +12,7 @@
 #include "cell_grid.hpp"
 #include "load_time_clones.hpp"
 #include "pair_colouring.hpp"
+#include "stability_guard.hpp"
 
 namespace dem2d {
 
@@ -188,6 +189,23 @@ bool NeighborList::movedTooFar(const ParticleStore& store, const PeriodicBox& bo
     return over > 0;
 }
 
+namespace {
+
+// A grain whose position is not finite, or lies more than a million box lengths away, comes from a
+// state that blew up between two guard checks: an instability (the step rethrows it with its number),
+// before any position becomes a cell index.
+void requireInBounds(const ParticleStore& store, const PeriodicBox& box, std::size_t k) {
+    constexpr double c_farOut = 1e6;  // box lengths
+    const double x = store.x[k], z = store.z[k];
+    const double reachX = c_farOut * box.lx, reachZ = c_farOut * std::max(box.lz, 1.0);
+    if (std::isfinite(x) && std::isfinite(z) && std::abs(x) < reachX && std::abs(z) < reachZ) return;
+    throw InstabilityError(0, "position",
+                           "grain " + std::to_string(store.id[k]) + " is at (" + std::to_string(x) + ", " +
+                               std::to_string(z) + "): not finite, or a million box lengths away (the state blew up)");
+}
+
+}  // namespace
+
 void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box, const ForEachPiece& forEach) {
     const std::size_t n = store.size();
 
@@ -198,6 +216,7 @@ void NeighborList::rebuild(ParticleStore& store, const PeriodicBox& box, const F
 
     double maxRadius = 0, zMin = 0, zMax = 0;
     for (std::size_t k = 0; k < n; ++k) {
+        requireInBounds(store, box, k);
         maxRadius = std::max(maxRadius, store.radius[k]);
         zMin = k == 0 ? store.z[k] : std::min(zMin, store.z[k]);
         zMax = k == 0 ? store.z[k] : std::max(zMax, store.z[k]);

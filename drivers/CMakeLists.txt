@@ -14,9 +14,17 @@ add_subdirectory(engine)
 add_subdirectory(io)
 add_subdirectory(scenes)
 
+# the committed calibration, built in (drivers/calibrated_mu_c.hpp); CMake reconfigures when it changes
+file(READ ${CMAKE_SOURCE_DIR}/profiles/calibration/mu_c.toml DEM2D_CALIBRATION_TOML)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/profiles/calibration/mu_c.toml)
+configure_file(calibration_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/calibration_table.cpp @ONLY)
+
 add_library(dem2d_drivers STATIC
+  ${CMAKE_CURRENT_BINARY_DIR}/calibration_table.cpp
+  calibrated_mu_c.cpp
   profile_schema.cpp
   profile_loader.cpp
+  profile_budget.cpp
   field_range.cpp
   stability_bounds.cpp
   tier_profile.cpp
@@ -30,11 +38,13 @@ add_library(dem2d_drivers STATIC
   run_adaptive.cpp
   run_outputs.cpp
   run_checkpoint.cpp
+  run_restore_checks.cpp
   verify_command.cpp
   ensemble_stats.cpp
   profile_sampling.cpp
   profile_tables.cpp
   campaign/campaign_plan.cpp
+  campaign/campaign_lock.cpp
   campaign/point_state.cpp
   campaign/campaign_table.cpp
   campaign/sweep_command.cpp)

@@ -92,6 +92,11 @@ std::string calibrationToml(const Calibration& cal) {
     toml::array notes;
     for (const auto& n : cal.notes) notes.push_back(n);
     t.insert("not_fitted", std::move(notes));
+    toml::array leftOut, unsteady;
+    for (const auto& r : cal.runsLeftOut) leftOut.push_back(r);
+    for (const auto& r : cal.unsteadyRunsUsed) unsteady.push_back(r);
+    t.insert("runs_left_out_not_steady", std::move(leftOut));
+    t.insert("unsteady_runs_used", std::move(unsteady));
     return formatToml(t, "dem2d calibration: reduced units (d, P_w, t0); errors one standard deviation");
 }
 

@@ -213,13 +213,32 @@ int analyzeRuns(const AnalyzeOptions& options) {
         throw std::runtime_error(std::string("analyze: ") + e.what());  // bad input, as every refusal of analyze
     }
     std::vector<RunData> runs;
-    for (const auto& d : options.runDirectories) runs.push_back(readRun(d));
+    std::vector<std::string> leftOut, unsteadyUsed;
+    for (const auto& d : options.runDirectories) {
+        RunData run = readRun(d);
+        // a run that did not settle fits nothing unless asked for, and is named either way
+        if (const std::optional<bool> steady = run.summary["steady_state"].value<bool>(); steady && !*steady) {
+            const std::string why = d + ": " + run.summary["steady_state_failed"].value_or(std::string("not steady"));
+            (options.includeUnsteady ? unsteadyUsed : leftOut).push_back(why);
+            fmt::print(stderr, "dem2d analyze: {} run {} (steady_state = false: {})\n",
+                       options.includeUnsteady ? "using the unsteady" : "leaving out the unsteady", d,
+                       run.summary["steady_state_failed"].value_or(std::string("?")));
+            if (!options.includeUnsteady) continue;
+        }
+        runs.push_back(std::move(run));
+    }
+    if (runs.empty())
+        throw std::runtime_error(fmt::format("analyze: none of the {} runs is steady (summary steady_state = false); "
+                                             "--include-unsteady uses them, named as such",
+                                             options.runDirectories.size()));
     const fs::path out = options.outDirectory.empty()
                              ? fs::absolute(runs.front().dir).lexically_normal().parent_path() / "analysis"
                              : fs::path(options.outDirectory);
     fs::create_directories(out);
 
     Calibration cal = options.calibrationFile.empty() ? Calibration{} : loadCalibrationFile(options.calibrationFile);
+    cal.runsLeftOut = leftOut;
+    cal.unsteadyRunsUsed = unsteadyUsed;
     const std::vector<LocalRheologyPoint> local = localPoints(runs);
     if (!local.empty()) writeFileAtomically((out / "mu_phi_points.csv").string(), localPointsCsv(local));
     fitLocalRheology(local, cal);
@@ -265,6 +284,8 @@ int analyzeRuns(const AnalyzeOptions& options) {
             fmt::print("  near yield: ell = {:.3g} d (1 - |Y|)^-({:.3f} +- {:.3f})\n", cal.nearYield->amplitude,
                        cal.nearYield->exponent, cal.nearYield->exponentError);
         for (const auto& n : cal.notes) fmt::print("  note: {}\n", n);
+        for (const auto& r : leftOut) fmt::print("  left out, not steady: {}\n", r);
+        for (const auto& r : unsteadyUsed) fmt::print("  used although NOT steady (--include-unsteady): {}\n", r);
         fmt::print("{}", report);
     }
     return 0;

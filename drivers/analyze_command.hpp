@@ -26,6 +26,9 @@ struct AnalyzeOptions {
     std::string wallBoundary = "local";
     bool plots = true;
     bool quiet = false;
+    // runs whose summary says steady_state = false are left out of every fit and comparison, and
+    // named; with this they are used, and named as used (calibration.toml, the report)
+    bool includeUnsteady = false;
 };
 
 // Returns the exit code: 0 when every run was read and analysed (a model that cannot be

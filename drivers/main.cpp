@@ -1,5 +1,6 @@
 // The dem2d command-line program: run a profile, resume, analyse runs, print a resolved profile, list kernels.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -8,6 +9,8 @@
 #include "analyze_command.hpp"
 #include "campaign/campaign_plan.hpp"
 #include "campaign/sweep_command.hpp"
+#include "exit_codes.hpp"
+#include "io/io_error.hpp"
 #include "io/checkpoint_file.hpp"
 #include "scenes/starting_state.hpp"
 #include "kernels/kernel_choice.hpp"
@@ -137,6 +140,9 @@ void addAnalyze(CLI::App& app, Commands& c) {
                         "no-flux (dI/dz = 0)");
     analyze->add_flag("--no-plots", [&a](std::int64_t) { a.plots = false; }, "Write no PNG");
     analyze->add_flag("--quiet,-q", a.quiet, "Print nothing on success");
+    analyze->add_flag("--include-unsteady", a.includeUnsteady,
+                      "Use runs whose summary says steady_state = false (left out by default); they are named in "
+                      "calibration.toml and the report");
 }
 
 int listKernels() {
@@ -207,19 +213,33 @@ int main(int argc, char** argv) {
     addVerify(app, commands);
     addAnalyze(app, commands);
     CLI11_PARSE(app, argc, argv);
-    // exit codes: 0 done, 1 bad input, 2 bad command line (CLI11), 3 stopped by a guard, 4 a check failed
+    // exit codes (exit_codes.hpp): each failure says which and why
+    using dem2d::ExitCode;
+    auto fail = [](ExitCode code, const std::string& message) {
+        fmt::print(stderr, "{}\n(exit {}: {})\n", message, dem2d::exitCode(code),
+                   dem2d::c_exitCodes[static_cast<std::size_t>(dem2d::exitCode(code))].name);
+        return dem2d::exitCode(code);
+    };
     try {
         return dispatch(commands);
     } catch (const dem2d::CheckpointError& e) {
-        fmt::print(stderr, "dem2d: refusing the checkpoint: {}\n(nothing was overwritten)\n", e.what());
+        return fail(ExitCode::InvalidCheckpoint, fmt::format("dem2d: refusing the checkpoint: {}\n(nothing was overwritten)", e.what()));
+    } catch (const dem2d::IoError& e) {
+        return fail(ExitCode::IoFailure, fmt::format("dem2d: {}", e.what()));
+    } catch (const std::filesystem::filesystem_error& e) {
+        return fail(ExitCode::IoFailure, fmt::format("dem2d: {}", e.what()));
+    } catch (const dem2d::SweepBusyError& e) {
+        return fail(ExitCode::Busy, fmt::format("dem2d: {}", e.what()));
     } catch (const dem2d::CampaignError& e) {
-        fmt::print(stderr, "dem2d: invalid campaign:\n{}\n", e.what());
+        return fail(ExitCode::BadInput, fmt::format("dem2d: invalid campaign:\n{}", e.what()));
     } catch (const dem2d::SceneStateError& e) {
-        fmt::print(stderr, "dem2d: refusing the starting state: {}\n(nothing was written)\n", e.what());
+        return fail(ExitCode::BadInput, fmt::format("dem2d: refusing the starting state: {}\n(nothing was written)", e.what()));
     } catch (const dem2d::ProfileError& e) {
-        fmt::print(stderr, "dem2d: invalid profile:\n{}\n", e.what());
+        return fail(ExitCode::BadInput, fmt::format("dem2d: invalid profile:\n{}", e.what()));
+    } catch (const std::bad_alloc&) {
+        return fail(ExitCode::BadInput, "dem2d: out of memory (the profile needs more than this machine has; limits.max_memory_gib "
+                                        "should have refused it: please report the profile)");
     } catch (const std::exception& e) {
-        fmt::print(stderr, "dem2d: {}\n", e.what());
+        return fail(ExitCode::BadInput, fmt::format("dem2d: {}", e.what()));
     }
-    return 1;
 }

@@ -15,6 +15,8 @@
 
 #include "core/contact_params.hpp"
 #include "io/toml_output.hpp"
+#include "calibrated_mu_c.hpp"
+#include "profile_budget.hpp"
 #include "profile_schema.hpp"
 #include "kernels/kernel_table.hpp"
 #include "stability_bounds.hpp"
@@ -169,6 +171,12 @@ public:
         throw ProfileError(all);
     }
 
+    bool hasErrors() const { return !errors_.empty(); }
+    // A value the loader derived (a calibrated constant), written into the resolved profile.
+    void setResolved(const std::string& section, const std::string& key, double value) {
+        resolved_[section].as_table()->insert_or_assign(key, value);
+    }
+    ProfileReading reading() const { return reading_; }
     const std::string& location(const std::string& key) const { return location_.at(key); }
     const toml::table& resolved() const { return resolved_; }
 
@@ -345,6 +353,33 @@ void validate(ProfileBuilder& b, const RunProfile& p) {
     }
 }
 
+// shear_cell.mu_c = 0: the committed calibration's, written into the resolved profile so that the run's
+// profile.toml records the number; a shear cell without one is refused (Y would mean nothing)
+void resolveMuC(ProfileBuilder& b, RunProfile& p) {
+    if (p.shearCell.muC != 0) return;
+    const SceneType* type = findSceneType(p.scene.type);
+    const std::optional<CalibratedMuC> calibrated = calibratedMuC(p);
+    if (!calibrated) {
+        b.require(!(type && type->walls), "shear_cell.mu_c",
+                  fmt::format("the committed calibration (profiles/calibration/mu_c.toml) has no mu_c for contact.law = {}, "
+                              "friction = {} and diameters {} to {}: set shear_cell.mu_c to the calibrated value (the "
+                              "cell's Y is defined by it)",
+                              p.contact.law == ContactLaw::Hertz ? "hertz" : "hooke", p.contact.friction,
+                              p.scene.diameterMin, p.scene.diameterMax));
+        return;  // a periodic scene: its profiles' Y column stays empty (NaN)
+    }
+    p.shearCell.muC = calibrated->muC;
+    b.setResolved("shear_cell", "mu_c", calibrated->muC);
+    if (type && type->walls && !calibrated->differences.empty())
+        p.warnings.push_back(fmt::format("shear_cell.mu_c = {} is the committed calibration's at {}: Y carries the "
+                                         "difference (set shear_cell.mu_c to a value calibrated at these settings)",
+                                         calibrated->muC, calibrated->differences));
+    if (type && type->walls)
+        p.notes.push_back(fmt::format("shear_cell.mu_c = {} +- {} from the committed calibration ({}): Y is measured "
+                                      "against it",
+                                      calibrated->muC, calibrated->error, calibrated->source));
+}
+
 }  // namespace
 
 RunProfile loadProfileFromString(const std::string& text, const std::string& sourceName,
@@ -356,8 +391,18 @@ RunProfile loadProfileFromString(const std::string& text, const std::string& sou
     // values below still see a complete profile
     RunProfile profile = toProfile(builder);
     validate(builder, profile);
+    // what it asks of the machine, once it is otherwise valid (a finished run's profile is not judged)
+    if (!builder.hasErrors()) resolveMuC(builder, profile);
+    std::vector<std::string> budgetWarnings;
+    if (!builder.hasErrors() && reading == ProfileReading::NewRun)
+        for (const BudgetProblem& problem : budgetProblems(profile, estimateBudget(profile))) {
+            if (problem.warning) budgetWarnings.push_back(problem.key + ": " + problem.message);
+            else builder.require(false, problem.key, problem.message);
+        }
     builder.throwIfErrors();
-    profile.warnings = stabilityWarnings(profile);
+    for (std::vector<std::string>* more : {&budgetWarnings}) profile.warnings.insert(profile.warnings.end(), more->begin(), more->end());
+    const std::vector<std::string> stability = stabilityWarnings(profile);
+    profile.warnings.insert(profile.warnings.begin(), stability.begin(), stability.end());
     profile.resolvedToml = formatResolvedProfile(builder.resolved(), "resolved dem2d profile (from " + sourceName +
                                                                           ", all defaults filled in)");
     profile.source = sourceName;

@@ -120,7 +120,10 @@ template <class V>
 void visitShearCellYieldKeys(V& v, ShearCellSettings& s) {
     v(s.yieldBulk, 0.9, {"yield_bulk", "(0, inf)", "1", "target Y_b = tau / (mu_c P_b)"});
     v(s.yieldBand, 0.5, {"yield_band", "(-10, inf)", "1", "and below 10 yield_bulk: target Y_m in the band (only with h_m > 0); may be negative"});
-    v(s.muC, 0.28, {"mu_c", "(0, inf)", "1", "mu(I -> 0) from the calibration, used to set P_b and tau_m"});
+    v(s.muC, 0.0,
+      {"mu_c", "[0, inf)", "1",
+       "mu(I -> 0), which defines Y (it sets P_b and tau_m); 0 = the committed calibration's for the contact settings "
+       "(profiles/calibration/mu_c.toml; a cell whose settings it lacks is refused until this is set)"});
     v(s.controllerTime, 20.0,
       {"controller_time", "(0, inf)", "t0", "averaging time of the wall shear stress that sets P_b and the line force"});
     v(s.measurementControllerTime, 100.0,
@@ -209,6 +212,21 @@ void visitOutputKeys(V& v, OutputSettings& o) {
     v(o.plots, true, {"plots", "", "", "PNG plots of the profiles (matplotlib through /usr/bin/python3)"});
 }
 
+template <class V>
+void visitLimitKeys(V& v, LimitSettings& l) {
+    v.section("limits");
+    v(l.maxSteps, 1e10,
+      {"max_steps", "[1, 1e15]", "1",
+       "refuse a profile any of whose phases (preparation, transient, measurement) or all together take more steps"});
+    v(l.maxMemoryGib, 0.0,
+      {"max_memory_gib", "[0, inf)", "GiB",
+       "refuse a profile whose estimated memory (grains, neighbour list, slab profiles, samples) exceeds this; 0 = 80 % "
+       "of this machine's memory"});
+    v(l.maxCoreHours, 1000.0,
+      {"max_core_hours", "(0, inf)", "h",
+       "refuse a profile whose cost estimate (grains x steps at a nominal 25 ns per particle-step) exceeds this"});
+}
+
 // Every key, section by section, in the order profiles/defaults.toml lists them.
 template <class V>
 void visitProfile(V& v, RunProfile& p) {
@@ -221,6 +239,7 @@ void visitProfile(V& v, RunProfile& p) {
     visitMeasureKeys(v, p.measure);
     visitGuardKeys(v, p.guards, p.guardInterval);
     visitOutputKeys(v, p.output);
+    visitLimitKeys(v, p.limits);
 }
 
 // One key of the schema, as data.

@@ -19,6 +19,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/configuration_file.hpp"
+#include "io/io_error.hpp"
 #include "io/lammps_data_file.hpp"
 #include "io/saved_fields.hpp"
 #include "io/simulation_checkpoint.hpp"
@@ -42,12 +43,14 @@ void RunSession::writeCheckpoint() {
     scene_->save(w);
     SaveFields save{w, "run."};
     visitProgress(save);  // the writer only reads
+    w.put<std::uint64_t>("run.timed_steps", timedSteps());
+    w.put("run.timed_seconds", timedSeconds());
     const Measurements& m = measured_;
     for (const auto& [name, values] : m.series) w.putArray("samples." + name, values);
     w.put("profiles.present", m.profiles.has_value());
     if (m.profiles) {
         const SlabProfiles& p = *m.profiles;
-        w.put("profiles.z_min", p.slabCentre(0) - 0.5 * p.slabWidth());
+        w.put("profiles.z_min", p.zMin());  // as laid, not recomputed from a centre: resumed profiles are bitwise
         w.put("profiles.slab_width", p.slabWidth());
         w.put<std::uint64_t>("profiles.slab_count", p.slabCount());
         w.putArray("profiles.sums", p.rawSums());
@@ -70,8 +73,20 @@ RunSession RunSession::resume(const std::filesystem::path& directory, bool quiet
 
 void RunSession::loadCheckpoint() {
     const std::string path = (dir_ / "checkpoint.dem2d").string();
-    FieldReader r = readCheckpointFile(path);
-    restoreFields(r, path);
+    FieldReader r = readCheckpointFile(path);  // IoError when the disk refuses it: the checkpoint is not judged
+    // whatever refuses what the file holds refuses the checkpoint (exit InvalidCheckpoint): a sweep
+    // tells that from a failure of the disk, and redoes the point only then
+    try {
+        restoreFields(r, path);
+    } catch (const CheckpointError&) {
+        throw;
+    } catch (const IoError&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw CheckpointError(path + ": its sizes ask for more memory than this machine has");
+    } catch (const std::exception& e) {
+        throw CheckpointError(path + ": " + e.what());
+    }
     fmt::print("dem2d {} ({}): resuming {} at step {} of {}\n", c_version, c_gitHash, dir_.string(), sim_->steps(),
                measureEnd_);
 }
@@ -113,6 +128,10 @@ void RunSession::restoreWrittenFields(FieldReader& r, const std::string& path) {
     scene_->load(r, *sim_);
     LoadFields load{r, "run."};
     visitProgress(load);
+    // the cost of the earlier sessions; a checkpoint written before these fields existed starts at 0
+    if (r.has("run.timed_steps")) timedStepsBefore_ = r.get<std::uint64_t>("run.timed_steps");
+    if (r.has("run.timed_seconds")) timedSecondsBefore_ = r.get<double>("run.timed_seconds");
+    sessionFirstStep_ = sim_->steps();
     FiniteFields finite{"run.", {}};
     visitProgress(finite);
     if (!finite.notFinite.empty()) throw CheckpointError(path + ": checkpoint run.wall_seconds is not finite");
@@ -133,10 +152,16 @@ void RunSession::restoreWrittenFields(FieldReader& r, const std::string& path) {
         r.getArray("profiles.blocks", m.profiles->rawBlocks());
         m.profiles->rawSamplesInBlock() = r.get<std::uint64_t>("profiles.samples_in_block");
         m.profiles->rawBlocksDone() = r.get<std::uint64_t>("profiles.blocks_done");
-        if (m.profiles->rawSums().size() != sums || m.profiles->rawBlocks().size() != m.profiles->completedBlocks() * sums)
+        // compared by division: a crafted blocks_done near 2^64 must not wrap a product into a match
+        const std::size_t blockValues = m.profiles->rawBlocks().size();
+        if (m.profiles->rawSums().size() != sums || blockValues % sums != 0 ||
+            blockValues / sums != m.profiles->completedBlocks())
             throw CheckpointError(path + ": checkpoint profile arrays do not match the slab grid");
     }
     r.requireAllRead();
+    checkRestoredGeometry(path);
+    checkRestoredProgress(path);
+    checkRestoredSamples(path);
 }
 
 }  // namespace dem2d

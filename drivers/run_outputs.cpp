@@ -116,7 +116,9 @@ toml::table contactTable(const ContactParams& c, double grainMass) {
 
 void RunSession::summarizeRun(const std::string& status, toml::table& t) const {
     const Simulation& sim = *sim_;
-    const double particleSteps = static_cast<double>(sim.store().size()) * static_cast<double>(stepsThisSession_);
+    // the cost of the run's steps, all sessions together
+    const double steps = static_cast<double>(timedSteps()), seconds = timedSeconds();
+    const double particleSteps = static_cast<double>(sim.store().size()) * steps;
     char host[256] = {};
     if (::gethostname(host, sizeof(host) - 1) != 0) std::snprintf(host, sizeof(host), "unknown");
     t.insert("version", c_version);
@@ -133,10 +135,10 @@ void RunSession::summarizeRun(const std::string& status, toml::table& t) const {
     t.insert("time_t0", sim.time());
     t.insert("dt_t0", sim.dt());
     t.insert("wall_time_s", significant(wallSeconds_, 6));
-    t.insert("ns_per_particle_step", significant(particleSteps > 0 ? sessionSeconds_ * 1e9 / particleSteps : 0.0, 4));
-    // what a campaign pays: wall time per unit of simulated time (this session's steps)
-    const double sessionTime = static_cast<double>(stepsThisSession_) * sim.dt();
-    t.insert("wall_seconds_per_t0", significant(sessionTime > 0 ? sessionSeconds_ / sessionTime : 0.0, 4));
+    t.insert("ns_per_particle_step", significant(particleSteps > 0 ? seconds * 1e9 / particleSteps : 0.0, 4));
+    // what a campaign pays: wall time per unit of simulated time (the step loop, every session)
+    const double simulated = steps * sim.dt();
+    t.insert("wall_seconds_per_t0", significant(simulated > 0 ? seconds / simulated : 0.0, 4));
     if (!profile_.warnings.empty()) {
         toml::array warnings;
         for (const std::string& w : profile_.warnings) warnings.push_back(w);

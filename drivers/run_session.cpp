@@ -23,6 +23,7 @@
 #include "io/simulation_checkpoint.hpp"
 #include "io/snapshot_files.hpp"
 #include "io/toml_output.hpp"
+#include "profile_budget.hpp"
 #include "profile_loader.hpp"
 #include "profile_sampling.hpp"
 #include "profile_tables.hpp"
@@ -59,14 +60,26 @@ RunSession RunSession::start(const RunProfile& profile, const std::filesystem::p
     if (!statePath.empty()) {
         session.sim_ = scene.fromState(readStartingState(statePath));
         session.startedFrom_ = statePath;
+    } else {
+        Random random(profile.numerics.seed);
+        session.sim_ = scene.generate(random);  // a packing that cannot be generated is refused here, nothing written
+    }
+    const ProfileBudget budget = estimateBudget(profile, static_cast<double>(session.sim_->store().size()));
+    if (!statePath.empty()) {
+        // the state's own grain count, checked as the profile's was
+        std::string refused;
+        for (const BudgetProblem& problem : budgetProblems(profile, budget))
+            if (!problem.warning) refused += fmt::format("\n{}: {}", problem.key, problem.message);
+        if (!refused.empty()) throw ProfileError(statePath + ": the state's " + std::to_string(session.sim_->store().size()) +
+                                                 " grains exceed the profile's limits:" + refused);
     }
     std::filesystem::create_directories(directory);
     writeFileAtomically((directory / "profile.toml").string(), profile.resolvedToml);
     for (const std::string& warning : profile.warnings) fmt::print(stderr, "dem2d: warning: {}\n", warning);
+    for (const std::string& note : profile.notes) fmt::print("{}\n", note);
+    fmt::print("budget: {} (limits.*)\n", budget.summary());
 
     if (statePath.empty()) {
-        Random random(profile.numerics.seed);
-        session.sim_ = scene.generate(random);
         ProgressMeter meter("prepare", 100, 1, !quiet);
         std::optional<PreparationReport> prep;
         try {
@@ -97,6 +110,7 @@ RunSession RunSession::start(const RunProfile& profile, const std::filesystem::p
     session.measured_.sampleTime = static_cast<double>(profile.measure.sampleInterval) * dt;
     session.checkTargetObservable();
     session.transientEnd_ = session.sim_->steps() + stepsFor(profile.measure.transient, dt);
+    if (session.transientEnd_ == session.sim_->steps()) session.sim_->resetOverlapPeak();  // no transient: from here
     session.measureEnd_ = session.transientEnd_ + stepsFor(profile.measure.duration, dt);
     session.timeseries_ = thermoHeader();
     session.timeseries_ += session.thermoRow();
@@ -130,6 +144,12 @@ void RunSession::afterStep() {
         writeCheckpoint();
 }
 
+std::uint64_t RunSession::timedSteps() const { return timedStepsBefore_ + (sim_->steps() - sessionFirstStep_); }
+
+double RunSession::timedSeconds() const {
+    return timedSecondsBefore_ + std::chrono::duration<double>(accountedUntil_ - sessionBegin_).count();
+}
+
 void RunSession::accountWallTime() {
     const auto now = std::chrono::steady_clock::now();
     wallSeconds_ += std::chrono::duration<double>(now - accountedUntil_).count();
@@ -161,6 +181,8 @@ int RunSession::run(std::uint64_t stopAfterStep) {
     const auto begin = std::chrono::steady_clock::now();
     accountedUntil_ = begin;
     const std::uint64_t firstStep = sim.steps();
+    sessionBegin_ = begin;
+    sessionFirstStep_ = firstStep;
     if (!preparationFailure_.empty()) {
         status = "stopped: " + preparationFailure_ + " (during preparation)";
         fmt::print(stderr, "dem2d: {}\n", status);

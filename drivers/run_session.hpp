@@ -55,6 +55,13 @@ private:
     void restoreFields(FieldReader& r, const std::string& source);  // refusals name the checkpoint's writer
     void restoreWrittenFields(FieldReader& r, const std::string& source);
     static std::string writerName();  // "dem2d <version> (<commit>)"
+    // the restored state judged as a whole against the profile (run_restore_checks.cpp): the scene's
+    // box, walls and grain kinds; the phases' step counters; the samples and the slab profiles' grid
+    // and counters. Each throws CheckpointError naming the field.
+    void checkRestoredGeometry(const std::string& source) const;
+    void checkRestoredProgress(const std::string& source) const;
+    void checkRestoredSamples(const std::string& source);
+    void checkRestoredProfiles(const std::string& source, std::uint64_t sampled) const;
     void writeOutputs(const std::string& status) const;
     static std::string thermoHeader();  // timeseries.csv's columns, declared once
     std::string thermoRow() const;
@@ -96,6 +103,14 @@ private:
     std::chrono::steady_clock::time_point lastProgress_{};
     std::uint64_t stepsThisSession_ = 0;
     double sessionSeconds_ = 0;
+    // the step loop's cost over every earlier session (checkpoint fields run.timed_*): a resumed run,
+    // even one that was already complete, reports the cost of all its steps
+    std::uint64_t timedStepsBefore_ = 0;
+    double timedSecondsBefore_ = 0;
+    std::uint64_t sessionFirstStep_ = 0;
+    std::chrono::steady_clock::time_point sessionBegin_{};
+    std::uint64_t timedSteps() const;  // all sessions, this one up to now
+    double timedSeconds() const;
     std::string preparationFailure_;  // a guard tripped while preparing
     std::string stoppedBy_;           // the guard that stopped the run (its quantity), if one did
     std::uint64_t stoppedAtStep_ = 0;

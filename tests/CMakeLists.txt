@@ -103,6 +103,12 @@ add_test(NAME sweep.sigterm-resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_signal.sh $<TARGET_FILE:dem2d>
                  ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/sweep-signal)
 set_tests_properties(sweep.sigterm-resume PROPERTIES LABELS driver-smoke)
+# a sweep never removes what it did not write, refuses a second sweep, dies with its points'
+# checkpoints, keeps a checkpoint through a full disk (issue 39)
+add_test(NAME sweep.safety
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_safety.sh $<TARGET_FILE:dem2d> ${CMAKE_CURRENT_SOURCE_DIR}/campaigns
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep-safety)
+set_tests_properties(sweep.safety PROPERTIES LABELS driver-smoke TIMEOUT 300)
 add_test(NAME sweep.gnu-parallel
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_engines.sh parallel $<TARGET_FILE:dem2d>
                  ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/sweep-parallel)

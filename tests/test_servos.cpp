@@ -95,7 +95,9 @@ TEST_SUITE("physics") {
         MESSAGE("controller (stress drive): Y_b = " << yb << ", Y_m = " << ym);
         CHECK(std::abs(yb - 0.8) < 0.002);
         CHECK(std::abs(ym + 0.3) < 0.002);
-        CHECK(number(s, "bulk_pressure_measured_Pw") == doctest::Approx(0.3 / (0.28 * 0.8)).epsilon(0.002));
+        // P_b = tau / (mu_c Y_b) with the run's mu_c (the committed calibration's: the profile leaves it at 0)
+        CHECK(number(s, "mu_c") == 0.2627);
+        CHECK(number(s, "bulk_pressure_measured_Pw") == doctest::Approx(0.3 / (number(s, "mu_c") * 0.8)).epsilon(0.002));
         CHECK(s["steady_state"].value_or(false));
         // the wall normal stress stays P_w: the layers' forces add up to zero
         CHECK(std::abs(number(s, "wall_normal_stress_Pw") - 1.0) < 4 * number(s, "wall_normal_stress_Pw_err") + 1e-3);

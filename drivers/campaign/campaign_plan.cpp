@@ -32,6 +32,23 @@ std::string nameText(const std::string& text) {
 
 std::string shortKey(const std::string& key) { return key.substr(key.rfind('.') + 1); }
 
+}  // namespace
+
+std::string directoryNameProblem(const std::string& name) {
+    if (name.empty()) return "is empty";
+    if (name == "." || name == "..") return "is '" + name + "', not a directory of its own";
+    if (name.front() == '.') return "starts with '.' (names beginning with '.' are the sweep's own: .dem2d-*)";
+    if (name.size() > 200) return "is longer than 200 characters";
+    for (const char c : name)
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == '_'))
+            return fmt::format("holds '{}': a name is letters, digits and . - + _ only (no path: it is one directory "
+                               "inside --out)",
+                               c == '/' ? std::string("/") : std::string(1, c));
+    return "";
+}
+
+namespace {
+
 class CampaignReader {
 public:
     explicit CampaignReader(std::filesystem::path file) : file_(std::move(file)) {}
@@ -205,6 +222,10 @@ std::optional<GroupSpec> parseGroup(CampaignReader& reader, const std::filesyste
     reader.onlyKeys(group, {"name", "base", "tier", "mode", "seeds", "continue_along", "start_from", "axes", "set", "point"},
                     g.where);
     g.name = group["name"].value_or(fmt::format("group{}", index + 1));
+    if (const toml::node* n = group.get("name"); n && !n->is_string()) reader.error(n, g.where + ": name must be a string");
+    if (const std::string problem = directoryNameProblem(g.name); !problem.empty())
+        reader.error(group.get("name") ? group.get("name") : &group,
+                     fmt::format("{}: name '{}' {}", g.where, g.name, problem));
     const std::optional<std::string> base = group["base"].value<std::string>();
     if (!base) {
         reader.error(&group, g.where + " has no base profile (base = \"path\", relative to the campaign file)");
@@ -371,6 +392,9 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
     }
     reader.onlyKeys(*campaign, {"name", "tier", "set", "observables"}, "[campaign]");
     plan.name = (*campaign)["name"].value_or(file.stem().string());
+    if (const std::string problem = directoryNameProblem(plan.name); !problem.empty())
+        reader.error(campaign->get("name") ? campaign->get("name") : campaign,
+                     fmt::format("[campaign] name '{}' {} (it names the default --out, runs/<name>)", plan.name, problem));
     if (const toml::array* obs = (*campaign)["observables"].as_array())
         for (const auto& o : *obs) plan.observables.push_back(o.value_or(std::string()));
     std::vector<std::string> campaignSet = tierOf(reader, file, *campaign);
@@ -388,8 +412,11 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
         if (spec) expandGroup(reader, *spec, campaignSet, extraOverrides, plan);
     }
     std::set<std::string> paths;
-    for (const auto& p : plan.points)
+    for (const auto& p : plan.points) {
         if (!paths.insert(p.path()).second) reader.error("two points share the directory " + p.path());
+        if (const std::string problem = directoryNameProblem(p.name); !problem.empty())
+            reader.error(fmt::format("point {}: its directory name '{}' {}", p.path(), p.name, problem));
+    }
     if (reader.failed()) reader.fail();
     plan.fingerprint = fingerprintOf(plan);
     return plan;

@@ -44,6 +44,10 @@ struct CampaignPlan {
     std::string fingerprint;          // identifies the plan: a directory holds one campaign only
 };
 
+// Why a group's, point's or campaign's name cannot be a directory inside --out ("" when it can):
+// not empty, not "." or "..", no leading '.', letters, digits and . - + _ only (so never a path).
+std::string directoryNameProblem(const std::string& name);
+
 // Reads and expands a campaign file; `overrides` (section.key=value) apply to every point after
 // the file's own. Throws CampaignError listing every problem (unknown keys, empty axes, zipped
 // axes of unequal length, a point whose profile is invalid) with the file and line.

@@ -29,4 +29,16 @@ PointState inspectPoint(const std::filesystem::path& directory);
 
 const char* statusName(PointStatus status);
 
+// The mark a sweep leaves in every point directory it creates (.dem2d-point.toml: the campaign's
+// plan fingerprint and the point's path): a directory is redone or moved only when it carries the
+// mark of this campaign's point. A directory written before marks existed counts as marked when its
+// point.toml is the point's resolved profile, byte for byte.
+void writePointMark(const std::filesystem::path& directory, const std::string& fingerprint, const std::string& point);
+bool markedAsPoint(const std::filesystem::path& directory, const std::string& fingerprint, const std::string& point,
+                   const std::string& resolvedProfile);
+
+// Moves a point directory aside, whole, into <campaign>/.dem2d-superseded/<point>.<k> (k the first
+// free number) and returns where it went: what a sweep redoes is never deleted.
+std::filesystem::path supersedePoint(const std::filesystem::path& campaignDirectory, const std::string& point);
+
 }  // namespace dem2d

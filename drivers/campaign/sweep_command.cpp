@@ -7,17 +7,22 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "campaign_lock.hpp"
 #include "campaign_plan.hpp"
 #include "campaign_table.hpp"
 #include "core/contact_params.hpp"
+#include "exit_codes.hpp"
 #include "io/atomic_file.hpp"
+#include "io/io_error.hpp"
 #include "io/toml_output.hpp"
 #include "point_state.hpp"
 #include "version.hpp"
@@ -43,6 +48,14 @@ std::string selfExecutable() {
 std::string dem2dExecutable() {
     if (const char* e = std::getenv("DEM2D_EXECUTABLE"); e && *e) return e;
     return selfExecutable();
+}
+
+// An exit code's name (exit_codes.hpp), or the signal that ended the point.
+std::string codeName(int code) {
+    for (const ExitCodeDoc& d : c_exitCodes)
+        if (exitCode(d.code) == code) return std::string(d.name);
+    if (code > 128) return fmt::format("signal {}", code - 128);
+    return "unknown";
 }
 
 // plan.toml: what a campaign directory holds, so that it is never mixed with another campaign.
@@ -148,7 +161,7 @@ public:
         std::signal(SIGINT, previousInt);
         std::signal(SIGTERM, previousTerm);
         writeTable();
-        return signal != 0 ? 128 + signal : failures_ > 0 ? 4 : 0;
+        return signal != 0 ? signalExitCode(signal) : failures_ > 0 ? exitCode(ExitCode::CheckFailed) : 0;
     }
 
     void writeTable() const {
@@ -166,7 +179,7 @@ private:
         const CampaignTask& task = plan_.tasks[c.task];
         for (; c.position < task.points.size(); ++c.position) {
             const CampaignPoint& p = plan_.points[task.points[c.position]];
-            const fs::path dir = out_ / p.path();
+            const fs::path dir = pointDirectory(p);
             const PointState state = inspectPoint(dir);
             if (state.status == PointStatus::Done) continue;
             if (state.status == PointStatus::Failed) {
@@ -174,10 +187,17 @@ private:
                 failures_ += static_cast<int>(task.points.size() - c.position);
                 return false;
             }
-            if (state.status == PointStatus::Damaged) {
-                report(p, "damaged (" + state.detail + "): redone from the start");
-                fs::remove_all(dir);
+            if (state.status != PointStatus::Pending && !ownPoint(p)) {
+                report(p, fmt::format("{} ({}), but not written by this campaign (no {}/.dem2d-point.toml of its "
+                                      "plan): left as it is; move it away to let the sweep run the point; the rest of "
+                                      "its chain is blocked",
+                                      statusName(state.status), state.detail, p.path()));
+                failures_ += static_cast<int>(task.points.size() - c.position);
+                return false;
             }
+            if (state.status == PointStatus::Damaged)
+                report(p, fmt::format("damaged ({}): moved aside to {}; redone from the start", state.detail,
+                                      supersedePoint(out_, p.path()).string()));
             c.resuming = state.status == PointStatus::Checkpointed;
             c.pid = launch(p, c.resuming);
             return true;
@@ -185,10 +205,28 @@ private:
         return false;
     }
 
+    // The point's directory, checked to lie inside the campaign directory (its names were checked
+    // when the plan was read: this is the last guard before anything is written or moved).
+    fs::path pointDirectory(const CampaignPoint& p) const {
+        const fs::path dir = (out_ / p.path()).lexically_normal();
+        const fs::path rel = dir.lexically_relative(out_.lexically_normal());
+        if (rel.empty() || rel.is_absolute() || *rel.begin() == "..")
+            throw std::logic_error("sweep: point " + p.path() + " lies outside " + out_.string());
+        return dir;
+    }
+
+    bool ownPoint(const CampaignPoint& p) const {
+        return markedAsPoint(pointDirectory(p), plan_.fingerprint, p.path(), p.profile.resolvedToml);
+    }
+
     pid_t launch(const CampaignPoint& p, bool resume) const {
-        const fs::path dir = out_ / p.path();
-        fs::create_directories(dir);
+        const fs::path dir = pointDirectory(p);
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        if (ec) throw IoError::of(dir.string(), "create the point's directory", ec.value());
+        writePointMark(dir, plan_.fingerprint, p.path());
         if (!resume) writeFileAtomically((dir / "point.toml").string(), p.profile.resolvedToml);
+        const pid_t sweep = ::getpid();
         std::vector<std::string> args{exe_};
         if (resume) args.insert(args.end(), {"resume", p.path(), "--quiet"});
         else args.insert(args.end(), {"run", p.path() + "/point.toml", "--out", p.path(), "--quiet"});
@@ -205,6 +243,10 @@ private:
             ::dup2(fd, 1);
             ::dup2(fd, 2);
             ::close(fd);
+            // the point dies with its sweep, whatever kills the sweep (kill -9 included): SIGTERM, on
+            // which it checkpoints; a sweep already gone before this line is caught by getppid
+            ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+            if (::getppid() != sweep) ::_exit(125);
             if (::chdir(out_.c_str()) != 0) ::_exit(126);
             ::setenv("OMP_NUM_THREADS", std::to_string(options_.threadsPerJob).c_str(), 1);
             ::signal(SIGINT, SIG_IGN);  // the driver forwards SIGTERM: one checkpoint per point, not two signals
@@ -235,18 +277,22 @@ private:
                 return Outcome::Next;
             }
         }
-        if (code == 1 && c.resuming) {
-            // a checkpoint that does not load (damaged, or from another layout): redo the point
-            report(p, "its checkpoint was refused (see run.log): redone from the start");
-            fs::remove_all(out_ / p.path());
+        if (code == exitCode(ExitCode::InvalidCheckpoint) && c.resuming) {
+            // the program says the checkpoint itself is invalid (damaged, or from another layout): the
+            // directory, checkpoint and all, is moved aside, and the point redone
+            report(p, fmt::format("its checkpoint was refused (exit {}, see run.log): the directory moved aside to {}; "
+                                  "redone from the start",
+                                  code, supersedePoint(out_, p.path()).string()));
             c.resuming = false;
             c.pid = launch(p, false);
             return Outcome::Relaunched;
         }
         ++failures_;
         const CampaignTask& task = plan_.tasks[c.task];
-        report(p, fmt::format("FAILED (exit {}, see {}/run.log){}; {} later point(s) of its chain blocked", code,
-                              p.path(), unsettledCause(p), task.points.size() - c.position - 1));
+        report(p, fmt::format("FAILED (exit {}: {}, see {}/run.log){}{}; {} later point(s) of its chain blocked", code,
+                              codeName(code), p.path(), unsettledCause(p),
+                              c.resuming ? "; its checkpoint is kept: the same command resumes it" : "",
+                              task.points.size() - c.position - 1));
         failures_ += static_cast<int>(task.points.size() - c.position - 1);
         return Outcome::Stop;
     }
@@ -383,7 +429,12 @@ int sweepCampaign(const SweepOptions& options) {
         return 0;
     }
     checkDirectoryHolds(plan, out);
-    fs::create_directories(out);
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec) throw IoError::of(out.string(), "create the campaign directory", ec.value());
+    // emitting a job file runs nothing: no lock; running points takes it before anything is written
+    std::optional<CampaignLock> lock;
+    if (options.emit.empty()) lock.emplace(out, options.task);
     writePlanFile(plan, out);
     if (options.emit == "parallel") {
         std::string jobs;

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <string>
+
+#include "campaign_lock.hpp"
 #include <vector>
 
 namespace dem2d {
@@ -22,8 +24,11 @@ struct SweepOptions {
     bool quiet = false;
 };
 
-// Exit codes: 0 every point done, 1 bad input, 4 some points failed or are blocked behind a
-// failed one, 128 + signal when interrupted (every running point checkpointed).
+// Exit codes (exit_codes.hpp): 0 every point done, 1 bad input, 4 some points failed or are blocked
+// behind a failed one, 6 the campaign directory cannot be written, 7 another sweep holds it (throws
+// SweepBusyError), 128 + signal when interrupted (every running point checkpointed).
+// Never deletes: a point it redoes (damaged, or its checkpoint refused with exit 5) is moved aside
+// into .dem2d-superseded/, and only when its directory carries this campaign's mark.
 int sweepCampaign(const SweepOptions& options);
 
 }  // namespace dem2d

@@ -7,7 +7,8 @@
 
 namespace dem2d {
 
-// Throws std::runtime_error naming the path on failure.
+// Throws IoError (io_error.hpp) naming the path and the system's reason on failure; the file it
+// would replace is then as it was.
 void writeFileAtomically(const std::string& path, const std::string& content);
 
 }  // namespace dem2d

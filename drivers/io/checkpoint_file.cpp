@@ -5,13 +5,44 @@
 #include <fstream>
 #include <iterator>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "atomic_file.hpp"
+#include "io_error.hpp"
 
 namespace dem2d {
 
 namespace {
+
 constexpr char c_magic[8] = {'D', 'E', 'M', '2', 'D', 'C', 'H', 'K'};
+
+// The file's bytes: CheckpointError when there is no such file, IoError when the system refuses to
+// read it (the file is then not judged: it may be fine).
+std::vector<char> readWholeFile(const std::string& path, const char* what) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        if (errno == ENOENT) throw CheckpointError(path + ": no " + what + " (no such file)");
+        throw IoError::of(path, std::string("open the ") + what);
+    }
+    std::vector<char> bytes;
+    char buffer[1 << 16];
+    while (true) {
+        const ssize_t n = ::read(fd, buffer, sizeof(buffer));
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            const int error = errno;
+            ::close(fd);
+            throw IoError::of(path, std::string("read the ") + what, error);
+        }
+        if (n == 0) break;
+        bytes.insert(bytes.end(), buffer, buffer + n);
+    }
+    ::close(fd);
+    return bytes;
 }
+
+}  // namespace
 
 void FieldWriter::record(std::string_view name, char code, std::size_t elementSize, std::size_t count,
                          const void* data) {
@@ -118,9 +149,7 @@ void writeCheckpointFile(const std::string& path, const FieldWriter& payload) {
 }
 
 FieldReader readCheckpointFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw CheckpointError(path + ": cannot open the checkpoint");
-    const std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::vector<char> file = readWholeFile(path, "checkpoint");
     const std::size_t header = sizeof(c_magic) + sizeof(std::uint32_t) + sizeof(std::uint64_t);
     if (file.size() < header || std::memcmp(file.data(), c_magic, sizeof(c_magic)) != 0)
         throw CheckpointError(path + ": not a dem2d checkpoint");

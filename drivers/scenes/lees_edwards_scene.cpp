@@ -56,6 +56,11 @@ void LeesEdwardsScene::beforeStep(Simulation& sim) {
 // The servo keeps nothing between steps but its counters: a restart re-creates sigma_zz exactly
 // (trackStressZZ sums the restored velocities as the kick did).
 void LeesEdwardsScene::load(FieldReader&, Simulation& sim) {
+    // the images move at the imposed rate: a checkpoint whose box says otherwise is not this profile's run
+    if (!(std::abs(sim.shearRate() - shearRate()) <= 1e-9 * shearRate()))
+        throw CheckpointError(fmt::format("checkpoint box.shear_velocity: a shear rate of {} per t0, but the profile's "
+                                          "lees_edwards.inertial_number imposes {}",
+                                          sim.shearRate(), shearRate()));
     sim.trackStressZZ(servoed());
     servo_ = HeightServo(servoSettings());
 }

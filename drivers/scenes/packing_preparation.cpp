@@ -10,50 +10,78 @@
 
 namespace dem2d {
 
-ParticleStore insertRandomGrains(const PackingSceneSettings& scene, const PeriodicBox& box, Random& random) {
-    // a coarse grid (cell = largest diameter) makes each overlap test local
-    const int nx = std::max(1, static_cast<int>(box.lx / scene.diameterMax));
-    const int nz = std::max(1, static_cast<int>(box.lz / scene.diameterMax));
-    const double cellX = box.lx / nx, cellZ = box.lz / nz;
-    std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx) * nz);
-    auto cellOf = [&](double x, double z) {
-        const int cx = std::min(nx - 1, static_cast<int>(x / cellX));
-        const int cz = std::min(nz - 1, static_cast<int>(z / cellZ));
-        return std::pair{cx, cz};
-    };
+namespace {
 
+// The insertion's coarse grid (cell = largest diameter), so that each overlap test is local.
+class InsertionGrid {
+public:
+    InsertionGrid(const PeriodicBox& box, double cellSize)
+        : nx_(std::max(1, static_cast<int>(box.lx / cellSize))), nz_(std::max(1, static_cast<int>(box.lz / cellSize))),
+          cellX_(box.lx / nx_), cellZ_(box.lz / nz_), cells_(static_cast<std::size_t>(nx_) * nz_) {}
+
+    void add(const ParticleStore& store, std::size_t index) { cells_[cellOf(store.x[index], store.z[index])].push_back(index); }
+
+    // Whether a disk of radius r at (x, z) overlaps no grain of the store.
+    bool free(const ParticleStore& store, const PeriodicBox& box, double x, double z, double r) const {
+        const int cx = std::min(nx_ - 1, static_cast<int>(x / cellX_)), cz = std::min(nz_ - 1, static_cast<int>(z / cellZ_));
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dx = -1; dx <= 1; ++dx)
+                for (const std::size_t other : cells_[static_cast<std::size_t>((cz + dz + nz_) % nz_) * nx_ + (cx + dx + nx_) % nx_]) {
+                    double sx = x - store.x[other], sz = z - store.z[other];
+                    box.minimumImage(sx, sz);
+                    const double reach = r + store.radius[other];
+                    if (sx * sx + sz * sz < reach * reach) return false;
+                }
+        return true;
+    }
+
+private:
+    std::size_t cellOf(double x, double z) const {
+        const int cx = std::min(nx_ - 1, static_cast<int>(x / cellX_)), cz = std::min(nz_ - 1, static_cast<int>(z / cellZ_));
+        return static_cast<std::size_t>(cz) * nx_ + cx;
+    }
+
+    int nx_, nz_;
+    double cellX_, cellZ_;
+    std::vector<std::vector<std::size_t>> cells_;
+};
+
+}  // namespace
+
+ParticleStore insertRandomGrains(const PackingSceneSettings& scene, PeriodicBox& box, Random& random,
+                                 int* enlargements) {
     ParticleStore store;
+    InsertionGrid grid(box, scene.diameterMax);
     constexpr int c_attemptsPerGrain = 100000;
+    // random sequential insertion jams near packing fraction 0.55, and a seed's draw can jam it below
+    // the 0.5 a profile may ask: where a grain finds no room, the box and every grain in it are
+    // stretched by 5 % (no overlap can appear) and the insertion goes on. A seed that needs no room
+    // draws exactly what it always drew; the compression that follows sets the density anyway.
+    constexpr double c_stretch = 1.05;
+    if (enlargements) *enlargements = 0;
     for (std::int64_t k = 0; k < scene.grains; ++k) {
         GrainState g;
         g.radius = 0.5 * random.uniform(scene.diameterMin, scene.diameterMax);
         g.mass = scene.grainMass;
         bool placed = false;
-        for (int attempt = 0; attempt < c_attemptsPerGrain && !placed; ++attempt) {
-            g.x = random.uniform(0, box.lx);
-            g.z = random.uniform(0, box.lz);
-            const auto [cx, cz] = cellOf(g.x, g.z);
-            placed = true;
-            for (int dz = -1; dz <= 1 && placed; ++dz)
-                for (int dx = -1; dx <= 1 && placed; ++dx) {
-                    const auto& cell = cells[static_cast<std::size_t>((cz + dz + nz) % nz) * nx + (cx + dx + nx) % nx];
-                    for (const std::size_t other : cell) {
-                        double sx = g.x - store.x[other], sz = g.z - store.z[other];
-                        box.minimumImage(sx, sz);
-                        const double reach = g.radius + store.radius[other];
-                        if (sx * sx + sz * sz < reach * reach) {
-                            placed = false;
-                            break;
-                        }
-                    }
-                }
+        for (int tries = 0; !placed; ++tries) {
+            for (int attempt = 0; attempt < c_attemptsPerGrain && !placed; ++attempt) {
+                g.x = random.uniform(0, box.lx);
+                g.z = random.uniform(0, box.lz);
+                placed = grid.free(store, box, g.x, g.z, g.radius);
+            }
+            if (placed) break;
+            if (tries == 64)  // 1.05^64 = 23 times the area: only a grain larger than the box stays out
+                throw std::runtime_error("cannot insert grain " + std::to_string(k) + " of " + std::to_string(scene.grains) +
+                                         " without overlap even in a box 23 times larger (is a grain wider than the box?)");
+            box.lx *= c_stretch;
+            box.lz *= c_stretch;
+            for (std::size_t i = 0; i < store.size(); ++i) store.x[i] *= c_stretch, store.z[i] *= c_stretch;
+            grid = InsertionGrid(box, scene.diameterMax);
+            for (std::size_t i = 0; i < store.size(); ++i) grid.add(store, i);
+            if (enlargements) ++*enlargements;
         }
-        if (!placed)
-            throw std::runtime_error("cannot insert grain " + std::to_string(k) + " of " + std::to_string(scene.grains) +
-                                     " without overlap: the box is too full (enlarge scene.lx / scene.lz)");
-        const std::size_t index = store.add(g);
-        const auto [cx, cz] = cellOf(g.x, g.z);
-        cells[static_cast<std::size_t>(cz) * nx + cx].push_back(index);
+        grid.add(store, store.add(g));
     }
     return store;
 }

@@ -13,8 +13,11 @@
 namespace dem2d {
 
 // Random sequential insertion of scene.grains disks (diameters uniform in
-// [diameter_min, diameter_max]) into the scene's box, at rest, with no overlap.
-ParticleStore insertRandomGrains(const PackingSceneSettings& scene, const PeriodicBox& box, Random& random);
+// [diameter_min, diameter_max]) into the box, at rest, with no overlap. Where a seed's draw jams
+// before every grain is in, the box (and the grains in it) is stretched by 5 % and the insertion
+// goes on: it cannot fail at any density a profile may ask. *enlargements counts the stretches.
+ParticleStore insertRandomGrains(const PackingSceneSettings& scene, PeriodicBox& box, Random& random,
+                                 int* enlargements = nullptr);
 
 struct PreparationReport {
     double time = 0;            // simulated preparation time (reduced, t0)

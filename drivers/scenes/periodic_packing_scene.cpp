@@ -9,8 +9,14 @@
 namespace dem2d {
 
 std::unique_ptr<Simulation> PeriodicPackingScene::generate(Random& random) {
-    const PeriodicBox box{profile_.scene.lx, profile_.scene.lz, true};
-    return simulate(insertRandomGrains(profile_.scene, box, random), box);
+    PeriodicBox box{profile_.scene.lx, profile_.scene.lz, true};
+    int enlargements = 0;
+    ParticleStore grains = insertRandomGrains(profile_.scene, box, random, &enlargements);
+    if (enlargements > 0)
+        fmt::print("insertion: the seed's draw jammed; the box was stretched {} time(s) by 5 % to {:.4g} x {:.4g} d "
+                   "(the compression sets the density)\n",
+                   enlargements, box.lx, box.lz);
+    return simulate(std::move(grains), box);
 }
 
 std::optional<PreparationReport> PeriodicPackingScene::prepare(Simulation& sim,

@@ -91,6 +91,13 @@ struct OutputSettings {
     bool plots = true;
 };
 
+// What a run may ask of the machine, checked before any work (drivers/profile_budget.hpp).
+struct LimitSettings {
+    double maxSteps = 0;      // steps of any phase, and of all together
+    double maxMemoryGib = 0;  // 0: 80 % of this machine's memory
+    double maxCoreHours = 0;  // the cost estimate at the nominal speed
+};
+
 struct RunProfile {
     PackingSceneSettings scene;
     PreparationSettings preparation;
@@ -102,10 +109,12 @@ struct RunProfile {
     GuardLimits guards;
     std::int64_t guardInterval = 0;
     OutputSettings output;
+    LimitSettings limits;
 
     std::string resolvedToml;  // the whole profile, every default filled in
     std::string source;        // the file it was read from
     std::vector<std::string> warnings;  // settings outside the stability map's stable region (stability_bounds)
+    std::vector<std::string> notes;     // what the loader chose for the profile (a calibrated mu_c), printed by a run
 };
 
 }  // namespace dem2d

@@ -85,17 +85,34 @@ BodyForceBands bandsOf(const RunProfile& profile) {
 
 }  // namespace
 
+namespace {
+
+double meanGrainArea(const PackingSceneSettings& scene) {
+    const double dMin = scene.diameterMin, dMax = scene.diameterMax;
+    return std::numbers::pi / 4 * (dMax * dMax + dMax * dMin + dMin * dMin) / 3;
+}
+
+}  // namespace
+
+double shearCellFreeGrains(const RunProfile& profile) {
+    const ShearCellSettings& cell = profile.shearCell;
+    return std::round(cell.fillFraction * cell.lx * cell.gap() / meanGrainArea(profile.scene));
+}
+
+double shearCellWallGrains(const RunProfile& profile) {
+    return 2 * std::ceil(profile.shearCell.lx / (0.5 * (profile.scene.diameterMin + profile.scene.diameterMax)) + 1);
+}
+
 GeneratedShearCell buildShearCell(const RunProfile& profile, Random& random) {
     const ShearCellSettings& cell = profile.shearCell;
     const PackingSceneSettings& scene = profile.scene;
     const double dMin = scene.diameterMin, dMax = scene.diameterMax;
-    const double meanArea = std::numbers::pi / 4 * (dMax * dMax + dMax * dMin + dMin * dMin) / 3;
+    const double meanArea = meanGrainArea(scene);
     const double lx = cell.lx;
-    const double gap = cell.gap();
     const double surface = wallSurface(scene);
 
     GeneratedShearCell out;
-    out.freeGrains = static_cast<std::size_t>(std::llround(cell.fillFraction * lx * gap / meanArea));
+    out.freeGrains = static_cast<std::size_t>(shearCellFreeGrains(profile));
     const double insertHeight = static_cast<double>(out.freeGrains) * meanArea / (cell.insertFraction * lx);
 
     const std::vector<std::uint32_t> bottomIds = addWallRow(out.store, lx, 0.0, scene, random);
@@ -188,9 +205,11 @@ std::string ShearCellScene::stateRule() const {
            "velocities, the averaged wall shear stress; set: walls' drive, mass, damping and load, the bands";
 }
 
-void ShearCellScene::afterStep(Simulation& sim, bool /*inTransient*/, bool transientEnds) {
+void ShearCellScene::afterStep(Simulation& sim, bool inTransient, bool transientEnds) {
     // after the transient the controller is frozen (the bands stay as they were, and the wall
-    // stress is not summed each step) unless measurement_controller_time keeps it acting
+    // stress is not summed each step) unless measurement_controller_time keeps it acting; a run
+    // without a transient (measure.transient = 0) has no step that ends it: it freezes at its first
+    if (!inTransient) controller_.freeze();
     if (controller_.acting()) controller_.update(sim.walls()->shearStress(sim.box().lx), sim.dt(), bands_);
     if (transientEnds) controller_.freeze();
     sim.setBodyForces(bands_);
@@ -243,6 +262,13 @@ void ShearCellScene::save(FieldWriter& w) const {
 void ShearCellScene::load(FieldReader& r, Simulation& sim) {
     loadFields(r, "bands.", bands_);
     requireFinite("bands.", bands_);
+    // where the bands act is the profile's; only their forces are the controller's state
+    const BodyForceBands declared = bandsOf(profile_);
+    if (bands_.wallSurface != declared.wallSurface || bands_.layerThickness != declared.layerThickness ||
+        bands_.lineOffset != declared.lineOffset || bands_.lineWidth != declared.lineWidth ||
+        bands_.lines != hasBand())
+        throw CheckpointError("checkpoint bands.*: the bands' geometry (wall surface, layer thickness, line offset "
+                              "and width, lines) is not the profile's");
     YieldController::State state{};
     loadFields(r, "controller.", state);
     requireFinite("controller.", state);

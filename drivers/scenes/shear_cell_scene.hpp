@@ -27,6 +27,11 @@ struct GeneratedShearCell {
 // Each wall is loaded by P_w L_x toward the grains and driven along x.
 GeneratedShearCell buildShearCell(const RunProfile& profile, Random& random);
 
+// The free grains a generated cell holds (fill_fraction of the gap), and its wall grains (two rows),
+// as numbers that may be beyond any size the cell could have (the budget refuses those first).
+double shearCellFreeGrains(const RunProfile& profile);
+double shearCellWallGrains(const RunProfile& profile);
+
 // Writes key (mean over the blocks with its standard error) and key_slope_per_t0 (the trend across
 // the blocks, with its error) of a per-block estimator into a summary.
 void insertBlockMeasure(toml::table& out, const std::string& key, const std::vector<double>& perBlock, double blockTime);
