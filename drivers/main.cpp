@@ -9,6 +9,7 @@
 #include "analyze_command.hpp"
 #include "campaign/campaign_plan.hpp"
 #include "campaign/sweep_command.hpp"
+#include "engine/stop_request.hpp"
 #include "exit_codes.hpp"
 #include "io/io_error.hpp"
 #include "io/checkpoint_file.hpp"
@@ -222,6 +223,10 @@ int main(int argc, char** argv) {
     };
     try {
         return dispatch(commands);
+    } catch (const dem2d::StopRequested& e) {
+        fmt::print(stderr, "dem2d: {} before the run had a checkpoint (while generating or preparing its packing): "
+                           "nothing to resume; the same command starts it again\n", e.what());
+        return dem2d::signalExitCode(e.signal());
     } catch (const dem2d::CheckpointError& e) {
         return fail(ExitCode::InvalidCheckpoint, fmt::format("dem2d: refusing the checkpoint: {}\n(nothing was overwritten)", e.what()));
     } catch (const dem2d::IoError& e) {

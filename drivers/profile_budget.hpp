@@ -24,12 +24,14 @@ struct ProfileBudget {
     double totalSteps() const { return preparationSteps + transientSteps + measurementSteps; }
     double memoryBytes() const { return grainBytes + gridBytes + profileBytes + sampleBytes + seriesBytes; }
     double coreHours() const;
-    // "N steps (preparation <= a, transient b, measurement c), ~X MiB, ~Y core-h at 25 ns/particle-step"
+    // "N steps (preparation <= a, transient b, measurement c), ~X MiB, ~Y core-h at 50 ns/particle-step"
     std::string summary() const;
 };
 
-// The nominal speed the cost estimate uses: the slow end of what the campaigns measured here.
-inline constexpr double c_nominalNsPerParticleStep = 25;
+// The nominal speed the cost estimate uses: the median ns_per_particle_step of the 307 runs committed
+// under docs/results (14 to 405, median 52: campaigns two points at a time on a 2-core machine,
+// sampling included).
+inline constexpr double c_nominalNsPerParticleStep = 50;
 
 // The estimate; grains > 0 replaces the profile's own count (a state's grains, once read).
 ProfileBudget estimateBudget(const RunProfile& profile, double grains = 0);

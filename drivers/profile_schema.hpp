@@ -224,7 +224,7 @@ void visitLimitKeys(V& v, LimitSettings& l) {
        "of this machine's memory"});
     v(l.maxCoreHours, 1000.0,
       {"max_core_hours", "(0, inf)", "h",
-       "refuse a profile whose cost estimate (grains x steps at a nominal 25 ns per particle-step) exceeds this"});
+       "refuse a profile whose cost estimate (grains x steps at a nominal 50 ns per particle-step) exceeds this"});
 }
 
 // Every key, section by section, in the order profiles/defaults.toml lists them.

@@ -65,6 +65,7 @@ void RunSession::writeCheckpoint() {
 
 RunSession RunSession::resume(const std::filesystem::path& directory, bool quiet) {
     RunSession session;
+    session.signals_ = std::make_unique<StopSignals>();
     session.dir_ = directory;
     session.quiet_ = quiet;
     session.loadCheckpoint();
@@ -125,6 +126,7 @@ void RunSession::restoreWrittenFields(FieldReader& r, const std::string& path) {
     scene_ = makeScene(profile_);
     const ContactParams contact = deriveContactParams(profile_.contact, profile_.scene.grainMass);
     sim_ = std::make_unique<Simulation>(readSimulationFields(r, contact, stepSettingsOf(profile_, contact)));
+    checkRestoredGeometry(path);  // the box, walls and kinds the scene's own restore relies on
     scene_->load(r, *sim_);
     LoadFields load{r, "run."};
     visitProgress(load);
@@ -159,7 +161,6 @@ void RunSession::restoreWrittenFields(FieldReader& r, const std::string& path) {
             throw CheckpointError(path + ": checkpoint profile arrays do not match the slab grid");
     }
     r.requireAllRead();
-    checkRestoredGeometry(path);
     checkRestoredProgress(path);
     checkRestoredSamples(path);
 }

@@ -118,21 +118,20 @@ void RunSession::checkRestoredProfiles(const std::string& path, std::uint64_t sa
     const SlabProfiles& p = *measured_.profiles;
     const std::size_t count = p.slabCount();
     const double width = p.slabWidth(), extent = width * static_cast<double>(count);
-    // exact since the checkpoint keeps the grid as laid; checkpoints written before recomputed it (1e-15 off)
-    if (!(std::abs(p.zMin() + 0.5 * extent) <= 1e-12 * extent))
-        refuse(path, fmt::format("profiles.z_min = {}: the slabs are laid centred, from {}", p.zMin(), -0.5 * extent));
     if (sim.walls()) {
-        const double gap = sim.walls()->gap();
-        if (width != ms.slabWidth || std::abs(extent - (gap + 2)) > 0.2 * gap + 2 * width)
-            refuse(path, fmt::format("profiles.slab_width/slab_count = {} x {}: not measure.slab_width = {} slabs across "
-                                     "the gap of {:.4g} d",
-                                     width, count, ms.slabWidth, gap));
+        // (the gap the grid was laid across, at the first sample, is not the gap now: the walls close in)
+        if (width != ms.slabWidth)
+            refuse(path, fmt::format("profiles.slab_width = {}: a walled cell's slabs are measure.slab_width = {} wide",
+                                     width, ms.slabWidth));
     } else if (std::abs(width / ms.slabWidth - 1) > 0.5 / static_cast<double>(count) + 1e-9 ||
                std::abs(extent - sim.box().lz) > 0.5 * sim.box().lz) {
         refuse(path, fmt::format("profiles.slab_width/slab_count = {} x {}: not whole slabs of ~measure.slab_width = {} "
                                  "tiling the period lz = {:.4g} d",
                                  width, count, ms.slabWidth, sim.box().lz));
     }
+    // exact since the checkpoint keeps the grid as laid; checkpoints written before recomputed it (1e-15 off)
+    if (!(std::abs(p.zMin() + 0.5 * extent) <= 1e-12 * extent))
+        refuse(path, fmt::format("profiles.z_min = {}: the slabs are laid centred, from {}", p.zMin(), -0.5 * extent));
     const std::uint64_t window = stepsFor(ms.duration, sim.dt()) / static_cast<std::uint64_t>(ms.sampleInterval);
     const std::uint64_t perBlock = std::max<std::uint64_t>(1, window / static_cast<std::uint64_t>(ms.blocks));
     if (p.samplesPerBlock() != perBlock)

@@ -19,6 +19,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/configuration_file.hpp"
+#include "io/io_error.hpp"
 #include "io/lammps_data_file.hpp"
 #include "io/simulation_checkpoint.hpp"
 #include "io/snapshot_files.hpp"
@@ -35,8 +36,6 @@ namespace dem2d {
 
 namespace {
 
-volatile std::sig_atomic_t g_stopSignal = 0;
-extern "C" void onStopSignal(int signal) { g_stopSignal = signal; }
 
 std::uint64_t stepsFor(double duration, double dt) {
     return static_cast<std::uint64_t>(std::llround(duration / dt));
@@ -47,6 +46,7 @@ std::uint64_t stepsFor(double duration, double dt) {
 
 RunSession RunSession::start(const RunProfile& profile, const std::filesystem::path& directory, bool quiet) {
     RunSession session;
+    session.signals_ = std::make_unique<StopSignals>();  // from here a signal is a request to stop
     session.profile_ = profile;
     session.dir_ = directory;
     session.quiet_ = quiet;
@@ -58,7 +58,17 @@ RunSession RunSession::start(const RunProfile& profile, const std::filesystem::p
     Scene& scene = *session.scene_;
     const std::string& statePath = profile.scene.initialConfiguration;
     if (!statePath.empty()) {
-        session.sim_ = scene.fromState(readStartingState(statePath));
+        // every refusal of the state names the key that asked for it
+        try {
+            StartingState state = readStartingState(statePath);
+            const ContactParams contact = deriveContactParams(profile.contact, profile.scene.grainMass);
+            requireIntegrable(state, profile.contact, timeStep(contact, profile.numerics.stepsPerCollision));
+            session.sim_ = scene.fromState(std::move(state));
+        } catch (const IoError&) {
+            throw;
+        } catch (const std::runtime_error& e) {
+            throw SceneStateError(fmt::format("scene.initial_configuration = '{}': {}", statePath, e.what()));
+        }
         session.startedFrom_ = statePath;
     } else {
         Random random(profile.numerics.seed);
@@ -172,9 +182,7 @@ void RunSession::reportProgress(std::chrono::steady_clock::time_point begin, std
 }
 
 int RunSession::run(std::uint64_t stopAfterStep) {
-    g_stopSignal = 0;
-    auto previousInt = std::signal(SIGINT, onStopSignal);
-    auto previousTerm = std::signal(SIGTERM, onStopSignal);
+    if (!signals_) signals_ = std::make_unique<StopSignals>();
     Simulation& sim = *sim_;
     std::string status = "completed";
     int code = 0;
@@ -213,7 +221,7 @@ int RunSession::run(std::uint64_t stopAfterStep) {
                             meter.setTotal(measureEnd_);
                         }
                     }
-                    if (g_stopSignal != 0 || (stopAfterStep > 0 && sim.steps() >= stopAfterStep)) break;
+                    if (stopSignal() != 0 || (stopAfterStep > 0 && sim.steps() >= stopAfterStep)) break;
                 }
             });
         } catch (const InstabilityError& e) {
@@ -229,7 +237,7 @@ int RunSession::run(std::uint64_t stopAfterStep) {
     sessionSeconds_ = std::chrono::duration<double>(accountedUntil_ - begin).count();
     const bool interrupted = code == 0 && sim.steps() < measureEnd_;
     if (interrupted) {
-        const int signal = g_stopSignal;
+        const int signal = stopSignal();
         status = signal != 0 ? fmt::format("interrupted by signal {} at step {}", signal, sim.steps())
                              : fmt::format("paused at step {}", sim.steps());
         code = signal != 0 ? 128 + signal : 0;
@@ -238,8 +246,6 @@ int RunSession::run(std::uint64_t stopAfterStep) {
     } else if (code == 0 && profile_.output.checkpointInterval > 0) {
         writeCheckpoint();
     }
-    std::signal(SIGINT, previousInt);
-    std::signal(SIGTERM, previousTerm);
     writeOutputs(status);
     return code;
 }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/simulation.hpp"
+#include "engine/stop_request.hpp"
 #include "scenes/run_profile.hpp"
 #include "scenes/measurements.hpp"
 #include "scenes/scene.hpp"
@@ -73,6 +74,7 @@ private:
     void summarizeAdaptive(toml::table& t) const;
     double zOrigin() const;
 
+    std::unique_ptr<StopSignals> signals_;  // SIGINT / SIGTERM are requests to stop while the session lives
     RunProfile profile_;
     std::filesystem::path dir_;
     bool quiet_ = false;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <memory>
 #include <thread>
 
@@ -221,8 +222,15 @@ std::string goldenText(const std::vector<Fingerprint>& prints, const VerifyRepor
                          "dem2d verify --against FILE compares a run with it");
 }
 
+// An observable's (mean, error) in a fingerprint file, when it has one.
+std::optional<std::pair<double, double>> theirObservable(const toml::table& t, const std::string& name) {
+    const toml::array* their = t["observables"][name].as_array();
+    if (!their || their->size() != 2) return std::nullopt;
+    return std::pair{their->get(0)->value_or(std::nan("")), their->get(1)->value_or(std::nan(""))};
+}
+
 // Compares this run's fingerprints with a file's: the first step whose hashes differ, and whether
-// the values still agree statistically there.
+// the values still agree statistically there; where every hash agrees, the observables must too.
 void compareGolden(const std::vector<Fingerprint>& mine, const std::string& path, VerifyReport& r) {
     toml::table t;
     try {
@@ -256,9 +264,9 @@ void compareGolden(const std::vector<Fingerprint>& mine, const std::string& path
             std::string statistics;
             bool same = true;
             for (const ObservableComparison& c : r.observables) {
-                const toml::array* their = t["observables"][c.name].as_array();
-                if (!their || their->size() != 2) continue;
-                const double mean = their->get(0)->value_or(std::nan("")), error = their->get(1)->value_or(std::nan(""));
+                const auto their = theirObservable(t, c.name);
+                if (!their) continue;
+                const auto [mean, error] = *their;
                 const bool agrees = std::abs(c.selected - mean) <= 2 * std::hypot(c.selectedError, error);
                 same = same && agrees;
                 statistics += fmt::format("{}{} {:.6g} +- {:.2g} against their {:.6g} +- {:.2g}", statistics.empty() ? "" : "; ",
@@ -273,7 +281,22 @@ void compareGolden(const std::vector<Fingerprint>& mine, const std::string& path
         }
     }
     if (compared == 0) throw std::runtime_error(path + ": no fingerprint at a step this run reached (use the same --steps)");
-    r.goldenSummary = fmt::format("the same bits at all {} fingerprinted steps", compared);
+    // the same bits make the same observables, to the last digit: a difference says the file was
+    // edited or the estimators changed, and the observables the file holds are what is compared
+    for (const ObservableComparison& c : r.observables) {
+        const auto their = theirObservable(t, c.name);
+        if (their && their->first == c.selected && their->second == c.selectedError) continue;
+        r.goldenMismatch = {true, mine.empty() ? 0 : mine.back().step, 0, "observable " + c.name,
+                            their ? their->first : std::nan(""), c.selected};
+        r.goldenSummary = fmt::format(
+            "the same bits at all {} fingerprinted steps, but the observable {} = {:.17g} +- {:.3g} against their {}: "
+            "the fingerprint file was edited, or the observables' estimators changed",
+            compared, c.name, c.selected, c.selectedError,
+            their ? fmt::format("{:.17g} +- {:.3g}", their->first, their->second) : std::string("(none)"));
+        return;
+    }
+    r.goldenSummary = fmt::format("the same bits at all {} fingerprinted steps, and the same {} observables", compared,
+                                  r.observables.size());
 }
 
 }  // namespace

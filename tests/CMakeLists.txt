@@ -28,7 +28,8 @@ add_executable(dem_tests
   test_time_resolved.cpp
   test_contact_law.cpp
   test_verify.cpp
-  test_fuzz_regressions.cpp)
+  test_fuzz_regressions.cpp
+  test_hostile_inputs.cpp)
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest OpenMP::OpenMP_CXX)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DEM2D_BINARY="$<TARGET_FILE:dem2d>")
@@ -57,6 +58,12 @@ add_test(NAME driver.restart-from-configuration COMMAND dem2d run ${CMAKE_CURREN
          --set scene.initial_configuration=${CMAKE_CURRENT_BINARY_DIR}/smoke-run/final.config
          --out ${CMAKE_CURRENT_BINARY_DIR}/smoke-restart)
 set_tests_properties(driver.restart-from-configuration PROPERTIES DEPENDS driver.run)
+# a disk that refuses a write: exit 6 (I/O failure) with the system's reason, not 1 (bad input)
+add_test(NAME driver.io-failure-exit-code
+         COMMAND sh -c "'$<TARGET_FILE:dem2d>' run '${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml' --quiet --out /dev/null/run; test $? -eq 6")
+add_test(NAME driver.io-failure-message COMMAND dem2d run ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --quiet --out /dev/null/run)
+set_tests_properties(driver.io-failure-message PROPERTIES PASS_REGULAR_EXPRESSION "Not a directory.*exit 6: I/O failure")
+set_tests_properties(driver.io-failure-exit-code driver.io-failure-message PROPERTIES LABELS driver-smoke)
 set_tests_properties(driver.run driver.kernel-timing-off driver.profile driver.bad-profile driver.restart-from-configuration
                      PROPERTIES LABELS driver-smoke)
 add_test(NAME driver.sigterm-checkpoint

@@ -2,6 +2,8 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <limits>
+#include <cmath>
 #include <numeric>
 #include <random>
 #include <set>
@@ -9,6 +11,7 @@
 #include "core/cell_grid.hpp"
 #include "core/morton.hpp"
 #include "core/neighbor_list.hpp"
+#include "core/stability_guard.hpp"
 #include "scene_fixtures.hpp"
 
 using namespace dem2d;
@@ -128,6 +131,49 @@ TEST_SUITE("unit") {
                     if (best < reach * reach) expected.insert(std::minmax(store.id[a], store.id[b]));
                 }
             CHECK(listed(store, list.pairs()) == expected);
+        }
+    }
+
+    TEST_CASE("under Lees-Edwards shear a wide box's list equals the explicit search -- the shifted columns suffice") {
+        // 40 d wide: 25 columns, so the row across the sheared boundary is searched by its shifted
+        // columns alone (a narrow box lists the whole row); offsets on and between column edges. The
+        // oracle's images reach two periods along x: an offset near lx puts the nearest one there
+        for (double offset : {0.0, 1.6, 3.3, 17.05, 39.99}) {
+            CAPTURE(offset);
+            PeriodicBox box{40.0, 9.0, true};
+            box.shearOffset = offset;
+            box.shearVelocity = 0.5;
+            ParticleStore store = test::randomGas(220, PeriodicBox{40.0, 9.0, true}, 77);
+            const double skin = 0.4;
+            NeighborList list(skin);
+            list.rebuild(store, box);
+            PairSet expected;
+            for (std::size_t a = 0; a < store.size(); ++a)
+                for (std::size_t b = a + 1; b < store.size(); ++b) {
+                    double best = 1e300;
+                    for (int k = -1; k <= 1; ++k)
+                        for (int m = -2; m <= 2; ++m) {
+                            const double dx = store.x[a] - (store.x[b] + m * box.lx + k * box.shearOffset);
+                            const double dz = store.z[a] - (store.z[b] + k * box.lz);
+                            best = std::min(best, dx * dx + dz * dz);
+                        }
+                    const double reach = store.radius[a] + store.radius[b] + skin;
+                    if (best < reach * reach) expected.insert(std::minmax(store.id[a], store.id[b]));
+                }
+            CHECK(expected.size() > 100);
+            CHECK(listed(store, list.pairs()) == expected);
+        }
+    }
+
+    TEST_CASE("a position that is no longer finite is an instability at the rebuild -- never a cell index") {
+        // issue 39 (4): a NaN position reached CellGrid::cellRankOf and was cast to an index (a segfault)
+        const PeriodicBox box{10, 10, true};
+        for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity(), 1e300}) {
+            CAPTURE(bad);
+            ParticleStore store = test::randomGas(30, box, 4);
+            store.x[5] = bad;
+            NeighborList list(0.4);
+            CHECK_THROWS_AS(list.rebuild(store, box), InstabilityError);
         }
     }
 

@@ -113,4 +113,36 @@ TEST_SUITE("physics") {
         CHECK(r.goldenSummary.find("the same statistics") != std::string::npos);  // the run itself is the same
         CHECK(r.exitCode() == 4);
     }
+
+    TEST_CASE("dem2d verify --against compares the observables where every hash agrees") {
+        // issue 39: the same bits were taken as the same run without a look at the observables the file holds
+        VerifyOptions o;
+        o.profilePath = profileFile("verify-observables").string();
+        o.steps = 400;
+        o.goldenInterval = 100;
+        o.quiet = true;
+        o.writeGolden = (test::scratchDir("verify-observables") / "golden.toml").string();
+        runVerification(o);
+        VerifyOptions against = o;
+        against.writeGolden.clear();
+        against.against = o.writeGolden;
+        const VerifyReport same = runVerification(against);
+        CHECK_FALSE(same.goldenMismatch.found);
+        CHECK(same.goldenSummary.find("and the same") != std::string::npos);
+        // an observable edited in the file, every hash kept
+        toml::table golden = toml::parse_file(o.writeGolden);
+        toml::table* observables = golden["observables"].as_table();
+        REQUIRE(observables);
+        REQUIRE(!observables->empty());
+        const std::string name(observables->begin()->first.str());
+        toml::array* value = observables->begin()->second.as_array();
+        value->replace(value->begin(), value->get(0)->value_or(0.0) + 0.01);
+        const fs::path edited = test::scratchDir("verify-observables") / "edited.toml";
+        std::ofstream(edited) << golden;
+        against.against = edited.string();
+        const VerifyReport r = runVerification(against);
+        CHECK(r.goldenMismatch.found);
+        CHECK(r.goldenSummary.find("the observable " + name) != std::string::npos);
+        CHECK(r.exitCode() == 4);
+    }
 }

@@ -304,6 +304,15 @@ std::string pointName(const GroupSpec& g, const CampaignPoint& point) {
     return name.empty() ? "point" : name;
 }
 
+// The points a group expands to, counted before anything is built (a double: a crossed product of
+// long axes may be beyond any size).
+double pointCountOf(const GroupSpec& g) {
+    double combinations = g.axes.empty() ? 1 : g.mode == "zipped" ? static_cast<double>(g.axes.front().values.size()) : 1;
+    if (g.mode != "zipped")
+        for (const Axis& a : g.axes) combinations *= static_cast<double>(a.values.size());
+    return combinations * static_cast<double>(g.seeds.size());
+}
+
 void expandGroup(CampaignReader& reader, const GroupSpec& g, const std::vector<std::string>& campaignSet,
                  const std::vector<std::string>& extraOverrides, CampaignPlan& plan) {
     std::size_t sourceTask = 0;
@@ -390,7 +399,10 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
         reader.error("no [campaign] table");
         reader.fail();
     }
-    reader.onlyKeys(*campaign, {"name", "tier", "set", "observables"}, "[campaign]");
+    reader.onlyKeys(*campaign, {"name", "tier", "set", "observables", "max_points"}, "[campaign]");
+    // a campaign's size is checked before it is expanded (a million points hold gigabytes of profiles)
+    const double maxPoints = (*campaign)["max_points"].value_or(10000.0);
+    if (!(maxPoints >= 1)) reader.error(campaign->get("max_points"), "[campaign] max_points must be a number >= 1");
     plan.name = (*campaign)["name"].value_or(file.stem().string());
     if (const std::string problem = directoryNameProblem(plan.name); !problem.empty())
         reader.error(campaign->get("name") ? campaign->get("name") : campaign,
@@ -409,6 +421,13 @@ CampaignPlan loadCampaign(const std::filesystem::path& file, const std::vector<s
         const std::optional<GroupSpec> spec = parseGroup(reader, file, *group, g, plan);
         const std::string name = (*group)["name"].value_or(fmt::format("group{}", g + 1));
         if (!groupNames.insert(name).second) reader.error(group, "two groups are named '" + name + "'");
+        if (spec && static_cast<double>(plan.points.size()) + pointCountOf(*spec) > maxPoints) {
+            reader.error(group, fmt::format("{}: {:.4g} points bring the campaign beyond [campaign] max_points = {:.4g} "
+                                            "(each point is a run directory and a resolved profile in memory: raise "
+                                            "max_points if this is meant)",
+                                            spec->where, pointCountOf(*spec), maxPoints));
+            continue;
+        }
         if (spec) expandGroup(reader, *spec, campaignSet, extraOverrides, plan);
     }
     std::set<std::string> paths;

@@ -25,6 +25,7 @@
 #include "io/io_error.hpp"
 #include "io/toml_output.hpp"
 #include "point_state.hpp"
+#include "profile_budget.hpp"
 #include "version.hpp"
 
 namespace dem2d {
@@ -379,6 +380,21 @@ std::string taskCommand(const SweepOptions& o, const fs::path& out, const std::s
     return cmd;
 }
 
+// What the whole campaign asks of the machine, from each point's budget (profile_budget.hpp).
+std::string campaignCost(const CampaignPlan& plan) {
+    double coreHours = 0, largest = 0, steps = 0;
+    std::string largestPoint;
+    for (const CampaignPoint& p : plan.points) {
+        const ProfileBudget b = estimateBudget(p.profile);
+        coreHours += b.coreHours();
+        steps += b.totalSteps();
+        if (b.memoryBytes() > largest) largest = b.memoryBytes(), largestPoint = p.path();
+    }
+    return fmt::format("cost estimate: ~{:.3g} core-h in all ({:.3g} steps) at {:.0f} ns/particle-step; the largest point "
+                       "({}) needs ~{:.3g} MiB (points started from a state count their grains once read)",
+                       coreHours, steps, c_nominalNsPerParticleStep, largestPoint, largest / (1024.0 * 1024.0));
+}
+
 void printStatus(const fs::path& dir) {
     if (!fs::exists(dir / "plan.toml")) throw std::runtime_error(dir.string() + ": no plan.toml (not a campaign directory)");
     const toml::table t = toml::parse_file((dir / "plan.toml").string());
@@ -415,9 +431,10 @@ int sweepCampaign(const SweepOptions& options) {
     }
     const CampaignPlan plan = loadCampaign(options.campaignFile, options.overrides);
     const fs::path out = options.outDirectory.empty() ? fs::path("runs") / plan.name : fs::path(options.outDirectory);
+    const std::string cost = campaignCost(plan);
     if (options.dryRun) {
-        fmt::print("campaign {} ({}): {} points in {} tasks; plan {}\n", plan.name, plan.source.string(),
-                   plan.points.size(), plan.tasks.size(), plan.fingerprint);
+        fmt::print("campaign {} ({}): {} points in {} tasks; plan {}\n{}\n", plan.name, plan.source.string(),
+                   plan.points.size(), plan.tasks.size(), plan.fingerprint, cost);
         for (std::size_t t = 0; t < plan.tasks.size(); ++t)
             for (std::size_t k : plan.tasks[t].points) {
                 const CampaignPoint& p = plan.points[k];
@@ -473,9 +490,9 @@ int sweepCampaign(const SweepOptions& options) {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const int jobs = options.task >= 0 ? 1 : options.jobs > 0 ? options.jobs : std::max(1, cores / options.threadsPerJob);
     if (!options.quiet)
-        fmt::print("sweep {}: {} points in {} tasks, {} at a time ({} thread{} each), into {}\n", plan.name,
+        fmt::print("sweep {}: {} points in {} tasks, {} at a time ({} thread{} each), into {}\n{}\n", plan.name,
                    plan.points.size(), tasks.size(), jobs, options.threadsPerJob, options.threadsPerJob > 1 ? "s" : "",
-                   out.string());
+                   out.string(), cost);
     const int code = sweep.runTasks(tasks, jobs);
     if (!options.quiet) {
         fmt::print("\nsweep {}: campaign.csv written ({} failed or blocked point(s))\n", plan.name, sweep.failures());

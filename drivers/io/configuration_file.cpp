@@ -4,12 +4,14 @@
 #include <cmath>
 #include <fstream>
 #include <numeric>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "atomic_file.hpp"
+#include "state_bounds.hpp"
 
 namespace dem2d {
 
@@ -63,6 +65,16 @@ public:
         throw std::runtime_error(source_ + ":" + std::to_string(lineNumber_) + ": " + message);
     }
 
+    // Refuses anything after a line's last expected value: an extra column is a file of another layout.
+    void requireEnd(std::istringstream& line, const char* expected) const {
+        std::string extra;
+        if (line >> extra) fail(std::string("unexpected '") + extra + "' after " + expected);
+    }
+
+    void require(const std::string& problem) const {
+        if (!problem.empty()) fail(problem);
+    }
+
 private:
     std::istringstream in_;
     std::string source_;
@@ -86,6 +98,8 @@ Configuration parseConfiguration(const std::string& text, const std::string& sou
     if (!(boxLine >> word >> c.box.lx >> c.box.lz >> periodicZ) || word != "box" || !(c.box.lx > 0) || !(c.box.lz > 0) ||
         !std::isfinite(c.box.lx) || !std::isfinite(c.box.lz) || (periodicZ != 0 && periodicZ != 1))
         reader.fail("expected 'box LX LZ PERIODIC_Z' with positive finite lengths and PERIODIC_Z 0 or 1");
+    reader.require(state_bounds::periodProblem("box LX", c.box.lx));
+    reader.require(state_bounds::periodProblem("box LZ", c.box.lz));
     c.box.periodicZ = periodicZ != 0;
     if (version >= 2) {
         if (!(boxLine >> c.box.shearOffset >> c.box.shearVelocity) || !std::isfinite(c.box.shearOffset) ||
@@ -93,14 +107,18 @@ Configuration parseConfiguration(const std::string& text, const std::string& sou
             reader.fail("expected 'box LX LZ PERIODIC_Z SHEAR_OFFSET SHEAR_VELOCITY' with finite numbers");
         if (!c.box.periodicZ && (c.box.shearOffset != 0 || c.box.shearVelocity != 0))
             reader.fail("a box that is not periodic along z has no Lees-Edwards images: offset and velocity must be 0");
+        reader.requireEnd(boxLine, "'box LX LZ PERIODIC_Z SHEAR_OFFSET SHEAR_VELOCITY'");
         // any offset is taken modulo LX into [0, LX)
         c.box.shearOffset -= c.box.lx * std::floor(c.box.shearOffset / c.box.lx);
         c.box.shearDisplacement = c.box.shearOffset;
+    } else {
+        reader.requireEnd(boxLine, "'box LX LZ PERIODIC_Z'");
     }
 
     std::size_t count = 0;
     auto grainsLine = reader.next("the grains line");
     if (!(grainsLine >> word >> count) || word != "grains") reader.fail("expected 'grains N'");
+    reader.requireEnd(grainsLine, "'grains N'");
     for (std::size_t k = 0; k < count; ++k) {
         auto line = reader.next("a grain line");
         std::size_t grainId = 0;
@@ -112,30 +130,41 @@ Configuration parseConfiguration(const std::string& text, const std::string& sou
         if (kind != 0 && kind != 1) reader.fail("grain kind must be 0 (free) or 1 (wall)");
         for (const double v : {g.x, g.z, g.vx, g.vz, g.omega, g.radius, g.mass})
             if (!std::isfinite(v)) reader.fail("grain values must be finite");
-        if (!(g.radius > 0) || g.mass < 0) reader.fail("grain radius must be positive and mass non-negative");
+        reader.requireEnd(line, "'id kind x z vx vz omega radius mass'");
+        reader.require(state_bounds::lengthProblem("x", g.x));
+        reader.require(state_bounds::lengthProblem("z", g.z));
+        reader.require(state_bounds::radiusProblem(g.radius));
         if (kind == 1 && g.mass != 0) reader.fail("a wall grain (kind 1) must have mass 0 (its wall moves it)");
+        if (kind == 0) reader.require(state_bounds::massProblem(g.mass));
         g.kind = static_cast<GrainKind>(kind);
         c.store.add(g);
     }
 
     auto contactsLine = reader.next("the contacts line");
     if (!(contactsLine >> word >> count) || word != "contacts") reader.fail("expected 'contacts M'");
+    reader.requireEnd(contactsLine, "'contacts M'");
+    std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
     for (std::size_t k = 0; k < count; ++k) {
         auto line = reader.next("a contact line");
         ContactRecord r{};
         if (!(line >> r.idLow >> r.idHigh >> r.xi)) reader.fail("expected 'id_low id_high xi'");
+        reader.requireEnd(line, "'id_low id_high xi'");
         if (r.idLow >= r.idHigh || r.idHigh >= c.store.size()) reader.fail("contact ids out of range or not ordered");
         if (!std::isfinite(r.xi)) reader.fail("contact spring must be finite");
+        if (!pairs.insert({r.idLow, r.idHigh}).second)
+            reader.fail("contact " + std::to_string(r.idLow) + " " + std::to_string(r.idHigh) + " appears twice");
         c.contacts.push_back(r);
     }
     if (version >= 2) {
         auto stateLine = reader.next("the state line");
         if (!(stateLine >> word >> count) || word != "state") reader.fail("expected 'state K'");
+        reader.requireEnd(stateLine, "'state K'");
         for (std::size_t k = 0; k < count; ++k) {
             auto line = reader.next("a state line");
             std::string name;
             double value = 0;
             if (!(line >> name >> value) || !std::isfinite(value)) reader.fail("expected 'name value' with a finite value");
+            reader.requireEnd(line, "'name value'");
             if (!c.sceneState.emplace(name, value).second) reader.fail("state '" + name + "' appears twice");
         }
     }

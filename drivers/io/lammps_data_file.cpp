@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "atomic_file.hpp"
+#include "state_bounds.hpp"
 
 namespace dem2d {
 
@@ -145,6 +146,21 @@ private:
         if (!(a.density > 0) || !std::isfinite(a.density) || !std::isfinite(a.x) || !std::isfinite(a.y))
             fail("density must be positive, positions finite");
         if (a.type != 1 && a.type != 2) fail("atom type must be 1 (free grain) or 2 (wall grain)");
+        // what may follow: nothing, or the three image flags write_data adds (integers, ignored: the
+        // positions are wrapped into the box anyway)
+        std::vector<std::string> rest;
+        for (std::string w; words >> w;) rest.push_back(w);
+        const bool imageFlags = rest.size() == 3 && std::all_of(rest.begin(), rest.end(), [](const std::string& w) {
+            return !w.empty() && w.find_first_not_of("+-0123456789") == std::string::npos;
+        });
+        if (!rest.empty() && !imageFlags)
+            fail("unexpected '" + rest.front() + "' after 'id type diameter density x y z' (only three integer image "
+                 "flags may follow)");
+        // a 2D state lies in the plane z = 0 (LAMMPS' dimension 2): a z elsewhere is a 3D file
+        if (!(std::abs(z) <= 1e-9)) fail("z = " + std::to_string(z) + ": a 2D state has every atom at z = 0");
+        for (const std::string& problem : {state_bounds::lengthProblem("x", a.x), state_bounds::lengthProblem("y", a.y),
+                                           state_bounds::radiusProblem(0.5 * a.diameter)})
+            if (!problem.empty()) fail(problem);
         if (!byId_.emplace(id, a).second) fail("atom id " + std::to_string(id) + " appears twice");
     }
 
@@ -154,6 +170,7 @@ private:
         double vz = 0, wx = 0, wy = 0;
         if (!(words >> it->second.vx >> it->second.vy >> vz >> wx >> wy >> it->second.wz))
             fail("expected 'id vx vy vz wx wy wz'");
+        if (std::string extra; words >> extra) fail("unexpected '" + extra + "' after 'id vx vy vz wx wy wz'");
         if (!std::isfinite(it->second.vx) || !std::isfinite(it->second.vy) || !std::isfinite(it->second.wz))
             fail("velocities must be finite");
     }
@@ -172,6 +189,9 @@ Configuration LammpsDataParser::configuration() const {
     if (byId_.size() != atoms_) fail("header declares " + std::to_string(atoms_) + " atoms, found " + std::to_string(byId_.size()));
     if (!(xhi_ > xlo_) || !std::isfinite(xhi_) || !std::isfinite(xlo_)) fail("xhi must exceed xlo (finite)");
     if (!(yhi_ > ylo_) || !std::isfinite(yhi_) || !std::isfinite(ylo_)) fail("yhi must exceed ylo (finite)");
+    for (const std::string& problem : {state_bounds::periodProblem("xhi - xlo", xhi_ - xlo_),
+                                       state_bounds::periodProblem("yhi - ylo", yhi_ - ylo_)})
+        if (!problem.empty()) fail(problem);
     if (!std::isfinite(xy_)) fail("the tilt xy must be finite");
     // A state without wall grains is doubly periodic (the y extent is the period, a tilt the
     // Lees-Edwards image offset, taken modulo lx); a state with wall grains is bounded by them.
@@ -195,6 +215,10 @@ Configuration LammpsDataParser::configuration() const {
         g.radius = 0.5 * a.diameter;
         g.kind = a.type == 1 ? GrainKind::Free : GrainKind::Wall;
         g.mass = g.kind == GrainKind::Free ? a.density * sphereVolume(g.radius) : 0;
+        if (g.kind == GrainKind::Free) {
+            if (const std::string problem = state_bounds::massProblem(g.mass); !problem.empty())
+                fail("atom " + std::to_string(id) + ": density " + std::to_string(a.density) + " makes " + problem);
+        }
         c.store.add(g);
     }
     return c;

@@ -2,6 +2,7 @@
 #include "simulation_checkpoint.hpp"
 
 #include "saved_structs.hpp"
+#include "state_bounds.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -73,6 +74,14 @@ ParticleStore readStore(FieldReader& r) {
                                   " has a radius that is not positive or a negative inverse mass or inertia");
         if (s.kind[k] != GrainKind::Free && s.kind[k] != GrainKind::Wall)
             throw CheckpointError("checkpoint grain " + std::to_string(s.id[k]) + " has an unknown kind");
+        // the bounds every state reader holds a grain to (state_bounds.hpp); 1/m of a free grain
+        std::string problem = state_bounds::radiusProblem(s.radius[k]);
+        if (problem.empty()) problem = state_bounds::lengthProblem("x", s.x[k]);
+        if (problem.empty()) problem = state_bounds::lengthProblem("z", s.z[k]);
+        if (problem.empty() && s.kind[k] == GrainKind::Free)
+            problem = s.invMass[k] > 0 ? state_bounds::massProblem(1 / s.invMass[k]) : "a free grain of infinite mass";
+        if (problem.empty() && s.kind[k] == GrainKind::Wall && s.invMass[k] != 0) problem = "a wall grain with a mass";
+        if (!problem.empty()) throw CheckpointError("checkpoint grain " + std::to_string(s.id[k]) + ": " + problem);
     }
     return s;
 }
@@ -83,9 +92,16 @@ ParticleStore readStore(FieldReader& r) {
 
 
 
+void requireBoxBounds(const PeriodicBox& box) {
+    for (const std::string& problem : {state_bounds::periodProblem("box.lx", box.lx), state_bounds::periodProblem("box.lz", box.lz)})
+        if (!problem.empty()) throw CheckpointError("checkpoint " + problem);
+}
+
 PeriodicBox readBox(FieldReader& r) {
     PeriodicBox b;
     loadFields(r, "box.", b);
+    requireFinite("box.", b);
+    requireBoxBounds(b);
     return b;
 }
 
@@ -148,6 +164,7 @@ Simulation readSimulationFields(FieldReader& r, const ContactParams& contact, co
     }
     requireFinite("box.", box);
     if (!(box.lx > 0) || !(box.lz > 0)) throw CheckpointError("checkpoint box.lx/box.lz: periods must be positive");
+    requireBoxBounds(box);
     // the neighbour search needs periods of at least twice the largest pair reach
     double largest = 0;
     for (std::size_t k = 0; k < n; ++k) largest = std::max(largest, store.radius[k]);

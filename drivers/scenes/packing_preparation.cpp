@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/observables.hpp"
+#include "engine/stop_request.hpp"
 
 namespace dem2d {
 
@@ -60,6 +61,7 @@ ParticleStore insertRandomGrains(const PackingSceneSettings& scene, PeriodicBox&
     constexpr double c_stretch = 1.05;
     if (enlargements) *enlargements = 0;
     for (std::int64_t k = 0; k < scene.grains; ++k) {
+        throwIfStopRequested();
         GrainState g;
         g.radius = 0.5 * random.uniform(scene.diameterMin, scene.diameterMax);
         g.mass = scene.grainMass;
@@ -96,6 +98,7 @@ PreparationReport compressToPressure(Simulation& sim, double pressure, const Pre
     std::uint64_t held = 0;
     const std::uint64_t start = sim.steps();
     for (std::uint64_t k = 0; k < maxSteps; ++k) {
+        if ((k & 1023) == 0) throwIfStopRequested();  // no checkpoint exists yet: the run stops here
         // affine strain rate: expand when over-pressed, compress when under-pressed
         const double mismatch = sim.pressure() / pressure - 1;
         const double rate = settings.maxStrainRate * std::tanh(mismatch);

@@ -15,6 +15,7 @@
 #include "analysis/block_estimators.hpp"
 #include "analysis/profile_fits.hpp"
 #include "analysis/stationarity.hpp"
+#include "engine/stop_request.hpp"
 #include "io/saved_structs.hpp"
 #include "io/toml_output.hpp"
 
@@ -123,6 +124,7 @@ GeneratedShearCell buildShearCell(const RunProfile& profile, Random& random) {
     out.box = PeriodicBox{lx, topZ + 10, false};
     constexpr int c_attempts = 200000;
     for (std::size_t k = 0; k < out.freeGrains; ++k) {
+        throwIfStopRequested();
         GrainState g;
         g.radius = 0.5 * random.uniform(dMin, dMax);
         g.mass = scene.grainMass;

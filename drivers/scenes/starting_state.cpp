@@ -31,6 +31,24 @@ StartingState readStartingState(const std::string& path) {
     return state;
 }
 
+void requireIntegrable(const StartingState& state, const ContactSettings& contact, double dt) {
+    const ParticleStore& s = state.configuration.store;
+    double lightest = INFINITY;
+    std::uint32_t lightestId = 0;
+    for (std::size_t k = 0; k < s.size(); ++k)
+        if (s.kind[k] == GrainKind::Free && s.invMass[k] > 0 && 1 / s.invMass[k] < lightest)
+            lightest = 1 / s.invMass[k], lightestId = s.id[k];
+    if (!std::isfinite(lightest)) return;
+    const ContactParams params = deriveContactParams(contact, lightest);
+    const double bound = 0.5 * params.criticalTimeStep;
+    if (dt <= bound) return;
+    throw SceneStateError(fmt::format("{}: its lightest grain (id {}, mass {:.6g} m) needs a time step of at most {:.4g} "
+                                      "t0 with this contact law (half its critical step), but the profile's is {:.4g} "
+                                      "t0: raise numerics.n_c by {:.3g} at least, or use a state of grains of "
+                                      "scene.grain_mass",
+                                      state.source, lightestId, lightest, bound, dt, dt / bound));
+}
+
 std::size_t wallGrainCount(const ParticleStore& store) {
     std::size_t walls = 0;
     for (std::size_t k = 0; k < store.size(); ++k) walls += store.kind[k] == GrainKind::Wall ? 1 : 0;

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/contact_params.hpp"
 #include "engine/wall_pair.hpp"
 #include "io/configuration_file.hpp"
 
@@ -25,6 +26,11 @@ public:
 // Reads .config (dem2d configuration), .data / .lammps (LAMMPS data file) or .dem2d (a checkpoint:
 // its grains, box, contact springs and carried scene state). Throws with the path on bad input.
 StartingState readStartingState(const std::string& path);
+
+// Refuses (SceneStateError) a state the profile's time step cannot integrate: its lightest free
+// grain, with the profile's contact law, needs a step below half the velocity-Verlet critical one
+// (the loader's bound for the profile's own grain mass, held for every grain of the state).
+void requireIntegrable(const StartingState& state, const ContactSettings& contact, double dt);
 
 // Counts of a state's grains by kind.
 std::size_t wallGrainCount(const ParticleStore& store);
