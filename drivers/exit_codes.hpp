@@ -1,5 +1,5 @@
 // The program's exit codes, declared once: main() maps each failure to one, the sweep reads its
-// points' codes through them, the manual's table is printed from them (`dem2d --exit-codes`).
+// points' codes through them, `dem2d exit-codes` prints them.
 #pragma once
 
 #include <array>

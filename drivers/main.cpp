@@ -40,7 +40,7 @@ struct Commands {
     dem2d::AnalyzeOptions analyze;
     double muC = 0, mu2 = 0, i0 = 0, nu = 0;
     CLI::App *runCommand = nullptr, *resumeCommand = nullptr, *profileCommand = nullptr, *kernelsCommand = nullptr,
-             *sweepCommand = nullptr, *verifyCommand = nullptr, *analyzeCommand = nullptr;
+             *sweepCommand = nullptr, *verifyCommand = nullptr, *analyzeCommand = nullptr, *exitCodesCommand = nullptr;
     CLI::Option *muCOption = nullptr, *mu2Option = nullptr, *i0Option = nullptr, *nuOption = nullptr;
 };
 
@@ -80,6 +80,7 @@ void addProfileAndKernels(CLI::App& app, Commands& c) {
     c.profileCommand->add_option("--tier", c.profileTier, "Speed/accuracy tier laid over the profile, under --set")
         ->check(CLI::ExistingFile);
     c.kernelsCommand = app.add_subcommand("kernels", "List the contact-force kernel variants built in");
+    c.exitCodesCommand = app.add_subcommand("exit-codes", "List the exit codes and what each means");
 }
 
 void addSweep(CLI::App& app, Commands& c) {
@@ -198,6 +199,13 @@ int dispatch(Commands& c) {
         return dem2d::analyzeRuns(c.analyze);
     }
     if (*c.kernelsCommand) return listKernels();
+    if (*c.exitCodesCommand) {
+        for (const dem2d::ExitCodeDoc& d : dem2d::c_exitCodes)
+            fmt::print("{:3}  {:18} {}\n", dem2d::exitCode(d.code), d.name, d.meaning);
+        fmt::print("{:3}  {:18} {}\n", "128+N", "signal N", "stopped by SIGINT (130) or SIGTERM (143); a checkpoint was written "
+                                                        "if the run had begun stepping (a second signal stops at once)");
+        return 0;
+    }
     return 0;
 }
 

@@ -53,4 +53,16 @@ TEST_SUITE("unit") {
             CHECK_NOTHROW(fuzz::readConfiguration(test::readText(entry.path())));
         }
     }
+
+    TEST_CASE("every crafted checkpoint of issue 39 is refused -- none runs to a result") {
+        // tests/fuzz/tools/craft_resume_regressions.py: the seeds with one counter, grid or flag altered
+        std::size_t crafted = 0;
+        for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(DEM2D_SOURCE_DIR) / "tests/fuzz/regressions/resume")) {
+            if (!entry.path().filename().string().starts_with("crafted-")) continue;
+            CAPTURE(entry.path().string());
+            CHECK_THROWS_AS(fuzz::resumeCheckpointPayload(test::readText(entry.path())), std::runtime_error);
+            ++crafted;
+        }
+        CHECK(crafted >= 28);
+    }
 }
