@@ -163,7 +163,7 @@ DEM2D_AVX2_CLONE std::size_t countMovedTooFar(
         }
         dx -= box.lx * imagePeriods(dx, box.lx);
         dx -= offsetChange * (z0[k] + 0.5 * dz - 0.5 * box.lz) / box.lz;  // 0 without shear
-        over += dx * dx + dz * dz > limit2 ? 1 : 0;
+        over += !(dx * dx + dz * dz <= limit2) ? 1 : 0;  // a NaN counts: the rebuild then stops the run at once
     }
     return over;
 }

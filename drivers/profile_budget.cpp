@@ -134,7 +134,7 @@ std::vector<BudgetProblem> budgetProblems(const RunProfile& p, const ProfileBudg
                                     : type && type->walls                ? "shear_cell.lx"
                                                                          : "scene.grains"},
                      {b.gridBytes, "scene.lx"},
-                     {b.profileBytes, "measure.slab_width"},
+                     {b.profileBytes, b.blocks > b.slabs ? "measure.blocks" : "measure.slab_width"},
                      {b.sampleBytes, "measure.sample_interval"},
                      {b.seriesBytes, "output.thermo_interval"}};
         const auto largest = std::max_element(std::begin(parts), std::end(parts),

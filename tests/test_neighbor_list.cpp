@@ -32,6 +32,42 @@ PairSet bruteForce(const ParticleStore& s, const PeriodicBox& box, double skin) 
     return out;
 }
 
+// Independent oracle under Lees-Edwards shear: every image (m lx + k offset, k lz), k in {-1, 0, 1},
+// m in {-2 ... 2} (an offset near lx puts the nearest image two periods along x).
+PairSet shearedImagePairs(const ParticleStore& s, const PeriodicBox& box, double skin) {
+    PairSet out;
+    for (std::size_t a = 0; a < s.size(); ++a)
+        for (std::size_t b = a + 1; b < s.size(); ++b) {
+            double best = 1e300;
+            for (int k = -1; k <= 1; ++k)
+                for (int m = -2; m <= 2; ++m) {
+                    const double dx = s.x[a] - (s.x[b] + m * box.lx + k * box.shearOffset);
+                    const double dz = s.z[a] - (s.z[b] + k * box.lz);
+                    best = std::min(best, dx * dx + dz * dz);
+                }
+            const double reach = s.radius[a] + s.radius[b] + skin;
+            if (best < reach * reach) out.insert(std::minmax(s.id[a], s.id[b]));
+        }
+    return out;
+}
+
+// A random gas in a sheared box of width lx (height 9 d), its list built.
+struct ShearedCase {
+    PeriodicBox box;
+    ParticleStore store;
+    double skin = 0.4;
+    NeighborList list{0.4};
+};
+ShearedCase shearedCase(double lx, std::size_t grains, std::uint64_t seed, double offset) {
+    ShearedCase c;
+    c.box = PeriodicBox{lx, 9.0, true};
+    c.box.shearOffset = offset;
+    c.box.shearVelocity = 0.5;  // marks the box as sheared
+    c.store = test::randomGas(grains, PeriodicBox{lx, 9.0, true}, seed);
+    c.list.rebuild(c.store, c.box);
+    return c;
+}
+
 PairSet listed(const ParticleStore& s, const PairList& pairs) {
     PairSet out;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
@@ -107,61 +143,22 @@ TEST_SUITE("unit") {
     }
 
     TEST_CASE("under Lees-Edwards shear the list equals an explicit search over sheared images") {
-        // independent oracle: every image (m lx + k offset, k lz), k, m in {-1, 0, 1}
         for (double offset : {0.0, 0.37, 3.9, 7.99}) {
             CAPTURE(offset);
-            PeriodicBox box{8.0, 9.0, true};
-            box.shearOffset = offset;
-            box.shearVelocity = 0.5;  // marks the box as sheared
-            ParticleStore store = test::randomGas(60, PeriodicBox{8.0, 9.0, true}, 31);
-            const double skin = 0.4;
-            NeighborList list(skin);
-            list.rebuild(store, box);
-            PairSet expected;
-            for (std::size_t a = 0; a < store.size(); ++a)
-                for (std::size_t b = a + 1; b < store.size(); ++b) {
-                    double best = 1e300;
-                    for (int k = -1; k <= 1; ++k)
-                        for (int m = -1; m <= 1; ++m) {
-                            const double dx = store.x[a] - (store.x[b] + m * box.lx + k * box.shearOffset);
-                            const double dz = store.z[a] - (store.z[b] + k * box.lz);
-                            best = std::min(best, dx * dx + dz * dz);
-                        }
-                    const double reach = store.radius[a] + store.radius[b] + skin;
-                    if (best < reach * reach) expected.insert(std::minmax(store.id[a], store.id[b]));
-                }
-            CHECK(listed(store, list.pairs()) == expected);
+            const ShearedCase c = shearedCase(8.0, 60, 31, offset);
+            CHECK(listed(c.store, c.list.pairs()) == shearedImagePairs(c.store, c.box, c.skin));
         }
     }
 
     TEST_CASE("under Lees-Edwards shear a wide box's list equals the explicit search -- the shifted columns suffice") {
         // 40 d wide: 25 columns, so the row across the sheared boundary is searched by its shifted
-        // columns alone (a narrow box lists the whole row); offsets on and between column edges. The
-        // oracle's images reach two periods along x: an offset near lx puts the nearest one there
+        // columns alone (a narrow box lists the whole row); offsets on and between column edges
         for (double offset : {0.0, 1.6, 3.3, 17.05, 39.99}) {
             CAPTURE(offset);
-            PeriodicBox box{40.0, 9.0, true};
-            box.shearOffset = offset;
-            box.shearVelocity = 0.5;
-            ParticleStore store = test::randomGas(220, PeriodicBox{40.0, 9.0, true}, 77);
-            const double skin = 0.4;
-            NeighborList list(skin);
-            list.rebuild(store, box);
-            PairSet expected;
-            for (std::size_t a = 0; a < store.size(); ++a)
-                for (std::size_t b = a + 1; b < store.size(); ++b) {
-                    double best = 1e300;
-                    for (int k = -1; k <= 1; ++k)
-                        for (int m = -2; m <= 2; ++m) {
-                            const double dx = store.x[a] - (store.x[b] + m * box.lx + k * box.shearOffset);
-                            const double dz = store.z[a] - (store.z[b] + k * box.lz);
-                            best = std::min(best, dx * dx + dz * dz);
-                        }
-                    const double reach = store.radius[a] + store.radius[b] + skin;
-                    if (best < reach * reach) expected.insert(std::minmax(store.id[a], store.id[b]));
-                }
+            const ShearedCase c = shearedCase(40.0, 220, 77, offset);
+            const PairSet expected = shearedImagePairs(c.store, c.box, c.skin);
             CHECK(expected.size() > 100);
-            CHECK(listed(store, list.pairs()) == expected);
+            CHECK(listed(c.store, c.list.pairs()) == expected);
         }
     }
 

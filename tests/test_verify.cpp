@@ -31,6 +31,18 @@ void plantedCompute(const ContactParams& p, ParticleStore& s, PairList& pairs, c
 const ContactKernel c_planted{"hooke.coulomb.planted-test", ContactLaw::Hooke, Friction::Coulomb, Backend::Reference, SimdArch::None,
                               Precision::Double, plantedCompute};
 
+// A 400-step verification that wrote its fingerprint (every 100 steps) to scratchDir(name)/golden.toml.
+VerifyOptions writtenGolden(const std::string& name) {
+    VerifyOptions o;
+    o.profilePath = profileFile(name).string();
+    o.steps = 400;
+    o.goldenInterval = 100;
+    o.quiet = true;
+    o.writeGolden = (test::scratchDir(name) / "golden.toml").string();
+    runVerification(o);
+    return o;
+}
+
 }  // namespace
 
 TEST_SUITE("physics") {
@@ -87,13 +99,7 @@ TEST_SUITE("physics") {
     }
 
     TEST_CASE("dem2d verify reports the first step of a fingerprint from another build") {
-        VerifyOptions o;
-        o.profilePath = profileFile("verify-golden").string();
-        o.steps = 400;
-        o.goldenInterval = 100;
-        o.quiet = true;
-        o.writeGolden = (test::scratchDir("verify-golden") / "golden.toml").string();
-        runVerification(o);
+        const VerifyOptions o = writtenGolden("verify-golden");
         // "another build": the third fingerprint's x hash differs
         std::string text = test::readText(o.writeGolden);
         const std::regex hashes(R"(hash_x = \[('[0-9a-f]+'), ('[0-9a-f]+'), ('[0-9a-f]+'))");
@@ -116,13 +122,7 @@ TEST_SUITE("physics") {
 
     TEST_CASE("dem2d verify --against compares the observables where every hash agrees") {
         // issue 39: the same bits were taken as the same run without a look at the observables the file holds
-        VerifyOptions o;
-        o.profilePath = profileFile("verify-observables").string();
-        o.steps = 400;
-        o.goldenInterval = 100;
-        o.quiet = true;
-        o.writeGolden = (test::scratchDir("verify-observables") / "golden.toml").string();
-        runVerification(o);
+        const VerifyOptions o = writtenGolden("verify-observables");
         VerifyOptions against = o;
         against.writeGolden.clear();
         against.against = o.writeGolden;
