@@ -12,5 +12,6 @@ add_library(dem2d_analysis STATIC
   rheology_fits.cpp
   nonlocal_linear.cpp
   nonlocal_solver.cpp
+  model_estimators.cpp
   profile_table.cpp)
 target_link_libraries(dem2d_analysis PUBLIC dem2d_core Eigen3::Eigen)

@@ -27,30 +27,38 @@ std::vector<double> windowMeanPerBlock(const SlabProfiles::BlockValues& v, std::
     return out;
 }
 
+BandWindows bandWindows(double hM, double lineWidth) {
+    constexpr double c_besideWidth = 2.0;  // (d)
+    return {hM - 0.5 * lineWidth, hM + 0.5 * lineWidth, hM + 0.5 * lineWidth + c_besideWidth};
+}
+
+double windowSlope(std::span<const double> z, std::span<const double> u, double absLow, double absHigh) {
+    const bool straddles = absLow <= 0;
+    double szz = 0, szu = 0;
+    for (const int side : {1, -1}) {
+        if (straddles && side < 0) break;  // one window through z = 0: one line
+        double n = 0, sz = 0, su = 0;
+        auto onSide = [&](double zk) { return straddles || (side > 0 ? zk > 0 : zk < 0); };
+        for (std::size_t k = 0; k < z.size(); ++k)
+            if (inWindow(z[k], absLow, absHigh) && onSide(z[k]) && std::isfinite(u[k])) n += 1, sz += z[k], su += u[k];
+        if (n < 2) continue;
+        const double zMean = sz / n, uMean = su / n;
+        for (std::size_t k = 0; k < z.size(); ++k) {
+            if (!(inWindow(z[k], absLow, absHigh) && onSide(z[k]) && std::isfinite(u[k]))) continue;
+            szz += (z[k] - zMean) * (z[k] - zMean);
+            szu += (z[k] - zMean) * (u[k] - uMean);
+        }
+    }
+    return szz > 0 ? szu / szz : std::nan("");
+}
+
 std::vector<double> slopePerBlock(const SlabProfiles::BlockValues& v, std::size_t column, std::span<const double> z,
                                   double absLow, double absHigh) {
     std::vector<double> out(v.blocks, std::nan(""));
-    const bool straddles = absLow <= 0;
+    std::vector<double> u(v.slabs);
     for (std::size_t b = 0; b < v.blocks; ++b) {
-        double szz = 0, szu = 0;
-        for (const int side : {1, -1}) {
-            if (straddles && side < 0) break;  // one window through z = 0: one line
-            double n = 0, sz = 0, su = 0;
-            auto onSide = [&](double zk) { return straddles || (side > 0 ? zk > 0 : zk < 0); };
-            for (std::size_t k = 0; k < v.slabs; ++k) {
-                const double u = v.value(b, k, column);
-                if (inWindow(z[k], absLow, absHigh) && onSide(z[k]) && std::isfinite(u)) n += 1, sz += z[k], su += u;
-            }
-            if (n < 2) continue;
-            const double zMean = sz / n, uMean = su / n;
-            for (std::size_t k = 0; k < v.slabs; ++k) {
-                const double u = v.value(b, k, column);
-                if (!(inWindow(z[k], absLow, absHigh) && onSide(z[k]) && std::isfinite(u))) continue;
-                szz += (z[k] - zMean) * (z[k] - zMean);
-                szu += (z[k] - zMean) * (u - uMean);
-            }
-        }
-        if (szz > 0) out[b] = szu / szz;
+        for (std::size_t k = 0; k < v.slabs; ++k) u[k] = v.value(b, k, column);
+        out[b] = windowSlope(z.first(v.slabs), u, absLow, absHigh);
     }
     return out;
 }

@@ -15,9 +15,20 @@ namespace dem2d {
 std::vector<double> windowMeanPerBlock(const SlabProfiles::BlockValues& v, std::size_t column,
                                        std::span<const double> z, double absLow, double absHigh);
 
-// Per block: the least-squares slope of column c against z over the slabs whose |z| lies in
-// [absLow, absHigh), the two sides z > 0 and z < 0 each with an intercept of its own and one
-// common slope (for a window that straddles z = 0, one line).
+// The band's windows (docs/results/paper/PROTOCOL.md section 3): the core |z| < H_m - w/2, and
+// beside each line H_m + w/2 <= |z| < H_m + w/2 + 2 d.
+struct BandWindows {
+    double core = 0, besideLow = 0, besideHigh = 0;
+};
+BandWindows bandWindows(double hM, double lineWidth);
+
+// The least-squares slope of u against z over the points whose |z| lies in [absLow, absHigh), the
+// two sides z > 0 and z < 0 each with an intercept of its own and one common slope (for a window
+// that straddles z = 0, one line); NaN where fewer than two points. The one estimator of the band's
+// windows, for the data's blocks and for a model's profile alike.
+double windowSlope(std::span<const double> z, std::span<const double> u, double absLow, double absHigh);
+
+// Per block: windowSlope of column c over the slabs (z: the slab centres).
 std::vector<double> slopePerBlock(const SlabProfiles::BlockValues& v, std::size_t column, std::span<const double> z,
                                   double absLow, double absHigh);
 

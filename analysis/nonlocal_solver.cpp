@@ -19,18 +19,22 @@ constexpr double c_iFloor = 1e-300;  // I below this is zero for every purpose h
 double muOf(const MuOfIFit& mu, double i) { return mu.muC + (mu.mu2 - mu.muC) * i / (i + mu.i0); }
 double muSlope(const MuOfIFit& mu, double i) { return (mu.mu2 - mu.muC) * mu.i0 / ((i + mu.i0) * (i + mu.i0)); }
 
+// The smallest |Y| a fluidity variable divides by: where the stress vanishes I = f |Y| does too.
+constexpr double c_yieldFloor = 1e-12;
+
 struct Discretisation {
     const NonlocalProblem& problem;
     std::vector<double> z, absYield;
     double h;
+    std::vector<double> scale;  // I = e^s scale: 1, or |Y| in the fluidity variable
 
-    // kappa demanded by the local law at I = e^s, and its derivative in s
+    // kappa demanded by the local law at I = e^s scale, and its derivative in s
     double kappaLocal(double s, std::size_t k) const {
-        const double i = std::exp(s);
+        const double i = std::exp(s) * scale[k];
         return (1 - absYield[k] * problem.mu.muC / muOf(problem.mu, i)) / problem.nu;
     }
     double kappaLocalSlope(double s, std::size_t k) const {
-        const double i = std::exp(s);
+        const double i = std::exp(s) * scale[k];
         const double m = muOf(problem.mu, i);
         return absYield[k] * problem.mu.muC * muSlope(problem.mu, i) * i / (m * m * problem.nu);
     }
@@ -42,7 +46,7 @@ struct Discretisation {
             const auto q = static_cast<std::size_t>(k);
             const NonlocalBoundary* b = k == 0 ? &problem.bottom : (k == n - 1 ? &problem.top : nullptr);
             if (b && b->fixedValue) {
-                f[k] = s[k] - std::log(b->value);
+                f[k] = s[k] - std::log(b->value / scale[q]);
                 continue;
             }
             // zero slope at a free boundary: the ghost point mirrors the inner neighbour
@@ -149,6 +153,7 @@ bool sampleProblem(const NonlocalProblem& problem, Discretisation& disc, std::ve
         }
         disc.absYield[k] = std::abs(y);
         sign[k] = y < 0 ? -1.0 : 1.0;
+        disc.scale[k] = problem.variable == NonlocalVariable::Fluidity ? std::max(std::abs(y), c_yieldFloor) : 1.0;
     }
     return true;
 }
@@ -162,10 +167,10 @@ std::optional<Eigen::VectorXd> startingGuess(const NonlocalProblem& problem, con
     std::vector<double> seed(n, none);
     for (std::size_t k = 0; k < n; ++k) {
         const double iLocal = localInertialNumber(problem.mu, disc.absYield[k]);
-        if (iLocal > 0) seed[k] = std::log(iLocal);
+        if (iLocal > 0) seed[k] = std::log(iLocal / disc.scale[k]);
     }
-    if (problem.bottom.fixedValue) seed[0] = std::log(problem.bottom.value);
-    if (problem.top.fixedValue) seed[n - 1] = std::log(problem.top.value);
+    if (problem.bottom.fixedValue) seed[0] = std::log(problem.bottom.value / disc.scale[0]);
+    if (problem.top.fixedValue) seed[n - 1] = std::log(problem.top.value / disc.scale[n - 1]);
     if (std::all_of(seed.begin(), seed.end(), [&](double v) { return v == none; })) return std::nullopt;
     auto inverseEll = [&](std::size_t k) { return std::sqrt(std::max(1 - disc.absYield[k], 1e-6) / problem.nu); };
     for (std::size_t k = 1; k < n; ++k) seed[k] = std::max(seed[k], seed[k - 1] - disc.h * inverseEll(k));
@@ -234,7 +239,7 @@ void profilesOf(const NonlocalProblem& problem, const Discretisation& disc, cons
     out.shearRate.resize(n);
     out.velocity.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
-        const double i = std::exp(s[static_cast<Eigen::Index>(k)]);
+        const double i = std::exp(s[static_cast<Eigen::Index>(k)]) * disc.scale[k];
         out.inertialNumber[k] = i < c_iFloor ? 0.0 : i;
         out.shearRate[k] = sign[k] * out.inertialNumber[k] * std::sqrt(pressure[k] / problem.density);
     }
@@ -254,7 +259,7 @@ NonlocalSolution solveNonlocal(const NonlocalProblem& problem, const NonlocalSol
     checkProblem(problem, options);
     const std::size_t n = options.points;
     Discretisation disc{problem, std::vector<double>(n), std::vector<double>(n),
-                        (problem.zTop - problem.zBottom) / static_cast<double>(n - 1)};
+                        (problem.zTop - problem.zBottom) / static_cast<double>(n - 1), std::vector<double>(n, 1.0)};
     NonlocalSolution out;
     std::vector<double> pressure(n), sign(n);
     if (!sampleProblem(problem, disc, pressure, sign, out)) return out;

@@ -26,6 +26,12 @@ struct NonlocalBoundary {
     double value = 0;
 };
 
+// The variable the model is solved in, which fixes how its solution joins across a jump of Y:
+//   InertialNumber: I and I' continuous (the gradient expansion; "R = 1" at a sharp interface);
+//   Fluidity: f = I / |Y| and f' continuous (the fluidity theory's join), the same equation
+//             f'' = (f / nu) (1 - |Y| mu_c / mu(f |Y|)) holding where |Y| is uniform.
+enum class NonlocalVariable { InertialNumber, Fluidity };
+
 struct NonlocalProblem {
     double zBottom = 0, zTop = 0;               // domain (d)
     std::function<double(double)> yieldAt;      // Y(z), signed
@@ -35,6 +41,7 @@ struct NonlocalProblem {
     double density = 0;                          // rho (m / d^2), for gammadot = I sqrt(P / rho)
     NonlocalBoundary bottom, top;
     double zVelocityReference = 0, velocityReference = 0;  // u_x(z_ref) = u_ref (d, d/t0)
+    NonlocalVariable variable = NonlocalVariable::InertialNumber;  // a fixed boundary is given as I either way
 };
 
 struct NonlocalSolverOptions {

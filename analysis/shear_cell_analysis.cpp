@@ -8,7 +8,9 @@
 #include <limits>
 #include <span>
 #include <stdexcept>
+#include <tuple>
 
+#include "model_estimators.hpp"
 #include "nonlocal_solver.hpp"
 #include "profile_fits.hpp"
 
@@ -104,6 +106,31 @@ void linearPredictions(const CellSetup& s, const Calibration& cal, CellAnalysis&
                                         a.yieldBand, a.yieldBulk};
 }
 
+// R_edge and r of the linear model through the data's slabs and windows (PROTOCOL-2 B.2), at
+// ell_m = ell(Y_m) and at the fixed ell_m of c_linearNullEllM, for both joins.
+void linearNulls(const CellProfiles& p, const CellSetup& s, CellAnalysis& a) {
+    if (!a.geometry) return;
+    const double width = p.z.size() > 1 ? p.z[1] - p.z[0] : 0.5;
+    const BandWindows windows = bandWindows(s.hM, s.lineWidth);
+    auto through = [&](const MicroRheometerGeometry& g, JoinCondition join) {
+        const LinearProfile lin = linearVelocityProfile(g, join);
+        const BandEstimates e = bandEstimates(p.z, slabMeans(lin.z, lin.ux, p.z, width), windows);
+        // gammadot at the bulk boundary over the core's slope: |gammadot(H_m + H_b)| / |slope|
+        const double edge = std::abs(linearShearRate(g, join, 1.0, g.hM + g.hB));
+        return std::pair{e.rEdge, edge / std::abs(e.gammadotM)};
+    };
+    CellAnalysis::LinearNulls& n = a.linearNulls;
+    std::tie(n.rEdgeGe, n.ratioCoreGe) = through(*a.geometry, JoinCondition::GradientExpansion);
+    std::tie(n.rEdgeFluidity, n.ratioCoreFluidity) = through(*a.geometry, JoinCondition::Fluidity);
+    for (const double ellM : c_linearNullEllM) {
+        MicroRheometerGeometry g = *a.geometry;
+        g.ellBand = ellM;
+        n.ellM.push_back(ellM);
+        n.rEdgeGeAtEllM.push_back(through(g, JoinCondition::GradientExpansion).first);
+        n.rEdgeFluidityAtEllM.push_back(through(g, JoinCondition::Fluidity).first);
+    }
+}
+
 // The contiguous free-grain region around the middle (phi > 0.5, Y and P measured): [lo, hi].
 std::pair<std::size_t, std::size_t> freeRegion(const CellProfiles& p, const std::vector<double>& y) {
     std::size_t mid = 0;
@@ -146,9 +173,26 @@ NonlocalProblem modelProblem(const CellProfiles& p, const CellSetup& s, const st
     return problem;
 }
 
+// The model's u_x as the data see it (slab means at the data's centres), through the band's
+// estimators, and the sinh fit of a uniform bulk weighted by the data's errors.
+void modelThroughEstimators(const CellProfiles& p, const CellSetup& s, const NonlocalSolution& sol, const CellAnalysis& a,
+                            CellAnalysis::Solver& out) {
+    const double width = p.z.size() > 1 ? p.z[1] - p.z[0] : 0.5;
+    const std::vector<double> means = slabMeans(sol.z, sol.velocity, p.z, width);
+    if (s.hasBand) {
+        const BandEstimates e = bandEstimates(p.z, means, bandWindows(s.hM, s.lineWidth));
+        out.gammadotMCore = e.gammadotM, out.gammadotBeside = e.gammadotBeside, out.rEdge = e.rEdge;
+        if (out.gammadotB) out.ratioCore = *out.gammadotB / std::abs(e.gammadotM);
+    }
+    if (s.uniformBulk) {
+        const SinhProfileFit fit = fitSinhProfile(p.z, means, p.uxError, -a.ellFitWindow, a.ellFitWindow);
+        if (fit.converged) out.ell = fit.ell;  // sinh fit of the model u_x, the data's window and weights
+    }
+}
+
 void solveModel(const CellProfiles& p, const CellSetup& s, const std::vector<double>& y, const Calibration& cal,
-                WallBoundary wall, CellAnalysis& a) {
-    CellAnalysis::Solver& out = a.solver;
+                WallBoundary wall, NonlocalVariable variable, CellAnalysis& a) {
+    CellAnalysis::Solver& out = variable == NonlocalVariable::Fluidity ? a.solverFluidity : a.solver;
     if (!cal.mu || !cal.nu) {
         out.status = "not run: needs mu(I) and nu (Lees-Edwards and bulk shear-cell runs, --calibration or "
                      "--mu-c/--mu-2/--i0/--nu)";
@@ -156,7 +200,8 @@ void solveModel(const CellProfiles& p, const CellSetup& s, const std::vector<dou
     }
     const auto [lo, hi] = freeRegion(p, y);
     if (hi - lo < 4) throw std::runtime_error("fewer than 5 usable slabs for the non-local model");
-    const NonlocalProblem problem = modelProblem(p, s, y, lo, hi, cal, wall, out.boundaries);
+    NonlocalProblem problem = modelProblem(p, s, y, lo, hi, cal, wall, out.boundaries);
+    problem.variable = variable;
     NonlocalSolverOptions options;
     options.points = 4 * (hi - lo) + 1;  // 4 grid points per slab
     const NonlocalSolution sol = solveNonlocal(problem, options);
@@ -182,10 +227,7 @@ void solveModel(const CellProfiles& p, const CellSetup& s, const std::vector<dou
         out.gridCheckNote = "the finer grid did not converge: " + refined.message;
     }
     if (s.hasBand) out.gammadotM = valueAt(sol.z, sol.shearRate, 0.0);
-    else {
-        const SinhProfileFit fit = fitSinhProfile(sol.z, sol.velocity, {}, -a.ellFitWindow, a.ellFitWindow);
-        if (fit.converged) out.ell = fit.ell;  // sinh fit of the model u_x, same window
-    }
+    modelThroughEstimators(p, s, sol, a, out);
     for (std::size_t k = 0; k < sol.z.size(); ++k) {
         double ge = c_nan, fl = c_nan;
         if (a.geometry && a.gammadotM && std::abs(sol.z[k]) <= a.geometry->hM + a.geometry->hB) {
@@ -231,7 +273,9 @@ CellAnalysis analyseCell(const CellProfiles& p, const CellSetup& s, const Calibr
     if (s.uniformBulk) fitBulkEll(p, s, a);
     if (s.hasBand) analyseBand(p, s, cal, a);
     linearPredictions(s, cal, a);
-    solveModel(p, s, y, cal, wall, a);
+    linearNulls(p, s, a);
+    solveModel(p, s, y, cal, wall, NonlocalVariable::InertialNumber, a);
+    if (s.hasBand) solveModel(p, s, y, cal, wall, NonlocalVariable::Fluidity, a);
     return a;
 }
 

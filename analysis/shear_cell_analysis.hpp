@@ -64,13 +64,25 @@ struct CellAnalysis {
         double maxResidual = 0, domainBottom = 0, domainTop = 0;
         std::size_t gridPoints = 0;
         std::optional<double> gammadotB, gammadotM, ell;
+        // through the data's estimators (PROTOCOL-2 B.1): the model's u_x averaged over the data's slabs,
+        // the core's slope, the slope beside the lines, R_edge and r = gammadot_b / |core slope|
+        std::optional<double> gammadotMCore, gammadotBeside, rEdge, ratioCore;
         std::optional<double> gridCheckGammadotB, gridCheckMaxI;
         std::string gridCheckNote;
         // the model profiles (and, in a band, the linear ones scaled to the measured gammadot_m)
         std::vector<double> z, yieldInput, pressureInput, inertialNumber, gammadot, ux, linearGe, linearFluidity;
-    } solver;
+    } solver, solverFluidity;  // solved in I (the gradient expansion's join) and in f = I / |Y| (the fluidity's)
+    // the linear model through the same windows: R_edge of the window-consistent nulls, per join, at
+    // ell_m = ell(Y_m) and at the fixed ell_m of linearNullEllM (PROTOCOL-2 B.2)
+    struct LinearNulls {
+        std::optional<double> rEdgeGe, rEdgeFluidity, ratioCoreGe, ratioCoreFluidity;
+        std::vector<double> ellM, rEdgeGeAtEllM, rEdgeFluidityAtEllM;
+    } linearNulls;
     double shearRateRatio() const { return gammadotM ? gammadotB / std::abs(gammadotM->value) : std::nan(""); }
 };
+
+// The fixed band lengths ell_m the linear nulls are also evaluated at (d).
+inline constexpr double c_linearNullEllM[] = {1.0, 2.0, 3.0};
 
 CellAnalysis analyseCell(const CellProfiles& profiles, const CellSetup& setup, const Calibration& cal,
                          WallBoundary wallBoundary);

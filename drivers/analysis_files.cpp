@@ -132,9 +132,52 @@ std::string ellModelCsv(const CalibrationCurves& c) {
     return table.text();
 }
 
+namespace {
+
+// One solution of the non-local model: how it was solved, and its numbers through the data's estimators.
+toml::table solverTable(const CellAnalysis::Solver& s, const std::string& wallBoundary, const char* variable) {
+    toml::table solver;
+    if (!s.run) {
+        solver.insert("status", s.status);
+        return solver;
+    }
+    solver.insert("input", "Y(z), P(z) as measured; no adjustable parameter");
+    solver.insert("variable", std::string(variable));
+    solver.insert("wall_boundary", wallBoundary);
+    solver.insert("boundaries", s.boundaries);
+    solver.insert("converged", s.converged);
+    solver.insert("iterations", static_cast<std::int64_t>(s.iterations));
+    solver.insert("max_residual", significant(s.maxResidual, 3));
+    solver.insert("message", s.message);
+    value(solver, "domain_bottom_d", s.domainBottom);
+    value(solver, "domain_top_d", s.domainTop);
+    solver.insert("grid_points", static_cast<std::int64_t>(s.gridPoints));
+    if (s.gammadotB) value(solver, "gammadot_b_per_t0", *s.gammadotB);  // at the measured bulk boundaries
+    if (s.gridCheckGammadotB) {
+        // relative changes on a grid twice as fine
+        solver.insert("grid_check_gammadot_b_change", significant(*s.gridCheckGammadotB, 3));
+        solver.insert("grid_check_max_I_change", significant(*s.gridCheckMaxI, 3));
+    } else if (!s.gridCheckNote.empty()) {
+        solver.insert("grid_check", s.gridCheckNote);
+    }
+    if (s.gammadotM) {
+        value(solver, "gammadot_m_per_t0", *s.gammadotM);
+        value(solver, "shear_rate_ratio", *s.gammadotB / std::abs(*s.gammadotM));
+    }
+    // the data's estimators on the model's slab means (PROTOCOL-2 B.1)
+    if (s.gammadotMCore) value(solver, "gammadot_m_core_per_t0", *s.gammadotMCore);
+    if (s.gammadotBeside) value(solver, "gammadot_beside_band_per_t0", *s.gammadotBeside);
+    if (s.rEdge) value(solver, "R_edge_outer_over_inner", *s.rEdge);
+    if (s.ratioCore) value(solver, "shear_rate_ratio_core", *s.ratioCore);
+    if (s.ell) value(solver, "ell_d", *s.ell);  // sinh fit of the model u_x, the data's window and weights
+    return solver;
+}
+
+}  // namespace
+
 std::string cellAnalysisToml(const CellAnalysis& a, const Calibration& cal, const std::string& runDirectory, bool hasBand,
                              const std::string& wallBoundary) {
-    toml::table t, measured, linear, solver;
+    toml::table t, measured, linear;
     t.insert("kind", hasBand ? "micro_rheometer" : "shear_cell");
     value(t, "mu_c", a.muC);
     t.insert("mu_source", cal.muSource);
@@ -177,37 +220,25 @@ std::string cellAnalysisToml(const CellAnalysis& a, const Calibration& cal, cons
         value(linear, "R_gradient_expansion", discontinuityRatio(g, JoinCondition::GradientExpansion));
         value(linear, "R_fluidity", discontinuityRatio(g, JoinCondition::Fluidity));  // Y_b / |Y_m|
     }
-    const CellAnalysis::Solver& s = a.solver;
-    if (!s.run) {
-        solver.insert("status", s.status);
-    } else {
-        solver.insert("input", "Y(z), P(z) as measured; no adjustable parameter");
-        solver.insert("wall_boundary", wallBoundary);
-        solver.insert("boundaries", s.boundaries);
-        solver.insert("converged", s.converged);
-        solver.insert("iterations", static_cast<std::int64_t>(s.iterations));
-        solver.insert("max_residual", significant(s.maxResidual, 3));
-        solver.insert("message", s.message);
-        value(solver, "domain_bottom_d", s.domainBottom);
-        value(solver, "domain_top_d", s.domainTop);
-        solver.insert("grid_points", static_cast<std::int64_t>(s.gridPoints));
-        if (s.gammadotB) value(solver, "gammadot_b_per_t0", *s.gammadotB);  // at the measured bulk boundaries
-        if (s.gridCheckGammadotB) {
-            // relative changes on a grid twice as fine
-            solver.insert("grid_check_gammadot_b_change", significant(*s.gridCheckGammadotB, 3));
-            solver.insert("grid_check_max_I_change", significant(*s.gridCheckMaxI, 3));
-        } else if (!s.gridCheckNote.empty()) {
-            solver.insert("grid_check", s.gridCheckNote);
-        }
-        if (s.gammadotM) {
-            value(solver, "gammadot_m_per_t0", *s.gammadotM);
-            value(solver, "shear_rate_ratio", *s.gammadotB / std::abs(*s.gammadotM));
-        }
-        if (s.ell) value(solver, "ell_d", *s.ell);  // sinh fit of the model u_x, same window
+    if (a.linearNulls.rEdgeGe) {
+        // through the data's slabs and windows (PROTOCOL-2 B.2): the window-consistent nulls
+        const CellAnalysis::LinearNulls& n = a.linearNulls;
+        value(linear, "R_edge_windows_gradient_expansion", *n.rEdgeGe);
+        value(linear, "R_edge_windows_fluidity", *n.rEdgeFluidity);
+        value(linear, "shear_rate_ratio_core_gradient_expansion", *n.ratioCoreGe);
+        value(linear, "shear_rate_ratio_core_fluidity", *n.ratioCoreFluidity);
+        toml::array ellM, ge, fl;
+        for (std::size_t k = 0; k < n.ellM.size(); ++k)
+            ellM.push_back(n.ellM[k]), ge.push_back(significant(n.rEdgeGeAtEllM[k], 6)),
+                fl.push_back(significant(n.rEdgeFluidityAtEllM[k], 6));
+        linear.insert("R_edge_windows_at_ell_m_d", std::move(ellM));
+        linear.insert("R_edge_windows_gradient_expansion_at_ell_m", std::move(ge));
+        linear.insert("R_edge_windows_fluidity_at_ell_m", std::move(fl));
     }
     t.insert("measured", std::move(measured));
     if (!linear.empty()) t.insert("linear_prediction", std::move(linear));
-    t.insert("nonlocal_solver", std::move(solver));
+    t.insert("nonlocal_solver", solverTable(a.solver, wallBoundary, "I"));
+    if (a.solverFluidity.run) t.insert("nonlocal_solver_fluidity", solverTable(a.solverFluidity, wallBoundary, "f = I / |Y|"));
     return formatToml(t, "dem2d analysis of " + runDirectory + ": reduced units (d, P_w, t0)");
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/model_estimators.hpp"
 #include "analysis/nonlocal_linear.hpp"
 #include "analysis/nonlocal_solver.hpp"
 #include "analysis/profile_fits.hpp"
@@ -285,6 +286,136 @@ TEST_SUITE("analysis") {
             previousError = error;
         }
         CHECK(previousError < 2e-3);  // the step in Y sits between grid points: first order at the jump
+    }
+
+    TEST_CASE("the nonlinear model's linear limit reproduces the exact finite-H_b ratio to 1e-6 -- in I and in the fluidity") {
+        // issue 40 (PROTOCOL-2 B): at vanishing rates (I <= 1e-12: mu(I) - mu_c ~ 1e-12) the nonlinear
+        // equation is the linear one. Y jumps at |z| = H_m, which lies on a grid node carrying the mean of
+        // the two sides' |Y| (the scheme is then second order across the jump); two grids extrapolated
+        // (Richardson, order 2) must match the exact ratio (nonlocal_linear.hpp) to 1e-6, for both joins.
+        for (const double ym : {-0.5, 0.5}) {
+            MicroRheometerGeometry g;
+            g.hM = 2.5, g.hB = 8, g.yieldBand = ym, g.yieldBulk = 0.9;
+            g.ellBand = std::sqrt(4.8 / (1 - std::abs(ym))), g.ellBulk = std::sqrt(4.8 / 0.1);
+            for (const NonlocalVariable variable : {NonlocalVariable::InertialNumber, NonlocalVariable::Fluidity}) {
+                CAPTURE(ym);
+                CAPTURE(static_cast<int>(variable));
+                NonlocalProblem p;
+                p.zBottom = -(g.hM + g.hB), p.zTop = g.hM + g.hB;
+                p.yieldAt = [&](double z) {
+                    const double a = std::abs(z);
+                    if (std::abs(a - g.hM) < 1e-12) return std::copysign(0.5 * (std::abs(g.yieldBand) + g.yieldBulk), g.yieldBulk);
+                    return a < g.hM ? g.yieldBand : g.yieldBulk;
+                };
+                p.pressureAt = [](double) { return 1.0; };
+                p.mu = paperLikeMu();
+                p.nu = 4.8;
+                p.density = 1;
+                p.bottom = {true, 1e-12};
+                p.top = {true, 1e-12};
+                p.variable = variable;
+                const JoinCondition join =
+                    variable == NonlocalVariable::Fluidity ? JoinCondition::Fluidity : JoinCondition::GradientExpansion;
+                const double exact = shearRateRatioExact(g, join);
+                std::vector<double> ratios;
+                for (std::size_t intervals : {2100, 4200}) {  // H_m and H_b on grid nodes
+                    NonlocalSolverOptions o;
+                    o.points = intervals + 1;
+                    const NonlocalSolution sol = solveNonlocal(p, o);
+                    CAPTURE(sol.message);
+                    REQUIRE(sol.converged);
+                    ratios.push_back(sol.inertialNumber.back() / sol.inertialNumber[intervals / 2]);
+                }
+                const double extrapolated = (4 * ratios[1] - ratios[0]) / 3;
+                const std::string name = variable == NonlocalVariable::Fluidity ? "fluidity" : "I";
+                MESSAGE("Y_m = " << ym << ", in " << name << ": r = "
+                                 << ratios[0] << ", " << ratios[1] << ", extrapolated " << extrapolated << ", exact " << exact);
+                CHECK(std::abs(ratios[1] / exact - 1) < 1e-6);       // 4.6e-7 on the finer grid alone
+                CHECK(std::abs(extrapolated / exact - 1) < 1e-6);  // 2e-10
+            }
+        }
+    }
+
+    TEST_CASE("the band's window estimators on a known profile give the analytic window slopes") {
+        // u = A sinh(z / ell) sampled at slab centres: the window slope is the least-squares slope over the
+        // window's points, computed here from its definition in long double (one line through a window
+        // that straddles 0; beside the band an intercept per side and a common slope)
+        std::vector<double> z, u;
+        for (int k = -40; k < 40; ++k) z.push_back(0.25 + 0.5 * k), u.push_back(0.3 * std::sinh(z.back() / 3.7));
+        auto slope = [&](double lo, double hi) {
+            long double num = 0, den = 0;
+            for (const int side : {1, -1}) {
+                long double n = 0, sz = 0, su = 0;
+                for (std::size_t k = 0; k < z.size(); ++k)
+                    if (std::abs(z[k]) >= lo && std::abs(z[k]) < hi && (lo <= 0 || (side > 0) == (z[k] > 0))) n += 1, sz += z[k], su += u[k];
+                if (lo <= 0 && side < 0) break;
+                for (std::size_t k = 0; k < z.size(); ++k)
+                    if (std::abs(z[k]) >= lo && std::abs(z[k]) < hi && (lo <= 0 || (side > 0) == (z[k] > 0)))
+                        num += (z[k] - sz / n) * (u[k] - su / n), den += (z[k] - sz / n) * (z[k] - sz / n);
+            }
+            return static_cast<double>(num / den);
+        };
+        const BandWindows w = bandWindows(2.5, 1.0);
+        CHECK(w.core == 2.0);
+        CHECK(w.besideLow == 3.0);
+        CHECK(w.besideHigh == 5.0);
+        const BandEstimates e = bandEstimates(z, u, w);
+        CHECK(e.gammadotM == doctest::Approx(slope(0, 2)).epsilon(1e-12));
+        CHECK(e.gammadotBeside == doctest::Approx(slope(3, 5)).epsilon(1e-12));
+        CHECK(e.rEdge == doctest::Approx(slope(3, 5) / slope(0, 2)).epsilon(1e-12));
+        // the slab means of a profile: exact for a piecewise-linear one, second order for a smooth one
+        std::vector<double> zf, lin, sh;
+        for (int k = 0; k <= 4000; ++k) zf.push_back(-20 + 0.01 * k), lin.push_back(2 * zf.back() + 1), sh.push_back(std::sinh(zf.back() / 3.7));
+        const std::vector<double> centres{-3.25, 0.25, 7.75};
+        const std::vector<double> linMeans = slabMeans(zf, lin, centres, 0.5), shMeans = slabMeans(zf, sh, centres, 0.5);
+        for (std::size_t k = 0; k < centres.size(); ++k) {
+            CHECK(linMeans[k] == doctest::Approx(2 * centres[k] + 1).epsilon(1e-12));
+            const double a = centres[k] - 0.25, b = centres[k] + 0.25;
+            const double exact = 3.7 * (std::cosh(b / 3.7) - std::cosh(a / 3.7)) / 0.5;  // the slab's mean of sinh
+            CHECK(std::abs(shMeans[k] - exact) < 1e-6 * std::max(1.0, std::abs(exact)));  // h^2 / 12 |u''| ~ 1e-6
+        }
+        CHECK(std::isnan(slabMeans(zf, lin, std::vector<double>{19.9}, 0.5)[0]));  // beyond the grid
+    }
+
+    TEST_CASE("the linear nulls through the windows equal the closed-form profile's window slopes -- for both joins") {
+        // the linear profile integrated numerically (linearVelocityProfile) against its antiderivative in closed
+        // form: band u = G ell_m sinh(z / ell_m); bulk u(H_m) + the integral of a e^s + b e^-s (joined values)
+        MicroRheometerGeometry g;
+        g.hM = 2.5, g.hB = 19, g.yieldBand = -0.5, g.yieldBulk = 0.9;
+        g.ellBand = std::sqrt(4.83 / 0.5), g.ellBulk = std::sqrt(4.83 / 0.1);
+        for (const JoinCondition join : {JoinCondition::GradientExpansion, JoinCondition::Fluidity}) {
+            const LinearProfile lin = linearVelocityProfile(g, join);
+            std::vector<double> centres;
+            for (int k = -40; k < 40; ++k) centres.push_back(0.25 + 0.5 * k);
+            const BandEstimates numeric = bandEstimates(centres, slabMeans(lin.z, lin.ux, centres, 0.5), bandWindows(g.hM, 1.0));
+            // closed form: u(z) from the rate's antiderivative, slab means from u's antiderivative by Simpson on
+            // 200 points per slab (a smooth function: exact to 1e-12)
+            auto rate = [&](double z) { return linearShearRate(g, join, 1.0, z); };
+            auto simpson = [&](double a, double b) {  // the rate's integral over a smooth piece [a, b]
+                const int n = 2000;
+                const double in = 1e-12 * (b > a ? 1 : -1);  // the piece's own side of the edge
+                double sum = rate(a + in) + rate(b - in);
+                for (int k = 1; k < n; ++k) sum += (k % 2 ? 4 : 2) * rate(a + (b - a) * k / n);
+                return sum * (b - a) / (3 * n);
+            };
+            auto u = [&](double z) {  // from 0 to z, split at the band's edge where the fluidity's rate jumps
+                const double edge = std::copysign(g.hM, z);
+                return std::abs(z) <= g.hM ? simpson(0, z) : simpson(0, edge) + simpson(edge, z);
+            };
+            std::vector<double> exactMeans;
+            for (const double c : centres) {
+                const int n = 20;
+                double sum = u(c - 0.25) + u(c + 0.25);
+                for (int k = 1; k < n; ++k) sum += (k % 2 ? 4 : 2) * u(c - 0.25 + 0.5 * k / n);
+                exactMeans.push_back(sum * 0.5 / (3 * n) / 0.5);
+            }
+            const BandEstimates exact = bandEstimates(centres, exactMeans, bandWindows(g.hM, 1.0));
+            CHECK(numeric.rEdge == doctest::Approx(exact.rEdge).epsilon(1e-6));  // the trapezoid at 200 points per d
+            CHECK(numeric.gammadotM == doctest::Approx(exact.gammadotM).epsilon(1e-6));
+            const std::string name = join == JoinCondition::Fluidity ? "fluidity" : "gradient expansion";
+            MESSAGE("R_edge through the windows, " << name << ": " << numeric.rEdge << " (the interface's R: "
+                                                   << discontinuityRatio(g, join) << ")");
+        }
     }
 
     TEST_CASE("non-local solver converges at second order to a manufactured nonlinear solution") {

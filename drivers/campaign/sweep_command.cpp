@@ -81,7 +81,11 @@ void writePlanFile(const CampaignPlan& plan, const fs::path& out) {
 void checkDirectoryHolds(const CampaignPlan& plan, const fs::path& out) {
     const fs::path file = out / "plan.toml";
     if (!fs::exists(file)) {
-        bool empty = !fs::exists(out) || fs::is_empty(out);
+        // empty but for the locks of a sweep starting beside this one (emitted jobs start together)
+        bool empty = true;
+        if (fs::exists(out))
+            for (const fs::directory_entry& e : fs::directory_iterator(out))
+                empty = empty && e.path().filename().string().starts_with(".dem2d-sweep.");
         if (!empty)
             throw std::runtime_error(out.string() + " exists and is not a campaign directory (no plan.toml): "
                                      "choose another --out");

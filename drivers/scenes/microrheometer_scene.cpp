@@ -41,13 +41,13 @@ void MicrorheometerScene::summarizeBand(const std::vector<double>& z, const Prof
     const ShearCellSettings& cell = profile_.shearCell;
     (void)Y;  // yield_band_measured: ShearCellScene::measuredYields
     out.insert("gammadot_m_per_t0", significant(valueAt(z, gammadot.mean, 0.0), 6));
-    // block by block: the core between the lines, and a window of c_besideWidth just outside each
+    // block by block: the core between the lines, and a window of 2 d just outside each
     // line (the edge slopes of R, the packing beside the band)
-    constexpr double c_besideWidth = 2.0;
-    const double core = cell.hM - 0.5 * cell.lineWidth, outside = cell.hM + 0.5 * cell.lineWidth;
+    const BandWindows w = bandWindows(cell.hM, cell.lineWidth);
+    const double core = w.core;
     const std::size_t ux = columnIndex(blocks, "ux_d_per_t0");
-    const std::vector<double> inner = slopePerBlock(blocks, ux, z, 0.0, core);
-    const std::vector<double> outer = slopePerBlock(blocks, ux, z, outside, outside + c_besideWidth);
+    const std::vector<double> inner = slopePerBlock(blocks, ux, z, 0.0, w.core);
+    const std::vector<double> outer = slopePerBlock(blocks, ux, z, w.besideLow, w.besideHigh);
     insertBlockMeasure(out, "gammadot_m_core_per_t0", inner, blockTime);
     insertBlockMeasure(out, "gammadot_beside_band_per_t0", outer, blockTime);
     // R on magnitudes (PHYSICS.md: |gammadot| outside over |gammadot| inside); with Y_m < 0 the two
@@ -59,7 +59,7 @@ void MicrorheometerScene::summarizeBand(const std::vector<double>& z, const Prof
         const std::size_t c = columnIndex(blocks, name);
         insertBlockMeasure(out, std::string(name) + "_band", windowMeanPerBlock(blocks, c, z, 0.0, core), blockTime);
         insertBlockMeasure(out, std::string(name) + "_beside_band",
-                           windowMeanPerBlock(blocks, c, z, outside, outside + c_besideWidth), blockTime);
+                           windowMeanPerBlock(blocks, c, z, w.besideLow, w.besideHigh), blockTime);
     }
     out.insert("profile_blocks", static_cast<std::int64_t>(blocks.blocks));
     out.insert("profile_block_time_t0", significant(blockTime, 6));
