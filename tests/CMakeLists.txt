@@ -141,6 +141,12 @@ add_test(NAME python.mypy COMMAND /usr/bin/python3 -m mypy --config-file ${CMAKE
                                   --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/mypy-cache ${CMAKE_SOURCE_DIR}/python/dem2d)
 set_tests_properties(python.mypy PROPERTIES LABELS python)
 
+# issue 40's model side (studies/model_side): the verdicts and the results page's first table recomputed
+# from the committed CSVs, the per-run model numbers recomputed by the built program
+add_test(NAME paper.model-side COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/studies/model_side)
+set_tests_properties(paper.model-side PROPERTIES LABELS paper WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;DEM2D_BINARY=$<TARGET_FILE:dem2d>")
+
 # the paper's figures from the committed campaigns: the package's side fits, Eq. 5 and its exact form
 # equal dem2d analyze's numbers for every committed point, and every figure is written
 add_test(NAME paper.figures
