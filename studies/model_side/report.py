@@ -73,13 +73,15 @@ class Condition:
         return 0.5 * (max(values) - min(values))
 
 
-def conditions(model_rows: list[dict[str, str]], runs: list[dict[str, str]]) -> dict[tuple[float, float], Condition]:
+def conditions(model_rows: list[dict[str, str]], runs: list[dict[str, str]], delta: float = 5.0,
+               groups: tuple[str, ...] = ("Yb_Ym",)) -> dict[tuple[float, float], Condition]:
+    """The accepted (amended) runs of the groups at wall layer delta, line width 1, n_c = 20, by (Y_b, Y_m)."""
     by_run = {r["run"]: r for r in runs}
     out: dict[tuple[float, float], Condition] = {}
     for row in model_rows:
-        if not (num(row["Delta"]) == 5 and num(row["line_width"]) == 1 and num(row["n_c"]) == 20):
+        if not (num(row["Delta"]) == delta and num(row["line_width"]) == 1 and num(row["n_c"]) == 20):
             continue
-        if row["accepted_amended"] != "True" or not row["run"].startswith("Yb_Ym"):
+        if row["accepted_amended"] != "True" or not row["run"].startswith(groups):
             continue
         key = (num(row["Y_b"]), num(row["Y_m"]))
         c = out.setdefault(key, Condition(*key))
@@ -341,6 +343,34 @@ def condition_table(conds: dict[tuple[float, float], Condition]) -> list[dict[st
     return rows
 
 
+def layer_rule(model_rows: list[dict[str, str]], runs: list[dict[str, str]]) -> list[dict[str, Any]]:
+    """B.3: PROTOCOL.md section 5's layer rule read against Eq. 5 at the nominal and the measured H_b, and
+    against the nonlinear model: at Y_b = 0.9, the offset ln r - ln(model) at Delta = 2.5 against 10 d."""
+    by_delta = {d: conditions(model_rows, runs, d, ("layers",) if d != 5 else ("Yb_Ym",)) for d in (2.5, 5.0, 10.0)}
+    rows = []
+    for y_m in (-0.5, 0.9):
+        cells = {d: by_delta[d].get((0.9, y_m)) for d in by_delta}
+        row: dict[str, Any] = {"Y_m": y_m, **{f"accepted_Delta{d:g}": len(c.data) if c else 0 for d, c in cells.items()}}
+        thin, thick = cells[2.5], cells[10.0]
+        decided = bool(thin and thick and thin.decided and thick.decided)
+        for label, key in (("eq5_nominal", None), ("eq5_measured", "eq5_measured_hb"), ("nonlinear", "ge_r")):
+            def offset(c: Condition) -> float:
+                model = (mean_se([models.eq5(H_B_NOMINAL, H_M, num(m["ell_bulk_linear"]), num(m["ell_band_linear"]))
+                                  for m in c.model["central"]])[0] if key is None else c.model_mean(key))
+                return c.ln_r_data()[0] - math.log(model)
+            if not decided:
+                row[f"{label}_offset_change"], row[f"{label}_error"], row[f"{label}_reading"] = math.nan, math.nan, "undecided"
+                continue
+            change = offset(thick) - offset(thin)  # > 0: the thin layers are closer to the model
+            error = math.hypot(thin.ln_r_data()[1], thick.ln_r_data()[1])
+            row[f"{label}_offset_change"], row[f"{label}_error"] = change, error
+            row[f"{label}_reading"] = ("the thin layers closer by > 2 errors" if change > 2 * error else
+                                       "the thick layers closer by > 2 errors" if change < -2 * error else
+                                       "no dependence on Delta within 2 errors")
+        rows.append(row)
+    return rows
+
+
 def verdicts(out: str) -> list[dict[str, Any]]:
     conds = conditions(read(os.path.join(out, "model_runs.csv")), read(RUNS))
     return [property1(conds), property6(), property7(conds), property8(conds)]
@@ -479,6 +509,18 @@ def report(out: str) -> None:
     lines += [f"| {r['Y_b']:g} | {r['Y_m']:+g} | {r['F_data']:.2f} | {r['ln_F_err']:.2f} | {r['F_nonlinear']:.2f} | "
               f"{r['F_nonlinear_fluidity']:.2f} | {r['F_eq5']:.2f} | {r['phi_jump']:+.4f} ± {r['phi_jump_se']:.4f} |"
               for r in band_factor(conds)]
+    layers = layer_rule(read(os.path.join(out, "model_runs.csv")), read(RUNS))
+    write_csv(os.path.join(out, "layer_rule.csv"), layers)
+    lines += ["", "## The layer rule at the measured H_b (B.3)", "",
+              "ln r - ln(model) at Delta = 10 d minus the same at 2.5 d (Y_b = 0.9; > 0: the thin layers are closer to "
+              "the model), against Eq. 5 at the nominal H_b = 19 d, at the measured H_b, and the nonlinear model:", "",
+              "| Y_m | accepted (Delta 2.5 / 5 / 10) | Eq. 5, nominal H_b | Eq. 5, measured H_b | nonlinear |",
+              "| --- | --- | --- | --- | --- |"]
+    for r in layers:
+        cells = [f"{r[f'{k}_offset_change']:+.2f} ± {r[f'{k}_error']:.2f} ({r[f'{k}_reading']})"
+                 if math.isfinite(r[f"{k}_offset_change"]) else "undecided" for k in ("eq5_nominal", "eq5_measured", "nonlinear")]
+        lines.append(f"| {r['Y_m']:+g} | {r['accepted_Delta2.5']} / {r['accepted_Delta5']} / {r['accepted_Delta10']} | "
+                     + " | ".join(cells) + " |")
     lines += ["", "Figures: `ratio_models.png` (r against Y_m: data, both nonlinear joins, Eq. 5 at the measured H_b), "
               "`R_edge_nulls.png`, `band_factor.png`, `ell_models.png`; per condition: `conditions.csv`.", ""]
     with open(os.path.join(out, "report.md"), "w") as f:
