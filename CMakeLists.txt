@@ -41,9 +41,26 @@ target_compile_options(dem2d_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off -fno-math-errno
   $<$<BOOL:${DEM2D_WARNINGS_AS_ERRORS}>:-Werror>)
 
+# version.hpp: the commit being built (rewritten only when it changes), for the libraries that report it
+set(DEM2D_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(dem2d_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          -DINPUT=${CMAKE_SOURCE_DIR}/drivers/version.hpp.in -DOUTPUT=${DEM2D_GENERATED_DIR}/version.hpp
+          -P ${CMAKE_SOURCE_DIR}/drivers/write_version.cmake
+  BYPRODUCTS ${DEM2D_GENERATED_DIR}/version.hpp
+  COMMENT "version.hpp: the commit being built")
+
+# the layers, each a folder and a library, dependencies pointing one way (ARCHITECTURE.md):
+# core <- kernels <- engine <- io <- scenes <- profile <- run, campaign <- drivers; analysis on core
 add_subdirectory(core)
 add_subdirectory(kernels)
 add_subdirectory(analysis)
+add_subdirectory(engine)
+add_subdirectory(io)
+add_subdirectory(scenes)
+add_subdirectory(profile)
+add_subdirectory(run)
+add_subdirectory(campaign)
 add_subdirectory(drivers)
 
 enable_testing()

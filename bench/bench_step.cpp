@@ -32,7 +32,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include "packing_cache.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 #include "scenes/scene.hpp"
 #include "scenes/shear_cell_scene.hpp"
 #include "scenes/starting_state.hpp"
@@ -252,7 +252,7 @@ void overheadBenchmark(benchmark::State& state, int threads) {
         benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-// The hand-off of one loop of the step's thread team (drivers/engine/thread_team.hpp): a loop of two
+// The hand-off of one loop of the step's thread team (engine/thread_team.hpp): a loop of two
 // empty pieces, one per member's share, the leader's loops back to back as a step's are. With
 // spinning (the team's default) and with none (every member's wait a sleep, as under
 // OMP_WAIT_POLICY=passive for the runtime's own waits). A step on the parallel path hands off 3

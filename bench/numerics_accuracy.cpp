@@ -20,7 +20,7 @@
 #include "core/observables.hpp"
 #include "core/random.hpp"
 #include "engine/simulation.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 #include "scenes/packing_preparation.hpp"
 
 using namespace dem2d;

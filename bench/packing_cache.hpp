@@ -9,7 +9,7 @@
 
 #include "core/random.hpp"
 #include "scenes/packing_preparation.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 
 namespace dem2d::bench {
 

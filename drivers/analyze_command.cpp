@@ -21,13 +21,13 @@
 #include "analysis/profile_table.hpp"
 #include "analysis/shear_cell_analysis.hpp"
 #include "analysis_files.hpp"
-#include "ensemble_stats.hpp"
-#include "python_plots.hpp"
+#include "campaign/ensemble_stats.hpp"
+#include "io/python_plots.hpp"
 #include "scenes/scene_types.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_table.hpp"
 #include "io/toml_output.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 
 namespace dem2d {
 

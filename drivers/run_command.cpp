@@ -1,9 +1,9 @@
 // The run and resume commands.
 #include "run_command.hpp"
 
-#include "profile_loader.hpp"
-#include "run_session.hpp"
-#include "tier_profile.hpp"
+#include "profile/profile_loader.hpp"
+#include "run/run_session.hpp"
+#include "profile/tier_profile.hpp"
 
 namespace dem2d {
 

@@ -21,9 +21,9 @@
 #include "io/csv_table.hpp"
 #include "io/simulation_checkpoint.hpp"
 #include "io/toml_output.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 #include "scenes/scene.hpp"
-#include "tier_profile.hpp"
+#include "profile/tier_profile.hpp"
 #include "version.hpp"
 
 namespace dem2d {

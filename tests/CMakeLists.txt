@@ -41,6 +41,10 @@ add_test(NAME ctest.labels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/
                                    ${CMAKE_BINARY_DIR})
 set_tests_properties(ctest.labels PROPERTIES LABELS unit)
 
+# the folders are the layers: no include points upward (ARCHITECTURE.md)
+add_test(NAME layers.no-upward-include COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(layers.no-upward-include PROPERTIES LABELS unit)
+
 # driver smoke tests: the dem2d program end to end
 add_test(NAME driver.run COMMAND dem2d run ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --quiet
          --out ${CMAKE_CURRENT_BINARY_DIR}/smoke-run)

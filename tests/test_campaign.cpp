@@ -10,8 +10,8 @@
 
 #include "campaign/campaign_plan.hpp"
 #include "campaign/sweep_command.hpp"
-#include "profile_loader.hpp"
-#include "tier_profile.hpp"
+#include "profile/profile_loader.hpp"
+#include "profile/tier_profile.hpp"
 #include "run_fixtures.hpp"
 
 using namespace dem2d;

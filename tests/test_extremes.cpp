@@ -11,7 +11,7 @@
 #include <unistd.h>
 
 #include "io/configuration_file.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 #include "run_command.hpp"
 #include "run_fixtures.hpp"
 #include "test_profiles.hpp"

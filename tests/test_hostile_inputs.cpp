@@ -20,7 +20,7 @@
 #include "io/configuration_file.hpp"
 #include "io/io_error.hpp"
 #include "io/lammps_data_file.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 #include "run_fixtures.hpp"
 #include "core/cell_grid.hpp"
 #include "scenes/packing_preparation.hpp"

@@ -13,7 +13,7 @@
 #include "kernels/kernel_table.hpp"
 #include "scenes/packing_preparation.hpp"
 #include "scene_fixtures.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 #include "run_fixtures.hpp"
 #include "scenes/shear_cell_scene.hpp"
 #include "test_profiles.hpp"

@@ -15,7 +15,7 @@
 #include "scene_fixtures.hpp"
 #include "io/snapshot_files.hpp"
 #include "kernels/contact_law.hpp"
-#include "profile_sampling.hpp"
+#include "run/profile_sampling.hpp"
 
 using namespace dem2d;
 

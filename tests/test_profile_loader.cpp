@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <string>
 
-#include "profile_loader.hpp"
-#include "profile_schema.hpp"
+#include "profile/profile_loader.hpp"
+#include "profile/profile_schema.hpp"
 #include "run_fixtures.hpp"
 
 #include <fmt/format.h>
@@ -129,7 +129,7 @@ TEST_SUITE("unit") {
     }
 
     TEST_CASE("the committed profiles/defaults.toml is the one the schema generates") {
-        // one declaration (drivers/profile_schema.hpp); the file is its readable copy. On a failure:
+        // one declaration (profile/profile_schema.hpp); the file is its readable copy. On a failure:
         //   dem2d profile --defaults > profiles/defaults.toml
         const std::string committed = test::readText(std::filesystem::path(DEM2D_SOURCE_DIR) / "profiles" / "defaults.toml");
         CHECK(committed == defaultsToml());
@@ -229,7 +229,7 @@ TEST_SUITE("unit") {
 
 TEST_SUITE("unit") {
     TEST_CASE("settings outside the stability map's stable region are warned about with the map's numbers") {
-        // One case each side of every bound of drivers/stability_bounds.hpp (the numbers of
+        // One case each side of every bound of profile/stability_bounds.hpp (the numbers of
         // docs/results/stability/stability_map.csv).
         auto warnings = [](const std::vector<std::string>& overrides) {
             return loadProfileFromString("[scene]\ntype = \"lees_edwards\"\n", "map.toml", overrides).warnings;

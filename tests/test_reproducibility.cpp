@@ -1,7 +1,7 @@
 // A profile and a seed determine a run: identical outputs for the same seed, different for another.
 #include <doctest/doctest.h>
 
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 #include "run_fixtures.hpp"
 #include "test_profiles.hpp"
 

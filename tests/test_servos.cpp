@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "analysis/profile_fits.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 #include "run_fixtures.hpp"
 #include "scenes/height_servo.hpp"
 #include "scenes/scene.hpp"

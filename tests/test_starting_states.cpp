@@ -11,7 +11,7 @@
 #include <string>
 
 #include "all_pairs_forces.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 #include "run_fixtures.hpp"
 #include "scenes/scene.hpp"
 #include "test_profiles.hpp"

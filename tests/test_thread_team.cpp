@@ -1,4 +1,4 @@
-// The in-order parallel path's thread team (drivers/engine/thread_team.hpp): every piece of every
+// The in-order parallel path's thread team (engine/thread_team.hpp): every piece of every
 // loop runs exactly once, whichever member takes it; a piece's exception reaches the leader; members
 // that slept past the spin budget wake for the next loop.
 #include <doctest/doctest.h>

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "run_fixtures.hpp"
-#include "tier_profile.hpp"
+#include "profile/tier_profile.hpp"
 
 using namespace dem2d;
 

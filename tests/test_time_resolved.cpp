@@ -11,7 +11,7 @@
 #include "analysis/block_estimators.hpp"
 #include "analysis/stationarity.hpp"
 #include "core/random.hpp"
-#include "ensemble_stats.hpp"
+#include "campaign/ensemble_stats.hpp"
 #include "io/csv_table.hpp"
 #include "run_fixtures.hpp"
 #include "test_profiles.hpp"

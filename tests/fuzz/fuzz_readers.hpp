@@ -29,9 +29,9 @@
 #include "io/configuration_file.hpp"
 #include "io/lammps_data_file.hpp"
 #include "io/simulation_checkpoint.hpp"
-#include "profile_loader.hpp"
-#include "profile_schema.hpp"
-#include "run_session.hpp"
+#include "profile/profile_loader.hpp"
+#include "profile/profile_schema.hpp"
+#include "run/run_session.hpp"
 
 namespace dem2d::fuzz {
 

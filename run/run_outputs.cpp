@@ -23,10 +23,10 @@
 #include "io/simulation_checkpoint.hpp"
 #include "io/snapshot_files.hpp"
 #include "io/toml_output.hpp"
-#include "profile_loader.hpp"
+#include "profile/profile_loader.hpp"
 #include "profile_sampling.hpp"
 #include "profile_tables.hpp"
-#include "python_plots.hpp"
+#include "io/python_plots.hpp"
 #include "progress_meter.hpp"
 #include "version.hpp"
 

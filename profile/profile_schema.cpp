@@ -150,7 +150,7 @@ const toml::table& profileDefaults() {
 std::string defaultsToml() {
     std::string out =
         "# dem2d run-profile defaults: every key a profile may set, its default, its valid range, its unit.\n"
-        "# GENERATED from the schema in drivers/profile_schema.hpp by `dem2d profile --defaults`; the test\n"
+        "# GENERATED from the schema in profile/profile_schema.hpp by `dem2d profile --defaults`; the test\n"
         "# suite holds this file to it. A profile overrides any subset.\n"
         "# Quantities are reduced by the mean diameter d, the grain mass m and the wall (or target)\n"
         "# pressure P_w; time unit t0 = sqrt(m / P_w); t_c is the binary contact time.\n"

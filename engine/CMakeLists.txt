@@ -6,7 +6,7 @@ add_library(dem2d_engine STATIC
   thread_team.cpp
   block_order.cpp
   stop_request.cpp)
-target_include_directories(dem2d_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(dem2d_engine PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(dem2d_engine PUBLIC dem2d_kernels OpenMP::OpenMP_CXX)
 if(DEM2D_FUZZ)
   # clang 14 crashes compiling this file's OpenMP taskloop; the fuzz targets never step a

@@ -91,7 +91,7 @@ struct OutputSettings {
     bool plots = true;
 };
 
-// What a run may ask of the machine, checked before any work (drivers/profile_budget.hpp).
+// What a run may ask of the machine, checked before any work (profile/profile_budget.hpp).
 struct LimitSettings {
     double maxSteps = 0;      // steps of any phase, and of all together
     double maxMemoryGib = 0;  // 0: 80 % of this machine's memory

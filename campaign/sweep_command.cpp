@@ -20,12 +20,12 @@
 #include "campaign_plan.hpp"
 #include "campaign_table.hpp"
 #include "core/contact_params.hpp"
-#include "exit_codes.hpp"
+#include "io/exit_codes.hpp"
 #include "io/atomic_file.hpp"
 #include "io/io_error.hpp"
 #include "io/toml_output.hpp"
 #include "point_state.hpp"
-#include "profile_budget.hpp"
+#include "profile/profile_budget.hpp"
 #include "version.hpp"
 
 namespace dem2d {

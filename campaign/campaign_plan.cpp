@@ -12,9 +12,9 @@
 #include <toml++/toml.h>
 
 #include "io/checkpoint_file.hpp"
-#include "override_text.hpp"
-#include "profile_loader.hpp"
-#include "tier_profile.hpp"
+#include "profile/override_text.hpp"
+#include "profile/profile_loader.hpp"
+#include "profile/tier_profile.hpp"
 
 namespace dem2d {
 

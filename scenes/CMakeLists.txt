@@ -12,5 +12,5 @@ add_library(dem2d_scenes STATIC
   yield_controller.cpp
   shear_cell_scene.cpp
   microrheometer_scene.cpp)
-target_include_directories(dem2d_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(dem2d_scenes PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(dem2d_scenes PUBLIC dem2d_engine dem2d_io dem2d_analysis tomlplusplus::tomlplusplus fmt::fmt)
