@@ -111,3 +111,21 @@ def test_the_committed_model_numbers_are_what_the_program_computes(tmp_path: obj
                     assert x == y, (name, key)
                     continue
                 assert (math.isnan(fx) and math.isnan(fy)) or fx == pytest.approx(fy, rel=1e-9), (name, key, x, y)
+
+
+def test_the_experiments_page_is_the_one_the_committed_runs_give(tmp_path: object) -> None:
+    import experiments
+    committed = open(os.path.join(OUT, "experiments.md")).read()
+    experiments.report()  # rewrites it from experiments_runs.csv
+    assert open(os.path.join(OUT, "experiments.md")).read() == committed
+
+
+def test_the_drive_rule_on_known_blocks(tmp_path: object) -> None:
+    import experiments
+    path = os.path.join(str(tmp_path), "blocks.csv")
+    with open(path, "w") as f:
+        f.write("block,gammadot_b_top_per_t0,gammadot_b_bottom_per_t0\n")
+        for k, v in enumerate([1.0, 1.01, 0.99, 1.0, 1.3, 1.31, 1.29, 1.3]):
+            f.write(f"{k},{v},{v}\n")
+    stationary, change = experiments.drive_stationary(path)
+    assert not stationary and change == pytest.approx(0.3)
