@@ -66,7 +66,7 @@ void setCounters(benchmark::State& state, const Simulation& sim, double particle
     state.counters["bytes_per_grain"] = bytesPerGrain(sim);
     state.counters["contacts_per_grain"] =
         static_cast<double>(sim.forces().contacts) / static_cast<double>(sim.store().size());
-    // listed pairs per grain: with contacts_per_grain, the kernel's loads per grain (docs/performance.md, the floor)
+    // listed pairs per grain: with contacts_per_grain, the kernel's loads per grain (docs/history/performance.md, the floor)
     state.counters["pairs_per_grain"] =
         static_cast<double>(sim.neighborList().pairs().i.size()) / static_cast<double>(sim.store().size());
     // the contact stage's units of parallel work: the pair blocks, in colour phases whose blocks share
@@ -386,7 +386,7 @@ int main(int argc, char** argv) {
         if (!runsHere(kernel)) continue;
         for (const std::size_t n : sizes) {
             // mixed and float only where their speed question is answered (they are not
-            // faster, docs/performance.md): up to 32k grains, unless --all-precisions
+            // faster, docs/history/performance.md): up to 32k grains, unless --all-precisions
             if (kernel.precision != Precision::Double && n > 32000 && !allPrecisions) continue;
             for (const std::size_t t : threads) {
                 if (t > 1 && !kernel.colourParallel()) continue;  // the reference is sequential

@@ -34,7 +34,7 @@ struct Commands {
     std::uint64_t resumeStop = 0;
     std::string profilePath, profileTier;
     std::vector<std::string> profileOverrides;
-    bool profileKeys = false, profileDefaults = false;
+    bool profileKeys = false, profileDefaults = false, profileMarkdown = false;
     dem2d::SweepOptions sweep;
     dem2d::VerifyOptions verify;
     dem2d::AnalyzeOptions analyze;
@@ -74,6 +74,7 @@ void addProfileAndKernels(CLI::App& app, Commands& c) {
         "profile", "Print a profile with every default filled in; or every key a profile may set (--keys, --defaults)");
     c.profileCommand->add_option("profile", c.profilePath, "TOML run profile")->check(CLI::ExistingFile);
     c.profileCommand->add_flag("--keys", c.profileKeys, "Print every key: type, default, range, unit, what it does");
+    c.profileCommand->add_flag("--markdown", c.profileMarkdown, "With --keys: as Markdown tables, one per section");
     c.profileCommand->add_flag("--defaults", c.profileDefaults,
                                "Print profiles/defaults.toml as the schema generates it (the committed file must match)");
     c.profileCommand->add_option("--set", c.profileOverrides, "Override a profile value: section.key=value (repeatable)");
@@ -182,7 +183,7 @@ int dispatch(Commands& c) {
         return dem2d::sweepCampaign(c.sweep);
     }
     if (*c.profileCommand) {
-        if (c.profileKeys) return std::cout << dem2d::schemaTable(), 0;
+        if (c.profileKeys) return std::cout << (c.profileMarkdown ? dem2d::schemaMarkdown() : dem2d::schemaTable()), 0;
         if (c.profileDefaults) return std::cout << dem2d::defaultsToml(), 0;
         if (c.profilePath.empty()) throw std::invalid_argument("profile: give a profile (or --keys, --defaults)");
         std::vector<std::string> all;
@@ -221,9 +222,15 @@ int main(int argc, char** argv) {
     addSweep(app, commands);
     addVerify(app, commands);
     addAnalyze(app, commands);
-    CLI11_PARSE(app, argc, argv);
-    // exit codes (exit_codes.hpp): each failure says which and why
     using dem2d::ExitCode;
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        // CLI11 prints the message (or the help, or the version: its code 0); any parse failure is
+        // our one "bad command line" code, not CLI11's own (105 for a missing directory, ...)
+        return app.exit(e) == 0 ? 0 : dem2d::exitCode(ExitCode::BadCommandLine);
+    }
+    // exit codes (exit_codes.hpp): each failure says which and why
     auto fail = [](ExitCode code, const std::string& message) {
         fmt::print(stderr, "{}\n(exit {}: {})\n", message, dem2d::exitCode(code),
                    dem2d::c_exitCodes[static_cast<std::size_t>(dem2d::exitCode(code))].name);

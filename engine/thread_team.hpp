@@ -2,7 +2,7 @@
 // the stage table and hands out loops of pieces; the others wait for the next loop, spinning for a
 // bounded time, then sleeping. Why not the region's taskloops: a step of the paper's cell or of 32k
 // grains is ~20 loops of a few microseconds each, and a task per piece, handed to a thread that
-// sleeps under passive waiting, cost about what the second core gained (docs/performance.md).
+// sleeps under passive waiting, cost about what the second core gained (docs/history/performance.md).
 // Each member owns a contiguous share of every loop's pieces and claims its own first, so the same
 // grains stay on the same core from stage to stage and step to step; a member that has finished its
 // share takes pieces from the others' (in a plain loop once their owners had the spin budget to

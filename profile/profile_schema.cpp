@@ -176,6 +176,27 @@ std::string schemaTable() {
     return out;
 }
 
+std::string schemaMarkdown() {
+    auto cell = [](std::string text) {  // a table cell: pipes escaped
+        std::string out;
+        for (const char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+        return out;
+    };
+    std::string out, section;
+    for (const ProfileField& f : profileSchema()) {
+        if (f.section != section) {
+            section = f.section;
+            out += fmt::format("\n## [{}]\n\n| key | type | default | range | unit | what it does |\n| --- | --- | --- | --- | --- | --- |\n",
+                               section);
+        }
+        std::string doc = f.doc;
+        if (!f.choices.empty()) doc += " (one of: " + fmt::format("{}", fmt::join(f.choices, ", ")) + ")";
+        out += fmt::format("| `{}` | {} | `{}` | {} | {} | {} |\n", f.dotted(), f.typeName(), cell(f.defaultText()),
+                           f.range ? cell(f.range->text) : "-", f.unit.empty() ? "-" : cell(std::string(f.unit)), cell(doc));
+    }
+    return out;
+}
+
 std::string formatResolvedProfile(const toml::table& resolved, std::string_view header) {
     std::string out = formatToml(toml::table{}, header);
     std::string section;

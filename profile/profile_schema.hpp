@@ -52,7 +52,7 @@ void visitSceneKeys(V& v, PackingSceneSettings& s) {
     v(s.initialConfiguration, "",
       {"initial_configuration", "", "",
        "a state to start from: dem2d .config, LAMMPS .data or a checkpoint .dem2d; each scene keeps and sets what "
-       "README.md's \"Starting from a state\" says; \"\" = generate from the seed"});
+       "the manual's \"Starting from a state\" (docs/howto/states.md) says; \"\" = generate from the seed"});
 }
 
 template <class V>
@@ -88,7 +88,7 @@ void visitNumericsKeys(V& v, NumericsSettings& n) {
     v(n.precision, "double",
       {"precision", "", "",
        "arithmetic of the SIMD contact law: double, mixed (geometry in double, forces in float) or float (all in "
-       "float); the reference is double only. Accuracy cost: docs/performance.md"});
+       "float); the reference is double only. Accuracy cost: docs/history/performance.md"});
     v(n.seed, 1, {"seed", "[0, inf)", "1", "random seed: a profile and a seed determine a run"});
     v(n.parallelMinGrains, 8000,
       {"parallel_min_grains", "[0, inf)", "1",
@@ -270,6 +270,8 @@ std::string defaultsToml();
 
 // The schema as a table for people (`dem2d profile --keys`): key, type, default, range, unit, doc.
 std::string schemaTable();
+// The same as Markdown, a table per section (`dem2d profile --keys --markdown`: the manual's reference).
+std::string schemaMarkdown();
 
 // A resolved profile as TOML, in the schema's order, each number's line with its unit.
 std::string formatResolvedProfile(const toml::table& resolved, std::string_view header);

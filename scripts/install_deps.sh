@@ -10,7 +10,8 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev
   python3-numpy python3-matplotlib python3-scipy
   python3-pytest mypy python3-ase python3-vtk9  # the Python package's tests (python/)
-  chromium  # the dashboard's browser test
+  chromium  # the dashboard's and the manual's browser tests
+  python3-sphinx python3-myst-parser python3-sphinx-rtd-theme  # the manual (docs/, scripts/build_manual.sh)
 )
 if [ "${1:-}" = "--fuzz" ]; then
   packages+=(clang-14 libclang-rt-14-dev libomp-14-dev)

@@ -10,5 +10,7 @@ cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)" --target dem2d
 dem2d=build/release/drivers/dem2d
 $dem2d sweep profiles/campaigns/quick.toml --out runs/quick "$@"
-$dem2d analyze runs/quick/mu_of_I/* runs/quick/ell_of_Y/* runs/quick/ladder/* --out runs/quick/analysis --quiet
+# the quick points are short: the analysis uses the unsteady ones too, each named as such, and the
+# table and figure mark them (the paper's study, docs/results/paper, uses steady points only)
+$dem2d analyze runs/quick/mu_of_I/* runs/quick/ell_of_Y/* runs/quick/ladder/* --out runs/quick/analysis --quiet --include-unsteady
 PYTHONPATH=python exec /usr/bin/python3 -m dem2d.plot_quick runs/quick

@@ -68,6 +68,11 @@ add_test(NAME driver.io-failure-exit-code
 add_test(NAME driver.io-failure-message COMMAND dem2d run ${CMAKE_CURRENT_SOURCE_DIR}/smoke.toml --quiet --out /dev/null/run)
 set_tests_properties(driver.io-failure-message PROPERTIES PASS_REGULAR_EXPRESSION "Not a directory.*exit 6: I/O failure")
 set_tests_properties(driver.io-failure-exit-code driver.io-failure-message PROPERTIES LABELS driver-smoke)
+# any command-line failure is exit 2 (dem2d exit-codes), never CLI11's own numbers (105, 106, 109...);
+# --help and --version exit 0
+add_test(NAME driver.bad-command-line-exit-code
+         COMMAND sh -c "d='$<TARGET_FILE:dem2d>'; \"$d\" analyze /nonexistent/run 2>/dev/null; a=$?; \"$d\" run --no-such-option 2>/dev/null; b=$?; \"$d\" 2>/dev/null; c=$?; \"$d\" run --help >/dev/null; h=$?; \"$d\" --version >/dev/null; v=$?; echo $a $b $c $h $v; test \"$a $b $c $h $v\" = '2 2 2 0 0'")
+set_tests_properties(driver.bad-command-line-exit-code PROPERTIES LABELS driver-smoke)
 set_tests_properties(driver.run driver.kernel-timing-off driver.profile driver.bad-profile driver.restart-from-configuration
                      PROPERTIES LABELS driver-smoke)
 add_test(NAME driver.sigterm-checkpoint
@@ -157,3 +162,20 @@ add_test(NAME paper.figures
          COMMAND sh -c "/usr/bin/python3 -m dem2d.paper_figures --check && rm -rf '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && /usr/bin/python3 -m dem2d.paper_figures --out '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && for f in fig1c_ell fig3a_linearity fig3b_collapse fig3c_band_width fig3d_rate_vs_Ym fig4_profiles fig5_R; do test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.png && test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.csv || exit 1; done")
 set_tests_properties(paper.figures PROPERTIES LABELS paper WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python")
+
+# the manual (issue 43): built with warnings as errors (the fixture the others need); its reference
+# holds every profile key, command, option, exit code, summary entry, run file and Python module the
+# program has (docs/check_reference.py, from the program and runs of its own); every command of
+# Getting started and the how-to pages runs (docs/run_tutorials.py); the index and a reference page
+# open in headless Chromium with no console message
+add_test(NAME docs.manual COMMAND ${CMAKE_SOURCE_DIR}/scripts/build_manual.sh $<TARGET_FILE:dem2d> ${CMAKE_CURRENT_BINARY_DIR}/manual/html)
+set_tests_properties(docs.manual PROPERTIES LABELS docs FIXTURES_SETUP manual TIMEOUT 300)
+add_test(NAME docs.reference-complete
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/docs/check_reference.py $<TARGET_FILE:dem2d> ${CMAKE_CURRENT_BINARY_DIR}/manual/html)
+set_tests_properties(docs.reference-complete PROPERTIES LABELS docs FIXTURES_REQUIRED manual)
+add_test(NAME docs.tutorials COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/docs/run_tutorials.py $<TARGET_FILE:dem2d> ${CMAKE_CURRENT_BINARY_DIR}/tutorials)
+set_tests_properties(docs.tutorials PROPERTIES LABELS docs TIMEOUT 600)
+add_test(NAME docs.browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/manual_browser.sh ${CMAKE_CURRENT_BINARY_DIR}/manual/html ${CMAKE_CURRENT_BINARY_DIR}/manual-browser)
+set_tests_properties(docs.browser PROPERTIES LABELS "docs;browser" FIXTURES_REQUIRED manual)
+add_test(NAME docs.readme COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs.readme PROPERTIES LABELS docs)

@@ -9,7 +9,7 @@
 # dashpot outweighs the spring. Why the setup step: a data file holds no contact springs, and on its setup step LAMMPS does not
 # update its shear history, so both codes evaluate the law with zero springs and the same
 # velocities: normal spring + dashpot, no tangential force. After the first real step the codes
-# differ by design (documented in README.md): LAMMPS updates its history by rotating the spring
+# differ by design (documented in docs/howto/states.md): LAMMPS updates its history by rotating the spring
 # into the new tangent plane and puts the contact point at the grain surface (lever arm r, ours
 # r - delta/2).
 set -euo pipefail

@@ -55,21 +55,38 @@ def plot_quick(directory: str) -> None:
     for run in sorted(glob.glob(os.path.join(directory, "ladder", "*", "analysis.toml"))):
         a = load(run)
         m = a["measured"]
+        steady = bool(load(os.path.join(os.path.dirname(run), "summary.toml")).get("steady_state", False))
         points.append((m["yield_band"], m["yield_bulk"], m["gammadot_m_per_t0"], m["gammadot_m_per_t0_err"],
                        m["gammadot_b_per_t0"], m["h_b_measured_d"],
-                       a.get("linear_prediction", {}).get("shear_rate_ratio_eq5")))
+                       a.get("linear_prediction", {}).get("shear_rate_ratio_eq5"), steady))
     points.sort()
     print("\n== Micro-rheometer ladder: the band's shear rate against Eq. 5 (no adjustable parameter) ==")
-    print(f"{'Y_m':>7} {'Y_b':>6} {'gammadot_m (1/t0)':>24} {'|gdm|/gdb measured':>20} {'Eq. 5':>8}")
-    for y_m, y_b, g_m, g_err, g_b, h_b, ratio in points:
+    print(f"{'Y_m':>7} {'Y_b':>6} {'gammadot_m (1/t0)':>24} {'|gdm|/gdb measured':>20} {'Eq. 5':>8}  steady")
+    for y_m, y_b, g_m, g_err, g_b, h_b, ratio, steady in points:
         predicted = f"{1 / ratio:8.3g}" if ratio else "     n/a"
-        print(f"{y_m:7.3f} {y_b:6.3f} {g_m:12.3g} +- {g_err:8.2g} {abs(g_m) / g_b:20.3g} {predicted}")
+        resolved = "" if abs(g_m) > 2 * g_err else "  (not resolved: within 2 errors of 0)"
+        print(f"{y_m:7.3f} {y_b:6.3f} {g_m:12.3g} +- {g_err:8.2g} {abs(g_m) / g_b:20.3g} {predicted}  "
+              f"{'yes' if steady else 'no'}{resolved}")
     if not points:
         return
     hm = load(glob.glob(os.path.join(directory, "ladder", "*", "profile.toml"))[0])["shear_cell"]["h_m"]
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    ax.errorbar([p[0] for p in points], [abs(p[2]) / p[4] for p in points], yerr=[p[3] / p[4] for p in points],
-                fmt="o", color="C0", label="DEM (this campaign)")
+    # a rate within 2 errors of zero is drawn as its upper bound |g| + 2 s (an arrow down), an
+    # unsteady point (summary steady_state = false) with an open marker
+    for is_resolved in (True, False):
+        for is_steady in (True, False):
+            chosen = [p for p in points if (abs(p[2]) > 2 * p[3]) == is_resolved and p[7] == is_steady]
+            if not chosen:
+                continue
+            label = ("DEM, this campaign" + ("" if is_resolved else ": upper bound (|g| + 2 errors)")
+                     + ("" if is_steady else ", not steady"))
+            face = "C0" if is_steady else "white"
+            if is_resolved:
+                ax.errorbar([p[0] for p in chosen], [abs(p[2]) / p[4] for p in chosen],
+                            yerr=[p[3] / p[4] for p in chosen], fmt="o", color="C0", mfc=face, label=label)
+            else:
+                ax.plot([p[0] for p in chosen], [(abs(p[2]) + 2 * p[3]) / p[4] for p in chosen], "v", color="C0",
+                        mfc=face, label=label)
     if nu is not None:
         y_b, h_b = sum(p[1] for p in points) / len(points), sum(p[5] for p in points) / len(points)
         ys = [-0.95 + 1.9 * k / 200 for k in range(201)]
@@ -78,7 +95,7 @@ def plot_quick(directory: str) -> None:
     ax.set_yscale("log")
     ax.set_xlabel(r"$Y_m$ (band yield parameter, reduced)")
     ax.set_ylabel(r"$|\dot\gamma_m| / \dot\gamma_b$")
-    ax.set_title("micro-rheometer: the band creeps non-locally")
+    ax.set_title("micro-rheometer ladder (the quick campaign's short runs)")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     fig.tight_layout()

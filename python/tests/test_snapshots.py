@@ -68,14 +68,15 @@ def test_the_package_reads_the_run(run_dir: str) -> None:
         profiles["nothing"]
 
 
-def test_the_readme_lines_load_a_run_and_plot_its_profile(run_dir: str, tmp_path: object) -> None:
+def test_the_manuals_lines_load_a_run_and_plot_its_profile(run_dir: str, tmp_path: object) -> None:
+    """The manual's plotting example (docs/howto/python.md) on a fresh run of this build (the manual's
+    tutorials run it on the committed one)."""
     import re
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    with open(os.path.join(root, "README.md")) as f:
-        block = re.search(r"### Results in Python.*?```python\n(.*?)```", f.read(), re.S)
-    assert block, "README.md has no Python example under 'Results in Python'"
-    code = block.group(1).replace('"runs/shear_cell"', repr(run_dir)).replace('"ux.png"', repr(os.path.join(str(tmp_path), "ux.png")))
-    import matplotlib
-    matplotlib.use("Agg")
-    exec(compile(code, "README.md", "exec"), {})
+    with open(os.path.join(root, "docs", "howto", "python.md")) as f:
+        blocks = [b for b in re.findall(r"```python\n(.*?)```", f.read(), re.S) if "savefig" in b]
+    assert blocks, "docs/howto/python.md has no plotting example"
+    code = blocks[0].replace('"docs/results/shear_cell_Yb0.9"', repr(run_dir)).replace('"ux.png"', repr(os.path.join(str(tmp_path), "ux.png")))
+    assert repr(run_dir) in code, "the example no longer reads docs/results/shear_cell_Yb0.9"
+    exec(compile(code, "docs/howto/python.md", "exec"), {})
     assert os.path.getsize(os.path.join(str(tmp_path), "ux.png")) > 1000
