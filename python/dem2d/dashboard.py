@@ -274,7 +274,7 @@ def main(argv: list[str] | None = None) -> None:
     block += stage_table(runs)
     block += law_table(runs)
     block += ["", "Where the time goes and why targets are missed (perf profile): "
-              "[performance.md](performance.md).", "", "## All benchmarks", ""]
+              "`docs/history/performance.md`.", "", "## All benchmarks", ""]
     lines[4:4] = block
     lines += ["", "## History (ns/particle-step of BM_step)", ""]
     step_names = sorted({n for _, _, rows in suites for n in rows if n.startswith("BM_step")})
