@@ -2,7 +2,7 @@
 # Does sampling less often move a measured value? Continues the committed decisive-campaign state
 # (0.9, 0.9, seed 1; bench/states) for DURATION t0 twice, with a profile sample every 50 steps and
 # every SPARSE steps: one trajectory (the sampling only observes), so every difference between the two
-# runs' profiles and summaries is which instants they read. Prints the comparison (dem2d.sample_interval).
+# runs' profiles and summaries is which instants they read. Prints the comparison (studies.speed_accuracy.sample_interval).
 # Usage: bench/sample_interval_check.sh [DEM2D] [DURATION_t0] [SPARSE] [OUT_DIR]
 #   (defaults build/release/drivers/dem2d, 1000, 200, a temporary directory)
 set -euo pipefail
@@ -19,4 +19,4 @@ run() {  # interval, directory
 run 50 "$work/dense" & dense=$!
 run "$sparse" "$work/sparse" & sparse_pid=$!
 wait "$dense" && wait "$sparse_pid"
-PYTHONPATH=python /usr/bin/python3 -m dem2d.sample_interval "$work/dense" "$work/sparse" --out "$work/comparison.md"
+PYTHONPATH=python /usr/bin/python3 -m studies.speed_accuracy.sample_interval "$work/dense" "$work/sparse" --out "$work/comparison.md"

@@ -34,7 +34,7 @@ const std::vector<Entry>& entries() {
             out.push_back({e["law"].value_or(std::string()), number("friction"), number("kn"), number("kt_over_kn"),
                            number("restitution"), number("tangential_damping_ratio"), number("diameter_min"),
                            number("diameter_max"),
-                           {number("mu_c"), number("mu_c_err"), e["source"].value_or(std::string())}});
+                           {number("mu_c"), number("mu_c_err"), e["source"].value_or(std::string()), std::string()}});
         }
         return out;
     }();

@@ -133,9 +133,9 @@ case "$command" in
         PYTHONPATH=$root/python $py -m dem2d.compact "$runs/decisive" "$committed"
         # the sweep writes campaign.csv once a point of it ends: until then there is nothing to compact
         [ ! -f "$runs/decisive_f0/campaign.csv" ] || PYTHONPATH=$root/python $py -m dem2d.compact "$runs/decisive_f0" "$committed_f0"
-        PYTHONPATH=$root/python $py -m dem2d.decisive "$committed" --out "$committed/report" > /dev/null
+        PYTHONPATH=$root/python:$root $py -m studies.decisive.decisive "$committed" --out "$committed/report" > /dev/null
         # properties 2-5 re-read with the realization spread measured so far (PROTOCOL.md section 5)
-        PYTHONPATH=$root/python $py -m dem2d.reread --paper "$root/docs/results/paper" --campaigns "$(dirname "$committed")" \
+        PYTHONPATH=$root/python:$root $py -m studies.paper.reread --paper "$root/docs/results/paper" --campaigns "$(dirname "$committed")" \
             --decisive "$committed/report" --out "$root/docs/results/paper/reread.md" > /dev/null
         echo "compact copy and report refreshed under $committed (update its README's status)"
         ;;

@@ -33,11 +33,11 @@ for name in microrheometer_Ym microrheometer_Hb microrheometer_Hm microrheometer
     done
     [ ${#f4[@]} -gt 0 ] && "$dem2d" analyze "${f4[@]}" --calibration $cal4 --out analysis_f0.4 --no-plots -q
     [ ${#f0[@]} -gt 0 ] && "$dem2d" analyze "${f0[@]}" --calibration $cal0 --out analysis_f0.0 --no-plots -q
-    PYTHONPATH="$root/python" $py -m dem2d.microrheometer_report . > /dev/null
+    PYTHONPATH="$root/python:$root" $py -m studies.paper.microrheometer_report . > /dev/null
     echo "$name: ${#f4[@]} point(s) at f = 0.4, ${#f0[@]} at f = 0 analysed; table.md, points.csv, ratio_vs_Ym.png"
     cd "$root"
 done
-PYTHONPATH="$root/python" $py -m dem2d.paper_figures --campaigns "$results" --out "$root/docs/results/paper"
+PYTHONPATH="$root/python:$root" $py -m studies.paper.paper_figures --campaigns "$results" --out "$root/docs/results/paper"
 # properties 2-5 re-read with the decisive campaign's realization spread (PROTOCOL.md section 5)
-PYTHONPATH="$root/python" $py -m dem2d.reread --paper "$root/docs/results/paper" --campaigns "$results" \
+PYTHONPATH="$root/python:$root" $py -m studies.paper.reread --paper "$root/docs/results/paper" --campaigns "$results" \
     --decisive "$results/decisive/report" --out "$root/docs/results/paper/reread.md" > /dev/null

@@ -146,22 +146,34 @@ set_tests_properties(dashboard.browser PROPERTIES LABELS browser)
 add_test(NAME python.pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
 set_tests_properties(python.pytest PROPERTIES LABELS "python;paper" WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;DEM2D_BINARY=$<TARGET_FILE:dem2d>;DEM2D_SCRATCH=${CMAKE_CURRENT_BINARY_DIR}/python-tests")
-add_test(NAME python.mypy COMMAND /usr/bin/python3 -m mypy --config-file ${CMAKE_SOURCE_DIR}/python/pyproject.toml
+add_test(NAME python.mypy COMMAND /usr/bin/python3 -m mypy --strict --config-file ${CMAKE_SOURCE_DIR}/python/pyproject.toml
                                   --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/mypy-cache ${CMAKE_SOURCE_DIR}/python/dem2d)
 set_tests_properties(python.mypy PROPERTIES LABELS python)
+
+# the studies (studies/: the paper reproduction, the decisive campaign, the speed-accuracy study, LAMMPS's
+# rheology; the model side has its own test below): their tests and their types, on the library
+add_test(NAME studies.pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider --import-mode=importlib
+                                     --ignore=${CMAKE_SOURCE_DIR}/studies/model_side ${CMAKE_SOURCE_DIR}/studies)
+set_tests_properties(studies.pytest PROPERTIES LABELS "python;paper" WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR};DEM2D_BINARY=$<TARGET_FILE:dem2d>;DEM2D_SCRATCH=${CMAKE_CURRENT_BINARY_DIR}/studies-tests")
+add_test(NAME studies.mypy COMMAND /usr/bin/python3 -m mypy --config-file ${CMAKE_SOURCE_DIR}/python/pyproject.toml
+                                   --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/mypy-cache-studies
+                                   -p studies.paper -p studies.decisive -p studies.speed_accuracy -p studies.lammps_rheology)
+set_tests_properties(studies.mypy PROPERTIES LABELS python WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                     ENVIRONMENT "MYPYPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}")
 
 # issue 40's model side (studies/model_side): the verdicts and the results page's first table recomputed
 # from the committed CSVs, the per-run model numbers recomputed by the built program
 add_test(NAME paper.model-side COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/studies/model_side)
 set_tests_properties(paper.model-side PROPERTIES LABELS paper WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;DEM2D_BINARY=$<TARGET_FILE:dem2d>")
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR};DEM2D_BINARY=$<TARGET_FILE:dem2d>")
 
 # the paper's figures from the committed campaigns: the package's side fits, Eq. 5 and its exact form
 # equal dem2d analyze's numbers for every committed point, and every figure is written
 add_test(NAME paper.figures
-         COMMAND sh -c "/usr/bin/python3 -m dem2d.paper_figures --check && rm -rf '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && /usr/bin/python3 -m dem2d.paper_figures --out '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && for f in fig1c_ell fig3a_linearity fig3b_collapse fig3c_band_width fig3d_rate_vs_Ym fig4_profiles fig5_R; do test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.png && test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.csv || exit 1; done")
+         COMMAND sh -c "/usr/bin/python3 -m studies.paper.paper_figures --check && rm -rf '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && /usr/bin/python3 -m studies.paper.paper_figures --out '${CMAKE_CURRENT_BINARY_DIR}/paper-figures' && for f in fig1c_ell fig3a_linearity fig3b_collapse fig3c_band_width fig3d_rate_vs_Ym fig4_profiles fig5_R; do test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.png && test -s '${CMAKE_CURRENT_BINARY_DIR}/paper-figures/'$f.csv || exit 1; done")
 set_tests_properties(paper.figures PROPERTIES LABELS paper WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python")
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}")
 
 # the manual (issue 43): built with warnings as errors (the fixture the others need); its reference
 # holds every profile key, command, option, exit code, summary entry, run file and Python module the

@@ -6,7 +6,7 @@
 # lees_edwards.control = volume) for the same strain with the same law, time step and sampling, in
 # one run of this script. Both measure the pressure P and mu = -p_xz / p_zz every 50 steps; at the
 # common packing fraction phi the codes agree on the state if they agree on P (so on I) and mu --
-# that is, each code's phi(I) and mu(I) pass through the same point. python -m dem2d.lammps_rheology
+# that is, each code's phi(I) and mu(I) pass through the same point. python -m studies.lammps_rheology.lammps_rheology
 # tabulates, plots and judges (|difference| < 3 combined errors).
 #
 # Usage: lammps_rheology.sh DEM2D_BINARY WORK_DIR [full]
@@ -42,8 +42,8 @@ for inertial in 0.1 0.03 0.01; do
 import tomllib
 s = tomllib.load(open('P$inertial/summary.toml', 'rb'))
 print(repr(s['shear_rate_per_t0']), repr(s['dt_t0']), repr(s['packing_fraction']))")
-  # the servo's last state, its height scaled to the run's mean packing fraction (dem2d.lammps_rheology)
-  PYTHONPATH="$here/../python" $py -m dem2d.lammps_rheology rescale "P$inertial/final.data" "S$inertial.data" \
+  # the servo's last state, its height scaled to the run's mean packing fraction (studies.lammps_rheology.lammps_rheology)
+  PYTHONPATH="$here/../python:$here/.." $py -m studies.lammps_rheology.lammps_rheology rescale "P$inertial/final.data" "S$inertial.data" \
     --packing-fraction "$phi" --shear-rate "$gd"
   transient_steps=$($py -c "print(round($transient_strain / $gd / $dt / 50) * 50)")
   block_steps=$($py -c "print(round($strain / $blocks / $gd / $dt / 50) * 50)")
@@ -93,4 +93,4 @@ run $((blocks * block_steps))
 LMP
   lmp -in "L$inertial.in" -log "L$inertial.log" >/dev/null || { echo "LAMMPS failed at I = $inertial:"; tail -5 "L$inertial.log"; exit 1; }
 done
-PYTHONPATH="$here/../python" $py -m dem2d.lammps_rheology report . --inertial 0.1 0.03 0.01
+PYTHONPATH="$here/../python:$here/.." $py -m studies.lammps_rheology.lammps_rheology report . --inertial 0.1 0.03 0.01

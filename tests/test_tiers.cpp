@@ -55,7 +55,7 @@ std::map<std::string, double> statedBudget(const std::string& tier) {
 
 TEST_SUITE("unit") {
     TEST_CASE("the fast and default tiers state budgets for mu and phi -- the reference tier none") {
-        // written from the measured rows by python -m dem2d.tier_budgets (docs/speed_accuracy.md);
+        // written from the measured rows by python -m studies.speed_accuracy.tier_budgets (docs/speed_accuracy.md);
         // a budget must be a positive number smaller than the quantity (mu ~ 0.1-0.4, phi ~ 0.8)
         for (const std::string tier : {"fast", "default"}) {
             CAPTURE(tier);
@@ -73,7 +73,7 @@ TEST_SUITE("slow") {
     TEST_CASE("the fast and default tiers stay inside their stated budgets against the reference tier") {
         const Measured reference = runTier("reference");
         // each tier's [budget] (profiles/tiers/<tier>.toml: the bounds |d| + 2 s of docs/speed_accuracy.md,
-        // the largest over I = 0.1 and 0.01, f = 0.4 and 0, written by python -m dem2d.tier_budgets)
+        // the largest over I = 0.1 and 0.01, f = 0.4 and 0, written by python -m studies.speed_accuracy.tier_budgets)
         for (const std::string tier : {"fast", "default"}) {
             CAPTURE(tier);
             const std::map<std::string, double> budget = statedBudget(tier);

@@ -230,7 +230,7 @@ def main(argv: list[str] | None = None) -> None:
     # in the order they were measured (the run's own date: a fresh clone's file times are all alike)
     spreads: dict[Any, Any] = {}
     try:
-        runs = sorted(((os.path.basename(f), *load(f, spreads)) for f in files), key=lambda r: r[1].get("date", ""))
+        runs = sorted(((os.path.basename(f), *load(f, spreads)) for f in files), key=lambda r: str(r[1].get("date", "")))
     except ResultsError as e:
         print(f"dashboard: refused: {e}", file=sys.stderr)
         sys.exit(2)

@@ -24,7 +24,7 @@ sys.path.insert(0, HERE)
 
 import model_side  # noqa: E402
 from model_side import ROOT, OUT, amended_acceptance, number  # noqa: E402
-from dem2d.decisive_ell_and_R import sinh_fit_ell  # noqa: E402
+from studies.decisive.decisive_ell_and_R import sinh_fit_ell  # noqa: E402
 from dem2d.runs import read_campaign, read_csv_columns, read_toml, write_rows  # noqa: E402
 from dem2d.stats import mean_se  # noqa: E402
 

@@ -28,6 +28,7 @@ from typing import Any
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "python"))
+sys.path.append(ROOT)  # the other studies as packages: studies.paper, studies.decisive, ...
 
 from dem2d import models  # noqa: E402
 from dem2d.runs import Run, read_campaign, read_toml, write_rows  # noqa: E402

@@ -15,6 +15,7 @@ from typing import Any
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "python"))
+sys.path.append(ROOT)  # the other studies as packages: studies.paper, studies.decisive, ...
 
 from dem2d import models  # noqa: E402
 from dem2d.stats import mean_se  # noqa: E402
@@ -377,7 +378,7 @@ def verdicts(out: str) -> list[dict[str, Any]]:
 
 
 # Rows 2-5: the earlier campaigns re-read with the decisive campaign's realization spread (reread.md,
-# `python -m dem2d.reread`); every number quoted here must be one reread computes (the tests check it).
+# `python -m studies.paper.reread`); every number quoted here must be one reread computes (the tests check it).
 EARLIER = {
     2: ("gammadot_m ∝ gammadot_b (Fig. 3a)",
         "a constant ratio over three wall speeds: chi²/dof 1.10, p = 0.33 (with gammadot_m's error and s alone p = 0.089)",

@@ -16,7 +16,7 @@ sys.path.insert(0, HERE)
 
 import model_side  # noqa: E402
 import report  # noqa: E402
-from dem2d import reread  # noqa: E402
+from studies.paper import reread  # noqa: E402
 from dem2d.runs import Run  # noqa: E402
 
 OUT = model_side.OUT

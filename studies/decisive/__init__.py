@@ -1,0 +1,1 @@
+"""The decisive study (see its README.md)."""

@@ -1,0 +1,1 @@
+"""The lammps rheology study (see its README.md)."""

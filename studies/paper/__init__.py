@@ -1,0 +1,1 @@
+"""The paper study (see its README.md)."""

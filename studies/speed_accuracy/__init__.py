@@ -1,0 +1,1 @@
+"""The speed accuracy study (see its README.md)."""
