@@ -61,8 +61,9 @@ def optional(run: Run, key: str) -> float:
     return math.nan
 
 
-def acceptance(run: Run) -> tuple[bool, str]:
-    """Section 4: completed, both set points within 0.01, steady, the wall pressure within 2 errors."""
+def settled_and_steady(run: Run) -> tuple[bool, str] | None:
+    """Section 4's first tests: completed, both set points within 0.01, steady; the first that fails
+    (False and why), or None when all pass (the wall-pressure test is each protocol's own)."""
     s = run.summary
     if s.get("status") != "completed":
         return False, f"status {s.get('status')}"
@@ -74,6 +75,14 @@ def acceptance(run: Run) -> tuple[bool, str]:
     if s.get("steady_state") is not True:
         # the run's own verdict names the failed test (the trend across blocks, or the halves)
         return False, f"not steady: {s.get('steady_state_failed') or 'the band rate drifts or its halves disagree'}"
+    return None
+
+
+def acceptance(run: Run) -> tuple[bool, str]:
+    """Section 4: completed, both set points within 0.01, steady, the wall pressure within 2 errors."""
+    failed = settled_and_steady(run)
+    if failed:
+        return failed
     pressure = float(run.setting("scene.pressure"))
     wall, error = optional(run, "wall_normal_stress_Pw"), optional(run, "wall_normal_stress_Pw_err")
     if not abs(wall - pressure) <= 2 * error:

@@ -33,6 +33,7 @@ sys.path.append(ROOT)  # the other studies as packages: studies.paper, studies.d
 from dem2d import models  # noqa: E402
 from dem2d.runs import Run, read_campaign, read_toml, write_rows  # noqa: E402
 from dem2d.stats import mean_se  # noqa: E402
+from studies.decisive.decisive import settled_and_steady  # noqa: E402  (PROTOCOL.md section 4, shared)
 
 DECISIVE = os.path.join(ROOT, "docs/results/campaigns/decisive")
 DECISIVE_F0 = os.path.join(ROOT, "docs/results/campaigns/decisive_f0")
@@ -45,7 +46,7 @@ MU_C_SHIFT = 0.003
 NU_OF_ELL_OF_Y = 4.83  # the five ell_of_Y cells (calibration_v2/README.md), shown beside the re-fit
 WINDOWS = {"13": "ell_d_w13", "16.5": "ell_d_w16.5", "18.5": "ell_d_w18.5", "20.5": "ell_d"}  # B.4
 WALL_TOLERANCE = 0.002    # A.4: |sigma_w / P_w - 1|
-YIELD_TOLERANCE = 0.01    # PROTOCOL.md section 4
+
 MIN_REALIZATIONS = 3
 # D: the provisional time-step part (until C.2 decides it) and the drive drift, on ln r and ln gammadot_b
 TIME_STEP_LN_R = 0.10
@@ -62,17 +63,10 @@ def number(summary: dict[str, Any], key: str) -> float:
 
 def amended_acceptance(run: Run) -> tuple[bool, str]:
     """PROTOCOL.md section 4 with PROTOCOL-2 A.4's wall-stress tolerance in place of the 2-sigma test."""
-    s = run.summary
-    if s.get("status") != "completed":
-        return False, f"status {s.get('status')}"
-    for measured, target, name in (("yield_bulk_measured", "yield_bulk_target", "Y_b"),
-                                   ("yield_band_measured", "yield_band_target", "Y_m")):
-        off = number(s, measured) - number(s, target)
-        if not abs(off) <= YIELD_TOLERANCE:
-            return False, f"{name} {off:+.4f} off its target"
-    if s.get("steady_state") is not True:
-        return False, f"not steady: {s.get('steady_state_failed')}"
-    wall = number(s, "wall_normal_stress_Pw") / float(run.setting("scene.pressure"))
+    failed = settled_and_steady(run)
+    if failed:
+        return failed
+    wall = number(run.summary, "wall_normal_stress_Pw") / float(run.setting("scene.pressure"))
     if not abs(wall - 1) <= WALL_TOLERANCE:
         return False, f"wall normal stress {wall:.5g} P_w (tolerance {WALL_TOLERANCE})"
     return True, ""
