@@ -92,7 +92,8 @@ def main() -> int:
                 command = with_sets(line, sets).strip()
                 if not command:
                     continue
-                program = shlex.split(command)[0]
+                # the program: the first word that is not an environment assignment (PYTHONPATH=python ...)
+                program = next(w for w in shlex.split(command) if not re.fullmatch(r"[A-Za-z_]\w*=.*", w))
                 if shutil.which(program, path=env["PATH"]) is None:
                     print(f"{where}: skipped `{command}` ({program} is not installed)")
                     continue

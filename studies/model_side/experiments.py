@@ -148,7 +148,8 @@ def paired(rows: list[dict[str, str]], y_m: float, n_c: float, key: str, transfo
     return m, se, len(diffs)
 
 
-def report() -> None:
+def report(page: str = os.path.join(OUT, "experiments.md")) -> None:
+    """experiments.md (or `page`) from the committed experiments_runs.csv."""
     path = os.path.join(OUT, "experiments_runs.csv")
     if not os.path.exists(path):
         print("no finished point of the experiments yet")
@@ -221,8 +222,9 @@ def report() -> None:
         lines.append(f"| (0.9, {y_m:+g}) | {len(members)} | {math.exp(lr):.1f} | {d:+.2f} ± {e:.2f} | "
                      f"{ell[0]:.2f} ± {ell[1]:.2f} | {slip:.2f} | {reading} |")
     lines += ["", "Runs not accepted: " + ("; ".join(f"{r['run']} ({r['rejected_because']})" for r in rows if r["accepted"] != "True") or "none"), ""]
-    open(os.path.join(OUT, "experiments.md"), "w").write("\n".join(lines))
-    print(f"wrote {OUT}/experiments.md")
+    with open(page, "w") as f:
+        f.write("\n".join(lines))
+    print(f"wrote {page}")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -116,8 +116,9 @@ def test_the_committed_model_numbers_are_what_the_program_computes(tmp_path: obj
 def test_the_experiments_page_is_the_one_the_committed_runs_give(tmp_path: object) -> None:
     import experiments
     committed = open(os.path.join(OUT, "experiments.md")).read()
-    experiments.report()  # rewrites it from experiments_runs.csv
-    assert open(os.path.join(OUT, "experiments.md")).read() == committed
+    page = os.path.join(str(tmp_path), "experiments.md")
+    experiments.report(page)  # from experiments_runs.csv, outside the repository
+    assert open(page).read() == committed
 
 
 def test_the_drive_rule_on_known_blocks(tmp_path: object) -> None:
