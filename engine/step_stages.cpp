@@ -27,7 +27,8 @@ struct StepStageTable {
         {"kick_drift", c_walls, c_velocities | c_positions | c_forces, &Simulation::stageKickDrift, &StageTimes::kickDrift},
         {"advance_walls_box", 0, c_walls | c_positions, &Simulation::stageAdvanceWallsAndBox, &StageTimes::kickDrift},
         {"rebuild", 0, c_positions | c_pairs, &Simulation::stageRebuild, &StageTimes::rebuild},
-        {"contacts", c_positions, c_pairs | c_forces, &Simulation::stageContacts, &StageTimes::contacts},
+        // the law's dashpot and the springs' increments read the grains' velocities and spins
+        {"contacts", c_positions | c_velocities, c_pairs | c_forces, &Simulation::stageContacts, &StageTimes::contacts},
         {"walls_bodies", c_positions, c_forces | c_walls, &Simulation::stageWallsAndBodies, &StageTimes::wallsBodies},
         {"final_kick", c_forces, c_velocities, &Simulation::stageFinalKick, &StageTimes::kick},
         {"walls_last_kick", c_forces, c_velocities | c_walls, &Simulation::stageWallsLastKick, &StageTimes::kick},

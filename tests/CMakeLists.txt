@@ -87,10 +87,21 @@ set_tests_properties(driver.sigkill-wall-time PROPERTIES LABELS driver-smoke)
 # determinism matrix: each thread count against one thread (the tests compare OMP_NUM_THREADS threads
 # with 1), under OMP_NUM_THREADS = 2, 3 and 4
 foreach(threads 2 3 4)
+  # the thread team's own tests at this many threads too (label determinism: the tsan preset runs them)
+  add_test(NAME determinism.thread-team-omp-${threads} COMMAND dem_tests "-sf=*test_thread_team.cpp")
+  set_tests_properties(determinism.thread-team-omp-${threads} PROPERTIES
+                       ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_WAIT_POLICY=passive" LABELS determinism)
   add_test(NAME determinism.omp-${threads} COMMAND dem_tests "-tc=*any thread count*")
   set_tests_properties(determinism.omp-${threads} PROPERTIES
                        ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_WAIT_POLICY=passive" LABELS determinism)
 endforeach()
+# under ThreadSanitizer (the tsan preset), a check of the checker: a deliberate race in the team's
+# pieces must be reported (the probe is skipped in every other build)
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=thread")
+  add_test(NAME determinism.tsan-sees-a-race COMMAND dem_tests "-tc=probe for ThreadSanitizer*" --no-skip)
+  set_tests_properties(determinism.tsan-sees-a-race PROPERTIES LABELS determinism
+                       PASS_REGULAR_EXPRESSION "ThreadSanitizer: data race")
+endif()
 
 # dem2d analyze from the command line, on copies of the committed results (it writes next to the data)
 add_test(NAME driver.analyze

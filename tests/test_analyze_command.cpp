@@ -92,7 +92,8 @@ TEST_SUITE("analysis") {
         const fs::path cal = root / "out" / "calibration.toml";
         // uniform noise of half-width 0.003 against errors of 0.003: each parameter within 3 of its errors
         for (auto [key, value] : {std::pair{"mu_of_I.mu_c", truth.muC}, {"mu_of_I.mu_2", truth.mu2}, {"mu_of_I.I_0", truth.i0}}) {
-            CAPTURE(key);
+            const std::string parameter = key;  // CAPTURE cannot take a structured binding (clang 14)
+            CAPTURE(parameter);
             CHECK(std::abs(tomlNumber(cal, key) - value) < 3 * tomlNumber(cal, std::string(key) + "_err"));
         }
         CHECK(tomlNumber(cal, "phi_of_I.phi_c") == doctest::Approx(0.81).epsilon(1e-3));

@@ -43,7 +43,8 @@ TEST_SUITE("physics") {
         // frictionless: the simulation keeps no spin (the gas's random ones are dropped), so the
         // energy is translational and elastic only
         REQUIRE(!sim.store().hasRotation());
-        const auto [worst, collisionsSeen] = energyExcursion(sim);
+        const auto [largest, collisionsSeen] = energyExcursion(sim);
+        const double worst = largest;  // a plain variable: CAPTURE's lambda cannot take a binding (clang 14)
         CAPTURE(worst);
         CHECK(collisionsSeen > 10);  // it is a gas that collides, not free flight
         CHECK(worst < 1e-6);
@@ -59,7 +60,8 @@ TEST_SUITE("physics") {
         const PeriodicBox box{16, 16, true};
         Simulation sim(test::randomGas(150, box, 7), box, params, test::stepSettings(params, 1000));
         REQUIRE(sim.kernel().law == ContactLaw::Hertz);
-        const auto [worst, collisionsSeen] = energyExcursion(sim);
+        const auto [largest, collisionsSeen] = energyExcursion(sim);
+        const double worst = largest;  // a plain variable: CAPTURE's lambda cannot take a binding (clang 14)
         CAPTURE(worst);
         MESSAGE("Hertz elastic gas: largest relative energy excursion " << worst);
         CHECK(collisionsSeen > 10);

@@ -53,7 +53,8 @@ TEST_SUITE("determinism") {
         // controller and Lees-Edwards images all take part.
         const int threads = std::max(2, omp_get_max_threads());
         for (const auto& [name, profile] : {std::pair{"threads-cell", test::profiles::threadedMicrorheometer}, {"threads-le", test::profiles::threadedShearBox}}) {
-            CAPTURE(name);
+            const std::string scene = name;  // CAPTURE cannot take a structured binding (clang 14)
+            CAPTURE(scene);
             CAPTURE(threads);
             const std::string one = finalWithThreads(name, profile, 1);
             CHECK(one.size() > 1000);

@@ -53,7 +53,8 @@ TEST_SUITE("unit") {
             int members = 0;
             const std::vector<int> runs =
                 piecesRun(threads, loops, pieces, dem2d::ThreadTeam::c_defaultSpin, std::chrono::microseconds(10), {}, members);
-            CAPTURE(pieces);
+            const std::size_t pieceCount = pieces;  // CAPTURE cannot take a structured binding (clang 14)
+            CAPTURE(pieceCount);
             CHECK(std::count(runs.begin(), runs.end(), 1) == static_cast<long>(runs.size()));
             // 10 us pieces, thousands of them: a second member takes some (a wrong claim word, or a
             // member that never wakes, would leave the leader alone: still correct, but no team;
@@ -241,5 +242,27 @@ TEST_SUITE("unit") {
         }
         CHECK(caught);
         CHECK(after.load() == 10);
+    }
+}
+
+// Not a check of the team: a check of the checker. The tsan preset must report this body's
+// unsynchronised writes to one counter from two members (ctest determinism.tsan-sees-a-race
+// passes only on ThreadSanitizer's report); elsewhere it is skipped.
+TEST_SUITE("determinism") {
+    TEST_CASE("probe for ThreadSanitizer: pieces that race on one counter" * doctest::skip()) {
+        omp_set_num_threads(2);
+        long shared = 0;
+        dem2d::ThreadTeam team;
+        team.lead([&] {
+            auto body = [&](std::size_t) {
+                shared = shared + 1;  // the race, on purpose
+                // long enough pieces that the second member surely takes some, on a loaded machine too
+                const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+                while (std::chrono::steady_clock::now() < until) {
+                }
+            };
+            team.forEach(256, dem2d::PieceBody(body));
+        });
+        CHECK(shared > 0);
     }
 }
