@@ -5,6 +5,7 @@ add_library(dem2d_campaign STATIC
   campaign_plan.cpp
   campaign_lock.cpp
   point_state.cpp
+  campaign_progress.cpp
   campaign_table.cpp
   ensemble_stats.cpp
   sweep_command.cpp)

@@ -18,6 +18,7 @@
 
 #include "campaign_lock.hpp"
 #include "campaign_plan.hpp"
+#include "campaign_progress.hpp"
 #include "campaign_table.hpp"
 #include "core/contact_params.hpp"
 #include "io/exit_codes.hpp"
@@ -325,42 +326,13 @@ private:
     // ns/particle-step (progress.toml of the running points, summaries of the finished ones).
     void view(const std::vector<Child>& running, std::size_t queuedTasks) const {
         if (options_.quiet || ::isatty(STDERR_FILENO) != 1) return;
-        double nsSum = 0, nsCount = 0, remaining = 0;  // remaining grain-steps
-        auto estimate = [&](const CampaignPoint& p) {  // grain-steps a point will take (adaptive: at least)
-            const ContactParams c = deriveContactParams(p.profile.contact, p.profile.scene.grainMass);
-            const double steps = (p.profile.measure.transient + p.profile.measure.duration) /
-                                 timeStep(c, p.profile.numerics.stepsPerCollision);
-            return steps * static_cast<double>(p.profile.scene.grains);
-        };
-        std::vector<bool> counted(plan_.points.size(), false);
-        for (const Child& c : running) {
-            const std::size_t k = plan_.tasks[c.task].points[c.position];
-            counted[k] = true;
-            const fs::path progress = out_ / plan_.points[k].path() / "progress.toml";
-            try {
-                const toml::table t = toml::parse_file(progress.string());
-                const double ns = t["ns_per_particle_step"].value_or(0.0);
-                if (ns > 0) nsSum += ns, nsCount += 1;
-                remaining += (t["end_step"].value_or(0.0) - t["step"].value_or(0.0)) * t["grains"].value_or(0.0);
-            } catch (const std::exception&) {
-                remaining += estimate(plan_.points[k]);
-            }
-        }
-        for (std::size_t k = 0; k < plan_.points.size(); ++k) {
-            if (counted[k]) continue;
-            const PointState s = inspectPoint(out_ / plan_.points[k].path());
-            if (s.status == PointStatus::Done) {
-                const double ns = s.summary["ns_per_particle_step"].value_or(0.0);
-                if (ns > 0) nsSum += ns, nsCount += 1;
-            } else if (s.status != PointStatus::Failed) {
-                remaining += estimate(plan_.points[k]);
-            }
-        }
-        const double jobs = std::max<double>(1.0, static_cast<double>(running.size()));
-        const double eta = nsCount > 0 ? remaining * nsSum / nsCount * 1e-9 / jobs : 0.0;
+        std::vector<std::size_t> points;
+        for (const Child& c : running) points.push_back(plan_.tasks[c.task].points[c.position]);
+        const RemainingWork work = remainingWork(plan_, out_, points);
+        const int jobs = std::max(1, static_cast<int>(running.size()));
         fmt::print(stderr, "\r[sweep {}] done {} / {}, running {}, tasks queued {}, failed {}; ETA {}   ", plan_.name,
                    done_, plan_.points.size(), running.size(), queuedTasks, failures_,
-                   nsCount > 0 ? fmt::format("{:.0f} min", eta / 60) : std::string("(measuring)"));
+                   work.measured > 0 ? fmt::format("{:.0f} min", work.etaSeconds(jobs) / 60) : std::string("(measuring)"));
     }
 
     CampaignPlan plan_;
@@ -399,6 +371,13 @@ std::string campaignCost(const CampaignPlan& plan) {
                        coreHours, steps, c_nominalNsPerParticleStep, largestPoint, largest / (1024.0 * 1024.0));
 }
 
+// "42 s", "17 min", "3.2 h"
+std::string readableDuration(double seconds) {
+    if (seconds < 60) return fmt::format("{:.0f} s", seconds);
+    if (seconds < 3600) return fmt::format("{:.0f} min", seconds / 60);
+    return fmt::format("{:.1f} h", seconds / 3600);
+}
+
 void printStatus(const fs::path& dir) {
     if (!fs::exists(dir / "plan.toml")) throw std::runtime_error(dir.string() + ": no plan.toml (not a campaign directory)");
     const toml::table t = toml::parse_file((dir / "plan.toml").string());
@@ -415,6 +394,16 @@ void printStatus(const fs::path& dir) {
             fmt::print("{:50} {:13} {}\n", p.path(), "foreign", e.what());
             continue;
         }
+        const std::optional<RunProgress> progress = readProgress(dir / p.path());
+        if (s.status != PointStatus::Done && s.status != PointStatus::Failed && progress &&
+            runsNow(*progress, dir / p.path())) {
+            // a point whose run is alive now: neither damaged nor waiting for a resume
+            ++counts["running"];
+            fmt::print("{:50} {:13} {:.0f} % (step {:.0f} of {:.0f}), ~{} left at {:.3g} ns/particle-step\n",
+                       p.path(), "running", 100 * progress->fraction(), progress->step, progress->endStep,
+                       readableDuration(progress->remainingSeconds()), progress->nsPerParticleStep);
+            continue;
+        }
         const bool locked = fs::exists(dir / p.path() / "run.log") && s.status == PointStatus::Checkpointed;
         ++counts[statusName(s.status)];
         fmt::print("{:50} {:13} {}\n", p.path(), statusName(s.status),
@@ -424,6 +413,14 @@ void printStatus(const fs::path& dir) {
     std::string line;
     for (const auto& [name, n] : counts) line += fmt::format("{} {}  ", n, name);
     fmt::print("{}: {} points: {}\n", plan.name, plan.points.size(), line);
+    const RemainingWork work = remainingWork(plan, dir);
+    if (work.measured > 0 && work.grainSteps > 0) {
+        const int jobs = std::max(1, work.running);
+        fmt::print("remaining: ~{:.3g} core-h at the measured {:.3g} ns/particle-step (mean of {} finished or running "
+                   "points); ~{} at {} point(s) at a time{}\n",
+                   work.grainSteps * work.nsPerParticleStep() * 1e-9 / 3600, work.nsPerParticleStep(), work.measured,
+                   readableDuration(work.etaSeconds(jobs)), jobs, work.running > 0 ? " (those running now)" : "");
+    }
 }
 
 }  // namespace

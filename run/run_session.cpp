@@ -177,6 +177,7 @@ void RunSession::reportProgress(std::chrono::steady_clock::time_point begin, std
     t.insert("end_step", static_cast<std::int64_t>(measureEnd_));
     t.insert("grains", static_cast<std::int64_t>(sim_->store().size()));
     t.insert("ns_per_particle_step", significant(particleSteps > 0 ? seconds * 1e9 / particleSteps : 0.0, 4));
+    t.insert("pid", static_cast<std::int64_t>(::getpid()));  // so that `dem2d sweep --status` tells a running point
     writeFileAtomically((dir_ / "progress.toml").string(),
                         formatToml(t, "dem2d run in progress (an adaptive run may move end_step)"));
 }

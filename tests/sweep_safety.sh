@@ -6,6 +6,8 @@
 # summary keep the user's files (moved aside, never deleted); a refused checkpoint (exit 5) is moved
 # aside with its directory; a resume that fails on I/O (a full disk: a tmpfs, where this user may
 # mount one) keeps its checkpoint and resumes once there is room.
+# `--status` shows a point whose run is alive as running (with its progress and the campaign's remaining
+# time), and the same point once its sweep was killed as checkpointed.
 # Usage: sweep_safety.sh DEM2D CAMPAIGN_DIR WORK_DIR
 set -u
 dem2d=$1
@@ -61,6 +63,12 @@ code=$?
 [ "$code" -eq 7 ] || { cat "$work/second.log"; fail "second sweep: exit $code, expected 7 (busy)"; }
 grep -q "pid $first" "$work/second.log" || { cat "$work/second.log"; fail "the refusal does not name pid $first"; }
 kill -0 "$first" 2> /dev/null || fail "the first sweep did not survive the second"
+# --status tells the running point (its run's pid is alive and names it) from a resumable one
+"$dem2d" sweep --status "$work/out" > "$work/status-running.log" 2>&1
+grep -q "^le/point  *running  *[0-9]* % (step" "$work/status-running.log" ||
+  { cat "$work/status-running.log"; fail "--status does not show the running point as running"; }
+grep -q "^remaining: ~.* core-h at the measured" "$work/status-running.log" ||
+  { cat "$work/status-running.log"; fail "--status gives no remaining time"; }
 
 # 3. kill -9 of the sweep: its point gets SIGTERM, checkpoints and ends; the same command resumes it
 child=$(pgrep -f "dem2d run le/point/point.toml" | head -1)
@@ -72,6 +80,9 @@ for _ in $(seq 1 100); do
 done
 kill -0 "$child" 2> /dev/null && fail "the point (pid $child) outlived its sweep killed by SIGKILL"
 grep -q "interrupted by signal 15" "$point/run.log" || fail "the orphaned point did not checkpoint on SIGTERM"
+"$dem2d" sweep --status "$work/out" > "$work/status-killed.log" 2>&1
+grep -q "^le/point  *checkpointed" "$work/status-killed.log" ||
+  { cat "$work/status-killed.log"; fail "--status shows the point of a killed sweep as other than checkpointed"; }
 checkpoint_step=$(grep -o "interrupted by signal 15 at step [0-9]*" "$point/run.log" | tail -1 | grep -o "[0-9]*$")
 
 # 4. (root only) a full disk during the resume: exit 6 with the system's reason, checkpoint kept
