@@ -58,6 +58,27 @@ double plannedGrainSteps(const CampaignPoint& p) {
 
 }  // namespace
 
+double remainingGrainSteps(const CampaignPlan& plan, const fs::path& out, std::size_t k) {
+    const fs::path dir = out / plan.points[k].path();
+    try {
+        const PointState state = inspectPoint(dir);
+        if (state.status == PointStatus::Done || state.status == PointStatus::Failed) return 0;
+    } catch (const std::exception&) {
+        return 0;  // another version's point: the sweep refuses it, it costs nothing here
+    }
+    const std::optional<RunProgress> progress = readProgress(dir);
+    return progress && progress->endStep > 0 ? std::max(0.0, progress->endStep - progress->step) * progress->grains
+                                             : plannedGrainSteps(plan.points[k]);
+}
+
+std::vector<std::size_t> costliestFirst(const CampaignPlan& plan, const fs::path& out, std::vector<std::size_t> tasks) {
+    std::vector<double> cost(plan.tasks.size(), 0.0);
+    for (const std::size_t t : tasks)
+        for (const std::size_t k : plan.tasks[t].points) cost[t] += remainingGrainSteps(plan, out, k);
+    std::stable_sort(tasks.begin(), tasks.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    return tasks;
+}
+
 RemainingWork remainingWork(const CampaignPlan& plan, const fs::path& out, const std::vector<std::size_t>& known) {
     RemainingWork work;
     for (std::size_t k = 0; k < plan.points.size(); ++k) {
@@ -79,9 +100,7 @@ RemainingWork remainingWork(const CampaignPlan& plan, const fs::path& out, const
         if (state.status == PointStatus::Failed) continue;
         work.running += running ? 1 : 0;
         if (running && progress && progress->nsPerParticleStep > 0) work.nsSum += progress->nsPerParticleStep, ++work.measured;
-        // a point that ran (running now, or checkpointed) has its rest in its progress
-        work.grainSteps += progress && progress->endStep > 0 ? std::max(0.0, progress->endStep - progress->step) * progress->grains
-                                                             : plannedGrainSteps(plan.points[k]);
+        work.grainSteps += remainingGrainSteps(plan, out, k);
     }
     return work;
 }

@@ -45,4 +45,14 @@ struct RemainingWork {
 RemainingWork remainingWork(const CampaignPlan& plan, const std::filesystem::path& out,
                             const std::vector<std::size_t>& known = {});
 
+// The grain-steps a point still needs: 0 when finished or stopped, the rest of its progress when it
+// ran (running, or checkpointed), else its budget's.
+double remainingGrainSteps(const CampaignPlan& plan, const std::filesystem::path& out, std::size_t point);
+
+// The tasks in the order a sweep starts them: the costliest first (the sum of their points'
+// remaining grain-steps), ties in plan order. Longest first keeps the last task to start from
+// outlasting the others: the campaign's wall time stays close to its work over the cores.
+std::vector<std::size_t> costliestFirst(const CampaignPlan& plan, const std::filesystem::path& out,
+                                        std::vector<std::size_t> tasks);
+
 }  // namespace dem2d

@@ -494,7 +494,7 @@ int sweepCampaign(const SweepOptions& options) {
         fmt::print("sweep {}: {} points in {} tasks, {} at a time ({} thread{} each), into {}\n{}\n", plan.name,
                    plan.points.size(), tasks.size(), jobs, options.threadsPerJob, options.threadsPerJob > 1 ? "s" : "",
                    out.string(), cost);
-    const int code = sweep.runTasks(tasks, jobs);
+    const int code = sweep.runTasks(costliestFirst(plan, out, tasks), jobs);
     if (!options.quiet) {
         fmt::print("\nsweep {}: campaign.csv written ({} failed or blocked point(s))\n", plan.name, sweep.failures());
     }

@@ -9,10 +9,12 @@
 #include <fstream>
 
 #include "campaign/campaign_plan.hpp"
+#include "campaign/campaign_progress.hpp"
 #include "campaign/sweep_command.hpp"
 #include "profile/profile_loader.hpp"
 #include "profile/tier_profile.hpp"
 #include "run_fixtures.hpp"
+#include "version.hpp"
 
 using namespace dem2d;
 namespace fs = std::filesystem;
@@ -307,5 +309,52 @@ set = { "numerics.n_c" = 77 }
                 CHECK(tiered.contact.restitution == plain.contact.restitution);
             }
         }
+    }
+}
+
+TEST_SUITE("unit") {
+    TEST_CASE("a sweep starts the costliest tasks first -- a finished point costs nothing -- ties keep the plan's order") {
+        const fs::path file = campaignFile("costliest", R"(
+[campaign]
+name = "costliest"
+[[group]]
+name = "short"
+base = "le.toml"
+set = { "measure.duration" = 2.0 }
+[[group]]
+name = "long"
+base = "le.toml"
+set = { "measure.duration" = 40.0 }
+[[group]]
+name = "chain"
+base = "le.toml"
+continue_along = "lees_edwards.inertial_number"
+set = { "measure.duration" = 15.0 }
+[group.axes]
+"lees_edwards.inertial_number" = [0.2, 0.1, 0.05]
+[[group]]
+name = "short_again"
+base = "le.toml"
+set = { "measure.duration" = 2.0 }
+)");
+        const CampaignPlan plan = loadCampaign(file);
+        REQUIRE(plan.tasks.size() == 4);  // short, long, the chain of three, short_again
+        const fs::path out = file.parent_path() / "out";
+        std::vector<std::size_t> all{0, 1, 2, 3};
+        auto taskOf = [&](const std::string& group) {
+            for (std::size_t t = 0; t < plan.tasks.size(); ++t)
+                if (plan.points[plan.tasks[t].points[0]].path().starts_with(group + "/")) return t;
+            return plan.tasks.size();
+        };
+        const std::size_t shortTask = taskOf("short"), longTask = taskOf("long"), chain = taskOf("chain"),
+                          shortAgain = taskOf("short_again");
+        // the chain's three points (45 t0) outweigh the long point (40 t0); the two short ones tie
+        CHECK(costliestFirst(plan, out, all) == std::vector<std::size_t>{chain, longTask, shortTask, shortAgain});
+        // the long point finished: it costs nothing and goes last
+        const fs::path done = out / plan.points[plan.tasks[longTask].points[0]].path();
+        fs::create_directories(done);
+        std::ofstream(done / "summary.toml") << "version = \"" << c_version << "\"\nstatus = \"completed\"\n";
+        CHECK(costliestFirst(plan, out, all) == std::vector<std::size_t>{chain, shortTask, shortAgain, longTask});
+        CHECK(remainingGrainSteps(plan, out, plan.tasks[longTask].points[0]) == 0.0);
     }
 }

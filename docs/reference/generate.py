@@ -38,7 +38,7 @@ RUN_FILES = {
     "crash.data": "the crashed state as a LAMMPS data file",
     "checkpoint.dem2d": "the exact state for `dem2d resume` (named fields, version and checksum checked)",
     "summary.toml": "every measured value of the run, with errors (the table below)",
-    "progress.toml": "step, end step and speed of a running run, for `dem2d sweep`'s progress view",
+    "progress.toml": "step, end step, speed and pid of a running run, for `dem2d sweep`'s progress view and `--status`",
     "snapshots": "snapshot_NNNNNNNNNN.vtp and .xyz every `output.snapshot_interval` steps",
 }
 
