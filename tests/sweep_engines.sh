@@ -60,6 +60,12 @@ munged --key-file="$state/munge/munge.key" --socket="$socket" --pid-file="$state
 munged_pid=$(cat "$state/munge/munged.pid" 2> /dev/null)
 host=$(hostname -s)
 cpus=$(nproc)
+# two ports free now (not Slurm's fixed ones: two test runs at once on one machine must not collide)
+read -r ctld_port slurmd_port < <(/usr/bin/python3 -c '
+import socket
+s = [socket.socket() for _ in range(2)]
+for x in s: x.bind(("", 0))
+print(*(x.getsockname()[1] for x in s))')
 cat > "$state/slurm.conf" <<CONF
 ClusterName=dem2d-test
 SlurmctldHost=$host
@@ -68,8 +74,8 @@ SlurmdUser=root
 AuthType=auth/munge
 AuthInfo=socket=$socket
 CredType=cred/munge
-SlurmctldPort=16817
-SlurmdPort=16818
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
 StateSaveLocation=$state/ctld
 SlurmdSpoolDir=$state/spool
 SlurmctldPidFile=$state/run/slurmctld.pid
