@@ -455,8 +455,11 @@ int sweepCampaign(const SweepOptions& options) {
     if (options.emit.empty()) lock.emplace(out, options.task);
     writePlanFile(plan, out);
     if (options.emit == "parallel") {
+        // GNU parallel starts the lines in order: the costliest tasks first, as a sweep does
+        std::vector<std::size_t> all(plan.tasks.size());
+        for (std::size_t t = 0; t < all.size(); ++t) all[t] = t;
         std::string jobs;
-        for (std::size_t t = 0; t < plan.tasks.size(); ++t) jobs += taskCommand(options, out, std::to_string(t)) + "\n";
+        for (const std::size_t t : costliestFirst(plan, out, all)) jobs += taskCommand(options, out, std::to_string(t)) + "\n";
         writeFileAtomically((out / "jobs.parallel").string(), jobs);
         fmt::print("wrote {}: {} jobs; run them with `parallel -j N < {}`, then `dem2d sweep {} --out {}` (or "
                    "`--status {}`) collects campaign.csv\n",
