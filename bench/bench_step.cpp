@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -164,11 +165,11 @@ void campaignBenchmark(benchmark::State& state, const ContactKernel* kernel, int
         return;
     }
     scene->begin(*sim);
-    auto step = [&] {
-        scene->beforeStep(*sim);
-        sim->step();
-        scene->afterStep(*sim, false, false);
-    };
+    // the scene's operations as a run's measurement has them (the transient over: step 0 ended it)
+    static constexpr std::uint64_t c_transientOver = 0, c_noEnd = std::numeric_limits<std::uint64_t>::max();
+    Operations ops;
+    scene->addOperations(ops, *sim, RunPhases{&c_transientOver, &c_noEnd});
+    auto step = [&] { ops.step(*sim); };
     for (int k = 0; k < 2000; ++k) step();  // past the first rebuilds of the read state
     sim->withThreadTeam([&] {
         for (auto _ : state) step();

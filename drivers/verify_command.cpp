@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <memory>
@@ -47,6 +48,7 @@ struct Variant {
     std::unique_ptr<Scene> scene;
     std::unique_ptr<Simulation> sim;
     Measurements measured;
+    Operations operations;  // the scene's (its controller acting, as in a transient) and the sampling
 };
 
 // The per-grain fields compared, by name; omega and torque read 0 for a store without spins.
@@ -83,6 +85,15 @@ FieldWriter preparedState(const RunProfile& profile, std::unique_ptr<Scene>& sce
     return w;
 }
 
+// The steps verify compares are a transient's that never ends: the controllers act throughout.
+constexpr std::uint64_t c_endlessTransient = std::numeric_limits<std::uint64_t>::max();
+
+void addOperations(Variant& v) {
+    v.scene->addOperations(v.operations, *v.sim, RunPhases{&c_endlessTransient, &c_endlessTransient});
+    v.operations.add({"sample", StepPoint::After, Trigger::every(static_cast<std::uint64_t>(v.profile.measure.sampleInterval)),
+                      [&v](std::uint64_t) { v.scene->sample(*v.sim, v.measured); }});
+}
+
 void restore(Variant& v, const std::vector<char>& payload, const VerifyOptions& o, bool selected) {
     const ContactParams contact = deriveContactParams(v.profile.contact, v.profile.scene.grainMass);
     StepSettings settings = stepSettingsOf(v.profile, contact);
@@ -94,14 +105,13 @@ void restore(Variant& v, const std::vector<char>& payload, const VerifyOptions& 
     v.scene->load(r, *v.sim);
     v.measured.blocks = static_cast<std::size_t>(v.profile.measure.blocks);
     v.measured.sampleTime = static_cast<double>(v.profile.measure.sampleInterval) * v.sim->dt();
+    v.operations = Operations{};  // the new scene's and simulation's
+    addOperations(v);
 }
 
 void advance(Variant& v) {
     omp_set_num_threads(v.threads);
-    v.scene->beforeStep(*v.sim);
-    v.sim->step();
-    v.scene->afterStep(*v.sim, true, false);
-    if (v.sim->steps() % static_cast<std::uint64_t>(v.profile.measure.sampleInterval) == 0) v.scene->sample(*v.sim, v.measured);
+    v.operations.step(*v.sim);
 }
 
 // The first field of the first grain (by id) that differs, then the springs (by ids).

@@ -96,14 +96,9 @@ void RunSession::restoreAndStep(FieldReader payload, std::uint64_t steps) {
     RunSession session;
     session.quiet_ = true;
     session.restoreFields(payload, "fuzz.dem2d");
-    for (std::uint64_t k = 0; k < steps; ++k) {
-        session.scene_->beforeStep(*session.sim_);
-        session.sim_->step();
-        Simulation& sim = *session.sim_;
-        const std::uint64_t step = sim.steps();
-        session.scene_->afterStep(sim, step <= session.transientEnd_, step == session.transientEnd_);
-        if (step > session.transientEnd_) session.sample();
-    }
+    Operations ops;
+    session.addStepOperations(ops, false);  // the run's own operations, but no file
+    for (std::uint64_t k = 0; k < steps; ++k) ops.step(*session.sim_);
 }
 
 std::string RunSession::writerName() { return fmt::format("dem2d {} ({})", c_version, c_gitHash); }

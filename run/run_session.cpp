@@ -134,24 +134,29 @@ RunSession RunSession::start(const RunProfile& profile, const std::filesystem::p
     return session;
 }
 
-void RunSession::afterStep() {
+void RunSession::addStepOperations(Operations& ops, bool files) {
     Simulation& sim = *sim_;
-    const std::uint64_t step = sim.steps();
-    scene_->afterStep(sim, step <= transientEnd_, step == transientEnd_);
-    if (step == transientEnd_) sim.resetOverlapPeak();  // each sample's peak covers its own interval
-    if (step > transientEnd_ && step <= measureEnd_ &&
-        (step - transientEnd_) % static_cast<std::uint64_t>(profile_.measure.sampleInterval) == 0)
-        sample();
-    if (step % static_cast<std::uint64_t>(profile_.output.thermoInterval) == 0) timeseries_ += thermoRow();
-    if (profile_.output.snapshotInterval > 0 && step % static_cast<std::uint64_t>(profile_.output.snapshotInterval) == 0) {
-        const auto snapshots = dir_ / "snapshots";
-        writeFileAtomically((snapshots / fmt::format("snapshot_{:010d}.vtp", step)).string(),
-                            formatVtp(sim.store(), sim.time()));
-        writeFileAtomically((snapshots / fmt::format("snapshot_{:010d}.xyz", step)).string(),
-                            formatExtendedXyz(sim.store(), sim.box(), sim.time()));
-    }
-    if (profile_.output.checkpointInterval > 0 && step % static_cast<std::uint64_t>(profile_.output.checkpointInterval) == 0)
-        writeCheckpoint();
+    scene_->addOperations(ops, sim, RunPhases{&transientEnd_, &measureEnd_});
+    // each sample's overlap peak covers its own interval
+    ops.add({"overlap_peak_reset", StepPoint::After, Trigger::at(&transientEnd_), [&sim](std::uint64_t) { sim.resetOverlapPeak(); }});
+    ops.add({"sample", StepPoint::After,
+             Trigger::inWindow(static_cast<std::uint64_t>(profile_.measure.sampleInterval), &transientEnd_, &measureEnd_),
+             [this](std::uint64_t) { sample(); }});
+    ops.add({"timeseries_row", StepPoint::After, Trigger::every(static_cast<std::uint64_t>(profile_.output.thermoInterval)),
+             [this](std::uint64_t) { timeseries_ += thermoRow(); }});
+    if (!files) return;
+    if (profile_.output.snapshotInterval > 0)
+        ops.add({"snapshot", StepPoint::After, Trigger::every(static_cast<std::uint64_t>(profile_.output.snapshotInterval)),
+                 [this, &sim](std::uint64_t step) {
+                     const auto snapshots = dir_ / "snapshots";
+                     writeFileAtomically((snapshots / fmt::format("snapshot_{:010d}.vtp", step)).string(),
+                                         formatVtp(sim.store(), sim.time()));
+                     writeFileAtomically((snapshots / fmt::format("snapshot_{:010d}.xyz", step)).string(),
+                                         formatExtendedXyz(sim.store(), sim.box(), sim.time()));
+                 }});
+    if (profile_.output.checkpointInterval > 0)
+        ops.add({"checkpoint", StepPoint::After, Trigger::every(static_cast<std::uint64_t>(profile_.output.checkpointInterval)),
+                 [this](std::uint64_t) { writeCheckpoint(); }});
 }
 
 std::uint64_t RunSession::timedSteps() const { return timedStepsBefore_ + (sim_->steps() - sessionFirstStep_); }
@@ -205,23 +210,26 @@ int RunSession::run(std::uint64_t stopAfterStep) {
                 std::max<std::uint64_t>(static_cast<std::uint64_t>(ms.sampleInterval),
                                         stepsFor(ms.duration / static_cast<double>(ms.blocks), sim.dt()));
             const std::uint64_t longest = transientEnd_ + stepsFor(ms.maxDuration, sim.dt());
-            // the whole loop in one thread team (the parallel path): no fork and join per step
+            Operations ops;
+            addStepOperations(ops, true);
+            ops.add({"progress_meter", StepPoint::After, Trigger::everyStep(), [&meter](std::uint64_t step) { meter.update(step); }});
+            ops.add({"progress_file", StepPoint::After, Trigger::every(256),
+                     [&, begin, firstStep](std::uint64_t) { reportProgress(begin, firstStep); }});
+            if (ms.adaptive())
+                // adaptive length: at the end of the window, one more block unless the target is met
+                ops.add({"adaptive_length", StepPoint::After, Trigger::at(&measureEnd_), [&](std::uint64_t) {
+                             if (measureEnd_ + blockSteps > longest) return;
+                             bool met = false;
+                             adaptiveVerdict(met);
+                             if (!met) {
+                                 measureEnd_ += blockSteps;
+                                 meter.setTotal(measureEnd_);
+                             }
+                         }});
+            // the one loop, whole in one thread team (the parallel path): no fork and join per step
             sim.withThreadTeam([&] {
                 while (sim.steps() < measureEnd_) {
-                    scene_->beforeStep(sim);
-                    sim.step();
-                    afterStep();
-                    meter.update(sim.steps());
-                    if ((sim.steps() & 255) == 0) reportProgress(begin, firstStep);
-                    // adaptive length: at the end of the window, one more block unless the target is met
-                    if (ms.adaptive() && sim.steps() == measureEnd_ && measureEnd_ + blockSteps <= longest) {
-                        bool met = false;
-                        adaptiveVerdict(met);
-                        if (!met) {
-                            measureEnd_ += blockSteps;
-                            meter.setTotal(measureEnd_);
-                        }
-                    }
+                    ops.step(sim);
                     if (stopSignal() != 0 || (stopAfterStep > 0 && sim.steps() >= stopAfterStep)) break;
                 }
             });

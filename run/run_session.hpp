@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/operations.hpp"
 #include "engine/simulation.hpp"
 #include "engine/stop_request.hpp"
 #include "scenes/run_profile.hpp"
@@ -33,13 +34,18 @@ public:
     const Simulation& simulation() const { return *sim_; }
 
     // The resume path on a checkpoint's payload (what follows the file's header), without a file:
-    // restores everything a run would, in memory, and advances `steps` steps as a run does (scene
-    // before and after each step, sampling) without writing anything. For the resume fuzz target.
+    // restores everything a run would, in memory, and advances `steps` steps through the run's own
+    // operations (the scene's, sampling at its interval, the time series) without writing anything.
+    // For the resume fuzz target.
     static void restoreAndStep(FieldReader payload, std::uint64_t steps);
 
 private:
     RunSession() = default;
-    void afterStep();
+    // The operations every stepping of this run carries, in their order: the scene's, the overlap
+    // peak's reset at the transient's end, the sampling (every sample_interval steps of the
+    // measurement) and the time series row. `files`: the periodic snapshots and checkpoints too (not
+    // on the fuzz target's replay, which writes nothing).
+    void addStepOperations(Operations& ops, bool files);
     void sample();
     // progress.toml (step, end step, speed) at most every 2 s, for `dem2d sweep`'s progress view
     void reportProgress(std::chrono::steady_clock::time_point begin, std::uint64_t firstStep);

@@ -46,11 +46,13 @@ void LeesEdwardsScene::begin(Simulation& sim) {
     servo_ = HeightServo(servoSettings());
 }
 
-void LeesEdwardsScene::beforeStep(Simulation& sim) {
+void LeesEdwardsScene::addOperations(Operations& ops, Simulation& sim, RunPhases) {
     if (!servoed()) return;  // fixed volume: the height stays
     // sigma_zz at the end of the last step, from the step's own sums; the rate is applied at this
     // step, smoothly (an affine strain of every contact by one step's worth)
-    sim.deformAffinely(1.0, 1.0 + servo_.update(sim.stressZZ()) * sim.dt());
+    ops.add({"height_servo", StepPoint::Before, Trigger::everyStep(), [this, &sim](std::uint64_t) {
+                 sim.deformAffinely(1.0, 1.0 + servo_.update(sim.stressZZ()) * sim.dt());
+             }});
 }
 
 // The servo keeps nothing between steps but its counters: a restart re-creates sigma_zz exactly

@@ -19,7 +19,7 @@ public:
     // Height servo (height_servo.hpp): the box height follows sigma_zz toward P, read at every
     // step, with a response time of lees_edwards.servo_response contact times and a strain rate of
     // at most lees_edwards.servo_max_rate times the shear rate; none at lees_edwards.control = volume.
-    void beforeStep(Simulation& sim) override;
+    void addOperations(Operations& ops, Simulation& sim, RunPhases phases) override;
     void load(FieldReader& r, Simulation& sim) override;
     double strainRate(const Simulation& sim) const override { return sim.shearRate(); }
     // the periodic packing's observables and mu (sigma_xz / -sigma_zz of the sample)

@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "core/random.hpp"
+#include "engine/operations.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint_file.hpp"
 #include "measurements.hpp"
@@ -45,9 +46,10 @@ public:
     // After generate + prepare or fromState, before the run's first step (LE imposes its shear).
     virtual void begin(Simulation&) {}
 
-    // Around each step of the run: controllers and servos.
-    virtual void beforeStep(Simulation&) {}
-    virtual void afterStep(Simulation&, bool /*inTransient*/, bool /*transientEnds*/) {}
+    // The scene's operations around the step (engine/operations.hpp): its controllers and servos,
+    // each with its place and trigger, added to the run's list; they read the run's phases. None by
+    // default.
+    virtual void addOperations(Operations&, Simulation&, RunPhases) {}
 
     // The strain rate the progress meter reports (1/t0); 0 if the scene has none.
     virtual double strainRate(const Simulation&) const { return 0; }

@@ -207,14 +207,17 @@ std::string ShearCellScene::stateRule() const {
            "velocities, the averaged wall shear stress; set: walls' drive, mass, damping and load, the bands";
 }
 
-void ShearCellScene::afterStep(Simulation& sim, bool inTransient, bool transientEnds) {
-    // after the transient the controller is frozen (the bands stay as they were, and the wall
-    // stress is not summed each step) unless measurement_controller_time keeps it acting; a run
-    // without a transient (measure.transient = 0) has no step that ends it: it freezes at its first
-    if (!inTransient) controller_.freeze();
-    if (controller_.acting()) controller_.update(sim.walls()->shearStress(sim.box().lx), sim.dt(), bands_);
-    if (transientEnds) controller_.freeze();
-    sim.setBodyForces(bands_);
+void ShearCellScene::addOperations(Operations& ops, Simulation& sim, RunPhases phases) {
+    const std::uint64_t* transientEnd = phases.transientEnd;
+    ops.add({"yield_controller", StepPoint::After, Trigger::everyStep(), [this, &sim, transientEnd](std::uint64_t step) {
+                 // after the transient the controller is frozen (the bands stay as they were, and the wall
+                 // stress is not summed each step) unless measurement_controller_time keeps it acting; a run
+                 // without a transient (measure.transient = 0) has no step that ends it: it freezes at its first
+                 if (step > *transientEnd) controller_.freeze();
+                 if (controller_.acting()) controller_.update(sim.walls()->shearStress(sim.box().lx), sim.dt(), bands_);
+                 if (step == *transientEnd) controller_.freeze();
+                 sim.setBodyForces(bands_);
+             }});
 }
 
 namespace {

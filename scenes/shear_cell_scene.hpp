@@ -48,7 +48,9 @@ public:
     // 2 Delta + 2 (H_b + H_m) by more than 10 % (a freshly inserted cell is ~8 % dilated).
     std::unique_ptr<Simulation> fromState(StartingState state) override;
     std::string stateRule() const override;
-    void afterStep(Simulation& sim, bool inTransient, bool transientEnds) override;
+    // The yield controller after every step (acting in the transient, or through the measurement with
+    // measurement_controller_time), then the bands' forces set for the next step.
+    void addOperations(Operations& ops, Simulation& sim, RunPhases phases) override;
     double strainRate(const Simulation& sim) const override;
     // wall_normal_stress_Pw, wall_shear_stress_Pw, gap_d, and the shear rate of the middle of the
     // bulk (gammadot_mid_per_t0: least-squares slope of u_x(z) over the grains within
