@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/observables.hpp"
+#include "engine/operations.hpp"
 #include "engine/stop_request.hpp"
 
 namespace dem2d {
@@ -97,24 +98,25 @@ PreparationReport compressToPressure(Simulation& sim, double pressure, const Pre
     const std::uint64_t holdSteps = static_cast<std::uint64_t>(std::ceil(1.0 / sim.dt()));
     std::uint64_t held = 0;
     const std::uint64_t start = sim.steps();
-    for (std::uint64_t k = 0; k < maxSteps; ++k) {
-        if ((k & 1023) == 0) throwIfStopRequested();  // no checkpoint exists yet: the run stops here
-        // affine strain rate: expand when over-pressed, compress when under-pressed
-        const double mismatch = sim.pressure() / pressure - 1;
-        const double rate = settings.maxStrainRate * std::tanh(mismatch);
-        const double scale = 1 + rate * sim.dt();
-        sim.deformAffinely(scale, scale);
-        sim.step();
-
-        const bool pressureOk = std::abs(sim.pressure() / pressure - 1) < settings.pressureTolerance;
-        const bool calm = kineticEnergy(sim.store()) / static_cast<double>(n) < settings.kineticEnergyPerGrain;
-        held = pressureOk && calm ? held + 1 : 0;
-        if (held >= holdSteps) {
-            report.converged = true;
-            break;
-        }
-        if (progress && k % 2000 == 0) progress(static_cast<double>(k) / static_cast<double>(maxSteps));
-    }
+    Operations ops;
+    ops.add({"compression_servo", StepPoint::Before, Trigger::everyStep(), [&](std::uint64_t step) {
+                 const std::uint64_t k = step - 1 - start;
+                 if ((k & 1023) == 0) throwIfStopRequested();  // no checkpoint exists yet: the run stops here
+                 // affine strain rate: expand when over-pressed, compress when under-pressed
+                 const double mismatch = sim.pressure() / pressure - 1;
+                 const double rate = settings.maxStrainRate * std::tanh(mismatch);
+                 const double scale = 1 + rate * sim.dt();
+                 sim.deformAffinely(scale, scale);
+             }});
+    ops.add({"relaxed_test", StepPoint::After, Trigger::everyStep(), [&](std::uint64_t step) {
+                 const std::uint64_t k = step - 1 - start;
+                 const bool pressureOk = std::abs(sim.pressure() / pressure - 1) < settings.pressureTolerance;
+                 const bool calm = kineticEnergy(sim.store()) / static_cast<double>(n) < settings.kineticEnergyPerGrain;
+                 held = pressureOk && calm ? held + 1 : 0;
+                 if (held >= holdSteps) report.converged = true;
+                 else if (progress && k % 2000 == 0) progress(static_cast<double>(k) / static_cast<double>(maxSteps));
+             }});
+    while (sim.steps() - start < maxSteps && !report.converged) ops.step(sim);
     report.steps = sim.steps() - start;
     report.time = static_cast<double>(report.steps) * sim.dt();
     report.pressure = sim.pressure();
