@@ -133,19 +133,43 @@ def ln_r(rows: list[dict[str, str]]) -> tuple[float, float]:
     return math.log(b / abs(m)), math.hypot(sb / b, sm / m)
 
 
-def paired(rows: list[dict[str, str]], y_m: float, n_c: float, key: str, transform: Any = math.log) -> tuple[float, float, int]:
-    """C.2: the mean over seeds of X(n_c) - X(20) (transformed), paired by the seed's base state."""
+def paired_value(rows: list[dict[str, str]], y_m: float, n_c: float,
+                 value: Any) -> tuple[float, float, int]:
+    """C.2: the mean over seeds of value(run at n_c) - value(run at n_c = 20), paired by the seed's base
+    state; a seed whose pair is not accepted or whose value is not finite is left out."""
     diffs = []
     for r in rows:
         if r["group"] != f"c2_Ym{y_m:g}_seed{r['group'].rsplit('seed', 1)[-1]}" or num(r["n_c"]) != n_c:
             continue
         twin = [q for q in rows if q["group"] == r["group"] and num(q["n_c"]) == 20 and q["accepted"] == "True"]
         if r["accepted"] == "True" and twin:
-            a, b = abs(num(r[key])), abs(num(twin[0][key]))
-            if a > 0 and b > 0:
-                diffs.append(transform(a) - transform(b))
+            d = value(r) - value(twin[0])
+            if math.isfinite(d):
+                diffs.append(d)
     m, se = mean_se(diffs)
     return m, se, len(diffs)
+
+
+def log_of(key: str) -> Any:
+    """ln |X| of a run row (NaN where X is not positive in magnitude)."""
+    return lambda r: math.log(abs(num(r[key]))) if abs(num(r[key])) > 0 else math.nan
+
+
+def paired(rows: list[dict[str, str]], y_m: float, n_c: float, key: str) -> tuple[float, float, int]:
+    """C.2: the mean over seeds of ln X(n_c) - ln X(20), paired by the seed's base state."""
+    return paired_value(rows, y_m, n_c, log_of(key))
+
+
+def time_step_systematic(rows: list[dict[str, str]], y_m: float) -> dict[str, float] | None:
+    """PROTOCOL-2 C.2 -> D: the time step's measured systematic at (0.9, y_m), n_c = 200 against 20, as
+    its size with its error, sqrt(mean^2 + s.e.^2), on ln r (= ln gammadot_b - ln |gammadot_m|, paired per
+    seed) and on ln R_edge; None until three seeds are paired (the provisional parts hold until then)."""
+    ln_r = lambda r: log_of("gammadot_b")(r) - log_of("gammadot_m")(r)  # noqa: E731
+    m, se, n = paired_value(rows, y_m, 200.0, ln_r)
+    m_edge, se_edge, n_edge = paired(rows, y_m, 200.0, "R_edge")
+    if min(n, n_edge) < MIN_REALIZATIONS:
+        return None
+    return {"ln_r": math.hypot(m, se), "ln_R_edge": math.hypot(m_edge, se_edge), "seeds": float(min(n, n_edge))}
 
 
 def report(page: str = os.path.join(OUT, "experiments.md")) -> None:

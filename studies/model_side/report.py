@@ -22,6 +22,7 @@ from dem2d.stats import mean_se  # noqa: E402
 
 RUNS = os.path.join(ROOT, "docs/results/campaigns/decisive/report/runs.csv")
 RUNS_F0 = os.path.join(ROOT, "docs/results/campaigns/decisive/report/runs_f0.csv")
+EXPERIMENTS = os.path.join(ROOT, "docs/results/paper/model_side/experiments_runs.csv")  # section C's runs
 MIN_REALIZATIONS = 3
 TIME_STEP_LN_R = 0.10  # PROTOCOL-2 D, provisional until C.2
 DRIFT_LN_R = 0.028
@@ -125,13 +126,24 @@ class Budget:
         return f"{self.d:+.3f} ± {self.total:.3f} ({self.z():+.1f} total errors; parts: {parts})"
 
 
+def measured_time_step(c: Condition) -> dict[str, float] | None:
+    """C.2's measured systematic for this condition's band (the (0.9, -0.5) pairs for Y_m < 0, the
+    (0.9, 0.9) pairs for the others), or None while C.2 is undecided (PROTOCOL-2 D, its deviation of
+    14:40 UTC)."""
+    if not os.path.exists(EXPERIMENTS):
+        return None
+    import experiments  # noqa: E402 (it imports this study's model_side, as this module does)
+    return experiments.time_step_systematic(read(EXPERIMENTS), -0.5 if c.y_m < 0 else 0.9)
+
+
 def ln_r_budget(c: Condition, model_key: str) -> Budget:
     ln_r, stat = c.ln_r_data()
+    measured = measured_time_step(c)
     return Budget(ln_r - math.log(c.model_mean(model_key)), {
         "statistical": stat,
         "mu_c": c.spread(model_key, MU_C_VARIANTS),
         "nu": c.spread(model_key, NU_VARIANTS),
-        "time step": TIME_STEP_LN_R,
+        "time step": measured["ln_r"] if measured else TIME_STEP_LN_R,
         "drive drift": DRIFT_LN_R})
 
 
@@ -142,7 +154,7 @@ def r_edge_budget(c: Condition, model_key: str) -> Budget:
         "statistical": se,
         "mu_c": c.spread(model_key, MU_C_VARIANTS, ident),
         "nu": c.spread(model_key, NU_VARIANTS, ident),
-        "time step": tier_check_r_edge_part(c)})
+        "time step": (measured["ln_R_edge"] * r if (measured := measured_time_step(c)) else tier_check_r_edge_part(c))})
 
 
 _TIER: dict[str, float] = {}

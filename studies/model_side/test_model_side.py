@@ -130,3 +130,24 @@ def test_the_drive_rule_on_known_blocks(tmp_path: object) -> None:
             f.write(f"{k},{v},{v}\n")
     stationary, change = experiments.drive_stationary(path)
     assert not stationary and change == pytest.approx(0.3)
+
+
+def test_the_time_step_systematic_is_c2s_paired_shift_with_its_error_once_three_seeds_are_paired() -> None:
+    import experiments
+
+    def row(seed: int, n_c: float, g_m: float, g_b: float, r_edge: float, accepted: str = "True") -> dict[str, str]:
+        return {"group": f"c2_Ym-0.5_seed{seed}", "n_c": str(n_c), "accepted": accepted, "gammadot_m": str(g_m),
+                "gammadot_b": str(g_b), "R_edge": str(r_edge)}
+
+    rows = []
+    shifts = [0.10, 0.20, 0.30]  # ln r(200) - ln r(20) per seed: gammadot_m falls by e^-shift, gammadot_b held
+    for seed, s in zip((1, 2, 3), shifts):
+        rows += [row(seed, 20.0, -1e-4, 0.02, 3.0), row(seed, 200.0, -1e-4 * math.exp(-s), 0.02, 3.0 * math.exp(0.05))]
+    got = experiments.time_step_systematic(rows, -0.5)
+    assert got is not None
+    mean, se = 0.2, 0.1 / math.sqrt(3)  # the s.e. of 0.1, 0.2, 0.3
+    assert got["ln_r"] == pytest.approx(math.hypot(mean, se), rel=1e-9)
+    assert got["ln_R_edge"] == pytest.approx(0.05, rel=1e-9)  # the same shift on every seed: no spread
+    # a seed whose n_c = 20 twin is not accepted pairs nothing: two seeds decide nothing
+    rows[4]["accepted"] = "False"
+    assert experiments.time_step_systematic(rows, -0.5) is None
