@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "fit_windows.hpp"
 #include "model_estimators.hpp"
 #include "nonlocal_solver.hpp"
 #include "profile_fits.hpp"
@@ -35,7 +36,7 @@ std::vector<double> yieldProfile(const CellProfiles& p, double muC) {
 
 // The sinh fit of a uniform bulk over |z| <= H_b + H_m - 1 (the run's own summary's window).
 void fitBulkEll(const CellProfiles& p, const CellSetup& s, CellAnalysis& a) {
-    a.ellFitWindow = s.hB + s.hM - 1.0;
+    a.ellFitWindow = bulkFitHalfWidth(s.hB, s.hM);
     const SinhProfileFit fit = fitSinhProfile(p.z, p.ux, p.uxError, -a.ellFitWindow, a.ellFitWindow);
     if (!fit.converged) return;
     a.ell = MeasuredValue{fit.ell, fit.ellError};
@@ -269,7 +270,7 @@ CellAnalysis analyseCell(const CellProfiles& p, const CellSetup& s, const Calibr
     a.yieldBulk = s.yieldBulkMeasured * scale;
     a.yieldBand = s.yieldBandMeasured * scale;
     a.hBMeasured = 0.5 * (std::abs(a.bulkBoundaryTop) + std::abs(a.bulkBoundaryBottom)) - s.hM;
-    a.ellFitWindow = s.hB + s.hM - 1.0;
+    a.ellFitWindow = bulkFitHalfWidth(s.hB, s.hM);
     if (s.uniformBulk) fitBulkEll(p, s, a);
     if (s.hasBand) analyseBand(p, s, cal, a);
     linearPredictions(s, cal, a);

@@ -22,6 +22,7 @@
 #include "analysis/shear_cell_analysis.hpp"
 #include "analysis_files.hpp"
 #include "campaign/ensemble_stats.hpp"
+#include "core/reduced_units.hpp"
 #include "io/python_plots.hpp"
 #include "scenes/scene_types.hpp"
 #include "io/atomic_file.hpp"
@@ -81,7 +82,7 @@ RunData readRun(const std::string& directory) {
     return run;
 }
 
-double grainDensityOf(const RunProfile& p) { return p.scene.grainMass / (std::numbers::pi / 4); }
+double grainDensityOf(const RunProfile& p) { return grainDensity(p.scene.grainMass); }
 
 double muCInUse(const Calibration& cal, const RunData& run) { return cal.mu ? cal.mu->muC : run.profile.shearCell.muC; }
 

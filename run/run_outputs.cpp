@@ -16,6 +16,7 @@
 #include "analysis/blocking_analysis.hpp"
 #include "analysis/stationarity.hpp"
 #include "core/observables.hpp"
+#include "core/reduced_units.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/configuration_file.hpp"
@@ -45,7 +46,7 @@ void RunSession::writeOutputs(const std::string& status) const {
 
     if (measured_.profilesReady()) {
         const SlabProfiles& profiles = *measured_.profiles;
-        const double density = profile_.scene.grainMass / (std::numbers::pi / 4);
+        const double density = grainDensity(profile_.scene.grainMass);
         writeFileAtomically((dir_ / "profiles.csv").string(), profilesCsv(profiles, scene_->muC(), density));
         const double blockTime = static_cast<double>(profiles.samplesPerBlock()) * measured_.sampleTime;
         writeFileAtomically((dir_ / "profiles_blocks.csv").string(),

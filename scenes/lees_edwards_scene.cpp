@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "analysis/blocking_analysis.hpp"
+#include "core/reduced_units.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/toml_output.hpp"
 
@@ -15,7 +16,7 @@ namespace dem2d {
 
 double LeesEdwardsScene::shearRate() const {
     // imposed I = gammadot d / sqrt(P / rho), rho = m / (pi d^2 / 4)
-    const double rho = profile_.scene.grainMass / (std::numbers::pi / 4);
+    const double rho = grainDensity(profile_.scene.grainMass);
     return profile_.leesEdwards.inertialNumber * std::sqrt(profile_.scene.pressure / rho);
 }
 
@@ -77,7 +78,7 @@ void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, t
     const MeanError p = m.blockMean("pressure_box_Pw");
     const MeanError muMean = m.blockMean("mu");
     insertMeasured(summary, "mu", muMean.mean, muMean.error);
-    const double rho = profile_.scene.grainMass / (std::numbers::pi / 4);
+    const double rho = grainDensity(profile_.scene.grainMass);
     summary.insert("shear_rate_per_t0", sim.shearRate());
     summary.insert("inertial_number", significant(sim.shearRate() / std::sqrt(p.mean / rho), 6));
     summary.insert("strain_measured", significant(sim.shearRate() * m.measuredTime(), 6));

@@ -13,8 +13,10 @@
 #include <fmt/format.h>
 
 #include "analysis/block_estimators.hpp"
+#include "analysis/fit_windows.hpp"
 #include "analysis/profile_fits.hpp"
 #include "analysis/stationarity.hpp"
+#include "core/reduced_units.hpp"
 #include "engine/stop_request.hpp"
 #include "io/saved_structs.hpp"
 #include "io/toml_output.hpp"
@@ -302,7 +304,7 @@ void ShearCellScene::summarize(const Simulation&, const Measurements& m, toml::t
     out.insert("mu_c", cell.muC);
     if (!m.profilesReady()) return;
     const SlabProfiles& profiles = *m.profiles;
-    const auto columns = profiles.columns(cell.muC, profile_.scene.grainMass / (std::numbers::pi / 4));
+    const auto columns = profiles.columns(cell.muC, grainDensity(profile_.scene.grainMass));
     auto column = [&](const std::string& name) -> const ProfileColumn& {
         for (const auto& c : columns)
             if (c.name == name) return c;
@@ -315,7 +317,7 @@ void ShearCellScene::summarize(const Simulation&, const Measurements& m, toml::t
     const ProfileColumn& ux = column("ux_d_per_t0");
     const ProfileColumn& gd = column("gammadot_per_t0");
     // measured Y in the bulk: outside the band's lines, 1 d inside the bulk edges
-    const double bulkEdge = cell.hB + cell.hM - 1.0, bandEdge = hasBand() ? cell.hM + cell.lineWidth : 0.0;
+    const double bulkEdge = bulkFitHalfWidth(cell.hB, cell.hM), bandEdge = hasBand() ? cell.hM + cell.lineWidth : 0.0;
     double pb = 0, npb = 0;
     for (std::size_t k = 0; k < z.size(); ++k) {
         const double a = std::abs(z[k]);
@@ -344,7 +346,7 @@ void ShearCellScene::summarize(const Simulation&, const Measurements& m, toml::t
     value("gammadot_b_bottom_per_t0", valueWhereCrossing(z, gd.mean, Y.mean, 1.0, bottom + 1.0, 0.0));
     // the time-resolved profiles: the middle of the bulk (outside the band), block by block, with
     // its trend (a compacting middle slows the creep long after the band looks steady)
-    const SlabProfiles::BlockValues blocks = profiles.blockValues(cell.muC, profile_.scene.grainMass / (std::numbers::pi / 4));
+    const SlabProfiles::BlockValues blocks = profiles.blockValues(cell.muC, grainDensity(profile_.scene.grainMass));
     const double blockTime = static_cast<double>(profiles.samplesPerBlock()) * m.sampleTime;
     const std::vector<double> phiMiddle =
         windowMeanPerBlock(blocks, columnIndex(blocks, "phi"), z, bandEdge, 0.5 * (cell.hB + cell.hM) + cell.hM);
@@ -357,10 +359,10 @@ ShearCellScene::MeasuredYields ShearCellScene::measuredYields(const Measurements
     if (!m.profilesReady()) return out;
     const ShearCellSettings& cell = profile_.shearCell;
     const SlabProfiles& profiles = *m.profiles;
-    const auto columns = profiles.columns(cell.muC, profile_.scene.grainMass / (std::numbers::pi / 4));
+    const auto columns = profiles.columns(cell.muC, grainDensity(profile_.scene.grainMass));
     const ProfileColumn& Y = *std::find_if(columns.begin(), columns.end(), [](const auto& c) { return c.name == "Y"; });
     // the bulk: outside the band's lines, 1 d inside the bulk edges; the band: inside its lines
-    const double bulkEdge = cell.hB + cell.hM - 1.0, bandEdge = hasBand() ? cell.hM + cell.lineWidth : 0.0;
+    const double bulkEdge = bulkFitHalfWidth(cell.hB, cell.hM), bandEdge = hasBand() ? cell.hM + cell.lineWidth : 0.0;
     const double core = cell.hM - 0.5 * cell.lineWidth;
     double yb = 0, yb2 = 0, nb = 0, ym = 0, ym2 = 0, nm = 0;
     for (std::size_t k = 0; k < profiles.slabCount(); ++k) {
