@@ -1,7 +1,8 @@
 """Fails when the built manual's reference misses something the program has (ctest docs.reference-complete):
 every profile key (`dem2d profile --keys`), every subcommand and each of its options (`--help`), every
-exit code (`dem2d exit-codes`), every summary.toml entry and run-directory file of runs made here (one
-per scene, one that chooses its own length, one resumed), and every module of the Python package. The
+exit code (`dem2d exit-codes`), every summary.toml entry, sampled series and run-directory file of runs
+made here (one per scene, one that chooses its own length, one resumed), and every module of the Python
+package. The
 lists come from the program and from runs this script makes itself, not from docs/reference/generate.py,
 so a page that generate.py forgets to fill is caught.
 
@@ -126,6 +127,10 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as work:
         summary_keys, run_files = runs(dem2d, work)
     gaps += [f"summary entry {k}" for k in missing("".join(page(html_dir, "summary").text), sorted(summary_keys))]
+    # every series the runs sampled (their [blocking] entries) is in the sampled observables' page
+    series = sorted({k[len("blocking."):-len("_reliable")] for k in summary_keys
+                     if k.startswith("blocking.") and k.endswith("_reliable")})
+    gaps += [f"sampled observable {s}" for s in missing("".join(page(html_dir, "observables").text), series)]
     gaps += [f"run file {f}" for f in missing("".join(page(html_dir, "files").text), sorted(run_files))]
 
     package = os.path.join(ROOT, "python", "dem2d")

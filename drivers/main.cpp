@@ -13,6 +13,7 @@
 #include "io/exit_codes.hpp"
 #include "io/io_error.hpp"
 #include "io/checkpoint_file.hpp"
+#include "scenes/sampled_observables.hpp"
 #include "scenes/starting_state.hpp"
 #include "kernels/kernel_choice.hpp"
 #include "kernels/kernel_table.hpp"
@@ -34,7 +35,7 @@ struct Commands {
     std::uint64_t resumeStop = 0;
     std::string profilePath, profileTier;
     std::vector<std::string> profileOverrides;
-    bool profileKeys = false, profileDefaults = false, profileMarkdown = false;
+    bool profileKeys = false, profileDefaults = false, profileMarkdown = false, profileObservables = false;
     dem2d::SweepOptions sweep;
     dem2d::VerifyOptions verify;
     dem2d::AnalyzeOptions analyze;
@@ -74,7 +75,10 @@ void addProfileAndKernels(CLI::App& app, Commands& c) {
         "profile", "Print a profile with every default filled in; or every key a profile may set (--keys, --defaults)");
     c.profileCommand->add_option("profile", c.profilePath, "TOML run profile")->check(CLI::ExistingFile);
     c.profileCommand->add_flag("--keys", c.profileKeys, "Print every key: type, default, range, unit, what it does");
-    c.profileCommand->add_flag("--markdown", c.profileMarkdown, "With --keys: as Markdown tables, one per section");
+    c.profileCommand->add_flag("--observables", c.profileObservables,
+                               "Print every per-sample observable (what measure.target_observable may name): unit, "
+                               "scenes, what it is");
+    c.profileCommand->add_flag("--markdown", c.profileMarkdown, "With --keys or --observables: as Markdown tables");
     c.profileCommand->add_flag("--defaults", c.profileDefaults,
                                "Print profiles/defaults.toml as the schema generates it (the committed file must match)");
     c.profileCommand->add_option("--set", c.profileOverrides, "Override a profile value: section.key=value (repeatable)");
@@ -184,6 +188,7 @@ int dispatch(Commands& c) {
     }
     if (*c.profileCommand) {
         if (c.profileKeys) return std::cout << (c.profileMarkdown ? dem2d::schemaMarkdown() : dem2d::schemaTable()), 0;
+        if (c.profileObservables) return std::cout << dem2d::sampledObservablesTable(c.profileMarkdown), 0;
         if (c.profileDefaults) return std::cout << dem2d::defaultsToml(), 0;
         if (c.profilePath.empty()) throw std::invalid_argument("profile: give a profile (or --keys, --defaults)");
         std::vector<std::string> all;

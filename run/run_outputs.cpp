@@ -149,7 +149,7 @@ void RunSession::summarizeRun(const std::string& status, toml::table& t) const {
         t.insert("stopped_by", stoppedBy_);
         t.insert("stopped_at_step", static_cast<std::int64_t>(stoppedAtStep_));
     }
-    if (const std::vector<double>& peaks = measured_.at("overlap_max"); !peaks.empty())
+    if (const std::vector<double>& peaks = measured_.at(sampled::c_overlapMax); !peaks.empty())
         t.insert("overlap_peak", significant(*std::max_element(peaks.begin(), peaks.end()), 6));
 }
 

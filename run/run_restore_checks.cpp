@@ -89,7 +89,7 @@ void RunSession::checkRestoredSamples(const std::string& path) {
     // the series a sample of this scene adds, by name (the scene's own, and the run's overlaps)
     Measurements scratch;
     scene_->sample(sim, scratch);
-    std::set<std::string> expected{"overlap_mean", "overlap_max"};
+    std::set<std::string> expected{std::string(sampled::c_overlapMean.name), std::string(sampled::c_overlapMax.name)};
     for (const auto& [name, values] : scratch.series) expected.insert(name);
     const Measurements& m = measured_;
     if (sampled > 0) {

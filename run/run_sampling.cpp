@@ -115,8 +115,8 @@ void RunSession::sample() {
     m.profiles->addSample(sim.store(), zOrigin(), sim.box().periodicZ ? sim.box().lz : 0.0, contactSamples_, bodySamples_);
     scene_->sample(sim, m);
     // every scene: the overlaps now (mean over contacts) and the largest at any step since the last sample
-    m.add("overlap_mean", overlaps.mean);
-    m.add("overlap_max", sim.overlapPeak().fraction);
+    m.add(sampled::c_overlapMean, overlaps.mean);
+    m.add(sampled::c_overlapMax, sim.overlapPeak().fraction);
     sim_->resetOverlapPeak();
 }
 

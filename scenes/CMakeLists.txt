@@ -4,6 +4,7 @@
 add_library(dem2d_scenes STATIC
   scene.cpp
   scene_types.cpp
+  sampled_observables.cpp
   starting_state.cpp
   packing_preparation.cpp
   periodic_packing_scene.cpp

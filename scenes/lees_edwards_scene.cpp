@@ -70,14 +70,14 @@ void LeesEdwardsScene::load(FieldReader&, Simulation& sim) {
 
 void LeesEdwardsScene::sample(const Simulation& sim, Measurements& m) const {
     PeriodicPackingScene::sample(sim, m);
-    m.add("mu", m.at("shear_stress_box_Pw").back() / m.at("pressure_box_Pw").back());
+    m.add(sampled::c_mu, m.at(sampled::c_shearStressBox).back() / m.at(sampled::c_pressureBox).back());
 }
 
 void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const {
     PeriodicPackingScene::summarize(sim, m, summary);
-    const MeanError p = m.blockMean("pressure_box_Pw");
-    const MeanError muMean = m.blockMean("mu");
-    insertMeasured(summary, "mu", muMean.mean, muMean.error);
+    const MeanError p = m.blockMean(sampled::c_pressureBox);
+    const MeanError muMean = m.blockMean(sampled::c_mu);
+    insertMeasured(summary, std::string(sampled::c_mu.name), muMean.mean, muMean.error);
     const double rho = grainDensity(profile_.scene.grainMass);
     summary.insert("shear_rate_per_t0", sim.shearRate());
     summary.insert("inertial_number", significant(sim.shearRate() / std::sqrt(p.mean / rho), 6));
@@ -99,7 +99,7 @@ std::vector<Scene::SettleCheck> LeesEdwardsScene::settleChecks(const Simulation&
     // 5 % and 2 blocking errors (honest for a drifting series, unlike the fixed blocks' error), the
     // run did not measure the state it was asked for (its transient was too short)
     const double imposed = profile_.scene.pressure;
-    const BlockingEstimate pb = blockingAnalysis(m.at("pressure_box_Pw"));
+    const BlockingEstimate pb = blockingAnalysis(m.at(sampled::c_pressureBox));
     const bool ok = std::abs(pb.mean - imposed) < std::max(0.05 * imposed, 2 * pb.error);
     return {{"pressure", ok,
              fmt::format("box pressure {:.4g} +- {:.2g} P_w for the imposed {:.4g} (within max(5 %, 2 errors))", pb.mean,

@@ -11,6 +11,7 @@
 
 #include "analysis/block_average.hpp"
 #include "analysis/slab_profiles.hpp"
+#include "sampled_observables.hpp"
 
 namespace dem2d {
 
@@ -24,13 +25,15 @@ struct Measurements {
 
     bool profilesReady() const { return profiles && profiles->completedBlocks() >= 2; }
     // The series of that name (empty if the scene has none).
+    const std::vector<double>& at(const SampledObservable& o) const { return at(std::string(o.name)); }
     const std::vector<double>& at(const std::string& name) const {
         static const std::vector<double> c_none;
         const auto it = series.find(name);
         return it == series.end() ? c_none : it->second;
     }
-    void add(const std::string& name, double value) { series[name].push_back(value); }
+    void add(const SampledObservable& o, double value) { series[std::string(o.name)].push_back(value); }
     MeanError blockMean(const std::string& name) const { return blockAverage(at(name), blocks); }
+    MeanError blockMean(const SampledObservable& o) const { return blockAverage(at(o), blocks); }
     // averaged time so far (t0)
     double measuredTime() const {
         return series.empty() ? 0.0 : static_cast<double>(series.begin()->second.size()) * sampleTime;

@@ -32,7 +32,7 @@ void MicrorheometerScene::sample(const Simulation& sim, Measurements& m) const {
     std::vector<double> z;
     for (std::size_t k = 0; k < s.size(); ++k)
         if (s.kind[k] == GrainKind::Free && std::abs(s.z[k] - middle) < core) z.push_back(s.z[k] - middle);
-    m.add("band_layering", layeringOrder(z));
+    m.add(sampled::c_bandLayering, layeringOrder(z));
 }
 
 void MicrorheometerScene::summarizeBand(const std::vector<double>& z, const ProfileColumn& Y,

@@ -20,7 +20,7 @@ public:
 
 protected:
     bool hasBand() const override { return true; }
-    const char* regionObservable() const override { return "gammadot_band_per_t0"; }
+    const SampledObservable& regionObservable() const override { return sampled::c_gammadotBand; }
     // yield_band_measured (inside the lines), gammadot_m (at the middle), and from the blocks: the
     // core's slope, the slope beside the band, R at the band edge, phi, Z and sliding fraction in the
     // core and beside it.

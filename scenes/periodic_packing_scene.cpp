@@ -43,15 +43,15 @@ std::string PeriodicPackingScene::stateRule() const {
 
 void PeriodicPackingScene::sample(const Simulation& sim, Measurements& m) const {
     const StressTensor s = sim.stress();
-    m.add("pressure_box_Pw", -s.zz);
-    m.add("shear_stress_box_Pw", s.xz);
-    m.add("packing_fraction", packingFraction(sim.store(), sim.box()));
+    m.add(sampled::c_pressureBox, -s.zz);
+    m.add(sampled::c_shearStressBox, s.xz);
+    m.add(sampled::c_packingFraction, packingFraction(sim.store(), sim.box()));
 }
 
 void PeriodicPackingScene::summarize(const Simulation&, const Measurements& m, toml::table& summary) const {
-    for (const char* key : {"pressure_box_Pw", "shear_stress_box_Pw", "packing_fraction"}) {
-        const MeanError v = m.blockMean(key);
-        insertMeasured(summary, key, v.mean, v.error);
+    for (const SampledObservable& o : {sampled::c_pressureBox, sampled::c_shearStressBox, sampled::c_packingFraction}) {
+        const MeanError v = m.blockMean(o);
+        insertMeasured(summary, std::string(o.name), v.mean, v.error);
     }
 }
 

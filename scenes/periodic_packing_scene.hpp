@@ -20,7 +20,7 @@ public:
     std::string stateRule() const override;
     // pressure_box_Pw (-sigma_zz), shear_stress_box_Pw (sigma_xz), packing_fraction
     void sample(const Simulation& sim, Measurements& m) const override;
-    std::string steadyObservable() const override { return "shear_stress_box_Pw"; }
+    std::string steadyObservable() const override { return std::string(sampled::c_shearStressBox.name); }
     double regionStrain(const Simulation& sim, const Measurements& m) const override {
         return sim.shearRate() * m.measuredTime();
     }

@@ -243,11 +243,11 @@ double meanShearRate(const Simulation& sim, double halfWidth) {
 void ShearCellScene::sample(const Simulation& sim, Measurements& m) const {
     const WallPair& w = *sim.walls();
     const ShearCellSettings& cell = profile_.shearCell;
-    m.add("wall_normal_stress_Pw", w.normalStress(sim.box().lx));
-    m.add("wall_shear_stress_Pw", w.shearStress(sim.box().lx));
-    m.add("gap_d", w.gap());
-    m.add("gammadot_mid_per_t0", meanShearRate(sim, 0.5 * (cell.hB + cell.hM)));
-    if (hasBand()) m.add("gammadot_band_per_t0", meanShearRate(sim, cell.hM - 0.5 * cell.lineWidth));
+    m.add(sampled::c_wallNormalStress, w.normalStress(sim.box().lx));
+    m.add(sampled::c_wallShearStress, w.shearStress(sim.box().lx));
+    m.add(sampled::c_gap, w.gap());
+    m.add(sampled::c_gammadotMid, meanShearRate(sim, 0.5 * (cell.hB + cell.hM)));
+    if (hasBand()) m.add(sampled::c_gammadotBand, meanShearRate(sim, cell.hM - 0.5 * cell.lineWidth));
 }
 
 double ShearCellScene::regionStrain(const Simulation&, const Measurements& m) const {
@@ -289,14 +289,14 @@ SceneState ShearCellScene::carriedState() const { return {{c_carriedShearStress,
 
 void ShearCellScene::summarize(const Simulation&, const Measurements& m, toml::table& out) const {
     const ShearCellSettings& cell = profile_.shearCell;
-    auto put = [&](const std::string& key) {
-        const MeanError v = m.blockMean(key);
-        insertMeasured(out, key, v.mean, v.error);
+    auto put = [&](const SampledObservable& o) {
+        const MeanError v = m.blockMean(o);
+        insertMeasured(out, std::string(o.name), v.mean, v.error);
     };
     auto value = [&](const std::string& key, double v) { out.insert(key, significant(v, 6)); };
-    put("wall_normal_stress_Pw");
-    put("wall_shear_stress_Pw");
-    put("gap_d");
+    put(sampled::c_wallNormalStress);
+    put(sampled::c_wallShearStress);
+    put(sampled::c_gap);
     value("bulk_pressure_setpoint_Pw", controller_.bulkPressure());
     value("line_force_Pw_d", bands_.lineForce);
     out.insert("yield_bulk_target", cell.yieldBulk);
@@ -379,17 +379,17 @@ ShearCellScene::MeasuredYields ShearCellScene::measuredYields(const Measurements
 std::vector<Scene::SettleCheck> ShearCellScene::settleChecks(const Simulation&, const Measurements& m) const {
     const ShearCellSettings& cell = profile_.shearCell;
     std::vector<SettleCheck> checks;
-    const MeanError gap = m.blockMean("gap_d");
+    const MeanError gap = m.blockMean(sampled::c_gap);
     const double surfaces = gap.mean - 2 * wallSurface(profile_.scene);
     checks.push_back({"gap", std::abs(surfaces / cell.gap() - 1) <= 0.1,
                       fmt::format("walls {:.4g} d apart against the geometry's 2 Delta + 2 (H_b + H_m) = {:.4g} d "
                                   "(within 10 %)",
                                   surfaces, cell.gap())});
-    const Trend gapTrend = trendOfSeries(m.at("gap_d"), std::max<std::size_t>(m.blocks, 4), m.sampleTime);
+    const Trend gapTrend = trendOfSeries(m.at(sampled::c_gap), std::max<std::size_t>(m.blocks, 4), m.sampleTime);
     const double drift = gapTrend.defined() ? gapTrend.relativeDrift() : 0.0;
     checks.push_back({"gap_drift", std::abs(drift) <= 0.01,
                       fmt::format("the gap drifts by {:.3g} of itself over the measurement (within 1 %)", drift)});
-    const MeanError wall = m.blockMean("wall_normal_stress_Pw");
+    const MeanError wall = m.blockMean(sampled::c_wallNormalStress);
     const double pw = profile_.scene.pressure;
     checks.push_back({"wall_pressure", std::abs(wall.mean - pw) <= std::max(0.05 * pw, 3 * wall.error),
                       fmt::format("wall normal stress {:.4g} +- {:.2g} P_w (within max(5 %, 3 errors) of {:.4g})",

@@ -56,7 +56,7 @@ public:
     // bulk (gammadot_mid_per_t0: least-squares slope of u_x(z) over the grains within
     // (H_b + H_m) / 2 of mid-gap; the micro-rheometer adds its band's)
     void sample(const Simulation& sim, Measurements& m) const override;
-    std::string steadyObservable() const override { return "wall_shear_stress_Pw"; }
+    std::string steadyObservable() const override { return std::string(sampled::c_wallShearStress.name); }
     double regionStrain(const Simulation& sim, const Measurements& m) const override;
     void save(FieldWriter& w) const override;
     void load(FieldReader& r, Simulation& sim) override;
@@ -79,7 +79,7 @@ protected:
     // The micro-rheometer's band: lines of grains at mid-gap +- H_m.
     virtual bool hasBand() const { return false; }
     // The observable of regionStrain: the bulk's middle here, the band in the micro-rheometer.
-    virtual const char* regionObservable() const { return "gammadot_mid_per_t0"; }
+    virtual const SampledObservable& regionObservable() const { return sampled::c_gammadotMid; }
     // Entries of the band (micro-rheometer) from the measured profiles and the time-resolved ones
     // (blocks of blockTime t0).
     virtual void summarizeBand(const std::vector<double>& /*z*/, const ProfileColumn& /*Y*/,

@@ -30,7 +30,8 @@ add_executable(dem_tests
   test_verify.cpp
   test_fuzz_regressions.cpp
   test_hostile_inputs.cpp
-  test_operations.cpp)
+  test_operations.cpp
+  test_sampled_observables.cpp)
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest OpenMP::OpenMP_CXX)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dem_tests PRIVATE DEM2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DEM2D_BINARY="$<TARGET_FILE:dem2d>")

@@ -200,6 +200,10 @@ def main() -> int:
         "profile.md": "# Profile keys\n\nEvery key a profile may set, from the schema (`dem2d profile --keys --markdown`): its "
                       "type, default, valid range, unit and what it does. A profile sets any subset; `dem2d profile FILE` "
                       "prints it resolved.\n" + run([dem2d, "profile", "--keys", "--markdown"]),
+        "observables.md": "# Sampled observables\n\nEvery per-sample observable, from the program's registry "
+                          "(`dem2d profile --observables --markdown`): its series name is the key of its mean in "
+                          "`summary.toml`, of its blocking estimate in `[blocking]` and what `measure.target_observable` "
+                          "may name.\n\n" + run([dem2d, "profile", "--observables", "--markdown"]),
         "summary.md": summary_page(summaries),
         "files.md": files_page(files),
         "commands.md": commands_page(dem2d),
