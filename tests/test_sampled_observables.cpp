@@ -50,7 +50,9 @@ TEST_SUITE("unit") {
             {"microrheometer", test::profiles::controllerMicrorheometer},
         };
         std::set<std::string> sampledSomewhere;
-        for (const auto& [scene, profile] : runs) {
+        for (const auto& run : runs) {
+            const std::string scene = run.first;  // a plain variable: CAPTURE cannot take a binding (clang 14)
+            const char* profile = run.second;
             CAPTURE(scene);
             const std::string name = std::string("sampled-observables-") + scene;
             REQUIRE(test::runText(name, profile, {"measure.transient=1.0", "measure.duration=2.0", "output.plots=false"}) == 0);
