@@ -5,10 +5,12 @@
 # (0.9, -0.5) chains, then its (0.9, 0.9) ones; lane B the wide band, the wall speeds and the width.
 # The sweep resumes each point from its checkpoint; `compact` copies the finished points into
 # docs/results/campaigns/model_side/.
-# Usage: scripts/model_side_campaign.sh start|status|compact|pause|resume [RUNS_DIR]
+# `seed4` runs C.2's fourth (0.9, -0.5) seed (model_side_seed4.toml, PROTOCOL-2's deviation of 15:25
+# UTC) into RUNS_DIR_seed4, after the lanes.
+# Usage: scripts/model_side_campaign.sh start|seed4|status|compact|pause|resume [RUNS_DIR]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-command=${1:?usage: $0 start|status|compact|pause|resume [RUNS_DIR]}
+command=${1:?usage: $0 start|seed4|status|compact|pause|resume [RUNS_DIR]}
 runs=${2:-/work/runs/model_side}
 prefix=${MODEL_SIDE_PREFIX:-/work/prefix/model_side}
 dem2d=$prefix/bin/dem2d
@@ -32,8 +34,22 @@ start)
     (lane $lane_b > "$runs.lane_b.log" 2>&1 &)
     echo "lanes started: $runs.lane_a.log, $runs.lane_b.log"
     ;;
-status) "$dem2d" sweep --status "$runs" ;;
-compact) PYTHONPATH="$root/python" /usr/bin/python3 -m dem2d.compact "$runs" "$root/docs/results/campaigns/model_side" ;;
+seed4)
+    cp "$root/profiles/campaigns/model_side_seed4.toml" "$prefix/profiles/campaigns/"
+    (nice -n 19 "$dem2d" sweep "$prefix/profiles/campaigns/model_side_seed4.toml" --out "${runs}_seed4" --quiet \
+        > "${runs}_seed4.log" 2>&1 &)
+    echo "seed 4 started: ${runs}_seed4.log"
+    ;;
+status)
+    "$dem2d" sweep --status "$runs"
+    if [ -d "${runs}_seed4" ]; then "$dem2d" sweep --status "${runs}_seed4"; fi
+    ;;
+compact)
+    PYTHONPATH="$root/python" /usr/bin/python3 -m dem2d.compact "$runs" "$root/docs/results/campaigns/model_side"
+    if [ -f "${runs}_seed4/campaign.csv" ]; then
+        PYTHONPATH="$root/python" /usr/bin/python3 -m dem2d.compact "${runs}_seed4" "$root/docs/results/campaigns/model_side_seed4"
+    fi
+    ;;
 pause) pkill -STOP -f "$dem2d" || true ;;
 resume) pkill -CONT -f "$dem2d" || true ;;
 *) echo "unknown command $command" >&2; exit 2 ;;

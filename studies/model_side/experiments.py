@@ -29,6 +29,8 @@ from dem2d.runs import read_campaign, read_csv_columns, read_toml, write_rows  #
 from dem2d.stats import mean_se  # noqa: E402
 
 CAMPAIGN = os.path.join(ROOT, "docs/results/campaigns/model_side")
+# C.2's fourth (0.9, -0.5) seed, a campaign of its own (PROTOCOL-2's deviation of 15:25 UTC)
+CAMPAIGNS = (CAMPAIGN, os.path.join(ROOT, "docs/results/campaigns/model_side_seed4"))
 DRIVE_HALVES_ERRORS = 3.0  # A.4: gammadot_b's halves within 3 combined block errors
 MIN_REALIZATIONS = 3
 
@@ -75,29 +77,30 @@ def band_acceptance(run: Any) -> tuple[bool, str]:
 
 
 def compute(dem2d: str) -> None:
-    campaign = read_campaign(CAMPAIGN)
+    runs = {name: (directory, run) for directory in CAMPAIGNS if os.path.exists(os.path.join(directory, "plan.toml"))
+            for name, run in read_campaign(directory).runs.items()}
     mu_c, mu_2, i_0 = model_side.MU_A
     nu = next(float(r["nu"]) for r in csv.DictReader(open(os.path.join(OUT, "nu_refit.csv"))) if r["variant"] == "central")
     rows = []
     with tempfile.TemporaryDirectory() as scratch:
-        names = sorted(n for n, run in campaign.runs.items() if run.summary.get("status") == "completed")
+        names = sorted(n for n, (_, run) in runs.items() if run.summary.get("status") == "completed")
         dirs = []
         for name in names:
             target = os.path.join(scratch, name)
             os.makedirs(target)
             for f in ("profile.toml", "summary.toml", "profiles.csv"):
-                shutil.copy(os.path.join(CAMPAIGN, name, f), target)
+                shutil.copy(os.path.join(runs[name][0], name, f), target)
             dirs.append(target)
         if dirs:
             subprocess.run([dem2d, "analyze", *dirs, "--out", os.path.join(scratch, "analysis"), "--no-plots", "--quiet",
                             "--include-unsteady", "--mu-c", repr(mu_c), "--mu-2", repr(mu_2), "--i0", repr(i_0),
                             "--nu", repr(nu)], check=True, stderr=subprocess.DEVNULL)
         for name, directory in zip(names, dirs):
-            run = campaign.runs[name]
+            campaign_dir, run = runs[name]
             s = run.summary
             a = read_toml(os.path.join(directory, "analysis.toml"))
             ok, why = band_acceptance(run)
-            stationary, drift = drive_stationary(os.path.join(CAMPAIGN, name, "blocks.csv"))
+            stationary, drift = drive_stationary(os.path.join(campaign_dir, name, "blocks.csv"))
             h_m, w = float(run.setting("shear_cell.h_m")), float(run.setting("shear_cell.line_width"))
             rows.append({
                 "run": name, "group": name.split("/")[0], "seed": run.setting("numerics.seed"),
@@ -109,9 +112,9 @@ def compute(dem2d: str) -> None:
                 "gammadot_m": number(s, "gammadot_band_per_t0"), "gammadot_m_err": number(s, "gammadot_band_per_t0_err"),
                 "gammadot_b": a["measured"]["gammadot_b_per_t0"], "R_edge": number(s, "R_edge_outer_over_inner"),
                 "R_edge_err": number(s, "R_edge_outer_over_inner_err"), "ell": number(s, "ell_d"),
-                "ell_band": band_ell(os.path.join(CAMPAIGN, name, "profiles.csv"), h_m, w),
+                "ell_band": band_ell(os.path.join(campaign_dir, name, "profiles.csv"), h_m, w),
                 "ell_band_model": math.sqrt(nu / (1 - abs(float(a["measured"]["yield_band"])))),
-                "wall_slip": wall_slip(os.path.join(CAMPAIGN, name, "profiles.csv"), float(run.setting("shear_cell.wall_speed"))),
+                "wall_slip": wall_slip(os.path.join(campaign_dir, name, "profiles.csv"), float(run.setting("shear_cell.wall_speed"))),
                 "model_r": a.get("nonlocal_solver", {}).get("shear_rate_ratio_core", math.nan),
                 "model_R_edge": a.get("nonlocal_solver", {}).get("R_edge_outer_over_inner", math.nan),
                 "model_R_edge_fluidity": a.get("nonlocal_solver_fluidity", {}).get("R_edge_outer_over_inner", math.nan),
