@@ -7,7 +7,7 @@
 //                                     walls, body forces and the yield controller; no profile samples
 //   BM_pairs/<kernel>/<N>             the contact kernel alone over the whole pair list
 //   BM_rebuild/<N>                    neighbour-list rebuild (Morton sort, cell search, colouring, history)
-//   BM_rebuild/<N>/threads:<t>        the same with its pieces as taskloops over a team of t (t > 1), as
+//   BM_rebuild/<N>/threads:<t>        the same with its pieces over a thread team of t (t > 1), as
 //                                     the engine's rebuild stage runs them
 //   BM_rebuild_live/<N>[/threads:<t>] the same with every touching pair carrying a spring, as in a run
 //                                     with friction (BM_rebuild's packing has none: no history to carry)
@@ -32,6 +32,7 @@
 #include <omp.h>
 #include <xsimd/xsimd.hpp>
 
+#include "engine/thread_team.hpp"
 #include "packing_cache.hpp"
 #include "profile/profile_loader.hpp"
 #include "scenes/scene.hpp"
@@ -85,7 +86,7 @@ void setCounters(benchmark::State& state, const Simulation& sim, double particle
 StepSettings stepFor(const ContactKernel& kernel, const ContactParams& contact) {
     StepSettings step = bench::benchStep(contact);
     step.kernelName = std::string(kernel.name);
-    step.parallelMinGrains = 0;  // measure the task pipeline at every size
+    step.parallelMinGrains = 0;  // measure the thread team at every size
     return step;
 }
 
@@ -314,15 +315,15 @@ void rebuildBenchmark(benchmark::State& state, std::size_t n, int threads, bool 
     if (threads == 1) {
         for (auto _ : state) list.rebuild(store, packing.box);
     } else {
-        // one team for all iterations; each piece a task of the taskloop, as in Simulation::stageRebuild
-        const ForEachPiece taskloop = [](std::size_t count, const std::function<void(std::size_t)>& body) {
-#pragma omp taskloop default(shared) grainsize(1)
-            for (long k = 0; k < static_cast<long>(count); ++k) body(static_cast<std::size_t>(k));
+        // one team for all iterations; its pieces over the team's members, as in Simulation::stageRebuild
+        ThreadTeam team;
+        const ForEachPiece onTeam = [&team](std::size_t count, const std::function<void(std::size_t)>& body) {
+            team.forEach(count, PieceBody(body));
         };
         omp_set_num_threads(threads);
-#pragma omp parallel
-#pragma omp single
-        for (auto _ : state) list.rebuild(store, packing.box, taskloop);
+        team.lead([&] {
+            for (auto _ : state) list.rebuild(store, packing.box, onTeam);
+        });
     }
     state.counters["ns_per_grain"] = benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()) * 1e-9,
                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

@@ -7,7 +7,7 @@
 namespace dem2d {
 
 // Runs body(0), ..., body(count - 1): pieces of work that touch disjoint data, so that they may run
-// in any order or at once. How is the caller's business (the engine passes a taskloop); core knows
+// in any order or at once. How is the caller's business (the engine passes its thread team's loop); core knows
 // no thread. The default runs them in order.
 using ForEachPiece = std::function<void(std::size_t count, const std::function<void(std::size_t)>& body)>;
 void inOrder(std::size_t count, const std::function<void(std::size_t)>& body);

@@ -98,7 +98,7 @@ void restore(Variant& v, const std::vector<char>& payload, const VerifyOptions& 
     const ContactParams contact = deriveContactParams(v.profile.contact, v.profile.scene.grainMass);
     StepSettings settings = stepSettingsOf(v.profile, contact);
     if (selected && o.kernel) settings.kernel = o.kernel;
-    if (v.threads > 1) settings.parallelMinGrains = 0;  // the task pipeline, whatever the size
+    if (v.threads > 1) settings.parallelMinGrains = 0;  // the thread team, whatever the size
     FieldReader r(payload, "verify");
     v.scene = makeScene(v.profile);
     v.sim = std::make_unique<Simulation>(readSimulationFields(r, contact, settings));
@@ -341,7 +341,7 @@ std::vector<Variant> variantsOf(const RunProfile& profile, const FieldWriter& pr
     v[0].label = "reference, 1 thread";
     v[0].profile = referenceProfile;
     v[1].label = "profile's kernel, 1 thread";
-    v[2].label = fmt::format("profile's kernel, {} threads (task pipeline)", threads);
+    v[2].label = fmt::format("profile's kernel, {} threads (thread team)", threads);
     v[2].threads = threads;
     v[3].label = "profile's kernel, 1 thread, checkpointed and resumed half-way";
     for (std::size_t k = 1; k < 4; ++k) v[k].profile = profile;
@@ -385,6 +385,9 @@ VerifyReport runVerification(const VerifyOptions& o) {
     const std::uint64_t interval = o.goldenInterval > 0 ? o.goldenInterval : std::max<std::uint64_t>(1, planned / 20);
     std::vector<Fingerprint> prints;
     std::uint64_t done = 0;
+    // the threaded variant's team leads the whole loop; the others step in order beside it
+    omp_set_num_threads(threads);
+    v[2].sim->withThreadTeam([&] {
     for (; done < longest; ++done) {
         if (done >= planned && o.steps == 0 && v[1].sim->neighborList().rebuildCount() - rebuildsAtStart >= 3) break;
         if (done == planned / 2) {  // the resumed run: saved and restored mid-way, as a checkpoint is
@@ -403,6 +406,7 @@ VerifyReport runVerification(const VerifyOptions& o) {
         if (!resumeCheck.first.found) resumeCheck.first = firstDifference(*v[1].sim, *v[3].sim);
         if ((v[1].sim->steps() - start) % interval == 0) prints.push_back(fingerprintOf(*v[1].sim));
     }
+    });
     omp_set_num_threads(threads);
     r.steps = done;
     r.rebuilds = v[1].sim->neighborList().rebuildCount() - rebuildsAtStart;
@@ -510,7 +514,7 @@ int verifyProfile(const VerifyOptions& o) {
             }
             fmt::print("  {:<64} {}\n", c.name, result);
         }
-        if (!r.taskPipeline) fmt::print("  (the profile's kernel has no task pipeline: its threads run the step sequentially)\n");
+        if (!r.taskPipeline) fmt::print("  (the profile's kernel is not colour-parallel: its threads run the step in order)\n");
         for (const ObservableComparison& c : r.observables)
             fmt::print("  observable {:<30} reference {:.6g} +- {:.2g}, profile's kernel {:.6g} +- {:.2g}: {} (budget {:.2g})\n",
                        c.name, c.reference, c.referenceError, c.selected, c.selectedError,

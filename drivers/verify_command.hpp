@@ -66,7 +66,7 @@ struct VerifyReport {
     std::uint64_t steps = 0, rebuilds = 0;
     double dt = 0;
     int threads = 1;
-    bool taskPipeline = false;  // the T-thread run went through the task pipeline (else it is sequential by size)
+    bool taskPipeline = false;  // the T-thread run went through the thread team (else it ran in order)
     std::vector<VerifyCheck> checks;
     std::vector<ObservableComparison> observables;
     std::string goldenWritten;       // path, when --write-golden

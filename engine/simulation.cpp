@@ -168,9 +168,8 @@ bool Simulation::parallelStep() const {
 }
 
 void Simulation::step() {
-    const bool sequential = !parallelStep();
     try {
-        runStages(!sequential);
+        runStages();
     } catch (const InstabilityError& e) {
         throw InstabilityError(steps_ + 1, e.quantity(), "step " + std::to_string(steps_ + 1) + ": " + e.what());
     }

@@ -1,7 +1,7 @@
 // The engine: grain store, box, neighbour list and the step pipeline (kick, drift, rebuild
 // when needed, contact forces, walls, body forces, kick, guards), its stages declared once in a
-// table run in order (on the parallel path over a ThreadTeam) or as an OpenMP task graph
-// (step_stages.cpp and thread_team.cpp: the one place that creates tasks or regions). A scene attaches only
+// table run in order, on one thread or (the parallel path) over a ThreadTeam
+// (step_stages.cpp and thread_team.cpp: the one place that touches OpenMP). A scene attaches only
 // the stages it uses; an absent stage costs nothing. Knows no scene, no file and no profile.
 #pragma once
 
@@ -36,13 +36,8 @@ struct StepSettings {
     const ContactKernel* kernel = nullptr;  // a kernel given directly (wins over both; tests' planted variants)
     Precision precision = Precision::Double;  // of the backend's best (ignored with kernelName)
     // Below this many grains the step runs sequentially even with several threads:
-    // the task graph's fixed cost per step outweighs the gain on small systems.
+    // the thread team's fixed cost per step outweighs the gain on small systems.
     std::size_t parallelMinGrains = 8000;
-    // The parallel path runs the stage table in order, each stage's loops spread over the team, or
-    // (true) as a task graph built from the stages' reads and writes. The rows form a chain, so the
-    // graph overlaps nothing and costs its tasks: 12.6 against 4.0 us of fixed cost per step
-    // (BM_step_overhead, 2 threads, passive waiting). Both give bitwise the same steps (tested).
-    bool stageTaskGraph = false;
     GuardLimits guards{0.1, 1e3};
     std::int64_t guardInterval = 50;  // steps between guard checks
 };
@@ -53,8 +48,8 @@ struct OverlapPeak {
     std::uint32_t idI = 0, idJ = 0;
 };
 
-// Wall time spent in each stage of the step, when timing is on (seconds; on the task graph, each
-// stage task's own wall time: the stages form a chain, so they add up to the step).
+// Wall time spent in each stage of the step, when timing is on (seconds, measured by the thread
+// that runs the stage table: they add up to the step).
 struct StageTimes {
     double kickDrift = 0;    // first half kick, drift, rebuild test
     double rebuild = 0;      // neighbour-list rebuilds
@@ -88,16 +83,17 @@ public:
     Simulation(ParticleStore store, const PeriodicBox& box, const ContactParams& contact, const StepSettings& settings,
                std::vector<ContactRecord> history = {});
 
-    // One velocity-Verlet step. Throws InstabilityError when a guard trips.
+    // One velocity-Verlet step. Throws InstabilityError when a guard trips. On the thread team
+    // inside withThreadTeam (or run); outside one, in order on this thread (the same bits).
     void step();
     // steps steps; on the parallel path inside one OpenMP region (no fork and join per step)
     void run(std::uint64_t steps);
     // Calls body once, on this thread; on the parallel path inside one OpenMP region whose other
-    // threads serve the steps taken in body (a ThreadTeam; on the task graph, the region's tasks),
-    // so that a driver's step loop pays no fork and join per step. Exceptions thrown by body are
-    // rethrown here, unchanged.
+    // threads serve the steps taken in body (a ThreadTeam), so that a driver's step loop pays no
+    // fork and join per step. Exceptions thrown by body are rethrown here, unchanged. Inside
+    // another OpenMP region, or in body for another simulation, the steps run in order.
     void withThreadTeam(const std::function<void()>& body);
-    // whether a step takes the task graph (more than one thread, a colour-parallel kernel and at
+    // whether a step takes the thread team (more than one thread, a colour-parallel kernel and at
     // least parallel_min_grains grains)
     bool parallelStep() const;
 
@@ -161,9 +157,12 @@ public:
 private:
     struct RestoreTag {};
     friend struct StepStageTable;  // the stage table (step_stages.cpp) names the stage bodies
-    // Runs the stage table once: sequentially, or (parallel) with the thread team: in order, each
-    // stage's loops spread over the team, or as a task graph (StepSettings::stageTaskGraph).
-    void runStages(bool parallel);
+    friend struct StepStageProbe;  // tests/test_stage_access.cpp runs the stages one at a time
+    // Runs the stage table once, in order: on this thread, or each stage's loops spread over the
+    // thread team that leads the steps.
+    void runStages();
+    // A step's shared state before its first stage (the rebuild flags cleared, the team if any).
+    StepContext stepContext();
     // The stage bodies, one row each of the table (step_stages.cpp).
     void stageWallsFirstKick(StepContext& step);
     void stageKickDrift(StepContext& step);

@@ -1,6 +1,5 @@
-// The step's stage table and its one runner (in order, or as an OpenMP task graph), the stage
-// bodies, and the contact forces block by block: with thread_team.cpp, the one place in dem2d that
-// creates OpenMP tasks or regions.
+// The step's stage table and its one runner, the stage bodies, and the contact forces block by
+// block: with thread_team.cpp, the one place in dem2d that touches OpenMP.
 #include "step_stages.hpp"
 
 #include <algorithm>
@@ -16,9 +15,8 @@
 
 namespace dem2d {
 
-// The step, declared once. Order is execution order; reads and writes are what the task graph's
-// dependences are built from (a write is an inout dependence), and they are the whole truth of
-// what a stage touches: two stages that share no written datum may run at the same time.
+// The step, declared once. Order is execution order; reads and writes are the whole truth of what
+// a stage touches (tests/test_stage_access.cpp poisons the rest and checks nothing changed).
 struct StepStageTable {
     static constexpr StepStage c_rows[] = {
         // the walls first: their grains' velocities are set before the grains drift
@@ -35,67 +33,32 @@ struct StepStageTable {
     };
 };
 
+std::span<const StepStage> stepStages() { return StepStageTable::c_rows; }
+
 namespace {
 
 constexpr std::size_t c_stageCount = std::size(StepStageTable::c_rows);
 
-// The token indices of a set of StepData bits, for an iterator dependence.
-struct TokenList {
-    int count = 0;
-    std::array<int, c_stepDataCount> index{};
-};
-
-constexpr TokenList tokensOf(unsigned bits) {
-    TokenList list;
-    for (int k = 0; k < c_stepDataCount; ++k)
-        if (bits & (1u << k)) list.index[static_cast<std::size_t>(list.count++)] = k;
-    return list;
-}
-
-// A stage's dependences: what it only reads (in) and what it writes (inout).
-constexpr std::array<std::array<TokenList, 2>, c_stageCount> c_dependences = [] {
-    std::array<std::array<TokenList, 2>, c_stageCount> out{};
-    for (std::size_t s = 0; s < c_stageCount; ++s) {
-        const StepStage& stage = StepStageTable::c_rows[s];
-        out[s] = {tokensOf(static_cast<unsigned>(stage.reads & ~stage.writes)), tokensOf(stage.writes)};
-    }
-    return out;
-}();
-
-// Pieces 0 .. count - 1 of a stage: over the thread team (the in-order path), as a taskloop (the
-// task graph's path), or a plain loop. The pieces are the same either way, so the results do not
-// depend on the path. One piece runs in place on every path: handing it to another thread shares
-// nothing and cost the paper's 2000-grain cell (one grain chunk, one pair block per colour phase)
-// ~25 us a step on two threads as a taskloop, 0.58x of one thread.
+// Pieces 0 .. count - 1 of a stage: over the thread team, or in order here. The pieces are the same
+// either way, so the results do not depend on the path. One piece runs in place: handing it to
+// another thread shares nothing.
 template <class Body>
-void forEachPiece(PieceRunner runner, std::size_t pieces, Body&& body) {
-    const auto count = static_cast<long>(pieces);
-    if (pieces < 2 || (runner.team == nullptr && !runner.taskloop)) {
-        for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
+void forEachPiece(ThreadTeam* team, std::size_t pieces, Body&& body) {
+    if (pieces < 2 || team == nullptr) {
+        for (std::size_t k = 0; k < pieces; ++k) body(k);
         return;
     }
-    if (runner.team != nullptr) {
-        runner.team->forEach(pieces, PieceBody(body));
-        return;
-    }
-#pragma omp taskloop default(shared) grainsize(1)
-    for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
+    team->forEach(pieces, PieceBody(body));
 }
 
 template <class Body>
 void forEachGrainChunk(const StepContext& step, std::size_t grains, Body&& body) {
-    forEachPiece(step.pieces, chunks(grains, c_grainChunk), body);
+    forEachPiece(step.team, chunks(grains, c_grainChunk), body);
 }
 
 GrainRange chunkRange(std::size_t k, std::size_t grains) {
     return {k * c_grainChunk, std::min(grains, (k + 1) * c_grainChunk)};
 }
-
-}  // namespace
-
-int Simulation::threads() { return omp_get_max_threads(); }
-
-namespace {
 
 // team_ for as long as a ThreadTeam leads: it leads this simulation's steps and no others
 struct LeadingTeam {
@@ -106,82 +69,40 @@ struct LeadingTeam {
     LeadingTeam& operator=(const LeadingTeam&) = delete;
 };
 
-// body() on one thread of a new region, the others executing the tasks it creates
-void inRegionWithTasks(const std::function<void()>& body) {
-    std::exception_ptr failure;
-#pragma omp parallel default(shared)
-#pragma omp single
-    try {
-        body();
-    } catch (...) {
-        failure = std::current_exception();  // an exception may not leave the region
-    }
-    if (failure) std::rethrow_exception(failure);
-}
-
 }  // namespace
 
+int Simulation::threads() { return omp_get_max_threads(); }
+
 void Simulation::withThreadTeam(const std::function<void()>& body) {
+    // inside a region: its threads are not ours to lead, and the steps run in order
     if (!parallelStep() || omp_in_parallel() || team_ != nullptr) return body();
-    if (settings_.stageTaskGraph) return inRegionWithTasks(body);
     ThreadTeam team;
     const LeadingTeam leading(team_, team);
     team.lead(body);
 }
 
-void Simulation::runStages(bool parallel) {
+StepContext Simulation::stepContext() {
     StepContext step;
     step.after = boxAfterStep();
     movedChunks_.assign(chunks(store_.size(), c_grainChunk), 0);  // kept: no allocation per step
     step.moved = movedChunks_;
-    std::array<double, c_stageCount> seconds{};
-    auto run = [&](std::size_t s) {
-        if (step.failure) return;  // a stage failed: the step is abandoned, its error rethrown below
-        const auto start = timing_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-        try {
-            (this->*StepStageTable::c_rows[s].body)(step);
-        } catch (...) {
-            if (!parallel) throw;
-#pragma omp critical(dem2d_step_failure)
-            if (!step.failure) step.failure = std::current_exception();
-        }
-        if (timing_) seconds[s] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    };
-    auto inOrder = [&] {
-        for (std::size_t s = 0; s < c_stageCount; ++s) run(s);
-    };
-    // dependence tokens: only their addresses matter (GCC 12 calls them unused)
-    [[maybe_unused]] char tokens[c_stepDataCount] = {};
-    auto asTaskGraph = [&] {
-        for (std::size_t s = 0; s < c_stageCount; ++s) {
-            [[maybe_unused]] const TokenList& in = c_dependences[s][0];
-            [[maybe_unused]] const TokenList& out = c_dependences[s][1];
-#pragma omp task default(shared) firstprivate(s) depend(iterator(k = 0 : in.count), in : tokens[in.index[k]]) \
-    depend(iterator(k = 0 : out.count), inout : tokens[out.index[k]])
-            run(s);
-        }
-#pragma omp taskwait
-    };
-    if (!parallel) {
-        inOrder();
-    } else if (team_ != nullptr) {
-        step.pieces.team = team_;  // the team of withThreadTeam, across steps
-        inOrder();
-    } else if (settings_.stageTaskGraph || omp_in_parallel()) {
-        // the task graph, or inside a region this simulation does not lead: the pieces as taskloops
-        step.pieces.taskloop = true;
-        auto stages = [&] { settings_.stageTaskGraph ? asTaskGraph() : inOrder(); };
-        if (omp_in_parallel()) stages();
-        else inRegionWithTasks(stages);
-    } else {
-        ThreadTeam team;  // a step outside withThreadTeam: a team for this step
-        const LeadingTeam leading(team_, team);
-        step.pieces.team = &team;
-        team.lead(inOrder);
+    step.team = parallelStep() ? team_ : nullptr;
+    return step;
+}
+
+void Simulation::runStages() {
+    StepContext step = stepContext();
+    if (!timing_) {
+        for (const StepStage& stage : StepStageTable::c_rows) (this->*stage.body)(step);
+        return;
     }
-    if (step.failure) std::rethrow_exception(step.failure);
-    if (timing_)
-        for (std::size_t s = 0; s < c_stageCount; ++s) stageTimes_.*(StepStageTable::c_rows[s].slot) += seconds[s];
+    std::array<double, c_stageCount> seconds{};
+    for (std::size_t s = 0; s < c_stageCount; ++s) {
+        const auto start = std::chrono::steady_clock::now();
+        (this->*StepStageTable::c_rows[s].body)(step);
+        seconds[s] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    for (std::size_t s = 0; s < c_stageCount; ++s) stageTimes_.*(StepStageTable::c_rows[s].slot) += seconds[s];
 }
 
 void Simulation::stageWallsFirstKick(StepContext&) { kickWalls(); }
@@ -209,7 +130,7 @@ void Simulation::stageRebuild(StepContext& step) {
     if (std::find(step.moved.begin(), step.moved.end(), 1) == step.moved.end()) return;
     // the list's pieces (cell search, colour segments, history) as the stages' other pieces run
     neighbors_.rebuild(store_, box_, [&](std::size_t count, const std::function<void(std::size_t)>& body) {
-        forEachPiece(step.pieces, count, body);
+        forEachPiece(step.team, count, body);
     });
 }
 
@@ -228,9 +149,8 @@ void Simulation::stageFinalKick(StepContext& step) {
 void Simulation::stageWallsLastKick(StepContext&) { kickWalls(); }
 
 // Contact forces block by block; inside a block its colour segments run in order. On the team the
-// blocks are one ordered loop (block_order.hpp); otherwise phase by phase, the blocks of a phase
-// (which share no grain) as a forEachPiece. Diagnostics are kept per block and merged in block
-// order, so nothing depends on the thread count.
+// blocks are one ordered loop (block_order.hpp); otherwise in order, phase by phase. Diagnostics
+// are kept per block and merged in block order, so nothing depends on the thread count.
 void Simulation::contactForcesByColour(double springDt) {
     PairList& pairs = neighbors_.pairs();
     if (!kernel_->colourParallel()) {
@@ -243,19 +163,14 @@ void Simulation::contactForcesByColour(double springDt) {
             kernel_->compute(contact_, store_, pairs, box_, springDt, {pairs.colourStart[seg], pairs.colourStart[seg + 1]},
                              chunkDiagnostics_[b]);
     };
-    const auto members = team_ != nullptr ? static_cast<std::size_t>(team_->members()) : 1;
+    const auto members = team_ != nullptr && parallelStep() ? static_cast<std::size_t>(team_->members()) : 1;
     if (members > 1 && pairs.blocks() > 1 && chunks(store_.size(), c_grainChunk) >= members) {
         // the team: every block as soon as the blocks before it that share its grains are done.
         // Not with fewer grain chunks than members: a member would own no grains, and every block
         // it took would move its grains' forces to another core and back (2000 grains: 1.4x slower)
         team_->forEachInOrder(pairs.blocks(), PieceBody(block), blockOrder().pieces());
     } else {
-        // phase by phase: the blocks of a phase share no grain (a taskloop outside a step's team)
-        const PieceRunner runner{nullptr, team_ == nullptr && threads() > 1};
-        for (std::size_t k = 0; k < pairs.phases(); ++k) {
-            const std::size_t first = pairs.phaseBlockStart[k];
-            forEachPiece(runner, pairs.phaseBlockStart[k + 1] - first, [&](std::size_t b) { block(first + b); });
-        }
+        for (std::size_t b = 0; b < pairs.blocks(); ++b) block(b);
     }
     for (const auto& part : chunkDiagnostics_) mergeDiagnostics(diagnostics_, part);
 }

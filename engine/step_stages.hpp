@@ -1,12 +1,11 @@
 // The step's stages, declared once: what each reads and writes, its body and its timer slot. One
-// runner (Simulation::runStages, step_stages.cpp) executes the table in order (on the parallel path
-// each stage's loops of pieces spread over a ThreadTeam), or as an OpenMP task graph whose
-// dependences are built from the same reads and writes, its loops as taskloops
-// (StepSettings::stageTaskGraph).
+// runner (Simulation::runStages, step_stages.cpp) executes the table in order: on one thread, or on
+// the thread team that leads the steps, each stage's loops of pieces spread over its members and the
+// contact blocks in the dependency order of the grains they share (block_order.hpp). What a stage
+// reads and writes is checked by tests/test_stage_access.cpp, which poisons what it did not declare.
 #pragma once
 
 #include <cstdint>
-#include <exception>
 #include <span>
 #include <string_view>
 
@@ -16,7 +15,7 @@
 
 namespace dem2d {
 
-// The data a stage touches: each is one dependence token of the task graph.
+// The data a stage touches.
 enum StepData : std::uint8_t {
     c_velocities = 1 << 0,  // v, omega of the grains
     c_positions = 1 << 1,   // x, z, the box (and the store's order: a rebuild sorts it)
@@ -26,26 +25,22 @@ enum StepData : std::uint8_t {
 };
 inline constexpr int c_stepDataCount = 5;
 
-// How a stage's pieces run: over the thread team, as a taskloop, or (neither) in place.
-struct PieceRunner {
-    ThreadTeam* team = nullptr;
-    bool taskloop = false;
-};
-
 // One step's shared state, handed to every stage.
 struct StepContext {
     PeriodicBox after;        // the box at the end of the step (the rebuild test measures against it)
     std::span<char> moved;    // per grain chunk: a grain of it moved far enough to need a rebuild
-    PieceRunner pieces;       // how a stage's pieces run; neither: the sequential path
-    bool parallel() const { return pieces.team != nullptr || pieces.taskloop; }
-    std::exception_ptr failure;  // an exception may not leave an OpenMP task: kept, rethrown after
+    ThreadTeam* team = nullptr;  // the team a stage's pieces spread over; none: in order, here
+    bool parallel() const { return team != nullptr; }
 };
 
 struct StepStage {
     std::string_view name;
-    std::uint8_t reads, writes;             // StepData bits
+    std::uint8_t reads, writes;             // StepData bits; a write may read what it writes
     void (Simulation::*body)(StepContext&);
     double StageTimes::*slot;               // where its wall time goes when timing is on
 };
+
+// The table, in execution order (for the tests that check what each stage touches).
+std::span<const StepStage> stepStages();
 
 }  // namespace dem2d

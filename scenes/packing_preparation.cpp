@@ -116,7 +116,9 @@ PreparationReport compressToPressure(Simulation& sim, double pressure, const Pre
                  if (held >= holdSteps) report.converged = true;
                  else if (progress && k % 2000 == 0) progress(static_cast<double>(k) / static_cast<double>(maxSteps));
              }});
-    while (sim.steps() - start < maxSteps && !report.converged) ops.step(sim);
+    sim.withThreadTeam([&] {
+        while (sim.steps() - start < maxSteps && !report.converged) ops.step(sim);
+    });
     report.steps = sim.steps() - start;
     report.time = static_cast<double>(report.steps) * sim.dt();
     report.pressure = sim.pressure();

@@ -31,6 +31,7 @@ add_executable(dem_tests
   test_fuzz_regressions.cpp
   test_hostile_inputs.cpp
   test_operations.cpp
+  test_stage_access.cpp
   test_sampled_observables.cpp)
 target_link_libraries(dem_tests PRIVATE dem2d_drivers doctest::doctest OpenMP::OpenMP_CXX)
 target_include_directories(dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

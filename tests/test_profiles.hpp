@@ -20,7 +20,7 @@ duration = 3.0
 check_interval = 1
 )";
 
-// a micro-rheometer run threaded with the task graph at any size (determinism matrix)
+// a micro-rheometer run threaded on the thread team at any size (determinism matrix)
 inline constexpr const char* threadedMicrorheometer = R"(
 [scene]
 type = "microrheometer"

@@ -47,7 +47,7 @@ std::string finalWithThreads(const std::string& name, const char* profile, int t
 }  // namespace
 
 TEST_SUITE("determinism") {
-    TEST_CASE("the SIMD kernel under the task pipeline gives bitwise the same run on any thread count") {
+    TEST_CASE("the SIMD kernel on the thread team gives bitwise the same run on any thread count") {
         // Compares one thread with OMP_NUM_THREADS (the plain suite: at least 2); CTest's
         // determinism matrix runs it with OMP_NUM_THREADS = 2, 3, 4. Walls, body forces, the band
         // controller and Lees-Edwards images all take part.
@@ -68,13 +68,14 @@ TEST_SUITE("determinism") {
 #include <set>
 
 #include "engine/block_order.hpp"
+#include "engine/thread_team.hpp"
 #include "scenes/packing_preparation.hpp"
 #include "scenes/scene.hpp"
 
 namespace {
 
 // A dense sheared box of 16000 grains: a compressed packing of 1000 grains tiled 4 x 4.
-dem2d::Simulation largeShearedBox(bool stageTaskGraph = false) {
+dem2d::Simulation largeShearedBox() {
     using namespace dem2d;
     static const std::pair<ParticleStore, PeriodicBox> packing = [] {
         RunProfile profile = loadProfileFromString("[scene]\ngrains = 1000\nlx = 46.0\nlz = 46.0\n", "large");
@@ -93,7 +94,6 @@ dem2d::Simulation largeShearedBox(bool stageTaskGraph = false) {
     RunProfile profile = loadProfileFromString("[numerics]\nkernel = \"simd\"\nparallel_min_grains = 0\n", "large");
     const ContactParams contact = deriveContactParams(profile.contact, 1.0);
     StepSettings step = stepSettingsOf(profile, contact);
-    step.stageTaskGraph = stageTaskGraph;
     Simulation sim(packing.first, packing.second, contact, step);
     sim.setShearRate(0.05);
     sim.trackStressZZ(true);  // the kick's per-chunk sums take part
@@ -142,22 +142,23 @@ TEST_SUITE("determinism") {
         omp_set_num_threads(threads);
     }
 
-    TEST_CASE("the stage table in order or as a task graph and in one region or one per step step bitwise alike") {
-        // the parallel path's two runners (StepSettings::stageTaskGraph) and the two ways of
-        // holding the thread team (a region per step, or one across steps: run, withThreadTeam)
+    TEST_CASE("steps on the thread team, outside it and inside a foreign region step bitwise alike") {
+        // the two ways to run a step: on the team that run() (withThreadTeam) holds, and in order on
+        // this thread, as a step outside a team and a step inside another OpenMP region take
         const int threads = std::max(2, omp_get_max_threads());
         omp_set_num_threads(threads);
-        dem2d::Simulation inOrder = largeShearedBox(false), graph = largeShearedBox(true), perStep = largeShearedBox(false);
-        REQUIRE(inOrder.parallelStep());
-        inOrder.run(60);
-        graph.run(60);
-        for (int k = 0; k < 60; ++k) perStep.step();  // outside any region: a region per step
-        for (const dem2d::Simulation* other : {&graph, &perStep}) {
-            CHECK(other->store().x == inOrder.store().x);
-            CHECK(other->store().vx == inOrder.store().vx);
-            CHECK(other->store().fx == inOrder.store().fx);
-            CHECK(other->store().omega == inOrder.store().omega);
-            CHECK(other->neighborList().pairs().xi == inOrder.neighborList().pairs().xi);
+        dem2d::Simulation team = largeShearedBox(), outside = largeShearedBox(), foreign = largeShearedBox();
+        REQUIRE(team.parallelStep());
+        team.run(60);
+        for (int k = 0; k < 60; ++k) outside.step();
+        dem2d::ThreadTeam region;  // another OpenMP region, which this simulation does not lead
+        region.lead([&] { foreign.run(60); });
+        for (const dem2d::Simulation* other : {&outside, &foreign}) {
+            CHECK(other->store().x == team.store().x);
+            CHECK(other->store().vx == team.store().vx);
+            CHECK(other->store().fx == team.store().fx);
+            CHECK(other->store().omega == team.store().omega);
+            CHECK(other->neighborList().pairs().xi == team.neighborList().pairs().xi);
         }
     }
 
@@ -227,8 +228,8 @@ TEST_SUITE("determinism") {
         CHECK(caught);
     }
 
-    TEST_CASE("stage timing on the task graph counts every step and leaves the trajectory bit for bit") {
-        // the stage table's one runner times either path; on the task graph each stage task's wall time
+    TEST_CASE("stage timing on the thread team counts every step and leaves the trajectory bit for bit") {
+        // the stage table's one runner times the stages on the thread that runs them
         const int threads = std::max(2, omp_get_max_threads());
         omp_set_num_threads(threads);
         dem2d::Simulation plain = largeShearedBox(), timed = largeShearedBox();
