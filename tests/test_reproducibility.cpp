@@ -142,7 +142,7 @@ TEST_SUITE("determinism") {
         omp_set_num_threads(threads);
     }
 
-    TEST_CASE("steps on the thread team, outside it and inside a foreign region step bitwise alike") {
+    TEST_CASE("steps on the thread team -- outside it -- inside a foreign region: bitwise alike") {
         // the two ways to run a step: on the team that run() (withThreadTeam) holds, and in order on
         // this thread, as a step outside a team and a step inside another OpenMP region take
         const int threads = std::max(2, omp_get_max_threads());

@@ -238,7 +238,7 @@ bool seen(const std::vector<std::string>& writes, const std::string& what) {
 }  // namespace
 
 TEST_SUITE("unit") {
-    TEST_CASE("every stage touches only what the stage table declares: micro-rheometer (walls, body forces)") {
+    TEST_CASE("every stage touches only what the stage table declares: micro-rheometer (walls and body forces)") {
         std::vector<std::string> writes;
         const SavedState saved = running(test::profiles::threadedMicrorheometer, c_steps);
         std::vector<std::string> found = undeclaredAccess(saved, false, writes);
