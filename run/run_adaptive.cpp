@@ -1,6 +1,6 @@
 // The adaptive length of a run: its target observable, the verdict that stops it, the blocks its
 // trend is judged over.
-#include "run_session.hpp"
+#include "run_state.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -32,36 +32,36 @@
 
 namespace dem2d {
 
-void RunSession::checkTargetObservable() const {
-    const std::string& target = profile_.measure.targetObservable;
+void checkTargetObservable(const RunState& run) {
+    const std::string& target = run.profile.measure.targetObservable;
     if (target.empty()) return;
     Measurements probe;
-    scene_->sample(*sim_, probe);
+    run.scene->sample(*run.sim, probe);
     if (probe.series.count(target)) return;
     std::string names;
     for (const auto& [name, values] : probe.series) names += (names.empty() ? "" : ", ") + name;
-    throw std::invalid_argument("measure.target_observable = '" + target + "': the " + std::string(scene_->name()) +
+    throw std::invalid_argument("measure.target_observable = '" + target + "': the " + std::string(run.scene->name()) +
                                 " scene has no such observable (it has: " + names + ")");
 }
 
-std::size_t RunSession::trendBlocks() const {
+std::size_t trendBlocks(const Measurements& measured) {
     // the profiles' blocks (an adaptive run adds some), at least measure.blocks
-    const std::size_t profileBlocks = measured_.profiles ? measured_.profiles->completedBlocks() : 0;
-    return std::max(measured_.blocks, profileBlocks);
+    const std::size_t profileBlocks = measured.profiles ? measured.profiles->completedBlocks() : 0;
+    return std::max(measured.blocks, profileBlocks);
 }
 
-std::string RunSession::adaptiveVerdict(bool& met) const {
+std::string adaptiveVerdict(const RunState& run, bool& met) {
     // met: the target is reached (precision, steadiness, strain); the text says what is missing
-    const MeasureSettings& ms = profile_.measure;
-    const std::vector<double>& series = measured_.at(ms.targetObservable);
+    const MeasureSettings& ms = run.profile.measure;
+    const std::vector<double>& series = run.measured.at(ms.targetObservable);
     const BlockingEstimate b = blockingAnalysis(series);
     const double relative = b.error / std::abs(b.mean);
     const std::size_t half = series.size() / 2;
     const BlockingEstimate first = blockingAnalysis(std::span(series).first(half));
     const BlockingEstimate second = blockingAnalysis(std::span(series).subspan(half));
     const bool steady = std::abs(first.mean - second.mean) < 3 * std::hypot(first.error, second.error);
-    const Trend trend = trendOfSeries(series, trendBlocks(), measured_.sampleTime);
-    const double strain = scene_->regionStrain(*sim_, measured_);
+    const Trend trend = trendOfSeries(series, trendBlocks(run.measured), run.measured.sampleTime);
+    const double strain = run.scene->regionStrain(*run.sim, run.measured);
     std::string missing;
     if (!b.converged) missing += "too few samples for a blocking error; ";
     if (!(relative <= ms.targetRelativeError))

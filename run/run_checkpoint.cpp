@@ -34,18 +34,24 @@
 
 namespace dem2d {
 
+namespace {
+
+std::string writerName() { return fmt::format("dem2d {} ({})", c_version, c_gitHash); }  // "dem2d <version> (<commit>)"
+
+}  // namespace
+
 void RunSession::writeCheckpoint() {
-    accountWallTime();
+    state_.cost.account();
     FieldWriter w;
     w.putString("writer.dem2d", writerName());
-    w.putString("profile.resolved", profile_.resolvedToml);
-    writeSimulationFields(w, *sim_);
-    scene_->save(w);
+    w.putString("profile.resolved", state_.profile.resolvedToml);
+    writeSimulationFields(w, *state_.sim);
+    state_.scene->save(w);
     SaveFields save{w, "run."};
-    visitProgress(save);  // the writer only reads
-    w.put<std::uint64_t>("run.timed_steps", timedSteps());
-    w.put("run.timed_seconds", timedSeconds());
-    const Measurements& m = measured_;
+    state_.visitProgress(save);  // the writer only reads
+    w.put<std::uint64_t>("run.timed_steps", state_.cost.timedSteps(state_.sim->steps()));
+    w.put("run.timed_seconds", state_.cost.timedSeconds());
+    const Measurements& m = state_.measured;
     for (const auto& [name, values] : m.series) w.putArray("samples." + name, values);
     w.put("profiles.present", m.profiles.has_value());
     if (m.profiles) {
@@ -60,20 +66,20 @@ void RunSession::writeCheckpoint() {
         // an adaptive run's end moves: the block length is the one its first sample fixed
         w.put<std::uint64_t>("profiles.samples_per_block", p.samplesPerBlock());
     }
-    writeCheckpointFile((dir_ / "checkpoint.dem2d").string(), w);
+    writeCheckpointFile((state_.dir / "checkpoint.dem2d").string(), w);
 }
 
 RunSession RunSession::resume(const std::filesystem::path& directory, bool quiet) {
     RunSession session;
     session.signals_ = std::make_unique<StopSignals>();
-    session.dir_ = directory;
+    session.state_.dir = directory;
     session.quiet_ = quiet;
     session.loadCheckpoint();
     return session;
 }
 
 void RunSession::loadCheckpoint() {
-    const std::string path = (dir_ / "checkpoint.dem2d").string();
+    const std::string path = (state_.dir / "checkpoint.dem2d").string();
     FieldReader r = readCheckpointFile(path);  // IoError when the disk refuses it: the checkpoint is not judged
     // whatever refuses what the file holds refuses the checkpoint (exit InvalidCheckpoint): a sweep
     // tells that from a failure of the disk, and redoes the point only then
@@ -88,8 +94,8 @@ void RunSession::loadCheckpoint() {
     } catch (const std::exception& e) {
         throw CheckpointError(path + ": " + e.what());
     }
-    fmt::print("dem2d {} ({}): resuming {} at step {} of {}\n", c_version, c_gitHash, dir_.string(), sim_->steps(),
-               measureEnd_);
+    fmt::print("dem2d {} ({}): resuming {} at step {} of {}\n", c_version, c_gitHash, state_.dir.string(), state_.sim->steps(),
+               state_.measureEnd);
 }
 
 void RunSession::restoreAndStep(FieldReader payload, std::uint64_t steps) {
@@ -98,10 +104,9 @@ void RunSession::restoreAndStep(FieldReader payload, std::uint64_t steps) {
     session.restoreFields(payload, "fuzz.dem2d");
     Operations ops;
     session.addStepOperations(ops, false);  // the run's own operations, but no file
-    for (std::uint64_t k = 0; k < steps; ++k) ops.step(*session.sim_);
+    for (std::uint64_t k = 0; k < steps; ++k) ops.step(*session.state_.sim);
 }
 
-std::string RunSession::writerName() { return fmt::format("dem2d {} ({})", c_version, c_gitHash); }
 
 void RunSession::restoreFields(FieldReader& r, const std::string& path) {
     // checkpoints record their writer since 1d525aa; a refusal says who wrote the file and who reads it
@@ -115,25 +120,25 @@ void RunSession::restoreFields(FieldReader& r, const std::string& path) {
 }
 
 void RunSession::restoreWrittenFields(FieldReader& r, const std::string& path) {
-    profile_ = loadProfileFromString(r.getString("profile.resolved"), path);
-    measured_.blocks = static_cast<std::size_t>(profile_.measure.blocks);
-    measured_.duration = profile_.measure.duration;
-    scene_ = makeScene(profile_);
-    const ContactParams contact = deriveContactParams(profile_.contact, profile_.scene.grainMass);
-    sim_ = std::make_unique<Simulation>(readSimulationFields(r, contact, stepSettingsOf(profile_, contact)));
-    checkRestoredGeometry(path);  // the box, walls and kinds the scene's own restore relies on
-    scene_->load(r, *sim_);
+    state_.profile = loadProfileFromString(r.getString("profile.resolved"), path);
+    state_.measured.blocks = static_cast<std::size_t>(state_.profile.measure.blocks);
+    state_.measured.duration = state_.profile.measure.duration;
+    state_.scene = makeScene(state_.profile);
+    const ContactParams contact = deriveContactParams(state_.profile.contact, state_.profile.scene.grainMass);
+    state_.sim = std::make_unique<Simulation>(readSimulationFields(r, contact, stepSettingsOf(state_.profile, contact)));
+    checkRestoredGeometry(state_, path);  // the box, walls and kinds the scene's own restore relies on
+    state_.scene->load(r, *state_.sim);
     LoadFields load{r, "run."};
-    visitProgress(load);
+    state_.visitProgress(load);
     // the cost of the earlier sessions; a checkpoint written before these fields existed starts at 0
-    if (r.has("run.timed_steps")) timedStepsBefore_ = r.get<std::uint64_t>("run.timed_steps");
-    if (r.has("run.timed_seconds")) timedSecondsBefore_ = r.get<double>("run.timed_seconds");
-    sessionFirstStep_ = sim_->steps();
+    if (r.has("run.timed_steps")) state_.cost.timedStepsBefore = r.get<std::uint64_t>("run.timed_steps");
+    if (r.has("run.timed_seconds")) state_.cost.timedSecondsBefore = r.get<double>("run.timed_seconds");
+    state_.cost.sessionFirstStep = state_.sim->steps();
     FiniteFields finite{"run.", {}};
-    visitProgress(finite);
+    state_.visitProgress(finite);
     if (!finite.notFinite.empty()) throw CheckpointError(path + ": checkpoint run.wall_seconds is not finite");
-    Measurements& m = measured_;
-    m.sampleTime = static_cast<double>(profile_.measure.sampleInterval) * sim_->dt();
+    Measurements& m = state_.measured;
+    m.sampleTime = static_cast<double>(state_.profile.measure.sampleInterval) * state_.sim->dt();
     for (const std::string& name : r.namesWithPrefix("samples."))
         r.getArray(name, m.series[name.substr(std::string("samples.").size())]);
     if (r.get<bool>("profiles.present")) {
@@ -143,7 +148,7 @@ void RunSession::restoreWrittenFields(FieldReader& r, const std::string& path) {
         // the grid's size is checked before anything is allocated for it
         if (count == 0 || count > 1000000 || !(width > 0) || !std::isfinite(width) || !std::isfinite(zMin))
             throw CheckpointError(path + ": checkpoint profiles.slab_count/slab_width/z_min do not describe a slab grid");
-        m.profiles.emplace(zMin, width, count, sim_->box().lx, m.blocks, std::max<std::uint64_t>(1, perBlock));
+        m.profiles.emplace(zMin, width, count, state_.sim->box().lx, m.blocks, std::max<std::uint64_t>(1, perBlock));
         const std::size_t sums = m.profiles->rawSums().size();
         r.getArray("profiles.sums", m.profiles->rawSums());
         r.getArray("profiles.blocks", m.profiles->rawBlocks());
@@ -156,8 +161,8 @@ void RunSession::restoreWrittenFields(FieldReader& r, const std::string& path) {
             throw CheckpointError(path + ": checkpoint profile arrays do not match the slab grid");
     }
     r.requireAllRead();
-    checkRestoredProgress(path);
-    checkRestoredSamples(path);
+    checkRestoredProgress(state_, path);
+    checkRestoredSamples(state_, path);
 }
 
 }  // namespace dem2d

@@ -1,6 +1,6 @@
 // What a run leaves in its directory: configurations, snapshots, time series, profiles, plots, and
 // summary.toml.
-#include "run_session.hpp"
+#include "run_state.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -33,34 +33,34 @@
 
 namespace dem2d {
 
-void RunSession::writeOutputs(const std::string& status) const {
-    const Simulation& sim = *sim_;
+void writeRunOutputs(const RunState& run, const std::string& status) {
+    const Simulation& sim = *run.sim;
     const bool crashed = status.starts_with("stopped");
     const std::string stem = crashed ? "crash" : "final";
-    writeConfiguration((dir_ / (stem + ".config")).string(), sim.store(), sim.box(),
-                       sim.neighborList().history(sim.store()), scene_->carriedState());
-    writeFileAtomically((dir_ / (stem + ".vtp")).string(), formatVtp(sim.store(), sim.time()));
-    writeFileAtomically((dir_ / (stem + ".xyz")).string(), formatExtendedXyz(sim.store(), sim.box(), sim.time()));
-    if (profile_.output.lammpsData) writeLammpsData((dir_ / (stem + ".data")).string(), sim.store(), sim.box());
-    writeFileAtomically((dir_ / "timeseries.csv").string(), timeseries_);
+    writeConfiguration((run.dir / (stem + ".config")).string(), sim.store(), sim.box(),
+                       sim.neighborList().history(sim.store()), run.scene->carriedState());
+    writeFileAtomically((run.dir / (stem + ".vtp")).string(), formatVtp(sim.store(), sim.time()));
+    writeFileAtomically((run.dir / (stem + ".xyz")).string(), formatExtendedXyz(sim.store(), sim.box(), sim.time()));
+    if (run.profile.output.lammpsData) writeLammpsData((run.dir / (stem + ".data")).string(), sim.store(), sim.box());
+    writeFileAtomically((run.dir / "timeseries.csv").string(), run.timeseries);
 
-    if (measured_.profilesReady()) {
-        const SlabProfiles& profiles = *measured_.profiles;
-        const double density = grainDensity(profile_.scene.grainMass);
-        writeFileAtomically((dir_ / "profiles.csv").string(), profilesCsv(profiles, scene_->muC(), density));
-        const double blockTime = static_cast<double>(profiles.samplesPerBlock()) * measured_.sampleTime;
-        writeFileAtomically((dir_ / "profiles_blocks.csv").string(),
-                            blockProfilesCsv(profiles, scene_->muC(), density,
-                                             static_cast<double>(transientEnd_) * sim.dt(), blockTime));
+    if (run.measured.profilesReady()) {
+        const SlabProfiles& profiles = *run.measured.profiles;
+        const double density = grainDensity(run.profile.scene.grainMass);
+        writeFileAtomically((run.dir / "profiles.csv").string(), profilesCsv(profiles, run.scene->muC(), density));
+        const double blockTime = static_cast<double>(profiles.samplesPerBlock()) * run.measured.sampleTime;
+        writeFileAtomically((run.dir / "profiles_blocks.csv").string(),
+                            blockProfilesCsv(profiles, run.scene->muC(), density,
+                                             static_cast<double>(run.transientEnd) * sim.dt(), blockTime));
     }
-    writeFileAtomically((dir_ / "summary.toml").string(), summary(status));
+    writeFileAtomically((run.dir / "summary.toml").string(), runSummary(run, status));
 
-    const double particleSteps = static_cast<double>(sim.store().size()) * static_cast<double>(stepsThisSession_);
+    const double particleSteps = static_cast<double>(sim.store().size()) * static_cast<double>(run.cost.stepsThisSession);
     fmt::print("{}: step {} (t = {:.4g} t0), {:.2f} s this session ({:.1f} ns/particle-step); outputs in {}\n",
-               status, sim.steps(), sim.time(), sessionSeconds_,
-               particleSteps > 0 ? sessionSeconds_ * 1e9 / particleSteps : 0.0, dir_.string());
+               status, sim.steps(), sim.time(), run.cost.sessionSeconds,
+               particleSteps > 0 ? run.cost.sessionSeconds * 1e9 / particleSteps : 0.0, run.dir.string());
 
-    if (profile_.output.plots && measured_.profilesReady()) runPythonPlot("plot_profiles", {dir_.string()});
+    if (run.profile.output.plots && run.measured.profilesReady()) runPythonPlot("plot_profiles", {run.dir.string()});
 }
 
 namespace {
@@ -113,53 +113,52 @@ toml::table contactTable(const ContactParams& c, double grainMass) {
     return law;
 }
 
-}  // namespace
 
-void RunSession::summarizeRun(const std::string& status, toml::table& t) const {
-    const Simulation& sim = *sim_;
+void summarizeRun(const RunState& run, const std::string& status, toml::table& t) {
+    const Simulation& sim = *run.sim;
     // the cost of the run's steps, all sessions together
-    const double steps = static_cast<double>(timedSteps()), seconds = timedSeconds();
+    const double steps = static_cast<double>(run.cost.timedSteps(sim.steps())), seconds = run.cost.timedSeconds();
     const double particleSteps = static_cast<double>(sim.store().size()) * steps;
     char host[256] = {};
     if (::gethostname(host, sizeof(host) - 1) != 0) std::snprintf(host, sizeof(host), "unknown");
     t.insert("version", c_version);
     t.insert("git", c_gitHash);
     t.insert("host", std::string(host));
-    t.insert("profile", profile_.source);
-    t.insert("scene", std::string(scene_->name()));
-    t.insert("started_from", startedFrom_);
-    t.insert("seed", static_cast<std::int64_t>(profile_.numerics.seed));
+    t.insert("profile", run.profile.source);
+    t.insert("scene", std::string(run.scene->name()));
+    t.insert("started_from", run.startedFrom);
+    t.insert("seed", static_cast<std::int64_t>(run.profile.numerics.seed));
     t.insert("status", status);
     t.insert("kernel", std::string(sim.kernel().name));
     t.insert("grains", static_cast<std::int64_t>(sim.store().size()));
     t.insert("steps", static_cast<std::int64_t>(sim.steps()));
     t.insert("time_t0", sim.time());
     t.insert("dt_t0", sim.dt());
-    t.insert("wall_time_s", significant(wallSeconds_, 6));
+    t.insert("wall_time_s", significant(run.cost.wallSeconds, 6));
     t.insert("ns_per_particle_step", significant(particleSteps > 0 ? seconds * 1e9 / particleSteps : 0.0, 4));
     // what a campaign pays: wall time per unit of simulated time (the step loop, every session)
     const double simulated = steps * sim.dt();
     t.insert("wall_seconds_per_t0", significant(simulated > 0 ? seconds / simulated : 0.0, 4));
-    if (!profile_.warnings.empty()) {
+    if (!run.profile.warnings.empty()) {
         toml::array warnings;
-        for (const std::string& w : profile_.warnings) warnings.push_back(w);
+        for (const std::string& w : run.profile.warnings) warnings.push_back(w);
         t.insert("warnings", std::move(warnings));
     }
-    if (!stoppedBy_.empty()) {
-        t.insert("stopped_by", stoppedBy_);
-        t.insert("stopped_at_step", static_cast<std::int64_t>(stoppedAtStep_));
+    if (!run.ending.stoppedBy.empty()) {
+        t.insert("stopped_by", run.ending.stoppedBy);
+        t.insert("stopped_at_step", static_cast<std::int64_t>(run.ending.stoppedAtStep));
     }
-    if (const std::vector<double>& peaks = measured_.at(sampled::c_overlapMax); !peaks.empty())
+    if (const std::vector<double>& peaks = run.measured.at(sampled::c_overlapMax); !peaks.empty())
         t.insert("overlap_peak", significant(*std::max_element(peaks.begin(), peaks.end()), 6));
 }
 
-void RunSession::summarizeSteadiness(toml::table& t) const {
+void summarizeSteadiness(const RunState& run, toml::table& t) {
     // steady state: the judged observable (the adaptive target, else the scene's steadiness
     // observable) agrees between the first and second half of the measurement within 3 sigma and
     // has no trend across the blocks at 2 sigma (analysis/stationarity.hpp), and the scene passes its
     // own settle checks
-    const Measurements& m = measured_;
-    const std::string judged = profile_.measure.adaptive() ? profile_.measure.targetObservable : scene_->steadyObservable();
+    const Measurements& m = run.measured;
+    const std::string judged = run.profile.measure.adaptive() ? run.profile.measure.targetObservable : run.scene->steadyObservable();
     const std::vector<double>& series = m.at(judged);
     std::vector<std::string> unsteady;
     if (series.size() >= 2 * m.blocks) {
@@ -169,7 +168,7 @@ void RunSession::summarizeSteadiness(toml::table& t) const {
         const MeanError second = blockAverage(std::vector<double>(middle, series.end()), halfBlocks);
         if (!(std::abs(first.mean - second.mean) < 3 * std::hypot(first.error, second.error)))
             unsteady.push_back(fmt::format("{}: its halves differ ({:.4g} vs {:.4g})", judged, first.mean, second.mean));
-        const Trend trend = trendOfSeries(series, trendBlocks(), m.sampleTime);
+        const Trend trend = trendOfSeries(series, trendBlocks(m), m.sampleTime);
         if (!trend.stationary())
             unsteady.push_back(fmt::format("{}: it drifts by {:.3g} of its mean over the measurement ({:.2g} sigma)",
                                            judged, trend.relativeDrift(), trend.sigma()));
@@ -179,7 +178,7 @@ void RunSession::summarizeSteadiness(toml::table& t) const {
         unsteady.push_back(fmt::format("{}: {} samples, too few to judge (at least {})", judged, series.size(), 2 * m.blocks));
     }
     toml::table settled;
-    for (const Scene::SettleCheck& c : scene_->settleChecks(*sim_, m)) {
+    for (const Scene::SettleCheck& c : run.scene->settleChecks(*run.sim, m)) {
         settled.insert(c.name, c.ok);
         settled.insert(c.name + "_detail", c.detail);
         if (!c.ok) unsteady.push_back("not settled: " + c.detail);
@@ -193,31 +192,33 @@ void RunSession::summarizeSteadiness(toml::table& t) const {
     t.insert("steady_state_failed", why);
 }
 
-void RunSession::summarizeAdaptive(toml::table& t) const {
-    const Measurements& m = measured_;
-    if (!profile_.measure.adaptive() || m.at(profile_.measure.targetObservable).empty()) return;
+void summarizeAdaptive(const RunState& run, toml::table& t) {
+    const Measurements& m = run.measured;
+    if (!run.profile.measure.adaptive() || m.at(run.profile.measure.targetObservable).empty()) return;
     bool met = false;
     toml::table adaptive;
-    adaptive.insert("observable", profile_.measure.targetObservable);
-    adaptive.insert("verdict", adaptiveVerdict(met));
+    adaptive.insert("observable", run.profile.measure.targetObservable);
+    adaptive.insert("verdict", adaptiveVerdict(run, met));
     adaptive.insert("met", met);
-    adaptive.insert("target_relative_error", profile_.measure.targetRelativeError);
-    const BlockingEstimate b = blockingAnalysis(m.at(profile_.measure.targetObservable));
+    adaptive.insert("target_relative_error", run.profile.measure.targetRelativeError);
+    const BlockingEstimate b = blockingAnalysis(m.at(run.profile.measure.targetObservable));
     adaptive.insert("relative_error", significant(b.error / std::abs(b.mean), 3));
-    adaptive.insert("region_strain", significant(scene_->regionStrain(*sim_, m), 4));
+    adaptive.insert("region_strain", significant(run.scene->regionStrain(*run.sim, m), 4));
     adaptive.insert("measured_time_t0", significant(m.measuredTime(), 6));
     t.insert("adaptive", std::move(adaptive));
 }
 
-std::string RunSession::summary(const std::string& status) const {
+}  // namespace
+
+std::string runSummary(const RunState& run, const std::string& status) {
     toml::table t;
-    summarizeRun(status, t);
-    summarizeSteadiness(t);
-    scene_->summarize(*sim_, measured_, t);
-    t.insert("blocking", blockingTable(measured_));
-    t.insert("trend", trendTable(measured_, trendBlocks()));
-    summarizeAdaptive(t);
-    t.insert("contact", contactTable(sim_->contact(), profile_.scene.grainMass));
+    summarizeRun(run, status, t);
+    summarizeSteadiness(run, t);
+    run.scene->summarize(*run.sim, run.measured, t);
+    t.insert("blocking", blockingTable(run.measured));
+    t.insert("trend", trendTable(run.measured, trendBlocks(run.measured)));
+    summarizeAdaptive(run, t);
+    t.insert("contact", contactTable(run.sim->contact(), run.profile.scene.grainMass));
     return formatToml(t, "dem2d run summary: reduced units (d, m, P_w, t0); errors are standard errors over blocks");
 }
 

@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "io/checkpoint_file.hpp"
-#include "run_session.hpp"
+#include "run_state.hpp"
 #include "scenes/scene_types.hpp"
 
 namespace dem2d {
@@ -28,94 +28,65 @@ bool allFinite(const std::vector<double>& values) {
 
 }  // namespace
 
-void RunSession::checkRestoredGeometry(const std::string& path) const {
-    const Simulation& sim = *sim_;
-    const SceneType* type = findSceneType(profile_.scene.type);
+void checkRestoredGeometry(const RunState& run, const std::string& path) {
+    const Simulation& sim = *run.sim;
+    const SceneType* type = findSceneType(run.profile.scene.type);
     const bool walled = type && type->walls;
     if (sim.box().periodicZ == walled)
         refuse(path, fmt::format("box.periodic_z = {}: a {} scene's box is {}periodic along z", sim.box().periodicZ,
-                                 profile_.scene.type, walled ? "not " : ""));
+                                 run.profile.scene.type, walled ? "not " : ""));
     if (sim.walls().has_value() != walled)
         refuse(path, fmt::format("walls.present = {}, but the profile's scene {} {} walls", sim.walls().has_value(),
-                                 profile_.scene.type, walled ? "has" : "has no"));
+                                 run.profile.scene.type, walled ? "has" : "has no"));
     std::size_t wallGrains = 0;
     const ParticleStore& s = sim.store();
     for (std::size_t k = 0; k < s.size(); ++k) wallGrains += s.kind[k] == GrainKind::Wall ? 1 : 0;
     const std::size_t wallIds = walled ? sim.walls()->bottom.grainIds.size() + sim.walls()->top.grainIds.size() : 0;
     if (wallGrains != wallIds)
         refuse(path, fmt::format("grains.kind: {} wall grains, but the walls hold {}", wallGrains, wallIds));
-    if (walled && !(std::abs(sim.box().lx - profile_.shearCell.lx) <= 1e-9 * profile_.shearCell.lx))
+    if (walled && !(std::abs(sim.box().lx - run.profile.shearCell.lx) <= 1e-9 * run.profile.shearCell.lx))
         refuse(path, fmt::format("box.lx = {} differs from the profile's shear_cell.lx = {}", sim.box().lx,
-                                 profile_.shearCell.lx));
+                                 run.profile.shearCell.lx));
     if (!(type && type->sheared) && sim.box().shearVelocity != 0)
         refuse(path, fmt::format("box.shear_velocity = {}: a {} scene is not sheared", sim.box().shearVelocity,
-                                 profile_.scene.type));
+                                 run.profile.scene.type));
 }
 
-void RunSession::checkRestoredProgress(const std::string& path) const {
-    const Simulation& sim = *sim_;
-    const MeasureSettings& ms = profile_.measure;
+void checkRestoredProgress(const RunState& run, const std::string& path) {
+    const Simulation& sim = *run.sim;
+    const MeasureSettings& ms = run.profile.measure;
     const double dt = sim.dt();
     const std::uint64_t transient = stepsFor(ms.transient, dt), window = stepsFor(ms.duration, dt);
     const std::uint64_t blockSteps =
         std::max<std::uint64_t>(static_cast<std::uint64_t>(ms.sampleInterval), stepsFor(ms.duration / static_cast<double>(ms.blocks), dt));
-    if (transientEnd_ < transient || transientEnd_ - transient > sim.steps())
+    if (run.transientEnd < transient || run.transientEnd - transient > sim.steps())
         refuse(path, fmt::format("run.transient_end = {}: the transient of {} steps cannot end there at step {}",
-                                 transientEnd_, transient, sim.steps()));
-    if (measureEnd_ < transientEnd_ || measureEnd_ - transientEnd_ < window)
+                                 run.transientEnd, transient, sim.steps()));
+    if (run.measureEnd < run.transientEnd || run.measureEnd - run.transientEnd < window)
         refuse(path, fmt::format("run.measure_end = {}: the measurement of {} steps after the transient's end {} ends later",
-                                 measureEnd_, window, transientEnd_));
-    const std::uint64_t extra = measureEnd_ - transientEnd_ - window;
+                                 run.measureEnd, window, run.transientEnd));
+    const std::uint64_t extra = run.measureEnd - run.transientEnd - window;
     const std::uint64_t longest = std::max(window, ms.adaptive() ? stepsFor(ms.maxDuration, dt) : window);
-    if (extra > 0 && (!ms.adaptive() || extra % blockSteps != 0 || measureEnd_ - transientEnd_ > longest))
-        refuse(path, fmt::format("run.measure_end = {}: {} steps beyond the measurement's {}, which {}", measureEnd_,
+    if (extra > 0 && (!ms.adaptive() || extra % blockSteps != 0 || run.measureEnd - run.transientEnd > longest))
+        refuse(path, fmt::format("run.measure_end = {}: {} steps beyond the measurement's {}, which {}", run.measureEnd,
                                  extra, window,
                                  ms.adaptive() ? "is not a whole number of blocks within measure.max_duration"
                                                : "a run of fixed length never takes"));
-    if (sim.steps() > measureEnd_)
-        refuse(path, fmt::format("simulation.steps = {} is past run.measure_end = {}", sim.steps(), measureEnd_));
-    if (!(wallSeconds_ >= 0) || !(timedSecondsBefore_ >= 0) || !std::isfinite(timedSecondsBefore_) ||
-        timedStepsBefore_ > sim.steps())
+    if (sim.steps() > run.measureEnd)
+        refuse(path, fmt::format("simulation.steps = {} is past run.measure_end = {}", sim.steps(), run.measureEnd));
+    if (!(run.cost.wallSeconds >= 0) || !(run.cost.timedSecondsBefore >= 0) || !std::isfinite(run.cost.timedSecondsBefore) ||
+        run.cost.timedStepsBefore > sim.steps())
         refuse(path, "run.wall_seconds/run.timed_*: negative, not finite, or more steps timed than taken");
-    if (!timeseries_.starts_with(thermoHeader()))
+    if (!run.timeseries.starts_with(thermoHeader()))
         refuse(path, "run.timeseries does not start with timeseries.csv's header");
 }
 
-void RunSession::checkRestoredSamples(const std::string& path) {
-    const Simulation& sim = *sim_;
-    const MeasureSettings& ms = profile_.measure;
-    const auto interval = static_cast<std::uint64_t>(ms.sampleInterval);
-    const std::uint64_t sampled = sim.steps() > transientEnd_ ? (std::min(sim.steps(), measureEnd_) - transientEnd_) / interval : 0;
-    // the series a sample of this scene adds, by name (the scene's own, and the run's overlaps)
-    Measurements scratch;
-    scene_->sample(sim, scratch);
-    std::set<std::string> expected{std::string(sampled::c_overlapMean.name), std::string(sampled::c_overlapMax.name)};
-    for (const auto& [name, values] : scratch.series) expected.insert(name);
-    const Measurements& m = measured_;
-    if (sampled > 0) {
-        std::set<std::string> names;
-        for (const auto& [name, values] : m.series) names.insert(name);
-        if (names != expected)
-            refuse(path, fmt::format("samples.*: the series {} are not this scene's ({})", fmt::join(names, ", "),
-                                     fmt::join(expected, ", ")));
-    } else if (!m.series.empty()) {
-        refuse(path, fmt::format("samples.*: {} series before the measurement began", m.series.size()));
-    }
-    for (const auto& [name, values] : m.series) {
-        if (values.size() != sampled)
-            refuse(path, fmt::format("samples.{}: {} samples, but steps {} to {} every {} take {}", name, values.size(),
-                                     transientEnd_, std::min(sim.steps(), measureEnd_), interval, sampled));
-        if (!allFinite(values)) refuse(path, fmt::format("samples.{}: a sample that is not finite", name));
-    }
-    if (m.profiles.has_value() != (sampled > 0))
-        refuse(path, fmt::format("profiles.present = {} after {} samples", m.profiles.has_value(), sampled));
-    if (m.profiles) checkRestoredProfiles(path, sampled);
-}
+namespace {
 
-void RunSession::checkRestoredProfiles(const std::string& path, std::uint64_t sampled) const {
-    const Simulation& sim = *sim_;
-    const MeasureSettings& ms = profile_.measure;
-    const SlabProfiles& p = *measured_.profiles;
+void checkRestoredProfiles(const RunState& run, const std::string& path, std::uint64_t sampled) {
+    const Simulation& sim = *run.sim;
+    const MeasureSettings& ms = run.profile.measure;
+    const SlabProfiles& p = *run.measured.profiles;
     const std::size_t count = p.slabCount();
     const double width = p.slabWidth(), extent = width * static_cast<double>(count);
     if (sim.walls()) {
@@ -142,6 +113,39 @@ void RunSession::checkRestoredProfiles(const std::string& path, std::uint64_t sa
                                  p.rawSamplesInBlock(), sampled, sampled / perBlock, sampled % perBlock));
     if (!allFinite(p.rawSums()) || !allFinite(p.rawBlocks()))
         refuse(path, "profiles.sums/blocks: a value that is not finite");
+}
+
+}  // namespace
+
+void checkRestoredSamples(const RunState& run, const std::string& path) {
+    const Simulation& sim = *run.sim;
+    const MeasureSettings& ms = run.profile.measure;
+    const auto interval = static_cast<std::uint64_t>(ms.sampleInterval);
+    const std::uint64_t sampled = sim.steps() > run.transientEnd ? (std::min(sim.steps(), run.measureEnd) - run.transientEnd) / interval : 0;
+    // the series a sample of this scene adds, by name (the scene's own, and the run's overlaps)
+    Measurements scratch;
+    run.scene->sample(sim, scratch);
+    std::set<std::string> expected{std::string(sampled::c_overlapMean.name), std::string(sampled::c_overlapMax.name)};
+    for (const auto& [name, values] : scratch.series) expected.insert(name);
+    const Measurements& m = run.measured;
+    if (sampled > 0) {
+        std::set<std::string> names;
+        for (const auto& [name, values] : m.series) names.insert(name);
+        if (names != expected)
+            refuse(path, fmt::format("samples.*: the series {} are not this scene's ({})", fmt::join(names, ", "),
+                                     fmt::join(expected, ", ")));
+    } else if (!m.series.empty()) {
+        refuse(path, fmt::format("samples.*: {} series before the measurement began", m.series.size()));
+    }
+    for (const auto& [name, values] : m.series) {
+        if (values.size() != sampled)
+            refuse(path, fmt::format("samples.{}: {} samples, but steps {} to {} every {} take {}", name, values.size(),
+                                     run.transientEnd, std::min(sim.steps(), run.measureEnd), interval, sampled));
+        if (!allFinite(values)) refuse(path, fmt::format("samples.{}: a sample that is not finite", name));
+    }
+    if (m.profiles.has_value() != (sampled > 0))
+        refuse(path, fmt::format("profiles.present = {} after {} samples", m.profiles.has_value(), sampled));
+    if (m.profiles) checkRestoredProfiles(run, path, sampled);
 }
 
 }  // namespace dem2d

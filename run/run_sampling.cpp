@@ -1,6 +1,6 @@
 // A run's samples: the slab profiles and the scene's observables every sample_interval steps, and
 // the rows of timeseries.csv.
-#include "run_session.hpp"
+#include "run_state.hpp"
 
 #include "io/csv_table.hpp"
 
@@ -36,15 +36,19 @@
 namespace dem2d {
 
 namespace {
-constexpr double c_nan = std::numeric_limits<double>::quiet_NaN();
-}  // namespace
 
-double RunSession::zOrigin() const {
-    if (sim_->walls()) return 0.5 * (sim_->walls()->bottom.z + sim_->walls()->top.z);
-    return 0.5 * sim_->box().lz;
+constexpr double c_nan = std::numeric_limits<double>::quiet_NaN();
+
+
+// the height the profiles are measured from: the cell's middle
+double zOrigin(const Simulation& sim) {
+    if (sim.walls()) return 0.5 * (sim.walls()->bottom.z + sim.walls()->top.z);
+    return 0.5 * sim.box().lz;
 }
 
-std::string RunSession::thermoHeader() {
+}  // namespace
+
+std::string thermoHeader() {
     return CsvTable::headerText({{"step", ""},
                                  {"time", "t0"},
                                  {"kinetic_energy_per_grain", "Pwd2"},
@@ -62,8 +66,8 @@ std::string RunSession::thermoHeader() {
                                  {"shear_stress_box", "Pw"}});
 }
 
-std::string RunSession::thermoRow() const {
-    const Simulation& sim = *sim_;
+std::string thermoRow(const RunState& run) {
+    const Simulation& sim = *run.sim;
     const double n = static_cast<double>(sim.store().size());
     const StressTensor s = sim.stress();
     const std::optional<WallPair>& walls = sim.walls();
@@ -81,14 +85,14 @@ std::string RunSession::thermoRow() const {
     row.emplace_back(static_cast<std::int64_t>(sim.forces().contacts));
     row.emplace_back(static_cast<std::int64_t>(sim.neighborList().rebuildCount()));
     for (const double v : {wallNormal, walls ? walls->shearStress(lx) : c_nan, walls ? walls->gap() : c_nan,
-                           scene_->bulkPressureSetpoint(), scene_->lineForce(), sim.box().periodicZ ? sim.box().lz : c_nan,
+                           run.scene->bulkPressureSetpoint(), run.scene->lineForce(), sim.box().periodicZ ? sim.box().lz : c_nan,
                            s.xz})
         row.emplace_back(v);
     return CsvTable::rowText(row);
 }
 
-void RunSession::sample() {
-    const Simulation& sim = *sim_;
+void takeSample(RunState& run, SampleBuffers& buffers) {
+    Simulation& sim = *run.sim;
     // a sample of a state that blew up between two guard checks would be garbage: the guard's verdict now
     const ParticleStore& store = sim.store();
     for (std::size_t k = 0; k < store.size(); ++k)
@@ -96,28 +100,28 @@ void RunSession::sample() {
             !std::isfinite(store.vz[k]))
             throw InstabilityError(sim.steps(), "position", fmt::format("step {}: grain {} is no longer finite",
                                                                         sim.steps(), store.id[k]));
-    Measurements& m = measured_;
+    Measurements& m = run.measured;
     if (!m.profiles) {
         // the slab grid is laid at the first sample, around the current cell
         // walls: the gap and a margin; periodic z: whole slabs tiling the period exactly
         const double halfHeight = sim.walls() ? 0.5 * sim.walls()->gap() + 1.0 : 0.5 * sim.box().lz;
         const auto count = static_cast<std::size_t>(
-            sim.walls() ? std::ceil(2 * halfHeight / profile_.measure.slabWidth)
-                        : std::max(1.0, std::round(2 * halfHeight / profile_.measure.slabWidth)));
-        const double width = sim.walls() ? profile_.measure.slabWidth : 2 * halfHeight / static_cast<double>(count);
+            sim.walls() ? std::ceil(2 * halfHeight / run.profile.measure.slabWidth)
+                        : std::max(1.0, std::round(2 * halfHeight / run.profile.measure.slabWidth)));
+        const double width = sim.walls() ? run.profile.measure.slabWidth : 2 * halfHeight / static_cast<double>(count);
         const std::uint64_t totalSamples =
-            (measureEnd_ - transientEnd_) / static_cast<std::uint64_t>(profile_.measure.sampleInterval);
+            (run.measureEnd - run.transientEnd) / static_cast<std::uint64_t>(run.profile.measure.sampleInterval);
         const std::size_t perBlock = std::max<std::size_t>(1, totalSamples / m.blocks);
         m.profiles.emplace(-0.5 * width * static_cast<double>(count), width, count, sim.box().lx, m.blocks, perBlock);
     }
-    const OverlapStatistics overlaps = sampleContacts(sim, contactSamples_);
-    sampleBodyForces(sim, bodySamples_);
-    m.profiles->addSample(sim.store(), zOrigin(), sim.box().periodicZ ? sim.box().lz : 0.0, contactSamples_, bodySamples_);
-    scene_->sample(sim, m);
+    const OverlapStatistics overlaps = sampleContacts(sim, buffers.contacts);
+    sampleBodyForces(sim, buffers.bodies);
+    m.profiles->addSample(sim.store(), zOrigin(sim), sim.box().periodicZ ? sim.box().lz : 0.0, buffers.contacts, buffers.bodies);
+    run.scene->sample(sim, m);
     // every scene: the overlaps now (mean over contacts) and the largest at any step since the last sample
     m.add(sampled::c_overlapMean, overlaps.mean);
     m.add(sampled::c_overlapMax, sim.overlapPeak().fraction);
-    sim_->resetOverlapPeak();
+    sim.resetOverlapPeak();
 }
 
 }  // namespace dem2d
