@@ -2,7 +2,7 @@
 # What a profile sample costs against a step, in instructions (callgrind: exact and unmoved by a
 # campaign beside it, where timings on a shared machine are not; this VM has no hardware counters).
 # Continues the committed decisive-campaign state (0.9, 0.9, seed 1) for 2.5 t0 with its own
-# sample_interval, then reads the inclusive counts of RunSession::sample() and Simulation::step().
+# sample_interval, then reads the inclusive counts of takeSample (run/run_sampling.cpp) and Simulation::step().
 # Usage: bench/sample_cost.sh [DEM2D]   (default build/release/drivers/dem2d; needs valgrind)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,13 +22,13 @@ import re, sys
 interval, transient_end, steps = int(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
 counts, calls = {}, {}
 text = sys.stdin.read()
-for name in ("RunSession::sample()", "Simulation::step()", "SlabProfiles::addSample", "sampleContacts",
+for name in ("takeSample(dem2d::RunState", "Simulation::step()", "SlabProfiles::addSample", "sampleContacts",
              "MicrorheometerScene::sample", "contactOverlaps"):
     m = re.search(r"^\s*([\d,]+) \([^)]*\)\s+\S*dem2d::" + re.escape(name), text, re.M)
     counts[name] = int(m.group(1).replace(",", "")) if m else 0
 samples = (steps - transient_end) // interval  # a sample every interval steps of the measurement
 step = counts["Simulation::step()"] / steps
-sample = counts["RunSession::sample()"] / samples
+sample = counts["takeSample(dem2d::RunState"] / samples
 print(f"a step: {step / 1e3:.0f} k instructions; a sample: {sample / 1e6:.2f} M (every {interval} steps)")
 for name in ("SlabProfiles::addSample", "sampleContacts", "MicrorheometerScene::sample", "contactOverlaps"):
     print(f"  {name}: {counts[name] / samples / 1e6:.2f} M")

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 reps=${1:-3}
 cmake --preset release >/dev/null && cmake --build --preset release -j "$(nproc)" --target bench_step dem2d >/dev/null
 bench=$PWD/build/release/bench/bench_step
-kernel=$(./build/release/drivers/dem2d kernels | awk '/^f > 0 double/ {print $NF}')
+kernel=$(./build/release/drivers/dem2d kernels | awk '/^hooke f > 0 double/ {print $NF}')
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 run() {  # filter threads output: one bench_step run, its ns/particle-step
