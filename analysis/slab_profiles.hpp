@@ -69,15 +69,27 @@ public:
     std::size_t samplesPerBlock() const { return samplesPerBlock_; }
     std::size_t minimumBlocks() const { return blocks_; }
 
-    // Raw state, for checkpoints. Blocks keep closing after `blocks` (an adaptive run goes on):
-    // `blocks` is the least number the errors need.
-    std::vector<double>& rawSums() { return sums_; }
+    // Raw state. Blocks keep closing after `blocks` (an adaptive run goes on): `blocks` is the
+    // least number the errors need.
     const std::vector<double>& rawSums() const { return sums_; }
-    std::vector<double>& rawBlocks() { return blockMeans_; }
     const std::vector<double>& rawBlocks() const { return blockMeans_; }
-    std::size_t& rawSamplesInBlock() { return samplesInBlock_; }
     std::size_t rawSamplesInBlock() const { return samplesInBlock_; }
-    std::size_t& rawBlocksDone() { return blocksDone_; }
+
+    // What a checkpoint keeps, declared once (io/saved_fields.hpp writes, reads and checks it); the
+    // grid as laid, not recomputed from a centre, so that resumed profiles are bitwise. The period
+    // and the least number of blocks come from the box and the profile.
+    template <class V>
+    friend void visitFields(V& v, SlabProfiles& p) {
+        v("z_min", p.zMin_);
+        v("slab_width", p.width_);
+        v("slab_count", p.count_);
+        v("sums", p.sums_);
+        v("blocks", p.blockMeans_);
+        v("samples_in_block", p.samplesInBlock_);
+        v("blocks_done", p.blocksDone_);
+        // an adaptive run's end moves: the block length is the one its first sample fixed
+        v("samples_per_block", p.samplesPerBlock_);
+    }
 
     // Quantities accumulated per slab.
     enum Field : std::size_t {

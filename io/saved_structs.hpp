@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/force_diagnostics.hpp"
+#include "core/neighbor_list.hpp"
 #include "core/periodic_box.hpp"
 #include "engine/body_force_bands.hpp"
 #include "kernels/rigid_walls.hpp"
@@ -45,6 +46,23 @@ void visitFields(V& v, ForceDiagnostics& d) {
     v("virial_xz", d.virialXZ);
     v("virial_zx", d.virialZX);
     v("contacts", d.contacts);
+}
+
+// The neighbour list as a checkpoint keeps it: restoring it continues bitwise (its sum of radii is
+// derived from the store, never saved).
+template <class V>
+void visitFields(V& v, NeighborList::State& s) {
+    v("i", s.pairs.i);
+    v("j", s.pairs.j);
+    v("xi", s.pairs.xi);
+    v("colour_start", s.pairs.colourStart);
+    v("block_segment_start", s.pairs.blockSegmentStart);
+    v("phase_block_start", s.pairs.phaseBlockStart);
+    v("x0", s.x0);
+    v("z0", s.z0);
+    v("cutoff", s.cutoff);
+    v("offset0", s.offset0);
+    v("rebuild_count", s.rebuildCount);
 }
 
 template <class V>

@@ -118,18 +118,7 @@ void writeSimulationFields(FieldWriter& w, const Simulation& sim) {
     w.put<std::uint64_t>("simulation.steps", sim.steps());
     saveFields(w, "box.", sim.box());
     writeStore(w, sim.store());
-    const NeighborList::State list = sim.neighborList().state();
-    w.putArray("list.i", list.pairs.i);
-    w.putArray("list.j", list.pairs.j);
-    w.putArray("list.xi", list.pairs.xi);
-    w.putArray("list.colour_start", list.pairs.colourStart);
-    w.putArray("list.block_segment_start", list.pairs.blockSegmentStart);
-    w.putArray("list.phase_block_start", list.pairs.phaseBlockStart);
-    w.putArray("list.x0", list.x0);
-    w.putArray("list.z0", list.z0);
-    w.put("list.cutoff", list.cutoff);
-    w.put("list.offset0", list.offset0);
-    w.put<std::uint64_t>("list.rebuild_count", list.rebuildCount);
+    saveFields(w, "list.", sim.neighborList().state());
     saveFields(w, "forces.", sim.forces());
     w.put("walls.present", sim.walls().has_value());
     if (sim.walls()) {
@@ -144,17 +133,7 @@ Simulation readSimulationFields(FieldReader& r, const ContactParams& contact, co
     const PeriodicBox box = readBox(r);
     ParticleStore store = readStore(r);
     NeighborList::State& list = saved.list;
-    r.getArray("list.i", list.pairs.i);
-    r.getArray("list.j", list.pairs.j);
-    r.getArray("list.xi", list.pairs.xi);
-    r.getArray("list.colour_start", list.pairs.colourStart);
-    r.getArray("list.block_segment_start", list.pairs.blockSegmentStart);
-    r.getArray("list.phase_block_start", list.pairs.phaseBlockStart);
-    r.getArray("list.x0", list.x0);
-    r.getArray("list.z0", list.z0);
-    list.cutoff = r.get<double>("list.cutoff");
-    list.offset0 = r.get<double>("list.offset0");
-    list.rebuildCount = r.get<std::uint64_t>("list.rebuild_count");
+    loadFields(r, "list.", list);
     const std::size_t n = store.size();
     // everything the kernels and the step index with, checked before anything runs on it
     try {

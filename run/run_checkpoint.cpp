@@ -54,18 +54,7 @@ void RunSession::writeCheckpoint() {
     const Measurements& m = state_.measured;
     for (const auto& [name, values] : m.series) w.putArray("samples." + name, values);
     w.put("profiles.present", m.profiles.has_value());
-    if (m.profiles) {
-        const SlabProfiles& p = *m.profiles;
-        w.put("profiles.z_min", p.zMin());  // as laid, not recomputed from a centre: resumed profiles are bitwise
-        w.put("profiles.slab_width", p.slabWidth());
-        w.put<std::uint64_t>("profiles.slab_count", p.slabCount());
-        w.putArray("profiles.sums", p.rawSums());
-        w.putArray("profiles.blocks", p.rawBlocks());
-        w.put<std::uint64_t>("profiles.samples_in_block", p.rawSamplesInBlock());
-        w.put<std::uint64_t>("profiles.blocks_done", p.completedBlocks());
-        // an adaptive run's end moves: the block length is the one its first sample fixed
-        w.put<std::uint64_t>("profiles.samples_per_block", p.samplesPerBlock());
-    }
+    if (m.profiles) saveFields(w, "profiles.", *m.profiles);
     writeCheckpointFile((state_.dir / "checkpoint.dem2d").string(), w);
 }
 
@@ -150,10 +139,9 @@ void RunSession::restoreWrittenFields(FieldReader& r, const std::string& path) {
             throw CheckpointError(path + ": checkpoint profiles.slab_count/slab_width/z_min do not describe a slab grid");
         m.profiles.emplace(zMin, width, count, state_.sim->box().lx, m.blocks, std::max<std::uint64_t>(1, perBlock));
         const std::size_t sums = m.profiles->rawSums().size();
-        r.getArray("profiles.sums", m.profiles->rawSums());
-        r.getArray("profiles.blocks", m.profiles->rawBlocks());
-        m.profiles->rawSamplesInBlock() = r.get<std::uint64_t>("profiles.samples_in_block");
-        m.profiles->rawBlocksDone() = r.get<std::uint64_t>("profiles.blocks_done");
+        loadFields(r, "profiles.", *m.profiles);  // the grid as checked above, then its sums and counters
+        if (m.profiles->samplesPerBlock() == 0)
+            throw CheckpointError(path + ": checkpoint profiles.samples_per_block is 0");
         // compared by division: a crafted blocks_done near 2^64 must not wrap a product into a match
         const std::size_t blockValues = m.profiles->rawBlocks().size();
         if (m.profiles->rawSums().size() != sums || blockValues % sums != 0 ||
