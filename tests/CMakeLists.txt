@@ -175,6 +175,14 @@ add_test(NAME studies.mypy COMMAND /usr/bin/python3 -m mypy --config-file ${CMAK
                                    -p studies.paper -p studies.decisive -p studies.speed_accuracy -p studies.lammps_rheology)
 set_tests_properties(studies.mypy PROPERTIES LABELS python WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      ENVIRONMENT "MYPYPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}")
+# the model-side study's scripts import one another by file (they are run as scripts, not as a package)
+add_test(NAME studies.mypy-model-side COMMAND /usr/bin/python3 -m mypy --config-file ${CMAKE_SOURCE_DIR}/python/pyproject.toml
+                                             --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/mypy-cache-model-side
+                                             ${CMAKE_SOURCE_DIR}/studies/model_side/model_side.py
+                                             ${CMAKE_SOURCE_DIR}/studies/model_side/experiments.py
+                                             ${CMAKE_SOURCE_DIR}/studies/model_side/report.py)
+set_tests_properties(studies.mypy-model-side PROPERTIES LABELS python WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                     ENVIRONMENT "MYPYPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}")
 
 # issue 40's model side (studies/model_side): the verdicts and the results page's first table recomputed
 # from the committed CSVs, the per-run model numbers recomputed by the built program

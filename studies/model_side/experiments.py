@@ -243,12 +243,12 @@ def report(page: str = os.path.join(OUT, "experiments.md")) -> None:
             continue
         lr, lr_err = ln_r(members)
         d, e = lr - math.log(num(ref["r"])), math.hypot(lr_err, num(ref["ln_r_err"]))
-        ell = mean_se([num(r["ell"]) for r in members])
+        ell_mean, ell_se = mean_se([num(r["ell"]) for r in members])
         slip = mean_se([num(r["wall_slip"]) for r in members])[0]
         reading = ("undecided" if len(members) < MIN_REALIZATIONS else
                    "the width does not cut the rearrangements off" if abs(d) <= 2 * e else "the width matters")
         lines.append(f"| (0.9, {y_m:+g}) | {len(members)} | {math.exp(lr):.1f} | {d:+.2f} ± {e:.2f} | "
-                     f"{ell[0]:.2f} ± {ell[1]:.2f} | {slip:.2f} | {reading} |")
+                     f"{ell_mean:.2f} ± {ell_se:.2f} | {slip:.2f} | {reading} |")
     lines += ["", "Runs not accepted: " + ("; ".join(f"{r['run']} ({r['rejected_because']})" for r in rows if r["accepted"] != "True") or "none"), ""]
     with open(page, "w") as f:
         f.write("\n".join(lines))

@@ -109,8 +109,10 @@ def refit_nu(cells: dict[float, list[dict[str, str]]], mu_c: float, column: str 
     for members in cells.values():
         y, y_se = mean_se([float(r["Y_b_measured"]) * float(r["mu_c_run"]) / mu_c for r in members])
         ell, ell_se = mean_se([float(r[column]) for r in members])
-        chi.append(1 - y), chi_err.append(y_se)
-        kappa.append(1 / ell ** 2), kappa_err.append(2 * ell_se / ell ** 3)
+        chi.append(1 - y)
+        chi_err.append(y_se)
+        kappa.append(1 / ell ** 2)
+        kappa_err.append(2 * ell_se / ell ** 3)
     return fit_nu(chi, chi_err, kappa, kappa_err)
 
 

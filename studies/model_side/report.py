@@ -374,6 +374,7 @@ def layer_rule(model_rows: list[dict[str, str]], runs: list[dict[str, str]]) -> 
             if not decided:
                 row[f"{label}_offset_change"], row[f"{label}_error"], row[f"{label}_reading"] = math.nan, math.nan, "undecided"
                 continue
+            assert thick is not None and thin is not None  # decided: both layers have their realizations
             change = offset(thick) - offset(thin)  # > 0: the thin layers are closer to the model
             error = math.hypot(thin.ln_r_data()[1], thick.ln_r_data()[1])
             row[f"{label}_offset_change"], row[f"{label}_error"] = change, error
