@@ -61,7 +61,7 @@ std::string adaptiveVerdict(const RunState& run, bool& met) {
     const BlockingEstimate second = blockingAnalysis(std::span(series).subspan(half));
     const bool steady = std::abs(first.mean - second.mean) < 3 * std::hypot(first.error, second.error);
     const Trend trend = trendOfSeries(series, trendBlocks(run.measured), run.measured.sampleTime);
-    const double strain = run.scene->regionStrain(*run.sim, run.measured);
+    const double strain = run.scene->verdict(*run.sim, run.measured).regionStrain;
     std::string missing;
     if (!b.converged) missing += "too few samples for a blocking error; ";
     if (!(relative <= ms.targetRelativeError))

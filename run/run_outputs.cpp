@@ -158,7 +158,8 @@ void summarizeSteadiness(const RunState& run, toml::table& t) {
     // has no trend across the blocks at 2 sigma (analysis/stationarity.hpp), and the scene passes its
     // own settle checks
     const Measurements& m = run.measured;
-    const std::string judged = run.profile.measure.adaptive() ? run.profile.measure.targetObservable : run.scene->steadyObservable();
+    const std::string judged = run.profile.measure.adaptive() ? run.profile.measure.targetObservable
+                                                              : std::string(run.scene->steadyObservable());
     const std::vector<double>& series = m.at(judged);
     std::vector<std::string> unsteady;
     if (series.size() >= 2 * m.blocks) {
@@ -178,7 +179,7 @@ void summarizeSteadiness(const RunState& run, toml::table& t) {
         unsteady.push_back(fmt::format("{}: {} samples, too few to judge (at least {})", judged, series.size(), 2 * m.blocks));
     }
     toml::table settled;
-    for (const Scene::SettleCheck& c : run.scene->settleChecks(*run.sim, m)) {
+    for (const SettleCheck& c : run.scene->verdict(*run.sim, m).settleChecks) {
         settled.insert(c.name, c.ok);
         settled.insert(c.name + "_detail", c.detail);
         if (!c.ok) unsteady.push_back("not settled: " + c.detail);
@@ -203,7 +204,7 @@ void summarizeAdaptive(const RunState& run, toml::table& t) {
     adaptive.insert("target_relative_error", run.profile.measure.targetRelativeError);
     const BlockingEstimate b = blockingAnalysis(m.at(run.profile.measure.targetObservable));
     adaptive.insert("relative_error", significant(b.error / std::abs(b.mean), 3));
-    adaptive.insert("region_strain", significant(run.scene->regionStrain(*run.sim, m), 4));
+    adaptive.insert("region_strain", significant(run.scene->verdict(*run.sim, m).regionStrain, 4));
     adaptive.insert("measured_time_t0", significant(m.measuredTime(), 6));
     t.insert("adaptive", std::move(adaptive));
 }

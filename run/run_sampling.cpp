@@ -85,7 +85,7 @@ std::string thermoRow(const RunState& run) {
     row.emplace_back(static_cast<std::int64_t>(sim.forces().contacts));
     row.emplace_back(static_cast<std::int64_t>(sim.neighborList().rebuildCount()));
     for (const double v : {wallNormal, walls ? walls->shearStress(lx) : c_nan, walls ? walls->gap() : c_nan,
-                           run.scene->bulkPressureSetpoint(), run.scene->lineForce(), sim.box().periodicZ ? sim.box().lz : c_nan,
+                           run.scene->readings(sim).bulkPressureSetpoint, run.scene->readings(sim).lineForce, sim.box().periodicZ ? sim.box().lz : c_nan,
                            s.xz})
         row.emplace_back(v);
     return CsvTable::rowText(row);

@@ -189,7 +189,7 @@ int RunSession::run(std::uint64_t stopAfterStep) {
         code = 3;
     } else {
         ProgressMeter meter("run", state_.measureEnd, sim.dt(), !quiet_);
-        meter.setStrainRate(state_.scene->strainRate(sim));
+        meter.setStrainRate(state_.scene->readings(sim).strainRate);
         try {
             const MeasureSettings& ms = state_.profile.measure;
             const std::uint64_t blockSteps =

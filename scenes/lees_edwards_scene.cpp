@@ -20,11 +20,6 @@ double LeesEdwardsScene::shearRate() const {
     return profile_.leesEdwards.inertialNumber * std::sqrt(profile_.scene.pressure / rho);
 }
 
-std::string LeesEdwardsScene::stateRule() const {
-    return "kept: positions, spins, contact springs, box and image offset; set: the state's mean flow replaced by "
-           "the imposed affine shear, the images' velocity, the height servo (held at control = volume)";
-}
-
 HeightServoSettings LeesEdwardsScene::servoSettings() const {
     HeightServoSettings servo;
     servo.targetPressure = profile_.scene.pressure;
@@ -90,10 +85,16 @@ void LeesEdwardsScene::summarize(const Simulation& sim, const Measurements& m, t
     if (servo_.steps() > 0)
         summary.insert("height_servo_saturated_fraction",
                        significant(static_cast<double>(servo_.saturatedSteps()) / static_cast<double>(servo_.steps()), 4));
-    summary.insert("pressure_settled", settleChecks(sim, m).front().ok);
+    summary.insert("pressure_settled", settleChecks(m).front().ok);
 }
 
-std::vector<Scene::SettleCheck> LeesEdwardsScene::settleChecks(const Simulation&, const Measurements& m) const {
+SceneVerdict LeesEdwardsScene::verdict(const Simulation& sim, const Measurements& m) const {
+    SceneVerdict v = PeriodicPackingScene::verdict(sim, m);
+    v.settleChecks = settleChecks(m);
+    return v;
+}
+
+std::vector<SettleCheck> LeesEdwardsScene::settleChecks(const Measurements& m) const {
     if (!servoed()) return {};  // fixed volume: the pressure is measured, not imposed
     // the height servo holds the imposed normal stress: if the averaged pressure is off by more than
     // 5 % and 2 blocking errors (honest for a drifting series, unlike the fixed blocks' error), the

@@ -15,8 +15,9 @@ double layeringOrder(std::span<const double> z);
 
 class MicrorheometerScene : public ShearCellScene {
 public:
-    using ShearCellScene::ShearCellScene;
-    std::string_view name() const override { return "microrheometer"; }
+    static constexpr SceneTraits c_traits{"microrheometer", ShearCellScene::c_traits.stateRule,
+                                          ShearCellScene::c_traits.steadyObservable};
+    explicit MicrorheometerScene(const RunProfile& profile) : ShearCellScene(profile, c_traits) {}
 
 protected:
     bool hasBand() const override { return true; }

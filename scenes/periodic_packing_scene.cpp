@@ -36,11 +36,6 @@ std::unique_ptr<Simulation> PeriodicPackingScene::fromState(StartingState state)
     return simulate(std::move(c.store), c.box, std::move(c.contacts));
 }
 
-std::string PeriodicPackingScene::stateRule() const {
-    return "kept: positions, spins, contact springs, box and image offset (static); set: the state's mean flow "
-           "removed from the velocities";
-}
-
 void PeriodicPackingScene::sample(const Simulation& sim, Measurements& m) const {
     const StressTensor s = sim.stress();
     m.add(sampled::c_pressureBox, -s.zz);

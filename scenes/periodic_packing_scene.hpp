@@ -9,20 +9,23 @@ namespace dem2d {
 
 class PeriodicPackingScene : public Scene {
 public:
-    using Scene::Scene;
-    std::string_view name() const override { return "periodic_packing"; }
+    static constexpr SceneTraits c_traits{
+        "periodic_packing",
+        "kept: positions, spins, contact springs, box and image offset (static); set: the state's mean flow removed "
+        "from the velocities",
+        sampled::c_shearStressBox.name};
+    explicit PeriodicPackingScene(const RunProfile& profile, SceneTraits traits = c_traits) : Scene(profile, traits) {}
     std::unique_ptr<Simulation> generate(Random& random) override;
     std::optional<PreparationReport> prepare(Simulation& sim, const std::function<void(double)>& progress) override;
     // Keeps positions, spins, contact springs, the box and its image offset; removes the state's
     // mean flow (uniform velocity and linear shear profile), keeping the fluctuations. The box
     // does not move. Refuses a state with walls.
     std::unique_ptr<Simulation> fromState(StartingState state) override;
-    std::string stateRule() const override;
     // pressure_box_Pw (-sigma_zz), shear_stress_box_Pw (sigma_xz), packing_fraction
     void sample(const Simulation& sim, Measurements& m) const override;
-    std::string steadyObservable() const override { return std::string(sampled::c_shearStressBox.name); }
-    double regionStrain(const Simulation& sim, const Measurements& m) const override {
-        return sim.shearRate() * m.measuredTime();
+    // the box's strain: the shear rate times the measured time
+    SceneVerdict verdict(const Simulation& sim, const Measurements& m) const override {
+        return {sim.shearRate() * m.measuredTime(), {}};
     }
     void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const override;
 };

@@ -22,10 +22,11 @@ StepSettings stepSettingsOf(const RunProfile& p, const ContactParams& contact) {
     return step;
 }
 
-Scene::Scene(const RunProfile& profile)
+Scene::Scene(const RunProfile& profile, SceneTraits traits)
     : profile_(profile),
       contact_(deriveContactParams(profile.contact, profile.scene.grainMass)),
-      step_(stepSettingsOf(profile, contact_)) {}
+      step_(stepSettingsOf(profile, contact_)),
+      traits_(traits) {}
 
 std::optional<PreparationReport> Scene::prepare(Simulation&, const std::function<void(double)>&) {
     return std::nullopt;

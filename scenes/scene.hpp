@@ -24,25 +24,60 @@
 
 namespace dem2d {
 
+// What a scene is, fixed when it is made: its name, the rule of a start from a saved state (one
+// line, printed when a run starts from one) and the observable whose two halves must agree for the
+// run to count as steady.
+struct SceneTraits {
+    std::string_view name, stateRule, steadyObservable;
+};
+
+// Whether the scene reached the state it was asked for (walls at their geometry and not drifting,
+// the pressure at its target, the set points held), one check per criterion: a run whose checks do
+// not all pass is not steady, whatever its observables do.
+struct SettleCheck {
+    std::string name;
+    bool ok = true;
+    std::string detail;  // the measured value against the criterion
+};
+
+// The scene's judgement of a measurement: the strain accumulated so far in the region that matters
+// (the box, the bulk's middle, the band; for measure.min_strain, reduced) and its settle checks.
+struct SceneVerdict {
+    double regionStrain = 0;
+    std::vector<SettleCheck> settleChecks;
+};
+
+// Numbers the scene reports while it runs: the strain rate the progress meter shows (1/t0; 0 if
+// none) and the columns of timeseries.csv only some scenes have (NaN where the scene has none).
+struct SceneReadings {
+    double strainRate = 0;
+    double bulkPressureSetpoint = std::numeric_limits<double>::quiet_NaN();  // (P_w)
+    double lineForce = std::numeric_limits<double>::quiet_NaN();             // (P_w d)
+};
+
+// A scene: its start (generate and prepare, or from a state, then begin), its operations around
+// the step, its samples, its judgement and summary of the measurement, and its own saved state.
 class Scene {
 public:
-    explicit Scene(const RunProfile& profile);
+    Scene(const RunProfile& profile, SceneTraits traits);
     virtual ~Scene() = default;
     Scene(const Scene&) = delete;
     Scene& operator=(const Scene&) = delete;
 
-    virtual std::string_view name() const = 0;
+    std::string_view name() const { return traits_.name; }
+    std::string_view stateRule() const { return traits_.stateRule; }
+    std::string_view steadyObservable() const { return traits_.steadyObservable; }
+    // The slab profiles' mu_c (Y = tau / (mu_c P)); the shear cell's calibration value.
+    double muC() const { return profile_.shearCell.muC; }
 
     // Generated start: grains, box and stages from the profile and the seed, not yet prepared.
     virtual std::unique_ptr<Simulation> generate(Random& random) = 0;
     // Preparation of a generated start (periodic scenes: compression to the pressure);
     // progress(fraction) is called now and then. None by default.
     virtual std::optional<PreparationReport> prepare(Simulation& sim, const std::function<void(double)>& progress);
-    // Start from a saved state by the scene's rule (what is kept, what the scene sets); throws
-    // SceneStateError where the state does not fit the scene.
+    // Start from a saved state by the scene's rule (stateRule: what is kept, what the scene sets);
+    // throws SceneStateError where the state does not fit the scene.
     virtual std::unique_ptr<Simulation> fromState(StartingState state) = 0;
-    // The rule of fromState in one line, printed when a run starts from a state.
-    virtual std::string stateRule() const = 0;
     // After generate + prepare or fromState, before the run's first step (LE imposes its shear).
     virtual void begin(Simulation&) {}
 
@@ -51,16 +86,10 @@ public:
     // default.
     virtual void addOperations(Operations&, Simulation&, RunPhases) {}
 
-    // The strain rate the progress meter reports (1/t0); 0 if the scene has none.
-    virtual double strainRate(const Simulation&) const { return 0; }
-
     // One sample of the scene's observables into m.series (every sample_interval steps).
     virtual void sample(const Simulation& sim, Measurements& m) const = 0;
-    // The observable whose two halves must agree for the run to count as steady.
-    virtual std::string steadyObservable() const = 0;
-    // The strain accumulated so far in the region that matters (the box, the bulk's middle, the
-    // band), for measure.min_strain (reduced).
-    virtual double regionStrain(const Simulation& sim, const Measurements& m) const = 0;
+    virtual SceneReadings readings(const Simulation&) const { return {}; }
+    virtual SceneVerdict verdict(const Simulation& sim, const Measurements& m) const = 0;
 
     // The scene's own exact state in a checkpoint, and back.
     virtual void save(FieldWriter&) const {}
@@ -69,25 +98,8 @@ public:
     // and checkpoints hold it).
     virtual SceneState carriedState() const { return {}; }
 
-    // Columns of timeseries.csv that only some scenes have (NaN where the scene has none).
-    virtual double bulkPressureSetpoint() const { return std::numeric_limits<double>::quiet_NaN(); }
-    virtual double lineForce() const { return std::numeric_limits<double>::quiet_NaN(); }
-
-    // Whether the scene reached the state it was asked for (walls at their geometry and not drifting,
-    // the pressure at its target, the set points held), one check per criterion: a run whose checks
-    // do not all pass is not steady, whatever its observables do.
-    struct SettleCheck {
-        std::string name;
-        bool ok = true;
-        std::string detail;  // the measured value against the criterion
-    };
-    virtual std::vector<SettleCheck> settleChecks(const Simulation&, const Measurements&) const { return {}; }
-
     // The scene's entries in summary.toml from the measurement.
     virtual void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const = 0;
-
-    // The slab profiles' mu_c (Y = tau / (mu_c P)); the shear cell's calibration value.
-    virtual double muC() const { return profile_.shearCell.muC; }
 
 protected:
     // The simulation of a store and box under the profile's contact law and numerics, with the
@@ -98,6 +110,9 @@ protected:
     RunProfile profile_;
     ContactParams contact_;
     StepSettings step_;
+
+private:
+    SceneTraits traits_;
 };
 
 // The scene of profile.scene.type.

@@ -159,7 +159,7 @@ GeneratedShearCell buildShearCell(const RunProfile& profile, Random& random) {
 }
 
 
-ShearCellScene::ShearCellScene(const RunProfile& profile) : Scene(profile) {}
+ShearCellScene::ShearCellScene(const RunProfile& profile, SceneTraits traits) : Scene(profile, traits) {}
 
 void ShearCellScene::attachStages(Simulation& sim, const WallPair& walls, const SceneState& carried) {
     sim.attachWalls(walls);
@@ -204,11 +204,6 @@ std::unique_ptr<Simulation> ShearCellScene::fromState(StartingState state) {
     return sim;
 }
 
-std::string ShearCellScene::stateRule() const {
-    return "kept: free grains (positions, velocities, spins), contact springs, the walls' grains, heights and z "
-           "velocities, the averaged wall shear stress; set: walls' drive, mass, damping and load, the bands";
-}
-
 void ShearCellScene::addOperations(Operations& ops, Simulation& sim, RunPhases phases) {
     const std::uint64_t* transientEnd = phases.transientEnd;
     ops.add({"yield_controller", StepPoint::After, Trigger::everyStep(), [this, &sim, transientEnd](std::uint64_t step) {
@@ -250,14 +245,9 @@ void ShearCellScene::sample(const Simulation& sim, Measurements& m) const {
     if (hasBand()) m.add(sampled::c_gammadotBand, meanShearRate(sim, cell.hM - 0.5 * cell.lineWidth));
 }
 
-double ShearCellScene::regionStrain(const Simulation&, const Measurements& m) const {
-    const MeanError rate = m.blockMean(regionObservable());
-    return std::isfinite(rate.mean) ? std::abs(rate.mean) * m.measuredTime() : 0.0;
-}
-
-double ShearCellScene::strainRate(const Simulation& sim) const {
+SceneReadings ShearCellScene::readings(const Simulation& sim) const {
     const WallPair& w = *sim.walls();
-    return std::abs(w.top.vx - w.bottom.vx) / w.gap();
+    return {std::abs(w.top.vx - w.bottom.vx) / w.gap(), controller_.bulkPressure(), bands_.lineForce};
 }
 
 void ShearCellScene::save(FieldWriter& w) const {
@@ -376,9 +366,11 @@ ShearCellScene::MeasuredYields ShearCellScene::measuredYields(const Measurements
     return out;
 }
 
-std::vector<Scene::SettleCheck> ShearCellScene::settleChecks(const Simulation&, const Measurements& m) const {
+SceneVerdict ShearCellScene::verdict(const Simulation&, const Measurements& m) const {
+    const MeanError rate = m.blockMean(regionObservable());
+    SceneVerdict verdict{std::isfinite(rate.mean) ? std::abs(rate.mean) * m.measuredTime() : 0.0, {}};
     const ShearCellSettings& cell = profile_.shearCell;
-    std::vector<SettleCheck> checks;
+    std::vector<SettleCheck>& checks = verdict.settleChecks;
     const MeanError gap = m.blockMean(sampled::c_gap);
     const double surfaces = gap.mean - 2 * wallSurface(profile_.scene);
     checks.push_back({"gap", std::abs(surfaces / cell.gap() - 1) <= 0.1,
@@ -403,7 +395,7 @@ std::vector<Scene::SettleCheck> ShearCellScene::settleChecks(const Simulation&, 
     };
     setPoint("yield_bulk", y.bulk, cell.yieldBulk);
     if (hasBand()) setPoint("yield_band", y.band, cell.yieldBand);
-    return checks;
+    return verdict;
 }
 
 void insertBlockMeasure(toml::table& out, const std::string& key, const std::vector<double>& perBlock, double blockTime) {

@@ -38,8 +38,12 @@ void insertBlockMeasure(toml::table& out, const std::string& key, const std::vec
 
 class ShearCellScene : public Scene {
 public:
-    explicit ShearCellScene(const RunProfile& profile);
-    std::string_view name() const override { return "shear_cell"; }
+    static constexpr SceneTraits c_traits{
+        "shear_cell",
+        "kept: free grains (positions, velocities, spins), contact springs, the walls' grains, heights and z "
+        "velocities, the averaged wall shear stress; set: walls' drive, mass, damping and load, the bands",
+        sampled::c_wallShearStress.name};
+    explicit ShearCellScene(const RunProfile& profile, SceneTraits traits = c_traits);
     std::unique_ptr<Simulation> generate(Random& random) override;
     // Keeps the free grains (positions, velocities, spins), the contact springs, the walls' grains,
     // heights and z velocities, and the carried average wall shear stress (the controller starts
@@ -47,27 +51,24 @@ public:
     // Refuses a state without two walls, of another L_x, or whose gap differs from the profile's
     // 2 Delta + 2 (H_b + H_m) by more than 10 % (a freshly inserted cell is ~8 % dilated).
     std::unique_ptr<Simulation> fromState(StartingState state) override;
-    std::string stateRule() const override;
     // The yield controller after every step (acting in the transient, or through the measurement with
     // measurement_controller_time), then the bands' forces set for the next step.
     void addOperations(Operations& ops, Simulation& sim, RunPhases phases) override;
-    double strainRate(const Simulation& sim) const override;
+    // the walls' relative speed over the gap, the controller's bulk pressure set point, the lines' force
+    SceneReadings readings(const Simulation& sim) const override;
     // wall_normal_stress_Pw, wall_shear_stress_Pw, gap_d, and the shear rate of the middle of the
     // bulk (gammadot_mid_per_t0: least-squares slope of u_x(z) over the grains within
     // (H_b + H_m) / 2 of mid-gap; the micro-rheometer adds its band's)
     void sample(const Simulation& sim, Measurements& m) const override;
-    std::string steadyObservable() const override { return std::string(sampled::c_wallShearStress.name); }
-    double regionStrain(const Simulation& sim, const Measurements& m) const override;
     void save(FieldWriter& w) const override;
     void load(FieldReader& r, Simulation& sim) override;
     SceneState carriedState() const override;
-    double bulkPressureSetpoint() const override { return controller_.bulkPressure(); }
-    double lineForce() const override { return bands_.lineForce; }
     void summarize(const Simulation& sim, const Measurements& m, toml::table& summary) const override;
-    // the gap within 10 % of 2 Delta + 2 (H_b + H_m) (what a chained point accepts) and not drifting
-    // by more than 1 % over the measurement, the wall normal stress at P_w, Y_b and Y_m within
+    // The region's strain (regionObservable's rate times the measured time) and the settle checks: the
+    // gap within 10 % of 2 Delta + 2 (H_b + H_m) (what a chained point accepts) and not drifting by
+    // more than 1 % over the measurement, the wall normal stress at P_w, Y_b and Y_m within
     // measure.set_point_tolerance of their targets
-    std::vector<SettleCheck> settleChecks(const Simulation& sim, const Measurements& m) const override;
+    SceneVerdict verdict(const Simulation& sim, const Measurements& m) const override;
 
     const BodyForceBands& bands() const { return bands_; }
     const YieldController& controller() const { return controller_; }
