@@ -5,7 +5,7 @@
 # (0.9, -0.5) chains, then its (0.9, 0.9) ones; lane B the wide band, the wall speeds and the width.
 # The sweep resumes each point from its checkpoint; `compact` copies the finished points into
 # docs/results/campaigns/model_side/.
-# `seed4` runs C.2's fourth (0.9, -0.5) seed (model_side_seed4.toml, PROTOCOL-2's deviation of 15:25
+# `seed4` runs C.2's fourth (0.9, -0.5) seed (model_side_seed4.toml, PROTOCOL-2's deviation of 15:10
 # UTC) into RUNS_DIR_seed4, after the lanes.
 # Usage: scripts/model_side_campaign.sh start|seed4|status|compact|pause|resume [RUNS_DIR]
 set -euo pipefail
