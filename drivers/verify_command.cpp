@@ -388,24 +388,24 @@ VerifyReport runVerification(const VerifyOptions& o) {
     // the threaded variant's team leads the whole loop; the others step in order beside it
     omp_set_num_threads(threads);
     v[2].sim->withThreadTeam([&] {
-    for (; done < longest; ++done) {
-        if (done >= planned && o.steps == 0 && v[1].sim->neighborList().rebuildCount() - rebuildsAtStart >= 3) break;
-        if (done == planned / 2) {  // the resumed run: saved and restored mid-way, as a checkpoint is
-            FieldWriter w;
-            writeSimulationFields(w, *v[3].sim);
-            v[3].scene->save(w);
-            restore(v[3], w.bytes(), o, true);
+        for (; done < longest; ++done) {
+            if (done >= planned && o.steps == 0 && v[1].sim->neighborList().rebuildCount() - rebuildsAtStart >= 3) break;
+            if (done == planned / 2) {  // the resumed run: saved and restored mid-way, as a checkpoint is
+                FieldWriter w;
+                writeSimulationFields(w, *v[3].sim);
+                v[3].scene->save(w);
+                restore(v[3], w.bytes(), o, true);
+            }
+            for (Variant& variant : v) advance(variant);
+            if (kernelCheck.bitwiseRequired) {
+                if (!kernelCheck.first.found) kernelCheck.first = firstDifference(*v[0].sim, *v[1].sim);
+            } else {
+                kernelCheck.deviation.push_back(relativeDeviation(*v[0].sim, *v[1].sim));
+            }
+            if (!threadCheck.first.found) threadCheck.first = firstDifference(*v[1].sim, *v[2].sim);
+            if (!resumeCheck.first.found) resumeCheck.first = firstDifference(*v[1].sim, *v[3].sim);
+            if ((v[1].sim->steps() - start) % interval == 0) prints.push_back(fingerprintOf(*v[1].sim));
         }
-        for (Variant& variant : v) advance(variant);
-        if (kernelCheck.bitwiseRequired) {
-            if (!kernelCheck.first.found) kernelCheck.first = firstDifference(*v[0].sim, *v[1].sim);
-        } else {
-            kernelCheck.deviation.push_back(relativeDeviation(*v[0].sim, *v[1].sim));
-        }
-        if (!threadCheck.first.found) threadCheck.first = firstDifference(*v[1].sim, *v[2].sim);
-        if (!resumeCheck.first.found) resumeCheck.first = firstDifference(*v[1].sim, *v[3].sim);
-        if ((v[1].sim->steps() - start) % interval == 0) prints.push_back(fingerprintOf(*v[1].sim));
-    }
     });
     omp_set_num_threads(threads);
     r.steps = done;

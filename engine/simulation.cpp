@@ -85,7 +85,7 @@ void Simulation::computeForces(double springDt) {
 
 void Simulation::evaluateForces(double springDt) {
     diagnostics_.clear();
-    contactForcesByColour(springDt);
+    contactForcesByColour(springDt, parallelStep() ? team_ : nullptr);
     bodyAndWallForces();
 }
 

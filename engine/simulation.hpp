@@ -173,8 +173,9 @@ private:
     void stageFinalKick(StepContext& step);
     void stageWallsLastKick(StepContext& step);
     // springDt advances the tangential springs: dt in a step, 0 to evaluate a given state
-    void contactForcesByColour(double springDt);
-    const BlockOrder& blockOrder();  // the contact blocks' order for team_, rebuilt with the list
+    // on `team` (none: in order on this thread)
+    void contactForcesByColour(double springDt, ThreadTeam* team);
+    const BlockOrder& blockOrder(const ThreadTeam& team);  // the contact blocks' order for the team, rebuilt with the list
     void bodyAndWallForces();
     void kickAndDriftGrains(GrainRange range);  // the step's first half kick and drift, one pass
     void kickGrains(GrainRange range);  // half kick with or without spins, as the scene needs

@@ -134,9 +134,9 @@ void Simulation::stageRebuild(StepContext& step) {
     });
 }
 
-void Simulation::stageContacts(StepContext&) {
+void Simulation::stageContacts(StepContext& step) {
     diagnostics_.clear();  // the forces were cleared by the kick and drift
-    contactForcesByColour(settings_.dt);
+    contactForcesByColour(settings_.dt, step.team);
 }
 
 void Simulation::stageWallsAndBodies(StepContext&) { bodyAndWallForces(); }
@@ -151,7 +151,7 @@ void Simulation::stageWallsLastKick(StepContext&) { kickWalls(); }
 // Contact forces block by block; inside a block its colour segments run in order. On the team the
 // blocks are one ordered loop (block_order.hpp); otherwise in order, phase by phase. Diagnostics
 // are kept per block and merged in block order, so nothing depends on the thread count.
-void Simulation::contactForcesByColour(double springDt) {
+void Simulation::contactForcesByColour(double springDt, ThreadTeam* team) {
     PairList& pairs = neighbors_.pairs();
     if (!kernel_->colourParallel()) {
         kernel_->compute(contact_, store_, pairs, box_, springDt, {0, pairs.size()}, diagnostics_);
@@ -163,12 +163,12 @@ void Simulation::contactForcesByColour(double springDt) {
             kernel_->compute(contact_, store_, pairs, box_, springDt, {pairs.colourStart[seg], pairs.colourStart[seg + 1]},
                              chunkDiagnostics_[b]);
     };
-    const auto members = team_ != nullptr && parallelStep() ? static_cast<std::size_t>(team_->members()) : 1;
+    const auto members = team != nullptr ? static_cast<std::size_t>(team->members()) : 1;
     if (members > 1 && pairs.blocks() > 1 && chunks(store_.size(), c_grainChunk) >= members) {
         // the team: every block as soon as the blocks before it that share its grains are done.
         // Not with fewer grain chunks than members: a member would own no grains, and every block
         // it took would move its grains' forces to another core and back (2000 grains: 1.4x slower)
-        team_->forEachInOrder(pairs.blocks(), PieceBody(block), blockOrder().pieces());
+        team->forEachInOrder(pairs.blocks(), PieceBody(block), blockOrder(*team).pieces());
     } else {
         for (std::size_t b = 0; b < pairs.blocks(); ++b) block(b);
     }
@@ -179,9 +179,9 @@ void Simulation::contactForcesByColour(double springDt) {
 // takes first the blocks whose first grain lies in the grain chunks it kicks and drifts (a
 // contiguous share of the chunks, as the team splits a loop), so that a grain's forces are
 // written on the core that reads them next. Only the order of claims depends on the shares.
-const BlockOrder& Simulation::blockOrder() {
+const BlockOrder& Simulation::blockOrder(const ThreadTeam& team) {
     const PairList& pairs = neighbors_.pairs();
-    const auto members = static_cast<std::size_t>(team_->members());
+    const auto members = static_cast<std::size_t>(team.members());
     const bool stale = blockOrder_.builtForRebuild != neighbors_.rebuildCount() ||
                        blockOrder_.predecessorStart.size() != pairs.blocks() + 1;
     if (stale) {

@@ -68,6 +68,7 @@ std::string thermoHeader() {
 
 std::string thermoRow(const RunState& run) {
     const Simulation& sim = *run.sim;
+    const SceneReadings scene = run.scene->readings(sim);
     const double n = static_cast<double>(sim.store().size());
     const StressTensor s = sim.stress();
     const std::optional<WallPair>& walls = sim.walls();
@@ -85,7 +86,7 @@ std::string thermoRow(const RunState& run) {
     row.emplace_back(static_cast<std::int64_t>(sim.forces().contacts));
     row.emplace_back(static_cast<std::int64_t>(sim.neighborList().rebuildCount()));
     for (const double v : {wallNormal, walls ? walls->shearStress(lx) : c_nan, walls ? walls->gap() : c_nan,
-                           run.scene->readings(sim).bulkPressureSetpoint, run.scene->readings(sim).lineForce, sim.box().periodicZ ? sim.box().lz : c_nan,
+                           scene.bulkPressureSetpoint, scene.lineForce, sim.box().periodicZ ? sim.box().lz : c_nan,
                            s.xz})
         row.emplace_back(v);
     return CsvTable::rowText(row);
